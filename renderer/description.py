@@ -1,0 +1,120 @@
+"""What a scene file says, validated: the output of the loader, the input of the compiler.
+
+The loader (loader.py) turns Mitsuba 3 XML into these plain records; scene.py turns them into
+triangle arrays, lights and an Embree BVH. Every record keeps `source` (file, line, element)
+so that later stages can still point at the place in the file.
+
+All vectors are numpy float64 arrays; colours are linear-sRGB triples (shape (3,)); transforms
+are 4x4 float64 matrices acting on column vectors (p_world = M @ [p, 1]).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Source:
+    file: str
+    line: int
+    element: str
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}: <{self.element}>"
+
+
+@dataclass
+class BSDFDesc:
+    """type: 'diffuse' | 'roughconductor' | 'conductor' | 'dielectric' | 'twosided'.
+
+    params by type (all present after loading, defaults filled in as Mitsuba 3 does):
+      diffuse:        reflectance (3,)
+      roughconductor: alpha float (>0), eta (3,), k (3,), specular_reflectance (3,),
+                      fresnel_none bool (material="none": F = 1); distribution is always 'ggx'
+      conductor:      eta (3,), k (3,), specular_reflectance (3,), fresnel_none bool
+      dielectric:     int_ior float, ext_ior float, specular_reflectance (3,),
+                      specular_transmittance (3,)
+      twosided:       no params; `nested` holds 1 or 2 BSDFDesc (front, optional back)
+    """
+    type: str
+    params: dict
+    source: Source
+    id: str | None = None
+    nested: list["BSDFDesc"] = field(default_factory=list)
+
+
+@dataclass
+class EmitterDesc:
+    """type: 'area' (inside a shape: radiance), 'point' (position, intensity),
+    'constant' (radiance)."""
+    type: str
+    source: Source
+    radiance: np.ndarray | None = None      # area, constant
+    intensity: np.ndarray | None = None     # point (W/sr)
+    position: np.ndarray | None = None      # point (world space)
+
+
+@dataclass
+class MeshData:
+    """An indexed triangle mesh in object space (from an OBJ file)."""
+    vertices: np.ndarray                    # (V, 3) float64, all finite
+    faces: np.ndarray                       # (F, 3) int64, every index in [0, V)
+    normals: np.ndarray | None = None       # (V, 3) per-vertex shading normals, or None
+
+
+@dataclass
+class ShapeDesc:
+    """type: 'rectangle' | 'disk' | 'cube' | 'sphere' | 'obj'.
+
+    sphere: `center` (3,) and `radius` in world space (to_world already folded in; a sphere
+    to_world must be a uniform scale + rotation + translation).
+    obj: `mesh` holds the file's triangles; `face_normals` True keeps flat shading (then
+    mesh.normals is None); without vn data and face_normals False the loader leaves normals
+    None and `smooth_normals` True, and the compiler computes vertex normals as Mitsuba does.
+    """
+    type: str
+    to_world: np.ndarray                    # (4, 4)
+    source: Source
+    bsdf: BSDFDesc | None = None            # None: Mitsuba's default diffuse 0.5
+    emitter: EmitterDesc | None = None      # an 'area' emitter or None
+    id: str | None = None
+    flip_normals: bool = False
+    center: np.ndarray | None = None
+    radius: float | None = None
+    mesh: MeshData | None = None
+    face_normals: bool = False
+    smooth_normals: bool = False
+
+
+@dataclass
+class SensorDesc:
+    """A perspective camera. fov in degrees along fov_axis ('x','y','diagonal','smaller',
+    'larger'); to_world is rigid (no scale). Film width x height, box filter, spp default."""
+    fov: float
+    fov_axis: str
+    near_clip: float
+    far_clip: float
+    to_world: np.ndarray
+    width: int
+    height: int
+    spp: int
+    source: Source
+
+
+@dataclass
+class IntegratorDesc:
+    """'path': max_depth (segments, -1 unlimited), rr_depth, hide_emitters."""
+    max_depth: int = -1
+    rr_depth: int = 5
+    hide_emitters: bool = False
+
+
+@dataclass
+class SceneDescription:
+    path: str
+    sensor: SensorDesc
+    integrator: IntegratorDesc
+    shapes: list[ShapeDesc]
+    emitters: list[EmitterDesc]             # point and constant emitters (not area ones)
+    warnings: list[str] = field(default_factory=list)

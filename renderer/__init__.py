@@ -1,0 +1,26 @@
+"""PathLab: an educational wavefront Monte Carlo path tracer (numpy + Embree).
+
+    from renderer import load_scene, Render, Settings
+    scene = load_scene("scenes/cbox.xml")
+    r = Render(scene, Settings(estimator="mis", seed=1))
+    r.step(16)
+    image, error = r.mean(), r.stderr()
+"""
+from __future__ import annotations
+
+from .errors import PathLabError, SceneError, SettingsError
+from .render import Render
+from .settings import Settings, ESTIMATORS, HEURISTICS, LIGHT_SELECTIONS, HEMISPHERES
+
+__version__ = "0.1.0"
+
+
+def load_scene(path, defaults: dict | None = None):
+    """Load a Mitsuba 3 XML scene and compile it (BVH, lights) for rendering."""
+    from .loader import load_description
+    from .scene import Scene
+    return Scene(load_description(path, defaults))
+
+
+__all__ = ["load_scene", "Render", "Settings", "SceneError", "SettingsError", "PathLabError",
+           "ESTIMATORS", "HEURISTICS", "LIGHT_SELECTIONS", "HEMISPHERES", "__version__"]

@@ -1,0 +1,32 @@
+"""Smooth conductor: a perfect mirror, wi = (−wo.x, −wo.y, wo.z), weight F(cosθo)·R.
+A Dirac delta: eval and pdf are zero for any sampled pair; only sample() reaches it."""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFSample, register, rgb
+from .fresnel import fresnel_conductor
+
+
+@register("conductor")
+class Conductor(BSDF):
+    is_delta = True
+
+    def __init__(self, eta, k, specular_reflectance, fresnel_none=False):
+        self.eta, self.k = rgb(eta), rgb(k)
+        self.spec = rgb(specular_reflectance)
+        self.fresnel_none = fresnel_none
+
+    def sample(self, wo, u1, u2, u3):
+        wi = np.stack((-wo[0], -wo[1], wo[2]))
+        ok = wo[2] > 0
+        F = self.spec if self.fresnel_none else self.spec * fresnel_conductor(wo[2], self.eta, self.k)
+        weight = (F * ok).astype(np.float32)
+        n = wo.shape[1]
+        return BSDFSample(wi, weight, np.ones(n, np.float32), np.ones(n, bool))
+
+    def eval(self, wo, wi):
+        return np.zeros_like(wi)
+
+    def pdf(self, wo, wi):
+        return np.zeros(wi.shape[1], np.float32)

@@ -1,0 +1,39 @@
+"""Smooth dielectric (glass): reflection or refraction, chosen with probability F.
+
+Reflect with probability F (weight R), refract with probability 1 − F (weight T·η_ti²:
+radiance is scaled by 1/η² on entering a denser medium). Two-sided by nature: the side
+is read from the sign of cosθo. eta returned is η_it, which Russian roulette compensates."""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFSample, register, rgb
+from .fresnel import fresnel_dielectric
+
+
+@register("dielectric")
+class Dielectric(BSDF):
+    is_delta = True
+
+    def __init__(self, int_ior, ext_ior, specular_reflectance, specular_transmittance):
+        self.eta = np.float32(int_ior / ext_ior)
+        self.R = rgb(specular_reflectance)
+        self.T = rgb(specular_transmittance)
+
+    def sample(self, wo, u1, u2, u3):
+        F, cos_t, eta_it, eta_ti = fresnel_dielectric(wo[2], self.eta)
+        reflect = u3 < F
+        wr = np.stack((-wo[0], -wo[1], wo[2]))
+        wt = np.stack((-eta_ti * wo[0], -eta_ti * wo[1], cos_t))
+        wi = np.where(reflect, wr, wt).astype(np.float32)
+        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti)).astype(np.float32)
+        pdf = np.where(reflect, F, 1 - F).astype(np.float32)
+        eta = np.where(reflect, 1, eta_it).astype(np.float32)
+        weight = weight * (wo[2] != 0)
+        return BSDFSample(wi, weight, pdf, np.ones(wo.shape[1], bool), eta)
+
+    def eval(self, wo, wi):
+        return np.zeros_like(wi)
+
+    def pdf(self, wo, wi):
+        return np.zeros(wi.shape[1], np.float32)

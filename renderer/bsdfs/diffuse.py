@@ -1,0 +1,40 @@
+"""Lambertian reflection: f = ρ/π on the front side, zero below it (one-sided).
+
+Sampling either the uniform hemisphere, p = 1/(2π), weight f·cosθ/p = 2ρcosθ, or the cosine
+hemisphere, p = cosθ/π, weight exactly ρ (the chapter starts from the first, then the second).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import sampling
+from .base import BSDF, BSDFSample, register, rgb
+
+
+@register("diffuse")
+class Diffuse(BSDF):
+    def __init__(self, reflectance, hemisphere: str = "cosine"):
+        self.rho = rgb(reflectance)
+        self.cosine = hemisphere == "cosine"
+
+    def sample(self, wo, u1, u2, u3):
+        if self.cosine:
+            wi = sampling.square_to_cosine_hemisphere(u1, u2)
+            pdf = sampling.pdf_cosine_hemisphere(wi)
+        else:
+            wi = sampling.square_to_uniform_hemisphere(u1, u2)
+            pdf = sampling.pdf_uniform_hemisphere(wi)
+        ok = (wo[2] > 0) & (pdf > 0)
+        # weight = f·cosθ / p: ρ for cosine sampling, 2ρcosθ for uniform sampling
+        scale = np.where(ok, 1.0 if self.cosine else 2 * wi[2], 0).astype(np.float32)
+        return BSDFSample(wi, self.rho * scale, pdf, np.zeros(wo.shape[1], bool))
+
+    def eval(self, wo, wi):
+        cos_i = np.where((wo[2] > 0) & (wi[2] > 0), wi[2], 0).astype(np.float32)
+        return self.rho * (cos_i * sampling.INV_PI)
+
+    def pdf(self, wo, wi):
+        front = (wo[2] > 0) & (wi[2] > 0)
+        if self.cosine:
+            return np.where(front, wi[2] * sampling.INV_PI, 0).astype(np.float32)
+        return np.where(front, sampling.INV_2PI, 0).astype(np.float32)

@@ -1,0 +1,39 @@
+"""Fresnel reflectance of conductors (complex IOR η + ik) and dielectrics (real η)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def fresnel_conductor(cos_i, eta, k):
+    """Unpolarised reflectance of a conductor for cosθi ≥ 0; eta, k are (3, 1) columns.
+    The classic closed form with a² + b² = |η̂² − sin²θ| (η̂ = η + ik)."""
+    c2 = np.minimum(cos_i * cos_i, 1)
+    s2 = 1 - c2
+    eta2, k2 = eta * eta, k * k
+    t0 = eta2 - k2 - s2
+    a2pb2 = np.sqrt(np.maximum(t0 * t0 + 4 * eta2 * k2, 0))
+    a = np.sqrt(np.maximum(0.5 * (a2pb2 + t0), 0))
+    t1 = a2pb2 + c2
+    t2 = 2 * cos_i * a
+    rs = (t1 - t2) / np.maximum(t1 + t2, 1e-30)
+    t3 = c2 * a2pb2 + s2 * s2
+    t4 = t2 * s2
+    rp = rs * (t3 - t4) / np.maximum(t3 + t4, 1e-30)
+    return (0.5 * (rp + rs)).astype(np.float32)
+
+
+def fresnel_dielectric(cos_i, eta):
+    """Reflectance F of a dielectric interface with relative IOR eta = η_int / η_ext, for
+    signed cosθi (negative: arriving from inside). Returns (F, cosθt signed like the
+    transmitted direction, η_it = η_t/η_i, η_ti = 1/η_it). Total internal reflection: F = 1."""
+    outside = cos_i >= 0
+    eta_it = np.where(outside, eta, 1 / eta).astype(np.float32)
+    eta_ti = (1 / eta_it).astype(np.float32)
+    cos_t2 = 1 - eta_ti * eta_ti * (1 - cos_i * cos_i)
+    ci = np.abs(cos_i)
+    ct = np.sqrt(np.maximum(cos_t2, 0))
+    a_s = (ci - eta_it * ct) / np.maximum(ci + eta_it * ct, 1e-30)
+    a_p = (eta_it * ci - ct) / np.maximum(eta_it * ci + ct, 1e-30)
+    F = np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32)
+    cos_t = np.where(outside, -ct, ct).astype(np.float32)
+    return F, cos_t, eta_it, eta_ti

@@ -1,0 +1,56 @@
+"""Rough conductor: GGX microfacet reflection (Walter et al. 2007), one-sided.
+
+f(wo, wi) = F(wo·m) D(m) G1(wo) G1(wi) / (4 cosθo cosθi),   m = (wo + wi)/|wo + wi|
+Sampling the visible normals: p(wi) = D_wo(m) / (4 wo·m) = G1(wo) D(m) / (4 cosθo),
+so the weight f·cosθi/p is just F(wo·m) · G1(wi).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import vec
+from .base import BSDF, BSDFSample, register, rgb
+from .fresnel import fresnel_conductor
+from .microfacet import GGX
+
+
+@register("roughconductor")
+class RoughConductor(BSDF):
+    def __init__(self, alpha, eta, k, specular_reflectance, fresnel_none=False):
+        self.ggx = GGX(alpha)
+        self.eta, self.k = rgb(eta), rgb(k)
+        self.spec = rgb(specular_reflectance)
+        self.fresnel_none = fresnel_none
+
+    def fresnel(self, cos_h):
+        if self.fresnel_none:
+            return self.spec
+        return self.spec * fresnel_conductor(cos_h, self.eta, self.k)
+
+    def sample(self, wo, u1, u2, u3):
+        m = self.ggx.sample_visible(wo, u1, u2)
+        wo_m = vec.dot(wo, m)
+        wi = (2 * wo_m * m - wo).astype(np.float32)          # mirror wo about m
+        ok = (wo[2] > 0) & (wi[2] > 0) & (wo_m > 0)
+        weight = self.fresnel(wo_m) * np.where(ok, self.ggx.G1(wi, m), 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pdf = np.where(ok, self.ggx.G1(wo, m) * self.ggx.D(m) / (4 * wo[2]), 0)
+        return BSDFSample(wi, weight.astype(np.float32), pdf.astype(np.float32),
+                          np.zeros(wo.shape[1], bool))
+
+    def eval_pdf(self, wo, wi):
+        ok = (wo[2] > 0) & (wi[2] > 0)
+        m = vec.normalize(wo + wi)
+        D = self.ggx.D(m)
+        g1o = self.ggx.G1(wo, m)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            common = np.where(ok, g1o * D / (4 * wo[2]), 0).astype(np.float32)
+        # f·cosθi = F D G1(wo) G1(wi) / (4 cosθo); pdf = G1(wo) D / (4 cosθo)
+        value = self.fresnel(vec.dot(wo, m)) * (common * self.ggx.G1(wi, m))
+        return value.astype(np.float32), common
+
+    def eval(self, wo, wi):
+        return self.eval_pdf(wo, wi)[0]
+
+    def pdf(self, wo, wi):
+        return self.eval_pdf(wo, wi)[1]

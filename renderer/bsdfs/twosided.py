@@ -1,0 +1,61 @@
+"""Two-sided adapter: the nested BSDF on both sides of the surface (or a second BSDF on the
+back). Seen from below, both directions are mirrored to the front, z → −z, and back again."""
+from __future__ import annotations
+
+import numpy as np
+
+from .base import BSDF, BSDFSample, register
+
+
+def _flip(w, back):
+    return np.stack((w[0], w[1], np.where(back, -w[2], w[2])))
+
+
+@register("twosided")
+class TwoSided(BSDF):
+    def __init__(self, front: BSDF, back: BSDF | None = None):
+        self.front = front
+        self.back = back if back is not None else front
+        self.is_delta = front.is_delta and self.back.is_delta
+
+    def _both(self, method, wo, *args):
+        back = wo[2] < 0
+        wo_f = _flip(wo, back)
+        if self.back is self.front:
+            return back, getattr(self.front, method)(wo_f, *args)
+        idx_f, idx_b = np.flatnonzero(~back), np.flatnonzero(back)
+        rf = getattr(self.front, method)(wo_f[:, idx_f], *[_take(a, idx_f) for a in args])
+        rb = getattr(self.back, method)(wo_f[:, idx_b], *[_take(a, idx_b) for a in args])
+        return back, _merge(rf, rb, idx_f, idx_b, wo.shape[1])
+
+    def sample(self, wo, u1, u2, u3):
+        back, s = self._both("sample", wo, u1, u2, u3)
+        return s._replace(wi=_flip(s.wi, back))
+
+    def eval_pdf(self, wo, wi):
+        back = wo[2] < 0
+        return self._both("eval_pdf", wo, _flip(wi, back))[1]
+
+    def eval(self, wo, wi):
+        return self.eval_pdf(wo, wi)[0]
+
+    def pdf(self, wo, wi):
+        return self.eval_pdf(wo, wi)[1]
+
+
+def _take(a, idx):
+    return np.take(a, idx, axis=-1)
+
+
+def _merge(rf, rb, idx_f, idx_b, n):
+    """Scatter two partial results (tuples of arrays over the last axis) into one."""
+    out = []
+    for a, b in zip(rf, rb):
+        if a is None or b is None:
+            a = np.ones(len(idx_f), np.float32) if a is None else a
+            b = np.ones(len(idx_b), np.float32) if b is None else b
+        full = np.empty(a.shape[:-1] + (n,), a.dtype)
+        full[..., idx_f] = a
+        full[..., idx_b] = b
+        out.append(full)
+    return type(rf)(*out) if hasattr(rf, "_fields") else tuple(out)

@@ -1,0 +1,355 @@
+"""The wavefront path tracer: L(x→Θ) = Le + Lr,  Lr = Ld (direct) + Li (indirect).
+
+All paths of a wave advance one bounce at a time. Each bounce is one Embree call for the
+extension rays, a handful of vectorised numpy steps per material, one Embree call for the
+shadow rays, then Russian roulette and the compaction of dead paths. The three estimators
+differ only in who may collect light:
+
+  'bsdf'  plain path tracing: a ray that hits a light collects its emission (weight 1).
+          Point lights cannot be hit, so they alone are still sampled directly.
+  'nee'   Ld by sampling a point on a light (one shadow ray); an indirect ray that hits a
+          light adds nothing there — that energy was counted as direct — except right after
+          a delta (mirror, glass) bounce or from the camera, which light sampling cannot reach.
+  'mis'   one light sample and one BSDF sample per vertex, each weighted by the heuristic
+          (balance: w_i = p_i / (p_light + p_bsdf)).
+
+max_depth counts segments (Mitsuba): 1 shows emitters only, 2 adds direct light, ...
+Russian roulette from rr_depth survives with q = clamp(max(β)·η², 0.05, 0.95) and divides
+the survivors' throughput by q: unbiased, and no path is certain to die or to survive.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import rng, vec
+from .bsdfs import make_bsdf
+from .lights import LightSampler
+from .mis import HEURISTICS
+from .settings import MAX_BOUNCE_BUFFERS, Settings
+
+SHADOW_FAR = np.float32(3.0e38)
+RR_MIN, RR_MAX = 0.05, 0.95
+# random dimensions: 0 = pixel jitter, then four pairs a bounce
+DIMS_PER_BOUNCE = 4
+
+
+@dataclass
+class Counters:
+    """What a render did: rays by kind, paths alive at each bounce, time in Embree."""
+    camera_rays: int = 0
+    extension_rays: int = 0
+    shadow_rays: int = 0
+    paths_alive: list = field(default_factory=list)
+    embree_seconds: float = 0.0
+    seconds: float = 0.0
+    samples: int = 0
+    _lock: threading.Lock = field(default_factory=threading.Lock, repr=False, compare=False)
+
+    def merge(self, other: "Counters"):
+        with self._lock:
+            self.camera_rays += other.camera_rays
+            self.extension_rays += other.extension_rays
+            self.shadow_rays += other.shadow_rays
+            self.embree_seconds += other.embree_seconds
+            self.samples += other.samples
+            for i, a in enumerate(other.paths_alive):
+                if i < len(self.paths_alive):
+                    self.paths_alive[i] += a
+                else:
+                    self.paths_alive.append(a)
+
+    def to_dict(self) -> dict:
+        rays = self.camera_rays + self.extension_rays + self.shadow_rays
+        return {"rays": {"camera": self.camera_rays, "extension": self.extension_rays,
+                         "shadow": self.shadow_rays, "total": rays},
+                "paths_alive": list(self.paths_alive), "samples": self.samples,
+                "embree_seconds": self.embree_seconds, "seconds": self.seconds,
+                "embree_share": self.embree_seconds / self.seconds if self.seconds else 0.0}
+
+
+class PathTracer:
+    """Everything an estimator needs that does not change from pass to pass."""
+
+    def __init__(self, scene, settings: Settings):
+        self.scene = scene
+        self.s = settings
+        integ = scene.integrator
+        self.max_depth = settings.max_depth if settings.max_depth is not None else integ.max_depth
+        self.rr_depth = settings.rr_depth if settings.rr_depth is not None else integ.rr_depth
+        self.hide_emitters = (settings.hide_emitters if settings.hide_emitters is not None
+                              else integ.hide_emitters)
+        self.camera = scene.camera(settings.width, settings.height)
+        self.bsdfs = [make_bsdf(d, settings.hemisphere) for d in scene.materials]
+        self.is_delta = np.array([b.is_delta for b in self.bsdfs] or [False])
+        self.estimator = settings.estimator
+        self.heuristic = HEURISTICS[settings.heuristic]
+        # the light sampler of direct illumination: every light for nee / mis; for plain path
+        # tracing only the point lights, which no BSDF sample can ever hit
+        self.lights = LightSampler(scene.light_data, settings.light_selection,
+                                   delta_only=self.estimator == "bsdf")
+        # pdf_light of lights hit by BSDF samples, needed by mis only
+        self.mis = self.estimator == "mis"
+        self.emitter_radiance = np.array(scene.emitter_radiance, np.float32).reshape(-1, 3).T.copy()
+        self.has_emitters = len(scene.emitter_radiance) > 0
+        self.buffers = set(settings.buffers)
+
+    # -- one chunk of samples -----------------------------------------------------------
+    def trace(self, keys, pixel, counters: Counters, recorder=None):
+        """Radiance of one sample per (key, pixel): (3, n) float64, and the named buffers."""
+        n0 = len(keys)
+        acc = _Accumulator(n0, self.buffers)
+        jx, jy = rng.uniform2(keys, 0)
+        o, d, tfar = self.camera.generate_rays(pixel, jx, jy)
+        counters.camera_rays += n0
+        P = _Paths(sid=np.arange(n0, dtype=np.int32), key=keys, o=o, d=d,
+                   beta=np.ones((3, n0), np.float32), pdf_prev=np.zeros(n0, np.float32),
+                   delta_prev=np.ones(n0, bool), eta2=np.ones(n0, np.float32))
+        depth = 0
+        while P.n:
+            counters.paths_alive.append(P.n)
+            t0 = time.perf_counter()
+            prim, u, v, _ = self.scene.intersect(P.o, P.d, tfar if depth == 0 else None)
+            counters.embree_seconds += time.perf_counter() - t0
+            if depth:
+                counters.extension_rays += P.n
+            hit = prim >= 0
+            if self.scene.env_radiance is not None:
+                self.escaped(P, np.flatnonzero(~hit), depth, acc)
+            keep = np.flatnonzero(hit)
+            if len(keep) < P.n:
+                P = P.take(keep)
+                prim, u, v = prim[keep], u[keep], v[keep]
+            if not P.n:
+                break
+            surf = self.scene.surface(prim, u, v, P.o, P.d)
+            if self.has_emitters:
+                self.emitted(P, prim, surf, depth, acc)
+            if self.max_depth != -1 and depth + 1 >= self.max_depth:
+                break
+            frame = vec.onb(surf.ns)
+            wo = vec.to_local(-P.d, *frame, surf.ns)
+            groups = self._material_groups(surf.material)
+            if self.lights.count:
+                self.direct(P, surf, frame, wo, groups, depth, acc, counters)
+            self.indirect(P, surf, frame, wo, groups, depth)
+            alive = vec.max_component(P.beta) > 0
+            if self.s.russian_roulette and depth + 1 >= self.rr_depth:
+                alive &= self.russian_roulette(P, depth)
+            keep = np.flatnonzero(alive)
+            if len(keep) < P.n:
+                P = P.take(keep)
+            depth += 1
+        return acc
+
+    # -- Le: emission where a ray arrives --------------------------------------------------
+    def escaped(self, P, miss, depth, acc):
+        """Rays that leave the scene see the constant environment (if any)."""
+        if self.scene.env_radiance is None or len(miss) == 0:
+            return
+        if depth == 0 and self.hide_emitters:
+            return
+        delta_prev = P.delta_prev[miss]
+        w = self.emission_weight(delta_prev, P.pdf_prev[miss],
+                                 lambda: np.full(len(miss), self.lights.pdf_env()))
+        Le = self.scene.env_radiance.astype(np.float32).reshape(3, 1)
+        acc.deposit(P.sid[miss], P.beta[:, miss] * Le * w.astype(np.float32), depth + 1,
+                    "bsdf" if depth else None)
+
+    def emitted(self, P, prim, surf, depth, acc):
+        """Le(x → −d) of the lights that the rays hit, weighted by the estimator's rule."""
+        em = np.take(self.scene.tri_emitter, prim)
+        if depth == 0 and self.hide_emitters:
+            return
+        cos_l = -vec.dot(P.d, surf.ng)           # lights emit on the front side only
+        lit = np.flatnonzero((em >= 0) & (cos_l > 0))
+        if len(lit) == 0:
+            return
+
+        def pdf_light():
+            # pdf_light of the point hit, had light sampling chosen it (incl. selection)
+            p = np.zeros(len(lit))
+            tri = surf.light_tri[lit]
+            on_tri = tri >= 0
+            if on_tri.any():
+                p[on_tri] = self.lights.pdf_triangle(tri[on_tri], surf.t[lit][on_tri], cos_l[lit][on_tri])
+            sph = surf.sphere[lit]
+            on_sph = np.flatnonzero(sph >= 0)
+            if len(on_sph):
+                ref = P.o[:, lit[on_sph]].astype(np.float64)
+                p[on_sph] = self.lights.pdf_sphere(self.scene.sphere_light[sph[on_sph]], ref)
+            return p
+
+        w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], pdf_light)
+        Le = np.take(self.emitter_radiance, em[lit], axis=1)
+        acc.deposit(P.sid[lit], P.beta[:, lit] * Le * w.astype(np.float32), depth + 1,
+                    "bsdf" if depth else None, w if depth == 1 else None)
+
+    def emission_weight(self, delta_prev, pdf_prev, pdf_light):
+        """How much of the emission a BSDF-sampled ray finds counts, per estimator.
+        delta_prev is True for camera rays and after delta bounces (light sampling cannot
+        produce those paths, so they always count fully)."""
+        if self.estimator == "bsdf":
+            return np.ones(len(delta_prev))
+        if self.estimator == "nee":
+            return delta_prev.astype(np.float64)      # otherwise it was counted as direct
+        if delta_prev.all():
+            return np.ones(len(delta_prev))
+        # mis: the BSDF strategy's weight, w_bsdf = h(pdf_bsdf, pdf_light)
+        w = self.heuristic(pdf_prev.astype(np.float64), pdf_light())
+        return np.where(delta_prev, 1.0, w)
+
+    # -- Ld: direct illumination by light sampling -----------------------------------------
+    def direct(self, P, surf, frame, wo, groups, depth, acc, counters):
+        """Ld ≈ f · Le · cosθ / p_ω, one light sample and one shadow ray per vertex
+        (area formulation: p_ω = P(light) · p_A · r² / cosθy). Skipped at delta BSDFs, for
+        lights facing away, and where the BSDF is zero."""
+        smooth = [(m, idx) for m, idx in groups if not self.bsdfs[m].is_delta]
+        if not smooth:
+            return
+        sel = smooth[0][1] if len(smooth) == 1 else np.concatenate([idx for _, idx in smooth])
+        if isinstance(sel, slice):
+            sel = np.arange(P.n)
+        base = 1 + DIMS_PER_BOUNCE * depth
+        keys = P.key[sel]
+        p = surf.p[:, sel]
+        ls = self.lights.sample(p, rng.uniform2(keys, base), rng.uniform2(keys, base + 1))
+        s, t = frame
+        wi_world = ls.wi.astype(np.float32)
+        wi = vec.to_local(wi_world, s[:, sel], t[:, sel], surf.ns[:, sel])
+        f = np.empty((3, len(sel)), np.float32)
+        pdf_bsdf = np.zeros(len(sel), np.float32) if self.mis else None
+        start = 0
+        for m, idx in smooth:
+            k = (P.n if isinstance(idx, slice) else len(idx))
+            part = slice(start, start + k)
+            wo_m = wo[:, idx]
+            if self.mis:
+                f[:, part], pdf_bsdf[part] = self.bsdfs[m].eval_pdf(wo_m, wi[:, part])
+            else:
+                f[:, part] = self.bsdfs[m].eval(wo_m, wi[:, part])
+            start += k
+        if self.mis:
+            w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64)))
+        else:
+            w = np.ones(len(sel))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scale = np.where(ls.valid & (ls.pdf > 0), w / ls.pdf, 0).astype(np.float32)
+        contrib = P.beta[:, sel] * f * ls.Le * scale
+        # shadow rays only where something could arrive
+        live = np.flatnonzero(vec.max_component(contrib) > 0)
+        if len(live) == 0:
+            return
+        at = sel[live]
+        origin = self.scene.spawn(surf.p[:, at], surf.ng[:, at], surf.mag[at],
+                                  wi_world[:, live])
+        finite = np.broadcast_to(ls.finite, (len(sel),))[live]
+        target = ls.target[:, live]
+        direction = np.where(finite, target - origin, ls.wi[:, live]).astype(np.float32)
+        tfar = np.where(finite, np.float32(1.0), SHADOW_FAR).astype(np.float32)
+        t0 = time.perf_counter()
+        blocked = self.scene.occluded(origin, direction, tfar)
+        counters.embree_seconds += time.perf_counter() - t0
+        counters.shadow_rays += len(live)
+        free = np.flatnonzero(~blocked)
+        acc.deposit(P.sid[at[free]], contrib[:, live[free]], depth + 2, "light",
+                    w[live[free]] if depth == 0 else None)
+
+    # -- Li: the indirect estimator continues the path by sampling the BSDF ----------------
+    def indirect(self, P, surf, frame, wo, groups, depth):
+        """Sample wi from the BSDF: β ← β · f·cosθ / p, and spawn the next ray."""
+        base = 1 + DIMS_PER_BOUNCE * depth
+        u1, u2 = rng.uniform2(P.key, base + 2)
+        u3, _ = rng.uniform2(P.key, base + 3)
+        wi = np.empty_like(wo)
+        weight = np.empty_like(P.beta)
+        for m, idx in groups:
+            bs = self.bsdfs[m].sample(wo[:, idx], u1[idx], u2[idx], u3[idx])
+            wi[:, idx] = bs.wi
+            weight[:, idx] = bs.weight
+            P.pdf_prev[idx] = bs.pdf
+            P.delta_prev[idx] = bs.delta
+            if bs.eta is not None:
+                P.eta2[idx] *= bs.eta * bs.eta
+        s, t = frame
+        d = vec.normalize(vec.to_world(wi, s, t, surf.ns)).astype(np.float32)
+        P.beta *= weight
+        P.d = d
+        P.o = self.scene.spawn(surf.p, surf.ng, surf.mag, d)
+
+    def russian_roulette(self, P, depth):
+        """Survive with q = clamp(max(β)·η², 0.05, 0.95); survivors carry β/q (unbiased)."""
+        _, u = rng.uniform2(P.key, 1 + DIMS_PER_BOUNCE * depth + 3)
+        q = np.clip(vec.max_component(P.beta) * P.eta2, RR_MIN, RR_MAX).astype(np.float32)
+        survive = u < q
+        P.beta /= q
+        return survive
+
+    def _material_groups(self, material):
+        """[(material index, paths)]: a slice when one material covers every path."""
+        used = self.scene.used_materials
+        if len(used) == 1:
+            return [(used[0], slice(None))]
+        groups = []
+        for m in used:
+            idx = np.flatnonzero(material == m)
+            if len(idx):
+                groups.append((m, idx if len(idx) < len(material) else slice(None)))
+        return groups
+
+
+class _Paths:
+    """The state of the alive paths, structure of arrays."""
+    __slots__ = ("sid", "key", "o", "d", "beta", "pdf_prev", "delta_prev", "eta2")
+
+    def __init__(self, **kw):
+        for k, v in kw.items():
+            setattr(self, k, v)
+
+    @property
+    def n(self):
+        return len(self.sid)
+
+    def take(self, idx):
+        """Compaction: keep only the paths idx (one np.take per array)."""
+        return _Paths(sid=self.sid[idx], key=self.key[idx], o=np.take(self.o, idx, 1),
+                      d=np.take(self.d, idx, 1), beta=np.take(self.beta, idx, 1),
+                      pdf_prev=self.pdf_prev[idx], delta_prev=self.delta_prev[idx],
+                      eta2=self.eta2[idx])
+
+
+class _Accumulator:
+    """Per-sample radiance of a chunk, plus the optional split buffers."""
+
+    def __init__(self, n, buffers):
+        self.L = np.zeros((3, n))
+        self.buffers = {}
+        self.want = buffers
+        for b in ("emitted", "direct", "indirect"):
+            if b in buffers:
+                self.buffers[b] = np.zeros((3, n))
+        if "bounces" in buffers:
+            for k in range(MAX_BOUNCE_BUFFERS):
+                self.buffers[f"bounce{k}"] = np.zeros((3, n))
+        if "strategies" in buffers:
+            for b in ("strategy_light", "strategy_bsdf", "weight_light", "weight_bsdf"):
+                self.buffers[b] = np.zeros((3, n))
+
+    def deposit(self, sid, value, length, strategy=None, weight=None):
+        """Add contributions of paths with `length` segments (sid unique within a call)."""
+        self.L[:, sid] += value
+        if not self.buffers:
+            return
+        part = "emitted" if length == 1 else "direct" if length == 2 else "indirect"
+        if part in self.buffers:
+            self.buffers[part][:, sid] += value
+        key = f"bounce{length - 1}"
+        if key in self.buffers:
+            self.buffers[key][:, sid] += value
+        if strategy and f"strategy_{strategy}" in self.buffers:
+            self.buffers[f"strategy_{strategy}"][:, sid] += value
+            if weight is not None:
+                self.buffers[f"weight_{strategy}"][:, sid] += np.asarray(weight, np.float64)

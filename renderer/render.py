@@ -1,0 +1,145 @@
+"""Progressive rendering: passes of one sample per pixel, worked in chunks by a thread pool.
+
+    r = Render(scene, Settings(estimator="mis"))
+    r.step(4)            # four more passes
+    r.mean(), r.variance(), r.stderr(), r.spp, r.stats
+
+Sample i of pixel p in pass k draws its random numbers from the hash of (seed, k·P + p), and
+each pixel adds its passes in pass order: the image is bit-identical for a given seed
+however the passes are grouped into steps, chunks or threads. Memory is bounded by the wave
+size (paths in flight per chunk), not by the image.
+"""
+from __future__ import annotations
+
+import os
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from . import rng
+from .film import Film
+from .integrator import Counters, PathTracer
+from .settings import Settings
+
+
+def default_threads() -> int:
+    return max(1, min(len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                      else os.cpu_count() or 1, 8))
+
+
+class Render:
+    def __init__(self, scene, settings: Settings | None = None):
+        self.scene = scene
+        self.settings = settings or Settings()
+        self.tracer = PathTracer(scene, self.settings)
+        cam = self.tracer.camera
+        self.width, self.height = cam.width, cam.height
+        self.film = Film(self.width, self.height, tuple(self._buffer_names()))
+        self.counters = Counters()
+        self.threads = self.settings.threads or default_threads()
+        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
+        self._cancel = threading.Event()
+
+    def _buffer_names(self):
+        acc_names = []
+        from .integrator import _Accumulator
+        return list(_Accumulator(0, set(self.settings.buffers)).buffers)
+
+    # -- the public interface -------------------------------------------------------------
+    @property
+    def spp(self) -> int:
+        return self.film.spp
+
+    @property
+    def stats(self) -> dict:
+        d = self.counters.to_dict()
+        d["spp"] = self.film.spp
+        d["samples_per_second"] = self.counters.samples / self.counters.seconds if self.counters.seconds else 0.0
+        return d
+
+    def mean(self):
+        return self.film.mean()
+
+    def variance(self):
+        return self.film.variance()
+
+    def stderr(self):
+        return self.film.stderr()
+
+    def buffer(self, name):
+        return self.film.buffer(name)
+
+    def cancel(self):
+        """Ask a running step() to stop after the passes it has finished."""
+        self._cancel.set()
+
+    def close(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def step(self, spp: int = 1) -> int:
+        """Render `spp` more passes (fewer if cancel() is called). Returns the passes done."""
+        spp = int(spp)
+        if spp < 1:
+            raise ValueError("spp must be ≥ 1")
+        self._cancel.clear()
+        t0 = time.perf_counter()
+        P = self.width * self.height
+        # tiles of pixels; each tile is traced for several passes at once when it is small
+        wave = self.settings.wave_size
+        tile = min(P, max(256, wave))
+        tiles = [(a, min(a + tile, P)) for a in range(0, P, tile)]
+        passes_per_chunk = max(1, min(spp, wave // tile))
+        done = 0
+        while done < spp and not self._cancel.is_set():
+            n = min(passes_per_chunk, spp - done)
+            first = self.film.spp
+            jobs = [(a, b, first, n) for a, b in tiles]
+            if self._pool is None or len(jobs) == 1 and n == 1:
+                results = [self._chunk(*j) for j in jobs]
+            else:
+                results = self._run_parallel(jobs)
+            for c in results:
+                self.counters.merge(c)
+            self.film.spp += n
+            done += n
+        self.counters.seconds += time.perf_counter() - t0
+        return done
+
+    def _run_parallel(self, jobs):
+        # split big tiles further so both threads get work
+        if len(jobs) < self.threads:
+            split = []
+            for a, b, first, n in jobs:
+                k = max(1, min(self.threads, (b - a) // 256))
+                edges = np.linspace(a, b, k + 1).astype(int)
+                split += [(int(x), int(y), first, n) for x, y in zip(edges[:-1], edges[1:])]
+            jobs = split
+        return list(self._pool.map(lambda j: self._chunk(*j), jobs))
+
+    def _chunk(self, a, b, first_pass, n_passes):
+        """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1 and add
+        them to the film pass by pass."""
+        P = self.width * self.height
+        pix = np.arange(a, b, dtype=np.int64)
+        k = b - a
+        passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), k)
+        pixel = np.tile(pix, n_passes)
+        keys = rng.sample_keys(self.settings.seed, passes * P + pixel)
+        counters = Counters()
+        acc = self.tracer.trace(keys, pixel, counters)
+        counters.samples = len(keys)
+        for i in range(n_passes):
+            part = slice(i * k, (i + 1) * k)
+            extra = {name: buf[:, part] for name, buf in acc.buffers.items()}
+            self.film.add(slice(a, b), acc.L[:, part], extra)
+        return counters

@@ -1,0 +1,51 @@
+"""Counter-based random numbers: every sample owns its stream.
+
+The value of random dimension `dim` of sample `index` under `seed` is a hash of the three
+(a SplitMix64-style finaliser), so a pixel's image is the same however the samples are
+batched, chunked or spread over threads. uniform() returns float32 in [0, 1).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_GOLD = np.uint64(0x9E3779B97F4A7C15)
+_S30, _S27, _S31, _S40 = (np.uint64(k) for k in (30, 27, 31, 40))
+
+
+def _mix(z):
+    z = (z ^ (z >> _S30)) * _M1
+    z = (z ^ (z >> _S27)) * _M2
+    return z ^ (z >> _S31)
+
+
+def seed_key(seed: int) -> np.uint64:
+    return _mix(np.uint64((int(seed) * 0x632BE59BD9B4E019 + 0x1234567) % (1 << 64)))
+
+
+def sample_keys(seed: int, index: np.ndarray) -> np.ndarray:
+    """One 64-bit key per sample: the start of its private stream."""
+    with np.errstate(over="ignore"):
+        return _mix(index.astype(np.uint64) * _GOLD ^ seed_key(seed))
+
+
+_MASK24 = np.uint64((1 << 24) - 1)
+_2M24 = np.float32(2.0 ** -24)
+
+
+def uniform(keys: np.ndarray, dim: int) -> np.ndarray:
+    """Dimension `dim` of each sample's stream, as float32 uniforms in [0, 1)."""
+    with np.errstate(over="ignore"):
+        z = _mix(keys + np.uint64(2 * dim + 1) * _GOLD)
+    # the top 24 bits give every float32 in [0, 1) with spacing 2^-24: never 1.0
+    return (z >> _S40).astype(np.float32) * _2M24
+
+
+def uniform2(keys: np.ndarray, dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """Two independent uniforms from one hash (bits 40..63 and 0..23): dimensions 2·dim
+    and 2·dim+1 of the stream, for 2-D sample points."""
+    with np.errstate(over="ignore"):
+        z = _mix(keys + np.uint64(2 * dim + 2) * _GOLD)
+    return ((z >> _S40).astype(np.float32) * _2M24,
+            (z & _MASK24).astype(np.float32) * _2M24)

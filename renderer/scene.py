@@ -1,0 +1,310 @@
+"""The compiled scene: every shape as world-space triangles in one Embree BVH.
+
+A scene description (description.py) becomes flat per-triangle tables that the wavefront
+integrator gathers from with one np.take per bounce: geometry (v0, e1, e2, unit normal,
+offset scale) and ids (material, emitting triangle, sphere). Spheres are traced through an
+inscribed icosphere only to learn which sphere a ray meets; the hit point, normal and
+distance are then solved analytically, so spheres are exact.
+
+Ray offsets scale with the magnitude of the triangle's coordinates (not one fixed epsilon):
+origins move δ = 2⁻¹⁹ · max|v| along the geometric normal, to the side the ray leaves by,
+many times the float32 rounding of the point (2⁻²⁴ |p|) and the error of Embree's test.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import shapes, vec
+from .camera import Camera
+from .description import SceneDescription, ShapeDesc
+from .errors import SceneError
+from .lights import LightData
+
+OFFSET_SCALE = 2.0 ** -19
+SPHERE_LEVEL = 5
+
+
+@dataclass
+class Surface:
+    """Where rays hit: all (3, N) or (N,) arrays."""
+    p: np.ndarray          # float64 hit point
+    ng: np.ndarray         # float32 unit geometric normal (front side of the shape)
+    ns: np.ndarray         # float32 unit shading normal
+    mag: np.ndarray        # float32 offset scale
+    t: np.ndarray          # float64 distance along the (unit) ray
+    material: np.ndarray   # int32 material index
+    light_tri: np.ndarray  # int32 index into the emitting triangles, −1 if none
+    sphere: np.ndarray     # int32 sphere index, −1 if none
+
+
+class Scene:
+    def __init__(self, desc: SceneDescription):
+        t0 = time.perf_counter()
+        self.desc = desc
+        self.path = desc.path
+        self.sensor = desc.sensor
+        self.integrator = desc.integrator
+        self._materials: list = []
+        self._material_ids: dict[int, int] = {}
+        self._compile_shapes(desc.shapes)
+        self._compile_lights(desc)
+        self._build_bvh()
+        self.build_seconds = time.perf_counter() - t0
+
+    # -- materials ---------------------------------------------------------------------
+    def _material(self, bsdf_desc) -> int:
+        key = id(bsdf_desc)
+        if key not in self._material_ids:
+            self._material_ids[key] = len(self._materials)
+            self._materials.append(bsdf_desc)
+        return self._material_ids[key]
+
+    @property
+    def materials(self):
+        """The BSDF descriptions in material-index order (None: default diffuse)."""
+        return list(self._materials)
+
+    # -- geometry ----------------------------------------------------------------------
+    def _compile_shapes(self, shape_descs: list[ShapeDesc]):
+        tris, mats, emitters, spheres_of_tri, vnormals = [], [], [], [], []
+        sph_c, sph_r, sph_mat, sph_em = [], [], [], []
+        self.emitter_radiance = []        # per emitter id: radiance (3,)
+        self.emitter_source = []
+        for shape in shape_descs:
+            mat = self._material(shape.bsdf)
+            em = -1
+            if shape.emitter is not None:
+                em = len(self.emitter_radiance)
+                self.emitter_radiance.append(np.asarray(shape.emitter.radiance, np.float64))
+                self.emitter_source.append(shape.emitter.source)
+            v, f, vn, sph = self._shape_triangles(shape)
+            if sph is not None:
+                sph_c.append(shape.center); sph_r.append(shape.radius)
+                sph_mat.append(mat); sph_em.append(em)
+                sph_id = len(sph_c) - 1
+            else:
+                sph_id = -1
+            p = v[f]                                         # (F, 3, 3)
+            tris.append(p)
+            mats.append(np.full(len(f), mat, np.int32))
+            emitters.append(np.full(len(f), em, np.int32))
+            spheres_of_tri.append(np.full(len(f), sph_id, np.int32))
+            vnormals.append(vn[f] if vn is not None else None)
+        self.n_triangles = int(sum(len(t) for t in tris))
+        T = self.n_triangles
+        if T:
+            P = np.concatenate(tris)
+        else:
+            P = np.zeros((0, 3, 3))
+        self.world_triangles = P
+        v0, e1, e2 = P[:, 0].T, (P[:, 1] - P[:, 0]).T, (P[:, 2] - P[:, 0]).T
+        n = vec.cross(e1, e2)
+        ln = vec.length(n)
+        self.tri_area = 0.5 * ln
+        ng = n / np.where(ln > 0, ln, 1)
+        mag = np.abs(P).reshape(T, 9).max(axis=1) if T else np.zeros(0)
+        #: (13, T) float64: v0, e1, e2, ng, offset scale — gathered together each bounce
+        self.tri_f = np.vstack((v0, e1, e2, ng, mag[None, :])) if T else np.zeros((13, 0))
+        self.tri_material = np.concatenate(mats) if T else np.zeros(0, np.int32)
+        self.tri_emitter = np.concatenate(emitters) if T else np.zeros(0, np.int32)
+        self.tri_sphere = np.concatenate(spheres_of_tri) if T else np.zeros(0, np.int32)
+        # smooth shading normals, where a mesh has them
+        self.tri_smooth = None
+        if any(x is not None for x in vnormals):
+            sn = np.zeros((T, 3, 3), np.float32)
+            smooth = np.zeros(T, bool)
+            start = 0
+            for tri, x in zip(tris, vnormals):
+                if x is not None:
+                    sn[start:start + len(tri)] = x
+                    smooth[start:start + len(tri)] = True
+                start += len(tri)
+            self.tri_smooth = smooth
+            self.tri_sn = sn.reshape(T, 9).T.copy()          # (9, T): n0, n1, n2
+        self.sph_center = np.array(sph_c, np.float64).reshape(-1, 3).T
+        self.sph_radius = np.array(sph_r, np.float64)
+        self.sph_material = np.array(sph_mat, np.int32)
+        self.sph_emitter = np.array(sph_em, np.int32)
+        if T:
+            lo, hi = P.reshape(-1, 3).min(0), P.reshape(-1, 3).max(0)
+        else:
+            lo = hi = np.zeros(3)
+        self.bbox = (lo, hi)
+        used = np.unique(self.tri_material) if T else np.zeros(0, int)
+        self.used_materials = [int(m) for m in used]
+
+    @staticmethod
+    def _shape_triangles(shape: ShapeDesc):
+        """World-space vertices, faces, optional vertex normals; sphere flag."""
+        sphere = None
+        if shape.type == "sphere":
+            v, f = shapes.icosphere(SPHERE_LEVEL)
+            v = shape.center[None, :] + shape.radius * v
+            m = np.eye(4)
+            sphere = True
+        else:
+            if shape.type == "rectangle":
+                v, f = shapes.rectangle()
+            elif shape.type == "disk":
+                v, f = shapes.disk()
+            elif shape.type == "cube":
+                v, f = shapes.cube()
+            elif shape.type == "obj":
+                v, f = shape.mesh.vertices, shape.mesh.faces
+            else:
+                raise SceneError(f"unsupported shape type {shape.type!r}", shape.source.file,
+                                 shape.source.line, shape.source.element)
+            m = np.asarray(shape.to_world, np.float64)
+            v = v @ m[:3, :3].T + m[:3, 3]
+        vn = None
+        if shape.type == "obj":
+            if shape.mesh.normals is not None and not shape.face_normals:
+                inv_t = np.linalg.inv(m[:3, :3]).T
+                vn = shape.mesh.normals @ inv_t.T
+            elif shape.smooth_normals:
+                vn = None  # computed below, in world space
+        f = np.asarray(f, np.int64)
+        if sphere is None and np.linalg.det(m[:3, :3]) < 0:
+            f = f[:, ::-1]                 # a mirroring transform keeps normals outward
+        if shape.flip_normals:
+            f = f[:, ::-1]
+            if vn is not None:
+                vn = -vn
+        if shape.type == "obj" and shape.smooth_normals and not shape.face_normals:
+            vn = shapes.vertex_normals(v, f)
+        if vn is not None:
+            ln = np.linalg.norm(vn, axis=1, keepdims=True)
+            vn = np.divide(vn, ln, out=np.zeros_like(vn), where=ln > 0)
+        return v, f, vn, sphere
+
+    # -- lights ------------------------------------------------------------------------
+    def _compile_lights(self, desc: SceneDescription):
+        em_tris = np.flatnonzero(self.tri_emitter >= 0)
+        if self.tri_sphere.size:
+            em_tris = em_tris[self.tri_sphere[em_tris] < 0]   # sphere lights are analytic
+        em_tris = em_tris[self.tri_area[em_tris] > 0]
+        F = self.tri_f
+        #: index of each triangle among the emitting triangles (−1: not one)
+        self.tri_light = np.full(self.n_triangles, -1, np.int32)
+        self.tri_light[em_tris] = np.arange(len(em_tris), dtype=np.int32)
+        rad = np.array(self.emitter_radiance).reshape(-1, 3).T
+        em_of = self.tri_emitter[em_tris]
+        points = [e for e in desc.emitters if e.type == "point"]
+        envs = [e for e in desc.emitters if e.type == "constant"]
+        lo, hi = self.bbox
+        sph_em = self.sph_emitter
+        sph_lit = np.flatnonzero(sph_em >= 0)
+        self.sphere_light = np.full(len(sph_em), -1, np.int32)
+        self.sphere_light[sph_lit] = np.arange(len(sph_lit), dtype=np.int32)
+        self.light_data = LightData(
+            tri_index=em_tris, tri_v0=F[0:3, em_tris], tri_e1=F[3:6, em_tris],
+            tri_e2=F[6:9, em_tris], tri_n=F[9:12, em_tris], tri_area=self.tri_area[em_tris],
+            tri_radiance=rad[:, em_of] if len(em_tris) else np.zeros((3, 0)),
+            tri_emitter=em_of, tri_mag=F[12, em_tris],
+            sph_center=self.sph_center[:, sph_lit], sph_radius=self.sph_radius[sph_lit],
+            sph_radiance=rad[:, sph_em[sph_lit]] if len(sph_lit) else np.zeros((3, 0)),
+            sph_emitter=sph_em[sph_lit],
+            pt_pos=np.array([e.position for e in points], np.float64).reshape(-1, 3).T,
+            pt_intensity=np.array([e.intensity for e in points], np.float64).reshape(-1, 3).T,
+            env_radiance=np.asarray(envs[0].radiance, np.float64) if envs else None,
+            bound_center=(lo + hi) / 2, bound_radius=float(np.linalg.norm(hi - lo) / 2))
+        self.env_radiance = self.light_data.env_radiance
+        self.has_area_lights = len(em_tris) > 0 or len(sph_lit) > 0
+        self.n_lights = len(em_tris) + len(sph_lit) + len(points) + len(envs)
+
+    # -- Embree ------------------------------------------------------------------------
+    def _build_bvh(self):
+        self.embree = None
+        if self.n_triangles == 0:
+            return
+        from embreex import rtcore_scene
+        from embreex.mesh_construction import TriangleMesh
+        self.embree = rtcore_scene.EmbreeScene()
+        TriangleMesh(self.embree, np.ascontiguousarray(self.world_triangles, np.float32))
+        # build now (not on the first render call), from one thread
+        self.embree.run(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32))
+
+    def intersect(self, o, d, tfar=None):
+        """Closest hits of rays o + t·d (SoA float32 (3, N), d unit). Returns (prim, u, v, t):
+        prim −1 on a miss."""
+        n = o.shape[1]
+        if self.embree is None or n == 0:
+            return np.full(n, -1, np.int32), None, None, None
+        dists = None if tfar is None else np.ascontiguousarray(tfar, np.float32)
+        r = self.embree.run(np.ascontiguousarray(o.T), np.ascontiguousarray(d.T), dists=dists,
+                            output=1)
+        return r["primID"], r["u"], r["v"], r["tfar"]
+
+    def occluded(self, o, d, tfar):
+        """True where something lies on o + t·d, 0 < t < tfar (d need not be unit)."""
+        n = o.shape[1]
+        if self.embree is None or n == 0:
+            return np.zeros(n, bool)
+        r = self.embree.run(np.ascontiguousarray(o.T, np.float32), np.ascontiguousarray(d.T, np.float32),
+                            dists=np.ascontiguousarray(tfar, np.float32), query="OCCLUDED")
+        return r == 0   # embreex: 0 = occluded, −1 = free
+
+    def surface(self, prim, u, v, o, d) -> Surface:
+        """The hit point and frame of each ray (prim ≥ 0 everywhere)."""
+        g = np.take(self.tri_f, prim, axis=1)
+        b1 = u.astype(np.float64)
+        b2 = v.astype(np.float64)
+        # hit point rebuilt from the barycentrics, in float64 (not o + t·d)
+        p = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
+        ng = g[9:12].astype(np.float32)
+        mag = g[12].astype(np.float32)
+        material = np.take(self.tri_material, prim)
+        light_tri = np.take(self.tri_light, prim)
+        sphere = np.take(self.tri_sphere, prim) if len(self.sph_radius) else \
+            np.full(len(prim), -1, np.int32)
+        t = None
+        ns = ng
+        if self.tri_smooth is not None:
+            sm = np.flatnonzero(np.take(self.tri_smooth, prim))
+            if len(sm):
+                sn = np.take(self.tri_sn, prim[sm], axis=1)
+                w0 = (1 - b1[sm] - b2[sm]).astype(np.float32)
+                w1, w2 = b1[sm].astype(np.float32), b2[sm].astype(np.float32)
+                n_s = vec.normalize(w0 * sn[0:3] + w1 * sn[3:6] + w2 * sn[6:9])
+                ns = ng.copy()
+                ns[:, sm] = n_s
+        o64 = o.astype(np.float64)
+        t = vec.dot(p - o64, d.astype(np.float64))
+        hs = np.flatnonzero(sphere >= 0)
+        if len(hs):
+            self._refine_spheres(hs, sphere[hs], o64[:, hs], d[:, hs].astype(np.float64), p, t)
+            nsph = ((p[:, hs] - self.sph_center[:, sphere[hs]]) / self.sph_radius[sphere[hs]]).astype(np.float32)
+            ng[:, hs] = nsph
+            if ns is not ng:
+                ns[:, hs] = nsph
+            mag[hs] = (vec.max_abs_component(self.sph_center[:, sphere[hs]]) + self.sph_radius[sphere[hs]])
+            material[hs] = self.sph_material[sphere[hs]]
+        return Surface(p, ng, ns, mag, t, material, light_tri, sphere)
+
+    def _refine_spheres(self, hs, sph, o, d, p, t):
+        """Replace icosphere hits by the exact ray-sphere intersection: the near root from
+        outside the sphere, the far root from inside it."""
+        c = self.sph_center[:, sph]
+        r = self.sph_radius[sph]
+        oc = o - c
+        b = vec.dot(oc, d)
+        cc = vec.dot(oc, oc) - r * r
+        disc = np.sqrt(np.maximum(b * b - cc, 0))
+        tt = np.where(cc > 0, -b - disc, -b + disc)
+        tt = np.maximum(tt, 0)
+        t[hs] = tt
+        q = o + tt * d
+        # project onto the sphere to remove the remaining rounding
+        dq = q - c
+        p[:, hs] = c + dq * (r / np.maximum(vec.length(dq), 1e-300))
+
+    def spawn(self, surf_p, ng, mag, direction, sel=None):
+        """Ray origins just off the surface, on the side `direction` leaves by (float32)."""
+        side = np.copysign(np.float32(OFFSET_SCALE), vec.dot(direction, ng)).astype(np.float64)
+        return (surf_p + (side * mag) * ng).astype(np.float32)
+
+    def camera(self, width=None, height=None) -> Camera:
+        return Camera(self.sensor, width, height)

@@ -1,0 +1,93 @@
+"""Shapes as triangles: Mitsuba's rectangle, disk, cube and sphere in object space.
+
+Each function returns (vertices (V, 3) float64, faces (F, 3) int64) with counter-clockwise
+winding seen from the side the normal points to, so cross(v1 − v0, v2 − v0) is the normal.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def rectangle():
+    """The square [−1, 1]² in the xy plane, normal +z."""
+    v = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float64)
+    return v, np.array([[0, 1, 2], [0, 2, 3]])
+
+
+def cube():
+    """[−1, 1]³ with outward normals, two triangles a face."""
+    verts, faces = [], []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            u, w = (axis + 1) % 3, (axis + 2) % 3
+            quad = []
+            for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                p = np.zeros(3)
+                p[axis], p[u], p[w] = sign, a, b
+                quad.append(p)
+            base = len(verts)
+            verts += quad
+            # (u, w, axis) is right-handed, so this winding faces +axis; flip for −axis
+            faces += [[base, base + 1, base + 2], [base, base + 2, base + 3]] if sign > 0 else \
+                     [[base, base + 2, base + 1], [base, base + 3, base + 2]]
+    return np.array(verts), np.array(faces)
+
+
+def disk(segments: int = 512):
+    """The unit disk in the xy plane, normal +z: a fan whose radius is stretched so that the
+    polygon has the disk's exact area π (emitted power is then exact)."""
+    theta = 2 * np.pi / segments
+    r = np.sqrt(theta / np.sin(theta))
+    phi = theta * np.arange(segments)
+    rim = np.stack((r * np.cos(phi), r * np.sin(phi), np.zeros(segments)), 1)
+    v = np.vstack(([0.0, 0.0, 0.0], rim))
+    i = np.arange(segments)
+    f = np.stack((np.zeros(segments, int), 1 + i, 1 + (i + 1) % segments), 1)
+    return v, f
+
+
+def icosphere(level: int = 5):
+    """A unit icosphere inscribed in the sphere (vertices on it, faces inside). The renderer
+    uses it only to find which sphere a ray hits; the hit itself is solved analytically."""
+    t = (1 + 5 ** 0.5) / 2
+    v = [[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t], [0, -1, -t],
+         [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]]
+    f = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4],
+         [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8],
+         [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1]]
+    v = np.array(v, np.float64)
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    f = np.array(f, np.int64)
+    for _ in range(level):
+        edges = np.concatenate((f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]))
+        edges.sort(axis=1)
+        uniq, inv = np.unique(edges, axis=0, return_inverse=True)
+        mid = v[uniq[:, 0]] + v[uniq[:, 1]]
+        mid /= np.linalg.norm(mid, axis=1, keepdims=True)
+        m = len(v) + inv.reshape(3, -1).T          # midpoints of edges 01, 12, 20
+        v = np.vstack((v, mid))
+        a, b, c = f[:, 0], f[:, 1], f[:, 2]
+        f = np.concatenate((np.stack((a, m[:, 0], m[:, 2]), 1), np.stack((b, m[:, 1], m[:, 0]), 1),
+                            np.stack((c, m[:, 2], m[:, 1]), 1), m))
+    return v, f
+
+
+def vertex_normals(v, f):
+    """Smooth vertex normals, each the angle-weighted mean of the faces around the vertex
+    (Thürmer and Wüthrich 1998), as Mitsuba computes them for meshes without normals."""
+    n = np.zeros_like(v)
+    p = v[f]                                              # (F, 3, 3)
+    fn = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    fl = np.linalg.norm(fn, axis=1, keepdims=True)
+    fn = np.divide(fn, fl, out=np.zeros_like(fn), where=fl > 0)
+    for k in range(3):
+        e1 = p[:, (k + 1) % 3] - p[:, k]
+        e2 = p[:, (k + 2) % 3] - p[:, k]
+        l1 = np.linalg.norm(e1, axis=1)
+        l2 = np.linalg.norm(e2, axis=1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            c = np.clip(np.einsum("ij,ij->i", e1, e2) / (l1 * l2), -1, 1)
+        angle = np.nan_to_num(np.arccos(c))
+        np.add.at(n, f[:, k], fn * angle[:, None])
+    ln = np.linalg.norm(n, axis=1, keepdims=True)
+    return np.divide(n, ln, out=np.zeros_like(n), where=ln > 0)

@@ -1,0 +1,63 @@
+"""Structure-of-arrays vector helpers.
+
+A batch of N vectors is an array of shape (3, N): row 0 holds every x, row 1 every y, row 2
+every z, each contiguous, so that dot products and norms are three multiplies and two adds
+on contiguous rows instead of axis-1 reductions. A single vector broadcasts as shape (3, 1).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def dot(a, b):
+    """a · b for every column."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    return np.stack((a[1] * b[2] - a[2] * b[1],
+                     a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]))
+
+
+def length(a):
+    return np.sqrt(dot(a, a))
+
+
+def normalize(a):
+    n = length(a)
+    return a / np.where(n > 0, n, 1)
+
+
+def max_component(a):
+    return np.maximum(np.maximum(a[0], a[1]), a[2])
+
+
+def max_abs_component(a):
+    return np.maximum(np.maximum(np.abs(a[0]), np.abs(a[1])), np.abs(a[2]))
+
+
+def onb(n):
+    """An orthonormal basis (s, t) around unit normals n (Duff et al. 2017, with copysign so
+    that n.z = 0 gives no infinity)."""
+    sign = np.copysign(np.ones_like(n[2]), n[2])
+    a = -1.0 / (sign + n[2])
+    b = n[0] * n[1] * a
+    s = np.stack((1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]))
+    t = np.stack((b, sign + n[1] * n[1] * a, -n[1]))
+    return s, t
+
+
+def to_local(v, s, t, n):
+    """World vectors v expressed in the frame (s, t, n): (v·s, v·t, v·n)."""
+    return np.stack((dot(v, s), dot(v, t), dot(v, n)))
+
+
+def to_world(v, s, t, n):
+    """Local vectors v = (x, y, z) in the frame (s, t, n) back to world space."""
+    return v[0] * s + v[1] * t + v[2] * n
+
+
+def luminance(rgb):
+    """Rec. 709 luminance of linear-sRGB triples (shape (3, ...) or (3,))."""
+    return 0.212671 * rgb[0] + 0.715160 * rgb[1] + 0.072169 * rgb[2]

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import shapes, vec
 from .camera import Camera
-from .description import SceneDescription, ShapeDesc
+from .description import BSDFDesc, SceneDescription, ShapeDesc
 from .errors import SceneError
 from .lights import LightData
 
@@ -55,12 +55,20 @@ class Scene:
         self.build_seconds = time.perf_counter() - t0
 
     # -- materials ---------------------------------------------------------------------
-    def _material(self, bsdf_desc) -> int:
+    def _material(self, bsdf_desc, emitter=None) -> int:
+        if bsdf_desc is None and emitter is not None:
+            # Mitsuba: an emitter without a BSDF reflects nothing (a black diffuse BSDF)
+            bsdf_desc = self._black(emitter)
         key = id(bsdf_desc)
         if key not in self._material_ids:
             self._material_ids[key] = len(self._materials)
             self._materials.append(bsdf_desc)
         return self._material_ids[key]
+
+    def _black(self, emitter):
+        if not hasattr(self, "_black_desc"):
+            self._black_desc = BSDFDesc("diffuse", {"reflectance": np.zeros(3)}, emitter.source)
+        return self._black_desc
 
     @property
     def materials(self):
@@ -74,7 +82,7 @@ class Scene:
         self.emitter_radiance = []        # per emitter id: radiance (3,)
         self.emitter_source = []
         for shape in shape_descs:
-            mat = self._material(shape.bsdf)
+            mat = self._material(shape.bsdf, shape.emitter)
             em = -1
             if shape.emitter is not None:
                 em = len(self.emitter_radiance)

@@ -1,0 +1,4 @@
+<?xml version="1.0" encoding="utf-8"?>
+<scene version="3.0.0">
+    <shape type="sphere"/>
+</scene>

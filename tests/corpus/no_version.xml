@@ -1,0 +1,11 @@
+<?xml version="1.0" encoding="utf-8"?>
+<scene>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <film type="hdrfilm">
+            <integer name="width" value="32"/>
+            <integer name="height" value="24"/>
+            <rfilter type="box"/>
+        </film>
+    </sensor>
+</scene>

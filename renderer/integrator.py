@@ -112,7 +112,7 @@ class PathTracer:
         while P.n:
             counters.paths_alive.append(P.n)
             t0 = time.perf_counter()
-            prim, u, v, _ = self.scene.intersect(P.o, P.d, tfar if depth == 0 else None)
+            prim, u, v, tt = self.scene.intersect(P.o, P.d, tfar if depth == 0 else None)
             counters.embree_seconds += time.perf_counter() - t0
             if depth:
                 counters.extension_rays += P.n
@@ -122,10 +122,10 @@ class PathTracer:
             keep = np.flatnonzero(hit)
             if len(keep) < P.n:
                 P = P.take(keep)
-                prim, u, v = prim[keep], u[keep], v[keep]
+                prim, u, v, tt = prim[keep], u[keep], v[keep], tt[keep]
             if not P.n:
                 break
-            surf = self.scene.surface(prim, u, v, P.o, P.d)
+            surf = self.scene.surface(prim, u, v, tt, P.o, P.d)
             if self.has_emitters:
                 self.emitted(P, prim, surf, depth, acc)
             if self.max_depth != -1 and depth + 1 >= self.max_depth:
@@ -161,13 +161,19 @@ class PathTracer:
 
     def emitted(self, P, prim, surf, depth, acc):
         """Le(x → −d) of the lights that the rays hit, weighted by the estimator's rule."""
-        em = np.take(self.scene.tri_emitter, prim)
         if depth == 0 and self.hide_emitters:
             return
-        cos_l = -vec.dot(P.d, surf.ng)           # lights emit on the front side only
-        lit = np.flatnonzero((em >= 0) & (cos_l > 0))
+        on = np.flatnonzero(surf.emitter >= 0)
+        if len(on) == 0:
+            return
+        cos_on = -vec.dot(P.d[:, on], surf.ng[:, on])    # lights emit on the front side only
+        front = cos_on > 0
+        lit = on[front]
         if len(lit) == 0:
             return
+        em = surf.emitter
+        cos_l = np.zeros(P.n, np.float32)
+        cos_l[lit] = cos_on[front]
 
         def pdf_light():
             # pdf_light of the point hit, had light sampling chosen it (incl. selection)
@@ -210,53 +216,59 @@ class PathTracer:
         smooth = [(m, idx) for m, idx in groups if not self.bsdfs[m].is_delta]
         if not smooth:
             return
-        sel = smooth[0][1] if len(smooth) == 1 else np.concatenate([idx for _, idx in smooth])
-        if isinstance(sel, slice):
-            sel = np.arange(P.n)
+        if len(smooth) == len(groups):          # every path is at a smooth BSDF
+            sel, n = slice(None), P.n
+            parts = [idx for _, idx in smooth]
+        else:
+            sel = np.concatenate([np.arange(P.n)[idx] for _, idx in smooth])
+            n, parts, start = len(sel), [], 0
+            for _, idx in smooth:
+                k = len(np.arange(P.n)[idx])
+                parts.append(slice(start, start + k))
+                start += k
         base = 1 + DIMS_PER_BOUNCE * depth
         keys = P.key[sel]
-        p = surf.p[:, sel]
-        ls = self.lights.sample(p, rng.uniform2(keys, base), rng.uniform2(keys, base + 1))
+        ls = self.lights.sample(surf.p[:, sel], rng.uniform2(keys, base),
+                                rng.uniform2(keys, base + 1))
         s, t = frame
         wi_world = ls.wi.astype(np.float32)
         wi = vec.to_local(wi_world, s[:, sel], t[:, sel], surf.ns[:, sel])
-        f = np.empty((3, len(sel)), np.float32)
-        pdf_bsdf = np.zeros(len(sel), np.float32) if self.mis else None
-        start = 0
-        for m, idx in smooth:
-            k = (P.n if isinstance(idx, slice) else len(idx))
-            part = slice(start, start + k)
-            wo_m = wo[:, idx]
+        # f·cosθ at the light sample, and pdf_bsdf of the same direction for the MIS weight
+        f = np.empty((3, n), np.float32)
+        pdf_bsdf = np.empty(n, np.float32) if self.mis else None
+        for (m, idx), part in zip(smooth, parts):
             if self.mis:
-                f[:, part], pdf_bsdf[part] = self.bsdfs[m].eval_pdf(wo_m, wi[:, part])
+                f[:, part], pdf_bsdf[part] = self.bsdfs[m].eval_pdf(wo[:, idx], wi[:, part])
             else:
-                f[:, part] = self.bsdfs[m].eval(wo_m, wi[:, part])
-            start += k
-        if self.mis:
-            w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64)))
-        else:
-            w = np.ones(len(sel))
+                f[:, part] = self.bsdfs[m].eval(wo[:, idx], wi[:, part])
         with np.errstate(divide="ignore", invalid="ignore"):
-            scale = np.where(ls.valid & (ls.pdf > 0), w / ls.pdf, 0).astype(np.float32)
+            if self.mis:   # w_light = h(pdf_light, pdf_bsdf); 1 for point lights
+                w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64)))
+                scale = np.where(ls.valid, w / ls.pdf, 0).astype(np.float32)
+            else:
+                w = None
+                scale = np.where(ls.valid, 1 / ls.pdf, 0).astype(np.float32)
         contrib = P.beta[:, sel] * f * ls.Le * scale
         # shadow rays only where something could arrive
         live = np.flatnonzero(vec.max_component(contrib) > 0)
         if len(live) == 0:
             return
-        at = sel[live]
-        origin = self.scene.spawn(surf.p[:, at], surf.ng[:, at], surf.mag[at],
-                                  wi_world[:, live])
-        finite = np.broadcast_to(ls.finite, (len(sel),))[live]
-        target = ls.target[:, live]
-        direction = np.where(finite, target - origin, ls.wi[:, live]).astype(np.float32)
-        tfar = np.where(finite, np.float32(1.0), SHADOW_FAR).astype(np.float32)
+        at = live if n == P.n and isinstance(sel, slice) else sel[live]
+        origin = self.scene.spawn(surf.p[:, at], surf.ng[:, at], surf.mag[at], wi_world[:, live])
+        if ls.finite is True:
+            direction = (ls.target[:, live] - origin).astype(np.float32)
+            tfar = np.ones(len(live), np.float32)
+        else:
+            finite = np.broadcast_to(ls.finite, (n,))[live]
+            direction = np.where(finite, ls.target[:, live] - origin, ls.wi[:, live]).astype(np.float32)
+            tfar = np.where(finite, np.float32(1.0), SHADOW_FAR).astype(np.float32)
         t0 = time.perf_counter()
         blocked = self.scene.occluded(origin, direction, tfar)
         counters.embree_seconds += time.perf_counter() - t0
         counters.shadow_rays += len(live)
         free = np.flatnonzero(~blocked)
         acc.deposit(P.sid[at[free]], contrib[:, live[free]], depth + 2, "light",
-                    w[live[free]] if depth == 0 else None)
+                    w[live[free]] if depth == 0 and w is not None else None)
 
     # -- Li: the indirect estimator continues the path by sampling the BSDF ----------------
     def indirect(self, P, surf, frame, wo, groups, depth):

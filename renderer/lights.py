@@ -101,6 +101,10 @@ class LightSampler:
         if np.any(self.kind == ENV):
             self.pmf_env = float(pmf[self.kind == ENV][0])
         self.has_env = bool(np.any(self.kind == ENV))
+        self._samplers = {TRIANGLE: self._sample_triangles, SPHERE: self._sample_spheres,
+                          POINT: self._sample_points, ENV: self._sample_env}
+        kinds_present = np.unique(self.kind)
+        self.single_kind = int(kinds_present[0]) if len(kinds_present) == 1 else None
 
     # -- sampling -------------------------------------------------------------------------
     def sample(self, p, us, ul) -> LightSample:
@@ -108,22 +112,23 @@ class LightSampler:
         for the selection and for the point on the light."""
         n = p.shape[1]
         pick = self.table.sample(*us)
+        pmf = np.take(self.table.pmf, pick)
+        if self.single_kind is not None:      # one kind of light: no sorting by kind
+            r = LightSample(*self._samplers[self.single_kind](p, np.take(self.ref, pick), *ul))
+            return r._replace(pdf=r.pdf * pmf)
         kind = np.take(self.kind, pick)
         ref = np.take(self.ref, pick)
         out = LightSample(np.zeros((3, n)), np.zeros((3, n)), np.ones(n, bool),
                           np.zeros((3, n), np.float32), np.zeros(n), np.zeros(n, bool),
                           np.zeros(n, bool))
-        for k, fn in ((TRIANGLE, self._sample_triangles), (SPHERE, self._sample_spheres),
-                      (POINT, self._sample_points), (ENV, self._sample_env)):
+        for k, fn in self._samplers.items():
             sel = np.flatnonzero(kind == k)
             if len(sel) == 0:
                 continue
-            if len(sel) == n:
-                sel = slice(None)
             r = fn(p[:, sel], ref[sel], ul[0][sel], ul[1][sel])
             for field, value in zip(LightSample._fields, r):
                 getattr(out, field)[..., sel] = value
-        out.pdf[:] *= np.take(self.table.pmf, pick)
+        out.pdf[:] *= pmf
         return out
 
     def _sample_triangles(self, p, tri, u1, u2):

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import rng
 from .film import Film
-from .integrator import Counters, PathTracer
+from .integrator import Counters, PathTracer, _Accumulator
 from .settings import Settings
 
 
@@ -43,8 +43,6 @@ class Render:
         self._cancel = threading.Event()
 
     def _buffer_names(self):
-        acc_names = []
-        from .integrator import _Accumulator
         return list(_Accumulator(0, set(self.settings.buffers)).buffers)
 
     # -- the public interface -------------------------------------------------------------
@@ -94,9 +92,10 @@ class Render:
         self._cancel.clear()
         t0 = time.perf_counter()
         P = self.width * self.height
-        # tiles of pixels; each tile is traced for several passes at once when it is small
+        # tiles of pixels, at least one per thread; a small tile is traced for several
+        # passes at once so that every chunk holds about a wave of paths
         wave = self.settings.wave_size
-        tile = min(P, max(256, wave))
+        tile = max(1, min(wave, -(-P // self.threads)))
         tiles = [(a, min(a + tile, P)) for a in range(0, P, tile)]
         passes_per_chunk = max(1, min(spp, wave // tile))
         done = 0
@@ -104,27 +103,16 @@ class Render:
             n = min(passes_per_chunk, spp - done)
             first = self.film.spp
             jobs = [(a, b, first, n) for a, b in tiles]
-            if self._pool is None or len(jobs) == 1 and n == 1:
+            if self._pool is None or len(jobs) == 1:
                 results = [self._chunk(*j) for j in jobs]
             else:
-                results = self._run_parallel(jobs)
+                results = list(self._pool.map(lambda j: self._chunk(*j), jobs))
             for c in results:
                 self.counters.merge(c)
             self.film.spp += n
             done += n
         self.counters.seconds += time.perf_counter() - t0
         return done
-
-    def _run_parallel(self, jobs):
-        # split big tiles further so both threads get work
-        if len(jobs) < self.threads:
-            split = []
-            for a, b, first, n in jobs:
-                k = max(1, min(self.threads, (b - a) // 256))
-                edges = np.linspace(a, b, k + 1).astype(int)
-                split += [(int(x), int(y), first, n) for x, y in zip(edges[:-1], edges[1:])]
-            jobs = split
-        return list(self._pool.map(lambda j: self._chunk(*j), jobs))
 
     def _chunk(self, a, b, first_pass, n_passes):
         """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1 and add

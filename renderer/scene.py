@@ -38,6 +38,7 @@ class Surface:
     material: np.ndarray   # int32 material index
     light_tri: np.ndarray  # int32 index into the emitting triangles, −1 if none
     sphere: np.ndarray     # int32 sphere index, −1 if none
+    emitter: np.ndarray    # int32 emitter id, −1 if the surface does not emit
 
 
 class Scene:
@@ -51,6 +52,9 @@ class Scene:
         self._material_ids: dict[int, int] = {}
         self._compile_shapes(desc.shapes)
         self._compile_lights(desc)
+        #: (4, T) int32: material, emitting-triangle index, sphere, emitter — one gather
+        self.tri_i = np.vstack((self.tri_material, self.tri_light, self.tri_sphere,
+                                self.tri_emitter)).astype(np.int32)
         self._build_bvh()
         self.build_seconds = time.perf_counter() - t0
 
@@ -255,7 +259,7 @@ class Scene:
                             dists=np.ascontiguousarray(tfar, np.float32), query="OCCLUDED")
         return r == 0   # embreex: 0 = occluded, −1 = free
 
-    def surface(self, prim, u, v, o, d) -> Surface:
+    def surface(self, prim, u, v, t, o, d) -> Surface:
         """The hit point and frame of each ray (prim ≥ 0 everywhere)."""
         g = np.take(self.tri_f, prim, axis=1)
         b1 = u.astype(np.float64)
@@ -264,11 +268,8 @@ class Scene:
         p = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
         ng = g[9:12].astype(np.float32)
         mag = g[12].astype(np.float32)
-        material = np.take(self.tri_material, prim)
-        light_tri = np.take(self.tri_light, prim)
-        sphere = np.take(self.tri_sphere, prim) if len(self.sph_radius) else \
-            np.full(len(prim), -1, np.int32)
-        t = None
+        ids = np.take(self.tri_i, prim, axis=1)
+        material, light_tri, sphere, emitter = ids
         ns = ng
         if self.tri_smooth is not None:
             sm = np.flatnonzero(np.take(self.tri_smooth, prim))
@@ -279,18 +280,18 @@ class Scene:
                 n_s = vec.normalize(w0 * sn[0:3] + w1 * sn[3:6] + w2 * sn[6:9])
                 ns = ng.copy()
                 ns[:, sm] = n_s
-        o64 = o.astype(np.float64)
-        t = vec.dot(p - o64, d.astype(np.float64))
-        hs = np.flatnonzero(sphere >= 0)
+        hs = np.flatnonzero(sphere >= 0) if len(self.sph_radius) else ()
         if len(hs):
-            self._refine_spheres(hs, sphere[hs], o64[:, hs], d[:, hs].astype(np.float64), p, t)
+            t = t.astype(np.float64)
+            self._refine_spheres(hs, sphere[hs], o[:, hs].astype(np.float64),
+                                 d[:, hs].astype(np.float64), p, t)
             nsph = ((p[:, hs] - self.sph_center[:, sphere[hs]]) / self.sph_radius[sphere[hs]]).astype(np.float32)
             ng[:, hs] = nsph
             if ns is not ng:
                 ns[:, hs] = nsph
             mag[hs] = (vec.max_abs_component(self.sph_center[:, sphere[hs]]) + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
-        return Surface(p, ng, ns, mag, t, material, light_tri, sphere)
+        return Surface(p, ng, ns, mag, t, material, light_tri, sphere, emitter)
 
     def _refine_spheres(self, hs, sph, o, d, p, t):
         """Replace icosphere hits by the exact ray-sphere intersection: the near root from

@@ -1,0 +1,221 @@
+"""The viewer's wire protocol: validated control messages in, binary frames and JSON out.
+
+Page -> server: JSON text messages, one of the models below (``type`` picks the model;
+unknown fields, wrong types and out-of-range values are rejected).
+
+Server -> page: JSON text messages (``welcome``, ``pane``, ``stats``, ``inspect``, ``error``,
+``pong``) and binary frames. A binary frame is a 40-byte little-endian header followed by
+``height * width * channels`` floats, row 0 at the top, channels interleaved:
+
+    offset  type     field
+    0       4 bytes  magic b"PLF1"
+    4       u8       version (1)
+    5       u8       dtype: 1 = float16, 2 = float32
+    6       u8       channels (3 = linear RGB)
+    7       u8       buffer code (BUFFER_CODES)
+    8       u16      pane id
+    10      u16      reserved (0)
+    12      u32      generation (changes whenever the pane's render is replaced)
+    16      u32      frame sequence number within the generation
+    20      u32      width
+    24      u32      height
+    28      u32      samples per pixel
+    32      f32      render seconds
+    36      u32      reserved (0)
+"""
+from __future__ import annotations
+
+import math
+import re
+import struct
+from typing import Annotated, Literal, Union
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
+
+from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
+
+PROTOCOL_VERSION = 1
+MAGIC = b"PLF1"
+HEADER = struct.Struct("<4sBBBBHHIIIIIfI")
+assert HEADER.size == 40
+DTYPE_FLOAT16, DTYPE_FLOAT32 = 1, 2
+MAX_MESSAGE_BYTES = 16 * 1024
+MAX_PANES = 6
+MAX_BOUNCES = 16
+
+# buffer name -> code in the frame header
+BUFFER_CODES = {"mean": 0, "stderr": 1, "reference": 2, "emitted": 3, "direct": 4, "indirect": 5,
+                "strategy_light": 6, "strategy_bsdf": 7, "weight_light": 8, "weight_bsdf": 9}
+BUFFER_CODES.update({f"bounce{k}": 16 + k for k in range(MAX_BOUNCES)})
+
+# what a pane can show -> the Settings.buffers group the render must keep for it
+COMPONENT_GROUPS = {"total": None, "emitted": "split", "direct": "split", "indirect": "split",
+                    "strategy_light": "strategies", "strategy_bsdf": "strategies",
+                    "weight_light": "strategies", "weight_bsdf": "strategies"}
+COMPONENT_GROUPS.update({f"bounce{k}": "bounces" for k in range(MAX_BOUNCES)})
+GROUP_BUFFERS = {"split": ("emitted", "direct", "indirect"), "bounces": ("bounces",),
+                 "strategies": ("strategies",)}
+HEATMAPS = ("none", "stderr", "relstderr", "relerr")
+SYNC_MODES = ("none", "spp", "time")
+
+# A scene is chosen by name from the server's listing: letters, digits, '_' and '-' only,
+# so no path separators, dots, percent-escapes or drive letters ever reach the filesystem.
+SCENE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+SceneName = Annotated[str, Field(min_length=1, max_length=64, pattern=SCENE_NAME.pattern)]
+PaneId = Annotated[int, Field(ge=0, lt=MAX_PANES)]
+
+
+class RenderSettings(_Strict):
+    """The renderer's Settings that a page may choose (resolution and depth are bounded)."""
+    estimator: Literal[ESTIMATORS] = "mis"
+    heuristic: Literal[HEURISTICS] = "balance"
+    light_selection: Literal[LIGHT_SELECTIONS] = "power"
+    hemisphere: Literal[HEMISPHERES] = "cosine"
+    max_depth: Annotated[int, Field(ge=-1, le=64)] | None = None
+    rr_depth: Annotated[int, Field(ge=1, le=64)] | None = None
+    russian_roulette: bool = True
+    seed: Annotated[int, Field(ge=0, le=2**31 - 1)] = 0
+    width: Annotated[int, Field(ge=1, le=16384)] | None = None
+    height: Annotated[int, Field(ge=1, le=16384)] | None = None
+
+
+class View(_Strict):
+    component: Literal[tuple(COMPONENT_GROUPS)] = "total"
+    heatmap: Literal[HEATMAPS] = "none"
+
+
+class SetPane(_Strict):
+    """Create or change a pane: its scene, render settings, target spp and what it shows."""
+    type: Literal["set_pane"]
+    pane: PaneId
+    scene: SceneName
+    settings: RenderSettings = RenderSettings()
+    target_spp: Annotated[int, Field(ge=1, le=2**31 - 1)] = 64
+    view: View = View()
+    paused: bool = False
+
+
+class RemovePane(_Strict):
+    type: Literal["remove_pane"]
+    pane: PaneId
+
+
+class Control(_Strict):
+    """pause / resume / step (one pass, then pause) / reset (start the render again);
+    pane None applies to every pane of the page."""
+    type: Literal["control"]
+    action: Literal["pause", "resume", "step", "reset"]
+    pane: PaneId | None = None
+
+
+class Sync(_Strict):
+    """How the page's panes advance: independently, at equal spp, or for equal render time."""
+    type: Literal["sync"]
+    mode: Literal[SYNC_MODES] = "none"
+    target_seconds: Annotated[float, Field(gt=0, le=86400)] | None = None
+
+
+class Inspect(_Strict):
+    type: Literal["inspect"]
+    pane: PaneId
+    x: Annotated[int, Field(ge=0, le=16383)]
+    y: Annotated[int, Field(ge=0, le=16383)]
+    n_paths: Annotated[int, Field(ge=1, le=16)] = 4
+    seed: Annotated[int, Field(ge=0, le=2**31 - 1)] = 0
+
+
+class Ping(_Strict):
+    type: Literal["ping"]
+
+
+ClientMessage = TypeAdapter(Annotated[Union[SetPane, RemovePane, Control, Sync, Inspect, Ping],
+                                      Field(discriminator="type")])
+
+
+class ProtocolError(Exception):
+    def __init__(self, code: str, message: str):
+        super().__init__(message)
+        self.code = code
+        self.message = message
+
+
+def parse_message(text: str):
+    """One validated message from a text frame, or ProtocolError(code, one-line message)."""
+    if len(text.encode("utf-8", "surrogatepass")) > MAX_MESSAGE_BYTES:
+        raise ProtocolError("too_large", f"message larger than {MAX_MESSAGE_BYTES} bytes")
+    try:
+        return ClientMessage.validate_json(text)
+    except ValidationError as e:
+        errors = e.errors(include_url=False, include_input=False)
+        if any(err["type"] == "json_invalid" for err in errors):
+            raise ProtocolError("invalid_json", "message is not valid JSON") from None
+        raise ProtocolError("invalid_message", describe(errors)) from None
+
+
+def describe(errors) -> str:
+    """Pydantic's errors as one short line: 'settings.estimator: Input should be ...'."""
+    parts = []
+    for err in errors[:3]:
+        loc = ".".join(str(p) for p in err["loc"] if not isinstance(p, str) or not p.startswith(
+            ("SetPane", "RemovePane", "Control", "Sync", "Inspect", "Ping", "function-")))
+        loc = re.sub(r"^(set_pane|remove_pane|control|sync|inspect|ping)\.?", "", loc)
+        parts.append(f"{loc}: {err['msg']}" if loc else err["msg"])
+    more = f" (+{len(errors) - 3} more)" if len(errors) > 3 else ""
+    return "; ".join(parts)[:300] + more
+
+
+def buffers_for(component: str) -> tuple[str, ...]:
+    group = COMPONENT_GROUPS[component]
+    return GROUP_BUFFERS[group] if group else ()
+
+
+def encode_layer(image: np.ndarray) -> bytes:
+    """(H, W, C) float -> float16 bytes, non-finite values and overflow clamped."""
+    a = np.nan_to_num(np.asarray(image, np.float32), nan=0.0, posinf=65504.0, neginf=-65504.0)
+    np.clip(a, -65504.0, 65504.0, out=a)
+    return np.ascontiguousarray(a.astype(np.float16)).tobytes()
+
+
+def frame_header(*, pane: int, gen: int, seq: int, width: int, height: int, spp: int,
+                 seconds: float, buffer: str, channels: int = 3, dtype: int = DTYPE_FLOAT16) -> bytes:
+    return HEADER.pack(MAGIC, PROTOCOL_VERSION, dtype, channels, BUFFER_CODES[buffer], pane, 0,
+                       gen & 0xFFFFFFFF, seq & 0xFFFFFFFF, width, height, spp, float(seconds), 0)
+
+
+def decode_frame(data: bytes) -> tuple[dict, np.ndarray]:
+    """The inverse of a frame (for tests and tools): (header dict, (H, W, C) float32 array)."""
+    (magic, version, dtype, channels, code, pane, _r, gen, seq, width, height, spp, seconds,
+     _r2) = HEADER.unpack_from(data)
+    if magic != MAGIC:
+        raise ValueError("not a PathLab frame")
+    names = {v: k for k, v in BUFFER_CODES.items()}
+    np_dtype = np.float16 if dtype == DTYPE_FLOAT16 else np.float32
+    pixels = np.frombuffer(data, np_dtype, offset=HEADER.size).astype(np.float32)
+    header = dict(version=version, dtype=dtype, channels=channels, buffer=names[code], pane=pane,
+                  gen=gen, seq=seq, width=width, height=height, spp=spp, seconds=seconds)
+    return header, pixels.reshape(height, width, channels)
+
+
+def clean_json(value):
+    """Make a value JSON-safe for a browser: numpy scalars and arrays to Python, NaN/inf to None."""
+    if isinstance(value, dict):
+        return {str(k): clean_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [clean_json(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return clean_json(value.tolist())
+    if isinstance(value, (np.bool_, bool)):
+        return bool(value)
+    if isinstance(value, (np.integer, int)):
+        return int(value)
+    if isinstance(value, (np.floating, float)):
+        v = float(value)
+        return v if math.isfinite(v) else None
+    return value

@@ -1,0 +1,46 @@
+"""Run the viewer with uvicorn: ``serve()``, or ``python -m server --port 8000 --scene cbox``."""
+from __future__ import annotations
+
+import argparse
+import logging
+from pathlib import Path
+
+from .app import create_app
+
+
+def serve(host: str = "127.0.0.1", port: int = 8000, scene: str = "cbox", scene_dirs=None,
+          **app_options) -> None:
+    """Serve the viewer until interrupted. scene: the scene the page opens with, a name from
+    the scene folders or the path of an XML file (its folder is then served too)."""
+    import uvicorn
+
+    dirs = list(scene_dirs) if scene_dirs is not None else None
+    path = Path(scene) if scene else None
+    if path is not None and path.suffix == ".xml" and path.is_file():
+        from .scenes import BUILTIN_SCENES
+        dirs = [path.resolve().parent] + (dirs if dirs is not None else [BUILTIN_SCENES])
+        scene = path.stem
+    app = create_app(dirs, default_scene=scene, preload=True, **app_options)
+    names = app.state.ctx.catalog.names()
+    if scene and scene not in names:
+        raise SystemExit(f"no scene named {scene!r}; the scene folders hold: {', '.join(names) or 'nothing'}")
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    shown = f"[{host}]" if ":" in host else host
+    print(f"PathLab viewer on http://{shown}:{port}/  (scene {scene}; Ctrl+C stops)", flush=True)
+    uvicorn.run(app, host=host, port=port, ws_per_message_deflate=False, ws_max_size=1 << 20,
+                log_level="warning")
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(prog="python -m server", description="PathLab's web viewer")
+    ap.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
+    ap.add_argument("--port", type=int, default=8000)
+    ap.add_argument("--scene", default="cbox", help="scene to open: a built-in name or an XML path")
+    ap.add_argument("--scene-dir", action="append", dest="scene_dirs",
+                    help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
+    ap.add_argument("--max-renders", type=int, default=4)
+    ap.add_argument("--max-resolution", type=int, default=1024)
+    ap.add_argument("--max-spp", type=int, default=65536)
+    a = ap.parse_args(argv)
+    serve(a.host, a.port, a.scene, a.scene_dirs, max_renders=a.max_renders,
+          max_resolution=a.max_resolution, max_spp=a.max_spp)

@@ -1,0 +1,384 @@
+"""One WebSocket = one page: its panes, their subscriptions, and the single sender task.
+
+Every message from the page is validated first; a bad one gets an ``error`` message back and
+changes nothing. The sender is the only coroutine that writes to the socket: it first sends
+queued JSON messages (acks, errors, inspector results) in order, then for each pane the newest
+snapshot it has not sent yet. Job threads only set a pane's one-frame slot and wake it.
+"""
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from renderer import SceneError, Settings, SettingsError
+
+from . import protocol as P
+from .hub import RenderLimit, Subscriber, next_milestone
+
+log = logging.getLogger("pathlab.server")
+
+TIME_SLACK = 0.1          # seconds a pane may run ahead of the slowest in equal-time sync
+HEATMAP_LAYERS = {"stderr": "stderr", "relstderr": "stderr"}
+
+
+@dataclass(eq=False)
+class Pane:
+    spec: P.SetPane
+    key: tuple
+    settings: Settings
+    gen: int
+    sub: Subscriber
+    width: int
+    height: int
+    reference: bytes | None
+    sent_seq: int = -1
+    reference_sent: bool = False
+    error_sent: bool = False
+    history_sent: int = 0
+    stats_dirty: bool = True
+    info: dict = field(default_factory=dict)
+
+    @property
+    def layers(self) -> frozenset:
+        return layers_for(self.spec.view)
+
+
+def layers_for(view: P.View) -> frozenset:
+    names = {"mean" if view.component == "total" else view.component}
+    if view.heatmap in HEATMAP_LAYERS:
+        names.add(HEATMAP_LAYERS[view.heatmap])
+    return frozenset(names)
+
+
+class Session:
+    def __init__(self, ws: WebSocket, ctx):
+        self.ws = ws
+        self.ctx = ctx                      # the app's ServerContext
+        self.panes: dict[int, Pane] = {}
+        self.outbox: deque = deque()
+        self.wake = asyncio.Event()
+        self.loop = asyncio.get_running_loop()
+        self.sync_mode = "none"
+        self.target_seconds: float | None = None
+        self.closed = False
+
+    # -- plumbing ----------------------------------------------------------------------------
+    def notify_threadsafe(self):
+        if self.closed:
+            return
+        try:
+            self.loop.call_soon_threadsafe(self.wake.set)
+        except RuntimeError:        # the loop has shut down
+            pass
+
+    def send(self, message: dict):
+        self.outbox.append(message)
+        self.wake.set()
+
+    def error(self, code: str, message: str, request: str | None = None, pane: int | None = None):
+        msg = {"type": "error", "code": code, "message": message}
+        if request:
+            msg["request"] = request
+        if pane is not None:
+            msg["pane"] = pane
+        self.send(msg)
+
+    async def run(self):
+        self.send(self.ctx.welcome())
+        sender = asyncio.create_task(self._sender())
+        try:
+            while True:
+                message = await self.ws.receive()
+                if message["type"] == "websocket.disconnect":
+                    break
+                if message.get("text") is not None:
+                    await self.handle_text(message["text"])
+                else:
+                    self.error("binary_not_accepted", "the server accepts only JSON text messages")
+                if sender.done():
+                    break
+        except WebSocketDisconnect:
+            pass
+        finally:
+            self.closed = True
+            sender.cancel()
+            for pane in self.panes.values():
+                self.ctx.hub.leave(pane.sub)
+            self.panes.clear()
+            try:
+                await sender
+            except (asyncio.CancelledError, Exception):
+                pass
+
+    async def handle_text(self, text: str):
+        try:
+            msg = P.parse_message(text)
+        except P.ProtocolError as e:
+            self.error(e.code, e.message)
+            return
+        try:
+            await getattr(self, "on_" + msg.type)(msg)
+        except P.ProtocolError as e:
+            self.error(e.code, e.message, msg.type, getattr(msg, "pane", None))
+        except Exception as e:       # a bug here must not take the page's connection down
+            log.exception("handling %s", msg.type)
+            self.error("internal_error", f"{type(e).__name__}: {e}"[:300], msg.type)
+
+    # -- messages ----------------------------------------------------------------------------
+    async def on_ping(self, msg: P.Ping):
+        self.send({"type": "pong"})
+
+    async def on_set_pane(self, msg: P.SetPane, fresh: bool = False):
+        cfg = self.ctx.config
+        entry = self.ctx.catalog.get(msg.scene)
+        if entry is None:
+            raise P.ProtocolError("unknown_scene", f"no scene named {msg.scene[:64]!r}; choose one of "
+                                  + ", ".join(self.ctx.catalog.names()))
+        if msg.target_spp > cfg.max_spp:
+            raise P.ProtocolError("limit", f"target_spp must be ≤ {cfg.max_spp}")
+        try:
+            scene = await asyncio.to_thread(entry.scene)
+        except SceneError as e:
+            raise P.ProtocolError("scene_error", str(e).splitlines()[0]) from None
+        s = msg.settings
+        sw, sh = int(scene.sensor.width), int(scene.sensor.height)
+        width, height = resolve_resolution(sw, sh, s.width, s.height, cfg.max_resolution)
+        buffers = P.buffers_for(msg.view.component)
+        try:
+            settings = Settings(estimator=s.estimator, heuristic=s.heuristic,
+                                light_selection=s.light_selection, hemisphere=s.hemisphere,
+                                max_depth=s.max_depth, rr_depth=s.rr_depth,
+                                russian_roulette=s.russian_roulette, seed=s.seed, width=width,
+                                height=height, buffers=buffers, threads=cfg.render_threads)
+        except SettingsError as e:
+            raise P.ProtocolError("invalid_settings", str(e)) from None
+        key = (entry.name, settings.replace(buffers=()))
+        old = self.panes.get(msg.pane)
+        layers = layers_for(msg.view)
+
+        if (old is not None and not fresh and old.key == key and old.sub.job is not None
+                and old.sub.job.error is None and not old.sub.job.cancelled
+                and frozenset(buffers) <= old.sub.job.buffers
+                and (old.sub.latest is None or old.sub.latest.spp <= msg.target_spp)
+                and (msg.target_spp == old.spec.target_spp or old.sub.job.rendering_to <= msg.target_spp)):
+            # same render: change the target, pause state and view in place
+            old.spec = msg
+            old.sub.job.update(old.sub, target_spp=msg.target_spp, layers=layers, paused=msg.paused)
+            old.stats_dirty = True
+            old.sent_seq = -1
+            self.send(self._pane_message(old))
+            self._update_gates()
+            return
+
+        max_depth = settings.max_depth if settings.max_depth is not None else scene.integrator.max_depth
+        reference = None
+        if entry.has_reference and max_depth == scene.integrator.max_depth:
+            reference = await asyncio.to_thread(entry.reference, width, height)
+        self.ctx.gen += 1
+        sub = Subscriber(pane=msg.pane, gen=self.ctx.gen, target_spp=msg.target_spp,
+                         notify=self.notify_threadsafe, layers=layers, paused=msg.paused)
+        try:
+            self.ctx.hub.swap(old.sub if old else None, sub, key, scene, settings, reference,
+                              fresh=fresh, label=f"{entry.name}/{settings.estimator}")
+        except RenderLimit as e:
+            raise P.ProtocolError("render_limit", str(e)) from None
+        pane = Pane(spec=msg, key=key, settings=settings, gen=sub.gen, sub=sub, width=width,
+                    height=height, reference=P.encode_layer(reference) if reference is not None else None)
+        pane.info = {"scene_width": sw, "scene_height": sh, "scene_spp": int(scene.sensor.spp),
+                     "scene_max_depth": int(scene.integrator.max_depth),
+                     "scene_rr_depth": int(scene.integrator.rr_depth)}
+        self.panes[msg.pane] = pane
+        self.send(self._pane_message(pane))
+        self._update_gates()
+
+    async def on_remove_pane(self, msg: P.RemovePane):
+        pane = self._pane(msg.pane)
+        del self.panes[msg.pane]
+        self.ctx.hub.leave(pane.sub)
+        self.send({"type": "pane_removed", "pane": msg.pane})
+        self._update_gates()
+
+    async def on_control(self, msg: P.Control):
+        panes = [self._pane(msg.pane)] if msg.pane is not None else list(self.panes.values())
+        for pane in panes:
+            sub, job = pane.sub, pane.sub.job
+            if msg.action == "reset":
+                await self.on_set_pane(pane.spec, fresh=True)
+                continue
+            if job is None:
+                continue
+            if msg.action == "pause":
+                job.update(sub, paused=True)
+            elif msg.action == "resume":
+                job.update(sub, paused=False, step_until=0)
+            elif msg.action == "step":
+                job.step(sub)
+            pane.spec = pane.spec.model_copy(update={"paused": sub.paused})
+            pane.stats_dirty = True
+        self.wake.set()
+        self._update_gates()
+
+    async def on_sync(self, msg: P.Sync):
+        self.sync_mode = msg.mode
+        self.target_seconds = msg.target_seconds
+        for pane in self.panes.values():
+            pane.stats_dirty = True
+        self._update_gates()
+        self.send({"type": "sync", "mode": msg.mode, "target_seconds": msg.target_seconds})
+
+    async def on_inspect(self, msg: P.Inspect):
+        pane = self._pane(msg.pane)
+        if not (msg.x < pane.width and msg.y < pane.height):
+            raise P.ProtocolError("invalid_message", f"pixel ({msg.x}, {msg.y}) is outside the "
+                                  f"{pane.width}×{pane.height} image")
+        try:
+            from renderer.inspect import inspect_pixel
+        except ImportError:
+            raise P.ProtocolError("inspect_unavailable", "this renderer has no path inspector") from None
+        scene = self.ctx.catalog.get(pane.key[0]).scene()
+        settings = pane.settings.replace(buffers=())
+        async with self.ctx.inspect_lock:
+            try:
+                paths = await asyncio.to_thread(inspect_pixel, scene, settings, msg.x, msg.y,
+                                                n_paths=msg.n_paths, seed=msg.seed)
+            except Exception as e:
+                log.exception("inspect_pixel failed")
+                raise P.ProtocolError("inspect_failed", f"{type(e).__name__}: {e}"[:300]) from None
+        self.send({"type": "inspect", "pane": msg.pane, "gen": pane.gen, "x": msg.x, "y": msg.y,
+                   "width": pane.width, "height": pane.height, "paths": P.clean_json(paths)})
+
+    def _pane(self, pane_id: int) -> Pane:
+        pane = self.panes.get(pane_id)
+        if pane is None:
+            raise P.ProtocolError("unknown_pane", f"there is no pane {pane_id}")
+        return pane
+
+    def _pane_message(self, pane: Pane) -> dict:
+        s = pane.settings
+        return {"type": "pane", "pane": pane.spec.pane, "gen": pane.gen, "scene": pane.key[0],
+                "width": pane.width, "height": pane.height, "target_spp": pane.spec.target_spp,
+                "paused": pane.spec.paused, "has_reference": pane.reference is not None,
+                "view": pane.spec.view.model_dump(), "viewers": pane.sub.job.viewers() if pane.sub.job else 0,
+                "settings": {k: v for k, v in s.to_dict().items() if k not in ("threads", "wave_size", "hide_emitters")},
+                **pane.info}
+
+    # -- sync --------------------------------------------------------------------------------
+    def _update_gates(self):
+        """Equal-spp: no pane passes the next milestone above the slowest running pane.
+        Equal-time: no pane runs more than TIME_SLACK seconds ahead of the slowest."""
+        running = []
+        for pane in self.panes.values():
+            sub = pane.sub
+            job = sub.job
+            if job is None or job.error or job.cancelled or sub.paused:
+                continue
+            spp = sub.latest.spp if sub.latest else 0
+            secs = sub.latest.seconds if sub.latest else 0.0
+            if spp >= sub.target_spp or (self.target_seconds and secs >= self.target_seconds):
+                continue
+            running.append((spp, secs))
+        gate_spp = gate_seconds = None
+        if self.sync_mode == "spp" and running:
+            gate_spp = next_milestone(min(r[0] for r in running))
+        if self.sync_mode == "time":
+            gate_seconds = (min(r[1] for r in running) + TIME_SLACK) if running else None
+            if self.target_seconds:
+                gate_seconds = min(gate_seconds or math.inf, self.target_seconds)
+        elif self.target_seconds and self.sync_mode != "none":
+            gate_seconds = self.target_seconds
+        for pane in self.panes.values():
+            if pane.sub.job is not None:
+                pane.sub.job.update(pane.sub, gate_spp=gate_spp, gate_seconds=gate_seconds)
+
+    # -- the sender --------------------------------------------------------------------------
+    async def _sender(self):
+        ws = self.ws
+        while True:
+            await self.wake.wait()
+            self.wake.clear()
+            while self.outbox:
+                await ws.send_text(json.dumps(self.outbox.popleft(), allow_nan=False))
+            for pane_id, pane in list(self.panes.items()):
+                if self.panes.get(pane_id) is not pane:
+                    continue        # replaced while we were sending
+                await self._send_pane(pane)
+                while self.outbox:   # an ack that arrived meanwhile goes before more frames
+                    await ws.send_text(json.dumps(self.outbox.popleft(), allow_nan=False))
+            self._update_gates()
+
+    async def _send_pane(self, pane: Pane):
+        ws, sub = self.ws, pane.sub
+        job = sub.job
+        if job is not None and job.error and not pane.error_sent:
+            pane.error_sent = True
+            await ws.send_text(json.dumps({"type": "error", "code": "render_failed", "pane": pane.spec.pane,
+                                           "gen": pane.gen, "message": f"the render failed: {job.error}"}))
+        snap = sub.latest
+        if snap is None:
+            return
+        if pane.reference is not None and not pane.reference_sent:
+            pane.reference_sent = True
+            await ws.send_bytes(P.frame_header(pane=pane.spec.pane, gen=pane.gen, seq=0, width=pane.width,
+                                               height=pane.height, spp=0, seconds=0.0,
+                                               buffer="reference") + pane.reference)
+        if snap.seq != pane.sent_seq:
+            pane.sent_seq = snap.seq
+            pane.stats_dirty = True
+            for layer in sorted(pane.layers, key=lambda n: n != "mean" and n != pane.spec.view.component):
+                data = snap.layers.get(layer)
+                if data is None:
+                    continue    # the job makes a snapshot with it shortly
+                await ws.send_bytes(P.frame_header(pane=pane.spec.pane, gen=pane.gen, seq=snap.seq,
+                                                   width=snap.width, height=snap.height, spp=snap.spp,
+                                                   seconds=snap.seconds, buffer=layer) + data)
+        if pane.stats_dirty:
+            pane.stats_dirty = False
+            await ws.send_text(json.dumps(self._stats(pane, snap), allow_nan=False))
+
+    def _stats(self, pane: Pane, snap) -> dict:
+        sub, job = pane.sub, pane.sub.job
+        st = snap.stats
+        cap = sub.cap()
+        points = [p for p in job.history[pane.history_sent:snap.history_len] if p[0] <= cap]
+        reset = pane.history_sent == 0
+        pane.history_sent = snap.history_len
+        if job.error:
+            state = "error"
+        elif snap.spp >= sub.target_spp:
+            state = "done"
+        elif sub.paused and snap.spp >= cap:
+            state = "paused"
+        elif (sub.gate_spp is not None and snap.spp >= sub.gate_spp) or (
+                sub.gate_seconds is not None and snap.seconds >= sub.gate_seconds):
+            state = "done" if self.target_seconds and snap.seconds >= self.target_seconds else "waiting"
+        else:
+            state = "rendering"
+        return P.clean_json({
+            "type": "stats", "pane": pane.spec.pane, "gen": pane.gen, "seq": snap.seq, "spp": snap.spp,
+            "target_spp": sub.target_spp, "seconds": snap.seconds,
+            "samples_per_second": st.get("samples_per_second"), "rays": st.get("rays"),
+            "rel_stderr": st.get("rel_stderr"), "relmse_est": st.get("relmse_est"),
+            "relmse": st.get("relmse"), "state": state, "viewers": job.viewers(),
+            "history": points, "history_reset": reset})
+
+
+def resolve_resolution(sw: int, sh: int, width, height, max_resolution: int) -> tuple[int, int]:
+    """The render's size: the scene's (shrunk by a whole factor to fit the cap) or the one
+    asked for; a missing side follows the scene's aspect ratio. Over the cap is an error."""
+    if width is None and height is None:
+        f = max(1, math.ceil(max(sw, sh) / max_resolution))
+        return max(1, sw // f), max(1, sh // f)
+    if width is None:
+        width = max(1, round(height * sw / sh))
+    if height is None:
+        height = max(1, round(width * sh / sw))
+    if width > max_resolution or height > max_resolution:
+        raise P.ProtocolError("limit", f"resolution is capped at {max_resolution} pixels a side")
+    return int(width), int(height)

@@ -96,10 +96,14 @@ class PathTracer:
         self.emitter_radiance = np.array(scene.emitter_radiance, np.float32).reshape(-1, 3).T.copy()
         self.has_emitters = len(scene.emitter_radiance) > 0
         self.buffers = set(settings.buffers)
+        self.rec = None
 
     # -- one chunk of samples -----------------------------------------------------------
     def trace(self, keys, pixel, counters: Counters, recorder=None):
-        """Radiance of one sample per (key, pixel): (3, n) float64, and the named buffers."""
+        """Radiance of one sample per (key, pixel): (3, n) float64, and the named buffers.
+        A recorder (inspect.PathRecorder) is told every step of every path, for the path
+        inspector; it is meant for a handful of paths."""
+        self.rec = recorder
         n0 = len(keys)
         acc = _Accumulator(n0, self.buffers)
         jx, jy = rng.uniform2(keys, 0)
@@ -117,6 +121,8 @@ class PathTracer:
             if depth:
                 counters.extension_rays += P.n
             hit = prim >= 0
+            if self.rec:
+                self.rec.escaped(P.sid[~hit])
             if self.scene.env_radiance is not None:
                 self.escaped(P, np.flatnonzero(~hit), depth, acc)
             keep = np.flatnonzero(hit)
@@ -126,6 +132,8 @@ class PathTracer:
             if not P.n:
                 break
             surf = self.scene.surface(prim, u, v, tt, P.o, P.d)
+            if self.rec:
+                self.rec.vertex(depth, P.sid, surf, P.beta)
             if self.has_emitters:
                 self.emitted(P, prim, surf, depth, acc)
             if self.max_depth != -1 and depth + 1 >= self.max_depth:
@@ -156,8 +164,10 @@ class PathTracer:
         w = self.emission_weight(delta_prev, P.pdf_prev[miss],
                                  lambda: np.full(len(miss), self.lights.pdf_env()))
         Le = self.scene.env_radiance.astype(np.float32).reshape(3, 1)
-        acc.deposit(P.sid[miss], P.beta[:, miss] * Le * w.astype(np.float32), depth + 1,
-                    "bsdf" if depth else None)
+        value = P.beta[:, miss] * Le * w.astype(np.float32)
+        acc.deposit(P.sid[miss], value, depth + 1, "bsdf" if depth else None)
+        if self.rec:
+            self.rec.sky(P.sid[miss], value, w)
 
     def emitted(self, P, prim, surf, depth, acc):
         """Le(x → −d) of the lights that the rays hit, weighted by the estimator's rule."""
@@ -191,8 +201,11 @@ class PathTracer:
 
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], pdf_light)
         Le = np.take(self.emitter_radiance, em[lit], axis=1)
-        acc.deposit(P.sid[lit], P.beta[:, lit] * Le * w.astype(np.float32), depth + 1,
-                    "bsdf" if depth else None, w if depth == 1 else None)
+        value = P.beta[:, lit] * Le * w.astype(np.float32)
+        acc.deposit(P.sid[lit], value, depth + 1, "bsdf" if depth else None,
+                    w if depth == 1 else None)
+        if self.rec:
+            self.rec.emitted(P.sid[lit], value, w)
 
     def emission_weight(self, delta_prev, pdf_prev, pdf_light):
         """How much of the emission a BSDF-sampled ray finds counts, per estimator.
@@ -251,6 +264,8 @@ class PathTracer:
         contrib = P.beta[:, sel] * f * ls.Le * scale
         # shadow rays only where something could arrive
         live = np.flatnonzero(vec.max_component(contrib) > 0)
+        if self.rec:
+            self.rec.light(P.sid[sel], ls, pdf_bsdf, w, contrib)
         if len(live) == 0:
             return
         at = live if n == P.n and isinstance(sel, slice) else sel[live]
@@ -267,6 +282,8 @@ class PathTracer:
         counters.embree_seconds += time.perf_counter() - t0
         counters.shadow_rays += len(live)
         free = np.flatnonzero(~blocked)
+        if self.rec:
+            self.rec.shadow(P.sid[at], blocked, contrib[:, live])
         acc.deposit(P.sid[at[free]], contrib[:, live[free]], depth + 2, "light",
                     w[live[free]] if depth == 0 and w is not None else None)
 
@@ -289,6 +306,8 @@ class PathTracer:
         s, t = frame
         d = vec.normalize(vec.to_world(wi, s, t, surf.ns)).astype(np.float32)
         P.beta *= weight
+        if self.rec:
+            self.rec.bsdf(P.sid, d, P.pdf_prev, P.delta_prev, weight)
         P.d = d
         P.o = self.scene.spawn(surf.p, surf.ng, surf.mag, d)
 
@@ -298,6 +317,8 @@ class PathTracer:
         q = np.clip(vec.max_component(P.beta) * P.eta2, RR_MIN, RR_MAX).astype(np.float32)
         survive = u < q
         P.beta /= q
+        if self.rec:
+            self.rec.roulette(P.sid, q, survive)
         return survive
 
     def _material_groups(self, material):

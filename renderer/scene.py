@@ -244,7 +244,8 @@ class Scene:
         prim −1 on a miss."""
         n = o.shape[1]
         if self.embree is None or n == 0:
-            return np.full(n, -1, np.int32), None, None, None
+            z = np.zeros(n, np.float32)
+            return np.full(n, -1, np.int32), z, z, z
         dists = None if tfar is None else np.ascontiguousarray(tfar, np.float32)
         r = self.embree.run(np.ascontiguousarray(o.T), np.ascontiguousarray(d.T), dists=dists,
                             output=1)

@@ -1,0 +1,123 @@
+"""Scene records built in code: transformed copies of loaded scenes, and a hypothesis strategy
+that draws random scenes (meshes, analytic shapes, every BSDF with extreme parameters, lights
+from tiny and intense to huge and dim, cameras at grazing angles or inside objects)."""
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+from hypothesis import strategies as st
+
+from renderer import transform as T
+from renderer.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
+                                  SceneDescription, SensorDesc, ShapeDesc, Source)
+
+SRC = Source("<generated>", 1, "scene")
+
+
+def transformed(desc: SceneDescription, scale: float = 1.0, offset=(0.0, 0.0, 0.0)) -> SceneDescription:
+    """The same scene scaled by `scale` about the origin, then moved by `offset`; the image
+    must not change (the camera moves with it; radiance does not depend on scale)."""
+    d = copy.deepcopy(desc)
+    M = T.translate(offset) @ T.scale([scale] * 3)
+    for s in d.shapes:
+        if s.type == "sphere":
+            s.center = (M @ np.append(s.center, 1))[:3]
+            s.radius = s.radius * scale
+        s.to_world = M @ s.to_world
+    for e in d.emitters:
+        if e.position is not None:
+            e.position = (M @ np.append(e.position, 1))[:3]
+            # a point light's irradiance falls as 1/r²: keep the image by scaling I by s²
+            e.intensity = e.intensity * scale * scale
+    cam = d.sensor.to_world.copy()
+    cam[:3, 3] = (M @ np.append(cam[:3, 3], 1))[:3]
+    d.sensor.to_world = cam
+    d.sensor.near_clip *= scale
+    d.sensor.far_clip *= scale
+    return d
+
+
+def _rgb(lo, hi):
+    return st.tuples(*[st.floats(lo, hi, allow_nan=False)] * 3).map(np.array)
+
+
+def bsdfs():
+    alpha = st.sampled_from([1e-4, 1e-3, 0.01, 0.2, 0.7, 0.999, 1.0])
+    ior = st.sampled_from([1.0001, 1.01, 1.33, 1.5, 2.4, 3.0])
+    diffuse = _rgb(0, 1).map(lambda r: BSDFDesc("diffuse", {"reflectance": r}, SRC))
+    rough = st.tuples(alpha, _rgb(0, 1), st.booleans()).map(lambda a: BSDFDesc(
+        "roughconductor", {"alpha": a[0], "eta": np.array([0.2, 0.9, 1.1]),
+                           "k": np.array([3.9, 2.4, 2.2]), "specular_reflectance": a[1],
+                           "fresnel_none": a[2]}, SRC))
+    mirror = _rgb(0, 1).map(lambda r: BSDFDesc(
+        "conductor", {"eta": np.zeros(3), "k": np.ones(3), "specular_reflectance": r,
+                      "fresnel_none": True}, SRC))
+    glass = ior.map(lambda n: BSDFDesc(
+        "dielectric", {"int_ior": n, "ext_ior": 1.0, "specular_reflectance": np.ones(3),
+                       "specular_transmittance": np.ones(3)}, SRC))
+    simple = st.one_of(diffuse, rough, mirror)
+    twosided = simple.map(lambda b: BSDFDesc("twosided", {}, SRC, nested=[b]))
+    return st.one_of(diffuse, rough, mirror, glass, twosided)
+
+
+def transforms(max_scale=1e4, max_offset=1e4):
+    return st.tuples(
+        st.floats(np.log10(1 / max_scale), np.log10(max_scale)),
+        st.tuples(*[st.floats(-1, 1)] * 3), st.floats(-180, 180),
+        st.tuples(*[st.floats(-max_offset, max_offset)] * 3),
+        st.tuples(*[st.floats(0.2, 1.0)] * 3),
+    ).map(lambda a: T.translate(a[3]) @ T.rotate(np.array(a[1]) + [1e-3, 0, 0], a[2])
+          @ T.scale(10 ** a[0] * np.array(a[4])))
+
+
+@st.composite
+def random_scenes(draw, max_shapes=5):
+    world = draw(transforms())
+    scale = float(np.cbrt(abs(np.linalg.det(world[:3, :3]))))
+    shapes = []
+    for _ in range(draw(st.integers(0, max_shapes))):
+        kind = draw(st.sampled_from(["rectangle", "disk", "cube", "sphere", "obj"]))
+        local = draw(transforms(max_scale=3, max_offset=2))
+        M = world @ local
+        bsdf = draw(st.one_of(st.none(), bsdfs()))
+        emitter = None
+        if draw(st.integers(0, 3)) == 0:
+            radiance = draw(st.sampled_from([1e-4, 1.0, 100.0, 1e5])) * draw(_rgb(0, 1))
+            emitter = EmitterDesc("area", SRC, radiance=radiance)
+        s = ShapeDesc(kind, M, SRC, bsdf=bsdf, emitter=emitter, flip_normals=draw(st.booleans()))
+        if kind == "sphere":
+            s.center = (M @ np.array([0, 0, 0, 1.0]))[:3]
+            s.radius = scale * draw(st.floats(1e-3, 2.0))
+            s.to_world = np.eye(4)
+        if kind == "obj":
+            n = draw(st.integers(1, 12))
+            seed = draw(st.integers(0, 2 ** 31))
+            rng = np.random.default_rng(seed)
+            v = rng.normal(size=(n + 2, 3))
+            if draw(st.booleans()):
+                v[1] = v[0]                              # a zero-area triangle
+            f = np.array([[0, i + 1, i + 2] for i in range(n)])
+            s.mesh = MeshData(v, f, None)
+            s.smooth_normals = draw(st.booleans())
+        shapes.append(s)
+    emitters = []
+    if draw(st.booleans()):
+        pos = (world @ np.append(draw(st.tuples(*[st.floats(-3, 3)] * 3)), 1))[:3]
+        emitters.append(EmitterDesc("point", SRC, position=pos,
+                                    intensity=draw(st.sampled_from([1e-3, 1.0, 1e4])) * np.ones(3) * scale ** 2))
+    if draw(st.integers(0, 3)) == 0:
+        emitters.append(EmitterDesc("constant", SRC, radiance=draw(_rgb(0, 2))))
+    # the camera: anywhere near the scene (possibly inside an object), looking at its centre
+    # or grazing along a plane
+    eye = (world @ np.append(draw(st.tuples(*[st.floats(-4, 4)] * 3)), 1))[:3]
+    target = (world @ np.append(draw(st.tuples(*[st.floats(-1, 1)] * 3)), 1))[:3]
+    if np.linalg.norm(target - eye) < 1e-6 * max(scale, 1e-30):
+        target = eye + np.array([0, 0, scale])
+    view = (target - eye) / np.linalg.norm(target - eye)
+    up = np.array([0, 1.0, 0]) if abs(view[1]) < 0.99 else np.array([1.0, 0, 0])
+    cam = T.lookat(eye, target, up)
+    sensor = SensorDesc(draw(st.sampled_from([1.0, 40.0, 120.0, 170.0])), "x", 1e-4 * scale,
+                        1e4 * scale + 1e5, cam, 12, 10, 2, SRC)
+    integ = IntegratorDesc(max_depth=draw(st.sampled_from([-1, 1, 2, 5, 12])), rr_depth=draw(st.sampled_from([1, 5])))
+    return SceneDescription("<generated>", sensor, integ, shapes, emitters)

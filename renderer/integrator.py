@@ -368,7 +368,8 @@ class _Accumulator:
             for k in range(MAX_BOUNCE_BUFFERS):
                 self.buffers[f"bounce{k}"] = np.zeros((3, n))
         if "strategies" in buffers:
-            for b in ("strategy_light", "strategy_bsdf", "weight_light", "weight_bsdf"):
+            for b in ("strategy_light", "strategy_bsdf", "weight_light", "weight_bsdf",
+                      "count_light", "count_bsdf"):
                 self.buffers[b] = np.zeros((3, n))
 
     def deposit(self, sid, value, length, strategy=None, weight=None):
@@ -385,4 +386,7 @@ class _Accumulator:
         if strategy and f"strategy_{strategy}" in self.buffers:
             self.buffers[f"strategy_{strategy}"][:, sid] += value
             if weight is not None:
+                # first-vertex MIS weights and how many samples carried one: their ratio is
+                # the mean weight of the strategy in each pixel (Veach's figure)
                 self.buffers[f"weight_{strategy}"][:, sid] += np.asarray(weight, np.float64)
+                self.buffers[f"count_{strategy}"][:, sid] += 1.0

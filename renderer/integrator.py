@@ -84,7 +84,7 @@ class PathTracer:
                               else integ.hide_emitters)
         self.camera = scene.camera(settings.width, settings.height)
         self.bsdfs = [make_bsdf(d, settings.hemisphere) for d in scene.materials]
-        self.is_delta = np.array([b.is_delta for b in self.bsdfs] or [False])
+        self._build_kernels(scene.materials, settings.hemisphere)
         self.estimator = settings.estimator
         self.heuristic = HEURISTICS[settings.heuristic]
         # the light sampler of direct illumination: every light for nee / mis; for plain path
@@ -226,7 +226,7 @@ class PathTracer:
         """Ld ≈ f · Le · cosθ / p_ω, one light sample and one shadow ray per vertex
         (area formulation: p_ω = P(light) · p_A · r² / cosθy). Skipped at delta BSDFs, for
         lights facing away, and where the BSDF is zero."""
-        smooth = [(m, idx) for m, idx in groups if not self.bsdfs[m].is_delta]
+        smooth = [(k, idx) for k, idx in groups if not self.kernels[k].is_delta]
         if not smooth:
             return
         if len(smooth) == len(groups):          # every path is at a smooth BSDF
@@ -244,16 +244,18 @@ class PathTracer:
         ls = self.lights.sample(surf.p[:, sel], rng.uniform2(keys, base),
                                 rng.uniform2(keys, base + 1))
         s, t = frame
-        wi_world = ls.wi.astype(np.float32)
+        wi_world = np.asarray(ls.wi, np.float32)
         wi = vec.to_local(wi_world, s[:, sel], t[:, sel], surf.ns[:, sel])
         # f·cosθ at the light sample, and pdf_bsdf of the same direction for the MIS weight
         f = np.empty((3, n), np.float32)
         pdf_bsdf = np.empty(n, np.float32) if self.mis else None
-        for (m, idx), part in zip(smooth, parts):
+        for (k, idx), part in zip(smooth, parts):
             if self.mis:
-                f[:, part], pdf_bsdf[part] = self.bsdfs[m].eval_pdf(wo[:, idx], wi[:, part])
+                f[:, part], pdf_bsdf[part] = self.kernels[k].eval_pdf(wo[:, idx], wi[:, part])
             else:
-                f[:, part] = self.bsdfs[m].eval(wo[:, idx], wi[:, part])
+                f[:, part] = self.kernels[k].eval(wo[:, idx], wi[:, part])
+            if self.kernel_tinted[k]:
+                f[:, part] *= np.take(self.tint, surf.material[idx], axis=1)
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.mis:   # w_light = h(pdf_light, pdf_bsdf); 1 for point lights
                 w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64)))
@@ -271,7 +273,7 @@ class PathTracer:
         at = live if n == P.n and isinstance(sel, slice) else sel[live]
         origin = self.scene.spawn(surf.p[:, at], surf.ng[:, at], surf.mag[at], wi_world[:, live])
         if ls.finite is True:
-            direction = (ls.target[:, live] - origin).astype(np.float32)
+            direction = np.asarray(ls.target[:, live] - origin, np.float32)
             tfar = np.ones(len(live), np.float32)
         else:
             finite = np.broadcast_to(ls.finite, (n,))[live]
@@ -295,10 +297,12 @@ class PathTracer:
         u3, _ = rng.uniform2(P.key, base + 3)
         wi = np.empty_like(wo)
         weight = np.empty_like(P.beta)
-        for m, idx in groups:
-            bs = self.bsdfs[m].sample(wo[:, idx], u1[idx], u2[idx], u3[idx])
+        for k, idx in groups:
+            bs = self.kernels[k].sample(wo[:, idx], u1[idx], u2[idx], u3[idx])
             wi[:, idx] = bs.wi
             weight[:, idx] = bs.weight
+            if self.kernel_tinted[k]:
+                weight[:, idx] *= np.take(self.tint, surf.material[idx], axis=1)
             P.pdf_prev[idx] = bs.pdf
             P.delta_prev[idx] = bs.delta
             if bs.eta is not None:
@@ -321,16 +325,53 @@ class PathTracer:
             self.rec.roulette(P.sid, q, survive)
         return survive
 
+    def _build_kernels(self, materials, hemisphere):
+        """Materials that differ only by a colour share one BSDF kernel: every diffuse
+        material is the white diffuse BSDF tinted by its reflectance (f is linear in ρ), so
+        a Cornell box is one group of paths, not three."""
+        kernels, tints, of_material = {}, [], []
+        for m, desc in enumerate(materials):
+            if desc is not None and desc.type == "diffuse":
+                key = "diffuse"
+                tint = np.asarray(desc.params["reflectance"], np.float32)
+                if key not in kernels:
+                    kernels[key] = make_bsdf(desc.__class__("diffuse", {"reflectance": np.ones(3)},
+                                                            desc.source), hemisphere)
+            else:
+                key = m
+                tint = np.ones(3, np.float32)
+                kernels[key] = self.bsdfs[m]
+            of_material.append(list(kernels).index(key))
+            tints.append(tint)
+        self.kernels = list(kernels.values())
+        self.kernel_of_material = np.array(of_material or [0], np.int32)
+        self.tint = np.array(tints or [np.ones(3)], np.float32).T.copy()       # (3, M)
+        #: per kernel: None when every material of it has the same tint (then it is folded
+        #: into the kernel's own colour), else True: gather the tint per path
+        self.kernel_tinted = []
+        for k in range(len(self.kernels)):
+            ms = np.flatnonzero(self.kernel_of_material == k)
+            t = self.tint[:, ms]
+            same = np.allclose(t, t[:, :1])
+            if same and len(ms) and materials[ms[0]] is not None and materials[ms[0]].type == "diffuse":
+                self.kernels[k] = self.bsdfs[ms[0]]                  # one colour: no gather
+            self.kernel_tinted.append(not same)
+        used = np.unique(self.kernel_of_material[self.scene.used_materials]) \
+            if self.scene.used_materials else np.zeros(0, int)
+        self.used_kernels = [int(k) for k in used]
+
     def _material_groups(self, material):
-        """[(material index, paths)]: a slice when one material covers every path."""
-        used = self.scene.used_materials
+        """[(kernel, paths)] for the BSDF kernels present: a slice when one kernel serves
+        every path (no gathers at all)."""
+        used = self.used_kernels
         if len(used) == 1:
             return [(used[0], slice(None))]
+        kernel = np.take(self.kernel_of_material, material)
         groups = []
-        for m in used:
-            idx = np.flatnonzero(material == m)
+        for k in used:
+            idx = np.flatnonzero(kernel == k)
             if len(idx):
-                groups.append((m, idx if len(idx) < len(material) else slice(None)))
+                groups.append((k, idx if len(idx) < len(material) else slice(None)))
         return groups
 
 

@@ -82,6 +82,10 @@ class LightSampler:
             kinds.append(np.full(npt, POINT)); refs.append(np.arange(npt))
             power.append(_mean_rgb(data.pt_intensity) * 4 * np.pi)
             emitter.append(-2 - np.arange(npt)); share.append(np.ones(npt))
+        #: (17, nt) float32 per emitting triangle: v0, e1, e2, n, Le, 1/area, offset
+        self.tri_table = np.vstack((data.tri_v0, data.tri_e1, data.tri_e2, data.tri_n,
+                                    data.tri_radiance, 1 / np.maximum(data.tri_area, 1e-300)[None],
+                                    (offset_scale * data.tri_mag)[None])).astype(np.float32)
         self.count = sum(len(k) for k in kinds)
         if self.count == 0:
             return
@@ -132,22 +136,22 @@ class LightSampler:
         return out
 
     def _sample_triangles(self, p, tri, u1, u2):
-        d = self.d
+        """A uniform point on the chosen triangle, p_A = 1 / area, turned into solid angle:
+        p_ω = p_A · r² / cosθy (cosθy at the light; zero when it faces away)."""
+        g = np.take(self.tri_table, tri, axis=1)          # one gather of everything
         b1, b2 = sampling.square_to_uniform_triangle(u1, u2)
-        b1, b2 = b1.astype(np.float64), b2.astype(np.float64)
-        q = np.take(d.tri_v0, tri, 1) + b1 * np.take(d.tri_e1, tri, 1) + b2 * np.take(d.tri_e2, tri, 1)
-        nl = np.take(d.tri_n, tri, 1)
-        to = q - p
+        q = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
+        nl = g[9:12]
+        to = q - p.astype(np.float32)
         dist2 = vec.dot(to, to)
         dist = np.sqrt(dist2)
         wi = to / np.where(dist > 0, dist, 1)
         cos_l = -vec.dot(wi, nl)                        # the light's cosθy: emits on its front
-        valid = (cos_l > 0) & (dist > 0)
-        # p_ω = p_A · r² / cosθy with p_A = 1 / area (selection applied by the caller)
+        valid = (cos_l > 0) & (dist2 > 0)
         with np.errstate(divide="ignore", invalid="ignore"):
-            pdf = np.where(valid, dist2 / (np.take(d.tri_area, tri) * cos_l), 0)
-        target = q + nl * (self.offset_scale * np.take(d.tri_mag, tri))
-        Le = np.take(d.tri_radiance, tri, 1).astype(np.float32) * valid
+            pdf = np.where(valid, dist2.astype(np.float64) * g[15] / cos_l, 0)
+        target = q + nl * g[16]                         # just off the light, toward p
+        Le = g[12:15] * valid
         return wi, target, True, Le, pdf, False, valid
 
     def _sample_spheres(self, p, sph, u1, u2):

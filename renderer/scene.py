@@ -30,7 +30,7 @@ SPHERE_LEVEL = 5
 @dataclass
 class Surface:
     """Where rays hit: all (3, N) or (N,) arrays."""
-    p: np.ndarray          # float64 hit point
+    p: np.ndarray          # float32 hit point (rebuilt in float64, rounded once)
     ng: np.ndarray         # float32 unit geometric normal (front side of the shape)
     ns: np.ndarray         # float32 unit shading normal
     mag: np.ndarray        # float32 offset scale
@@ -52,6 +52,9 @@ class Scene:
         self._material_ids: dict[int, int] = {}
         self._compile_shapes(desc.shapes)
         self._compile_lights(desc)
+        #: (9, T) float64 v0, e1, e2 and (4, T) float32 unit normal, offset scale
+        self.tri_geom = np.ascontiguousarray(self.tri_f[0:9])
+        self.tri_nmag = self.tri_f[9:13].astype(np.float32)
         #: (4, T) int32: material, emitting-triangle index, sphere, emitter — one gather
         self.tri_i = np.vstack((self.tri_material, self.tri_light, self.tri_sphere,
                                 self.tri_emitter)).astype(np.int32)
@@ -262,13 +265,13 @@ class Scene:
 
     def surface(self, prim, u, v, t, o, d) -> Surface:
         """The hit point and frame of each ray (prim ≥ 0 everywhere)."""
-        g = np.take(self.tri_f, prim, axis=1)
+        g = np.take(self.tri_geom, prim, axis=1)
         b1 = u.astype(np.float64)
         b2 = v.astype(np.float64)
-        # hit point rebuilt from the barycentrics, in float64 (not o + t·d)
+        # hit point rebuilt from the barycentrics in float64 (not o + t·d), then rounded once
         p = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
-        ng = g[9:12].astype(np.float32)
-        mag = g[12].astype(np.float32)
+        nm = np.take(self.tri_nmag, prim, axis=1)
+        ng, mag = nm[0:3], nm[3]
         ids = np.take(self.tri_i, prim, axis=1)
         material, light_tri, sphere, emitter = ids
         ns = ng
@@ -292,7 +295,7 @@ class Scene:
                 ns[:, hs] = nsph
             mag[hs] = (vec.max_abs_component(self.sph_center[:, sphere[hs]]) + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
-        return Surface(p, ng, ns, mag, t, material, light_tri, sphere, emitter)
+        return Surface(p.astype(np.float32), ng, ns, mag, t, material, light_tri, sphere, emitter)
 
     def _refine_spheres(self, hs, sph, o, d, p, t):
         """Replace icosphere hits by the exact ray-sphere intersection: the near root from
@@ -311,10 +314,12 @@ class Scene:
         dq = q - c
         p[:, hs] = c + dq * (r / np.maximum(vec.length(dq), 1e-300))
 
-    def spawn(self, surf_p, ng, mag, direction, sel=None):
-        """Ray origins just off the surface, on the side `direction` leaves by (float32)."""
-        side = np.copysign(np.float32(OFFSET_SCALE), vec.dot(direction, ng)).astype(np.float64)
-        return (surf_p + (side * mag) * ng).astype(np.float32)
+    def spawn(self, surf_p, ng, mag, direction):
+        """Ray origins just off the surface, on the side `direction` leaves by (float32):
+        δ = 2⁻¹⁹·mag is ≥ 16 float32 ulps of the largest coordinate, so the rounding of p
+        (½ ulp) and of the sum (½ ulp) cannot bring the origin back through the surface."""
+        side = np.copysign(mag * np.float32(OFFSET_SCALE), vec.dot(direction, ng))
+        return surf_p + side * ng
 
     def camera(self, width=None, height=None) -> Camera:
         return Camera(self.sensor, width, height)

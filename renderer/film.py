@@ -37,7 +37,7 @@ class Film:
     def mean(self):
         """(H, W, 3) float32 linear RGB, row 0 at the top."""
         n = max(self.spp, 1)
-        return self._image(self.sum / n).astype(np.float32)
+        return self._image(self.sum / n).astype(np.float32, copy=False)
 
     def variance(self):
         """Per-pixel sample variance of one sample, (H, W, 3) float32 (zero below 2 spp)."""
@@ -45,12 +45,12 @@ class Film:
         if n < 2:
             return np.zeros((self.height, self.width, 3), np.float32)
         var = np.maximum(self.sumsq - self.sum * self.sum / n, 0) / (n - 1)
-        return self._image(var).astype(np.float32)
+        return self._image(var).astype(np.float32, copy=False)
 
     def stderr(self):
         """Standard error of the mean, √(variance / n)."""
-        return np.sqrt(self.variance() / max(self.spp, 1)).astype(np.float32)
+        return np.sqrt(self.variance() / max(self.spp, 1)).astype(np.float32, copy=False)
 
     def buffer(self, name):
         """The mean of a named buffer, (H, W, 3) float32."""
-        return self._image(self.buffers[name] / max(self.spp, 1)).astype(np.float32)
+        return self._image(self.buffers[name] / max(self.spp, 1)).astype(np.float32, copy=False)

@@ -163,8 +163,8 @@ class PathTracer:
         delta_prev = P.delta_prev[miss]
         w = self.emission_weight(delta_prev, P.pdf_prev[miss],
                                  lambda: np.full(len(miss), self.lights.pdf_env()))
-        Le = self.scene.env_radiance.astype(np.float32).reshape(3, 1)
-        value = P.beta[:, miss] * Le * w.astype(np.float32)
+        Le = self.scene.env_radiance.astype(np.float32, copy=False).reshape(3, 1)
+        value = P.beta[:, miss] * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[miss], value, depth + 1, "bsdf" if depth else None)
         if self.rec:
             self.rec.sky(P.sid[miss], value, w)
@@ -195,13 +195,13 @@ class PathTracer:
             sph = surf.sphere[lit]
             on_sph = np.flatnonzero(sph >= 0)
             if len(on_sph):
-                ref = P.o[:, lit[on_sph]].astype(np.float64)
+                ref = P.o[:, lit[on_sph]].astype(np.float64, copy=False)
                 p[on_sph] = self.lights.pdf_sphere(self.scene.sphere_light[sph[on_sph]], ref)
             return p
 
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], pdf_light)
         Le = np.take(self.emitter_radiance, em[lit], axis=1)
-        value = P.beta[:, lit] * Le * w.astype(np.float32)
+        value = P.beta[:, lit] * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[lit], value, depth + 1, "bsdf" if depth else None,
                     w if depth == 1 else None)
         if self.rec:
@@ -214,11 +214,11 @@ class PathTracer:
         if self.estimator == "bsdf":
             return np.ones(len(delta_prev))
         if self.estimator == "nee":
-            return delta_prev.astype(np.float64)      # otherwise it was counted as direct
+            return delta_prev.astype(np.float64, copy=False)      # otherwise it was counted as direct
         if delta_prev.all():
             return np.ones(len(delta_prev))
         # mis: the BSDF strategy's weight, w_bsdf = h(pdf_bsdf, pdf_light)
-        w = self.heuristic(pdf_prev.astype(np.float64), pdf_light())
+        w = self.heuristic(pdf_prev.astype(np.float64, copy=False), pdf_light())
         return np.where(delta_prev, 1.0, w)
 
     # -- Ld: direct illumination by light sampling -----------------------------------------
@@ -258,11 +258,11 @@ class PathTracer:
                 f[:, part] *= np.take(self.tint, surf.material[idx], axis=1)
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.mis:   # w_light = h(pdf_light, pdf_bsdf); 1 for point lights
-                w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64)))
-                scale = np.where(ls.valid, w / ls.pdf, 0).astype(np.float32)
+                w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64, copy=False)))
+                scale = np.where(ls.valid, w / ls.pdf, 0).astype(np.float32, copy=False)
             else:
                 w = None
-                scale = np.where(ls.valid, 1 / ls.pdf, 0).astype(np.float32)
+                scale = np.where(ls.valid, 1 / ls.pdf, 0).astype(np.float32, copy=False)
         contrib = P.beta[:, sel] * f * ls.Le * scale
         # shadow rays only where something could arrive
         live = np.flatnonzero(vec.max_component(contrib) > 0)
@@ -277,8 +277,8 @@ class PathTracer:
             tfar = np.ones(len(live), np.float32)
         else:
             finite = np.broadcast_to(ls.finite, (n,))[live]
-            direction = np.where(finite, ls.target[:, live] - origin, ls.wi[:, live]).astype(np.float32)
-            tfar = np.where(finite, np.float32(1.0), SHADOW_FAR).astype(np.float32)
+            direction = np.where(finite, ls.target[:, live] - origin, ls.wi[:, live]).astype(np.float32, copy=False)
+            tfar = np.where(finite, np.float32(1.0), SHADOW_FAR).astype(np.float32, copy=False)
         t0 = time.perf_counter()
         blocked = self.scene.occluded(origin, direction, tfar)
         counters.embree_seconds += time.perf_counter() - t0
@@ -308,7 +308,7 @@ class PathTracer:
             if bs.eta is not None:
                 P.eta2[idx] *= bs.eta * bs.eta
         s, t = frame
-        d = vec.normalize(vec.to_world(wi, s, t, surf.ns)).astype(np.float32)
+        d = vec.normalize(vec.to_world(wi, s, t, surf.ns)).astype(np.float32, copy=False)
         P.beta *= weight
         if self.rec:
             self.rec.bsdf(P.sid, d, P.pdf_prev, P.delta_prev, weight)
@@ -318,7 +318,7 @@ class PathTracer:
     def russian_roulette(self, P, depth):
         """Survive with q = clamp(max(β)·η², 0.05, 0.95); survivors carry β/q (unbiased)."""
         _, u = rng.uniform2(P.key, 1 + DIMS_PER_BOUNCE * depth + 3)
-        q = np.clip(vec.max_component(P.beta) * P.eta2, RR_MIN, RR_MAX).astype(np.float32)
+        q = np.clip(vec.max_component(P.beta) * P.eta2, RR_MIN, RR_MAX).astype(np.float32, copy=False)
         survive = u < q
         P.beta /= q
         if self.rec:

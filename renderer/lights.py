@@ -85,7 +85,7 @@ class LightSampler:
         #: (17, nt) float32 per emitting triangle: v0, e1, e2, n, Le, 1/area, offset
         self.tri_table = np.vstack((data.tri_v0, data.tri_e1, data.tri_e2, data.tri_n,
                                     data.tri_radiance, 1 / np.maximum(data.tri_area, 1e-300)[None],
-                                    (offset_scale * data.tri_mag)[None])).astype(np.float32)
+                                    (offset_scale * data.tri_mag)[None])).astype(np.float32, copy=False)
         self.count = sum(len(k) for k in kinds)
         if self.count == 0:
             return
@@ -142,14 +142,14 @@ class LightSampler:
         b1, b2 = sampling.square_to_uniform_triangle(u1, u2)
         q = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
         nl = g[9:12]
-        to = q - p.astype(np.float32)
+        to = q - p
         dist2 = vec.dot(to, to)
         dist = np.sqrt(dist2)
         wi = to / np.where(dist > 0, dist, 1)
         cos_l = -vec.dot(wi, nl)                        # the light's cosθy: emits on its front
         valid = (cos_l > 0) & (dist2 > 0)
         with np.errstate(divide="ignore", invalid="ignore"):
-            pdf = np.where(valid, dist2.astype(np.float64) * g[15] / cos_l, 0)
+            pdf = np.where(valid, dist2.astype(np.float64, copy=False) * g[15] / cos_l, 0)
         target = q + nl * g[16]                         # just off the light, toward p
         Le = g[12:15] * valid
         return wi, target, True, Le, pdf, False, valid
@@ -178,7 +178,7 @@ class LightSampler:
         pdf = sampling.pdf_uniform_cone(omc)
         valid = outside & (omc > 0)
         target = q + nl * (self.offset_scale * (vec.max_abs_component(c) + r))
-        Le = np.take(d.sph_radiance, sph, 1).astype(np.float32) * valid
+        Le = np.take(d.sph_radiance, sph, 1).astype(np.float32, copy=False) * valid
         return wi, target, True, Le, np.where(valid, pdf, 0), False, valid
 
     def _sample_points(self, p, pt, u1, u2):
@@ -189,13 +189,13 @@ class LightSampler:
         valid = dist2 > 0
         wi = to / np.sqrt(np.where(valid, dist2, 1))
         # a delta light: Le stands for I / r², the pdf is the selection probability alone
-        Le = (np.take(d.pt_intensity, pt, 1) / np.where(valid, dist2, 1)).astype(np.float32) * valid
+        Le = (np.take(d.pt_intensity, pt, 1) / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
         return wi, pos, True, Le, np.ones(p.shape[1]), True, valid
 
     def _sample_env(self, p, _ref, u1, u2):
-        wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64)
+        wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)
         n = p.shape[1]
-        Le = np.broadcast_to(self.d.env_radiance.reshape(3, 1), (3, n)).astype(np.float32)
+        Le = np.broadcast_to(self.d.env_radiance.reshape(3, 1), (3, n)).astype(np.float32, copy=False)
         return wi, p + wi, False, Le, np.full(n, 1 / (4 * np.pi)), False, True
 
     # -- pdf_light of a BSDF-sampled ray that hit a light --------------------------------

@@ -33,7 +33,7 @@ def square_to_concentric_disk(u1, u2):
     r = np.where(first, a, b)
     with np.errstate(divide="ignore", invalid="ignore"):
         phi = np.where(first, (np.pi / 4) * (b / a), (np.pi / 2) - (np.pi / 4) * (a / b))
-    phi = np.where((a == 0) & (b == 0), 0, phi).astype(np.float32)
+    phi = np.where((a == 0) & (b == 0), 0, phi).astype(np.float32, copy=False)
     return r * np.cos(phi), r * np.sin(phi)
 
 

@@ -54,7 +54,7 @@ class Scene:
         self._compile_lights(desc)
         #: (9, T) float64 v0, e1, e2 and (4, T) float32 unit normal, offset scale
         self.tri_geom = np.ascontiguousarray(self.tri_f[0:9])
-        self.tri_nmag = self.tri_f[9:13].astype(np.float32)
+        self.tri_nmag = self.tri_f[9:13].astype(np.float32, copy=False)
         #: (4, T) int32: material, emitting-triangle index, sphere, emitter — one gather
         self.tri_i = np.vstack((self.tri_material, self.tri_light, self.tri_sphere,
                                 self.tri_emitter)).astype(np.int32)
@@ -266,8 +266,8 @@ class Scene:
     def surface(self, prim, u, v, t, o, d) -> Surface:
         """The hit point and frame of each ray (prim ≥ 0 everywhere)."""
         g = np.take(self.tri_geom, prim, axis=1)
-        b1 = u.astype(np.float64)
-        b2 = v.astype(np.float64)
+        b1 = u.astype(np.float64, copy=False)
+        b2 = v.astype(np.float64, copy=False)
         # hit point rebuilt from the barycentrics in float64 (not o + t·d), then rounded once
         p = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
         nm = np.take(self.tri_nmag, prim, axis=1)
@@ -279,23 +279,23 @@ class Scene:
             sm = np.flatnonzero(np.take(self.tri_smooth, prim))
             if len(sm):
                 sn = np.take(self.tri_sn, prim[sm], axis=1)
-                w0 = (1 - b1[sm] - b2[sm]).astype(np.float32)
-                w1, w2 = b1[sm].astype(np.float32), b2[sm].astype(np.float32)
+                w0 = (1 - b1[sm] - b2[sm]).astype(np.float32, copy=False)
+                w1, w2 = b1[sm].astype(np.float32, copy=False), b2[sm].astype(np.float32, copy=False)
                 n_s = vec.normalize(w0 * sn[0:3] + w1 * sn[3:6] + w2 * sn[6:9])
                 ns = ng.copy()
                 ns[:, sm] = n_s
         hs = np.flatnonzero(sphere >= 0) if len(self.sph_radius) else ()
         if len(hs):
-            t = t.astype(np.float64)
-            self._refine_spheres(hs, sphere[hs], o[:, hs].astype(np.float64),
-                                 d[:, hs].astype(np.float64), p, t)
-            nsph = ((p[:, hs] - self.sph_center[:, sphere[hs]]) / self.sph_radius[sphere[hs]]).astype(np.float32)
+            t = t.astype(np.float64, copy=False)
+            self._refine_spheres(hs, sphere[hs], o[:, hs].astype(np.float64, copy=False),
+                                 d[:, hs].astype(np.float64, copy=False), p, t)
+            nsph = ((p[:, hs] - self.sph_center[:, sphere[hs]]) / self.sph_radius[sphere[hs]]).astype(np.float32, copy=False)
             ng[:, hs] = nsph
             if ns is not ng:
                 ns[:, hs] = nsph
             mag[hs] = (vec.max_abs_component(self.sph_center[:, sphere[hs]]) + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
-        return Surface(p.astype(np.float32), ng, ns, mag, t, material, light_tri, sphere, emitter)
+        return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, light_tri, sphere, emitter)
 
     def _refine_spheres(self, hs, sph, o, d, p, t):
         """Replace icosphere hits by the exact ray-sphere intersection: the near root from

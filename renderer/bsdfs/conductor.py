@@ -21,7 +21,7 @@ class Conductor(BSDF):
         wi = np.stack((-wo[0], -wo[1], wo[2]))
         ok = wo[2] > 0
         F = self.spec if self.fresnel_none else self.spec * fresnel_conductor(wo[2], self.eta, self.k)
-        weight = (F * ok).astype(np.float32)
+        weight = (F * ok).astype(np.float32, copy=False)
         n = wo.shape[1]
         return BSDFSample(wi, weight, np.ones(n, np.float32), np.ones(n, bool))
 

@@ -25,10 +25,10 @@ class Dielectric(BSDF):
         reflect = u3 < F
         wr = np.stack((-wo[0], -wo[1], wo[2]))
         wt = np.stack((-eta_ti * wo[0], -eta_ti * wo[1], cos_t))
-        wi = np.where(reflect, wr, wt).astype(np.float32)
-        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti)).astype(np.float32)
-        pdf = np.where(reflect, F, 1 - F).astype(np.float32)
-        eta = np.where(reflect, 1, eta_it).astype(np.float32)
+        wi = np.where(reflect, wr, wt).astype(np.float32, copy=False)
+        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti)).astype(np.float32, copy=False)
+        pdf = np.where(reflect, F, 1 - F).astype(np.float32, copy=False)
+        eta = np.where(reflect, 1, eta_it).astype(np.float32, copy=False)
         weight = weight * (wo[2] != 0)
         return BSDFSample(wi, weight, pdf, np.ones(wo.shape[1], bool), eta)
 

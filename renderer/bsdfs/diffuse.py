@@ -26,15 +26,15 @@ class Diffuse(BSDF):
             pdf = sampling.pdf_uniform_hemisphere(wi)
         ok = (wo[2] > 0) & (pdf > 0)
         # weight = f·cosθ / p: ρ for cosine sampling, 2ρcosθ for uniform sampling
-        scale = np.where(ok, 1.0 if self.cosine else 2 * wi[2], 0).astype(np.float32)
+        scale = np.where(ok, 1.0 if self.cosine else 2 * wi[2], 0).astype(np.float32, copy=False)
         return BSDFSample(wi, self.rho * scale, pdf, np.zeros(wo.shape[1], bool))
 
     def eval(self, wo, wi):
-        cos_i = np.where((wo[2] > 0) & (wi[2] > 0), wi[2], 0).astype(np.float32)
+        cos_i = np.where((wo[2] > 0) & (wi[2] > 0), wi[2], 0).astype(np.float32, copy=False)
         return self.rho * (cos_i * sampling.INV_PI)
 
     def pdf(self, wo, wi):
         front = (wo[2] > 0) & (wi[2] > 0)
         if self.cosine:
-            return np.where(front, wi[2] * sampling.INV_PI, 0).astype(np.float32)
-        return np.where(front, sampling.INV_2PI, 0).astype(np.float32)
+            return np.where(front, wi[2] * sampling.INV_PI, 0).astype(np.float32, copy=False)
+        return np.where(front, sampling.INV_2PI, 0).astype(np.float32, copy=False)

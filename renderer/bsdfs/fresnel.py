@@ -19,7 +19,7 @@ def fresnel_conductor(cos_i, eta, k):
     t3 = c2 * a2pb2 + s2 * s2
     t4 = t2 * s2
     rp = rs * (t3 - t4) / np.maximum(t3 + t4, 1e-30)
-    return (0.5 * (rp + rs)).astype(np.float32)
+    return (0.5 * (rp + rs)).astype(np.float32, copy=False)
 
 
 def fresnel_dielectric(cos_i, eta):
@@ -27,13 +27,13 @@ def fresnel_dielectric(cos_i, eta):
     signed cosθi (negative: arriving from inside). Returns (F, cosθt signed like the
     transmitted direction, η_it = η_t/η_i, η_ti = 1/η_it). Total internal reflection: F = 1."""
     outside = cos_i >= 0
-    eta_it = np.where(outside, eta, 1 / eta).astype(np.float32)
-    eta_ti = (1 / eta_it).astype(np.float32)
+    eta_it = np.where(outside, eta, 1 / eta).astype(np.float32, copy=False)
+    eta_ti = (1 / eta_it).astype(np.float32, copy=False)
     cos_t2 = 1 - eta_ti * eta_ti * (1 - cos_i * cos_i)
     ci = np.abs(cos_i)
     ct = np.sqrt(np.maximum(cos_t2, 0))
     a_s = (ci - eta_it * ct) / np.maximum(ci + eta_it * ct, 1e-30)
     a_p = (eta_it * ci - ct) / np.maximum(eta_it * ci + ct, 1e-30)
-    F = np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32)
-    cos_t = np.where(outside, -ct, ct).astype(np.float32)
+    F = np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32, copy=False)
+    cos_t = np.where(outside, -ct, ct).astype(np.float32, copy=False)
     return F, cos_t, eta_it, eta_ti

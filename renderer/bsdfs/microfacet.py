@@ -25,7 +25,7 @@ class GGX:
         den = s2 + self.a2 * c2
         with np.errstate(divide="ignore", invalid="ignore"):
             d = self.a2 / (PI * den * den)
-        return np.where((m[2] > 0) & (den > 0), d, 0).astype(np.float32)
+        return np.where((m[2] > 0) & (den > 0), d, 0).astype(np.float32, copy=False)
 
     def G1(self, v, m):
         s2 = v[0] * v[0] + v[1] * v[1]
@@ -34,7 +34,7 @@ class GGX:
             tan2 = s2 / c2
             g = 2 / (1 + np.sqrt(1 + self.a2 * tan2))
         same_side = vec.dot(v, m) * v[2] > 0
-        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32)
+        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
 
     def sample_visible(self, v, u1, u2):
         """A microfacet normal m with density D_v(m) (v must be above the surface)."""
@@ -56,10 +56,10 @@ class GGX:
         nh = p1 * t1 + p2 * t2 + p3 * vh
         # unstretch
         m = np.stack((a * nh[0], a * nh[1], np.maximum(nh[2], 0)))
-        return vec.normalize(m).astype(np.float32)
+        return vec.normalize(m).astype(np.float32, copy=False)
 
     def pdf_visible(self, v, m):
         """D_v(m) = G1(v, m) max(0, v·m) D(m) / cosθv."""
         with np.errstate(divide="ignore", invalid="ignore"):
             p = self.G1(v, m) * np.maximum(vec.dot(v, m), 0) * self.D(m) / v[2]
-        return np.where(v[2] > 0, p, 0).astype(np.float32)
+        return np.where(v[2] > 0, p, 0).astype(np.float32, copy=False)

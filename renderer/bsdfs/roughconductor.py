@@ -30,12 +30,12 @@ class RoughConductor(BSDF):
     def sample(self, wo, u1, u2, u3):
         m = self.ggx.sample_visible(wo, u1, u2)
         wo_m = vec.dot(wo, m)
-        wi = (2 * wo_m * m - wo).astype(np.float32)          # mirror wo about m
+        wi = (2 * wo_m * m - wo).astype(np.float32, copy=False)          # mirror wo about m
         ok = (wo[2] > 0) & (wi[2] > 0) & (wo_m > 0)
         weight = self.fresnel(wo_m) * np.where(ok, self.ggx.G1(wi, m), 0)
         with np.errstate(divide="ignore", invalid="ignore"):
             pdf = np.where(ok, self.ggx.G1(wo, m) * self.ggx.D(m) / (4 * wo[2]), 0)
-        return BSDFSample(wi, weight.astype(np.float32), pdf.astype(np.float32),
+        return BSDFSample(wi, weight.astype(np.float32, copy=False), pdf.astype(np.float32, copy=False),
                           np.zeros(wo.shape[1], bool))
 
     def eval_pdf(self, wo, wi):
@@ -44,10 +44,10 @@ class RoughConductor(BSDF):
         D = self.ggx.D(m)
         g1o = self.ggx.G1(wo, m)
         with np.errstate(divide="ignore", invalid="ignore"):
-            common = np.where(ok, g1o * D / (4 * wo[2]), 0).astype(np.float32)
+            common = np.where(ok, g1o * D / (4 * wo[2]), 0).astype(np.float32, copy=False)
         # f·cosθi = F D G1(wo) G1(wi) / (4 cosθo); pdf = G1(wo) D / (4 cosθo)
         value = self.fresnel(vec.dot(wo, m)) * (common * self.ggx.G1(wi, m))
-        return value.astype(np.float32), common
+        return value.astype(np.float32, copy=False), common
 
     def eval(self, wo, wi):
         return self.eval_pdf(wo, wi)[0]

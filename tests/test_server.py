@@ -1,0 +1,560 @@
+"""The viewer's server over its WebSocket (Starlette's TestClient), on small renders."""
+from __future__ import annotations
+
+import json
+import os
+import threading
+import time
+
+import anyio
+import numpy as np
+import pytest
+from starlette.testclient import TestClient
+
+from renderer import Render
+from server.app import create_app
+from server.hub import THREAD_PREFIX, next_milestone
+from server.protocol import HEADER, MAGIC, MAX_MESSAGE_BYTES, decode_frame
+
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+SMALL = {"width": 64, "height": 64}
+
+
+def render_threads():
+    return [t for t in threading.enumerate() if t.name.startswith(THREAD_PREFIX)]
+
+
+def wait_until(pred, timeout=10.0, what="condition"):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if pred():
+            return
+        time.sleep(0.02)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def new_threads(baseline):
+    """Threads started since `baseline`, other than the test client's event loop thread and
+    its idle executor workers."""
+    return [t.name for t in threading.enumerate() if t.ident not in baseline
+            and not t.name.startswith(("asyncio_", "asyncio-portal", "AnyIO worker"))]
+
+
+class Page:
+    """A WebSocket client that keeps every message and can wait for one, with a timeout."""
+
+    def __init__(self, ws):
+        self.ws = ws
+        self.messages = []          # ("json", dict) or ("frame", header, pixels)
+        self.welcome = self.wait_json("welcome")
+
+    def send(self, msg):
+        self.ws.send_text(json.dumps(msg) if not isinstance(msg, str) else msg)
+
+    def set_pane(self, pane=0, scene="cbox", target_spp=8, view=None, paused=None, **settings):
+        msg = {"type": "set_pane", "pane": pane, "scene": scene, "target_spp": target_spp,
+               "settings": {**SMALL, **settings}}
+        if view:
+            msg["view"] = view
+        if paused is not None:
+            msg["paused"] = paused
+        self.send(msg)
+
+    def recv(self, timeout=10.0):
+        async def get(rx):
+            with anyio.fail_after(timeout):
+                return await rx.receive()
+        m = self.ws.portal.call(get, self.ws._send_rx)
+        if m["type"] == "websocket.close":
+            raise AssertionError(f"socket closed: {m}")
+        if m.get("bytes") is not None:
+            header, pixels = decode_frame(m["bytes"])
+            item = ("frame", header, pixels)
+        else:
+            item = ("json", json.loads(m["text"]))
+        self.messages.append(item)
+        return item
+
+    def wait(self, pred, timeout=15.0, what="message"):
+        deadline = time.monotonic() + timeout
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise AssertionError(f"timed out waiting for {what}; last: {self.summary()[-6:]}")
+            try:
+                item = self.recv(left)
+            except TimeoutError:
+                continue
+            if pred(item):
+                return item
+
+    def seen_or_wait(self, pred, timeout=30.0, what="message"):
+        """Like wait, but a message received earlier counts too."""
+        for m in self.messages:
+            if pred(m):
+                return m
+        return self.wait(pred, timeout, what)
+
+    def wait_json(self, type_, timeout=15.0, **match):
+        return self.wait(lambda m: m[0] == "json" and m[1]["type"] == type_
+                         and all(m[1].get(k) == v for k, v in match.items()),
+                         timeout, f"{type_} {match}")[1]
+
+    def wait_frame(self, timeout=15.0, **match):
+        return self.wait(lambda m: m[0] == "frame" and all(m[1].get(k) == v for k, v in match.items()),
+                         timeout, f"frame {match}")
+
+    def wait_stats(self, timeout=30.0, **match):
+        return self.wait_json("stats", timeout, **match)
+
+    def roundtrip(self):
+        """Everything the server sent before a pong to this ping."""
+        n = len(self.messages)
+        self.send({"type": "ping"})
+        self.wait_json("pong")
+        return self.messages[n:]
+
+    def summary(self):
+        return [((m[1]["type"] + (" " + m[1]["message"] if m[1]["type"] == "error" else ""))
+                 if m[0] == "json" else f"frame {m[1]['buffer']} g{m[1]['gen']} spp{m[1]['spp']}")
+                for m in self.messages]
+
+
+@pytest.fixture
+def app():
+    return create_app(max_renders=4, max_resolution=256, max_spp=4096, render_threads=1)
+
+
+@pytest.fixture
+def client(app):
+    with TestClient(app) as c:
+        yield c
+    wait_until(lambda: not render_threads(), what="render threads to end")
+
+
+def connect(client) -> tuple:
+    cm = client.websocket_connect("/ws")
+    return cm, Page(cm.__enter__())
+
+
+@pytest.fixture
+def page(client):
+    with client.websocket_connect("/ws") as ws:
+        yield Page(ws)
+
+
+# -- streaming ------------------------------------------------------------------------------
+
+def test_welcome_lists_scenes_and_limits(page):
+    w = page.welcome
+    names = [s["name"] for s in w["scenes"]]
+    assert "cbox" in names and "veach_mis" in names
+    assert w["default_scene"] == "cbox"
+    assert w["limits"]["max_resolution"] == 256 and w["limits"]["max_spp"] == 4096
+    assert set(w["options"]["estimators"]) == {"bsdf", "nee", "mis"}
+
+
+def test_frames_have_valid_headers_and_spp_grows(page):
+    page.set_pane(target_spp=6)
+    ack = page.wait_json("pane")
+    assert ack["width"] == 64 and ack["height"] == 64 and ack["gen"] >= 1
+    last = page.wait_stats(spp=6)
+    assert last["state"] == "done" and last["gen"] == ack["gen"]
+    frames = [m for m in page.messages if m[0] == "frame" and m[1]["buffer"] == "mean"]
+    assert frames, page.summary()
+    spps = [f[1]["spp"] for f in frames]
+    assert spps == sorted(spps) and spps[-1] == 6 and len(set(spps)) >= 2
+    seqs = [f[1]["seq"] for f in frames]
+    assert seqs == sorted(seqs) and len(set(seqs)) == len(seqs)
+    for _, h, px in frames:
+        assert (h["version"], h["channels"], h["dtype"], h["pane"]) == (1, 3, 1, 0)
+        assert (h["width"], h["height"], h["gen"]) == (64, 64, ack["gen"])
+        assert px.shape == (64, 64, 3) and np.isfinite(px).all() and px.min() >= 0
+    assert frames[-1][2].mean() > 0.01            # the Cornell box is lit
+    # statistics: samples/s, relative standard error, and relMSE against the reference
+    assert last["samples_per_second"] > 0 and last["rel_stderr"] > 0
+    assert ack["has_reference"] and 0 < last["relmse"] < 10
+    history = [p for m in page.messages if m[0] == "json" and m[1]["type"] == "stats" for p in m[1]["history"]]
+    assert [p[0] for p in history] == sorted(set(p[0] for p in history)) and history[-1][0] == 6
+
+
+def test_raw_frame_layout(page):
+    """The binary header is 40 bytes, little-endian, followed by H*W*3 float16 values."""
+    page.set_pane(target_spp=1)
+    page.wait_stats(spp=1)
+    raw = []
+    orig = page.ws.receive
+    page.send({"type": "control", "action": "reset"})
+    page.wait_json("pane")
+    # read the next binary frame raw
+    while True:
+        m = orig()
+        if m.get("bytes") is not None:
+            raw = m["bytes"]
+            break
+    assert raw[:4] == MAGIC and HEADER.size == 40
+    fields = HEADER.unpack_from(raw)
+    assert fields[1] == 1 and fields[2] == 1 and fields[3] == 3
+    assert len(raw) == 40 + 64 * 64 * 3 * 2
+    assert np.isfinite(np.frombuffer(raw, np.float16, offset=40)).all()
+
+
+def test_target_spp_is_exact_and_panes_of_one_render_share_it(page, app):
+    """The 1/4/16 spp figure: three panes with the same settings share one render and each
+    stops at exactly its target."""
+    for pane, spp in enumerate((1, 4, 16)):
+        page.set_pane(pane=pane, target_spp=spp, estimator="nee")
+    for pane in range(3):
+        page.seen_or_wait(lambda m, p=pane: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == p
+                          and m[1]["state"] == "done", 30, f"pane {pane} done")
+    assert app.state.hub.active() == 1
+    for pane, spp in enumerate((1, 4, 16)):
+        frames = [m[1]["spp"] for m in page.messages if m[0] == "frame" and m[1]["pane"] == pane
+                  and m[1]["buffer"] == "mean"]
+        assert frames and frames[-1] == spp and max(frames) == spp, (pane, frames)
+
+
+def test_direct_illumination_and_mis_toggles_change_the_stream(page):
+    gens, images = [], []
+    for est in ("bsdf", "nee", "mis"):
+        page.set_pane(target_spp=4, estimator=est)
+        ack = page.wait_json("pane")
+        assert ack["settings"]["estimator"] == est
+        gens.append(ack["gen"])
+        _, h, px = page.wait_frame(gen=ack["gen"], spp=4, buffer="mean")
+        images.append(px)
+        # no frame of an older generation arrives once the new one is announced
+        idx = next(i for i, m in enumerate(page.messages) if m[0] == "json" and m[1].get("gen") == ack["gen"])
+        assert all(m[1]["gen"] >= ack["gen"] for m in page.messages[idx:] if m[0] == "frame")
+    assert len(set(gens)) == 3 and gens == sorted(gens)
+    for a in range(3):
+        for b in range(a + 1, 3):
+            assert not np.array_equal(images[a], images[b])
+    # all three estimate the same image
+    means = [im.mean() for im in images]
+    assert max(means) / min(means) < 1.5
+
+
+def test_heuristic_change_is_a_new_render_but_target_change_is_not(page):
+    page.set_pane(target_spp=2, estimator="mis")
+    g1 = page.wait_json("pane")["gen"]
+    page.wait_stats(spp=2)
+    page.set_pane(target_spp=4, estimator="mis")
+    ack = page.wait_json("pane")
+    assert ack["gen"] == g1                     # same render, continued
+    page.wait_stats(spp=4, gen=g1)
+    page.set_pane(target_spp=4, estimator="mis", heuristic="power")
+    assert page.wait_json("pane")["gen"] > g1
+
+
+def test_split_buffers_and_heatmap_layers(page):
+    page.set_pane(target_spp=3, view={"component": "direct", "heatmap": "stderr"})
+    ack = page.wait_json("pane")
+    page.wait_stats(spp=3)
+    got = {m[1]["buffer"] for m in page.messages if m[0] == "frame" and m[1]["gen"] == ack["gen"]}
+    assert {"direct", "stderr"} <= got
+    # switching between parts of the same split is the same render
+    page.set_pane(target_spp=3, view={"component": "indirect"})
+    assert page.wait_json("pane")["gen"] == ack["gen"]
+    _, h, px = page.wait_frame(buffer="indirect")
+    assert h["spp"] == 3 and px.shape == (64, 64, 3)
+    page.set_pane(target_spp=2, view={"component": "bounce1"})
+    ack2 = page.wait_json("pane")
+    _, h, px = page.wait_frame(buffer="bounce1", gen=ack2["gen"], spp=2)
+    assert px.mean() > 0                        # direct light: paths of two segments
+
+
+def test_pause_step_resume(page):
+    page.set_pane(target_spp=64, paused=True)
+    page.wait_json("pane")
+    assert not [m for m in page.roundtrip() if m[0] == "frame"]
+    page.send({"type": "control", "action": "step"})
+    page.wait_stats(spp=1)
+    page.send({"type": "control", "action": "step"})
+    st = page.wait_stats(spp=2)
+    time.sleep(0.3)
+    assert not [m for m in page.roundtrip() if m[0] == "frame" and m[1]["spp"] > 2]
+    page.send({"type": "control", "action": "resume"})
+    page.wait(lambda m: m[0] == "frame" and m[1]["spp"] > 2, 15, "frames after resume")
+    page.send({"type": "control", "action": "pause"})
+    st = page.wait_stats(state="paused")
+    spp = st["spp"]
+    time.sleep(0.4)
+    later = [m[1]["spp"] for m in page.roundtrip() if m[0] == "frame"]
+    assert all(s <= spp for s in later)
+
+
+def test_reset_starts_again_from_zero(page):
+    page.set_pane(target_spp=4)
+    g = page.wait_json("pane")["gen"]
+    page.wait_stats(spp=4)
+    page.send({"type": "control", "action": "reset"})
+    g2 = page.wait_json("pane")["gen"]
+    assert g2 > g
+    _, h, _ = page.wait_frame(gen=g2, buffer="mean")
+    assert h["spp"] == 1
+
+
+def test_equal_spp_sync_keeps_panes_together(page):
+    page.send({"type": "sync", "mode": "spp"})
+    page.wait_json("sync")
+    page.set_pane(pane=0, target_spp=12, estimator="bsdf")
+    page.set_pane(pane=1, target_spp=12, estimator="mis", max_depth=3)
+    for p in (0, 1):
+        page.seen_or_wait(lambda m, p=p: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == p
+                          and m[1]["spp"] == 12, 40, f"pane {p} at 12 spp")
+    # every frame lands on a sync point and no pane ran past the next one above the other's
+    seen = {0: 0, 1: 0}
+    for m in page.messages:
+        if m[0] == "frame" and m[1]["buffer"] == "mean":
+            p, s = m[1]["pane"], m[1]["spp"]
+            assert s <= next_milestone(seen[1 - p]) or s <= seen[1 - p], (p, s, seen)
+            seen[p] = s
+
+
+def test_equal_time_sync_stops_at_the_time_budget(page):
+    page.send({"type": "sync", "mode": "time", "target_seconds": 0.5})
+    page.set_pane(pane=0, target_spp=4096, estimator="bsdf")
+    page.set_pane(pane=1, target_spp=4096, estimator="nee")
+    for p in (0, 1):
+        st = page.seen_or_wait(lambda m, p=p: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == p
+                               and m[1]["state"] == "done", 30, f"pane {p} out of time")[1]
+        assert 0.3 < st["seconds"] < 1.5
+
+
+# -- sharing, stopping, the cap -------------------------------------------------------------
+
+def test_two_clients_with_the_same_settings_share_one_render(client, app):
+    cm1, a = connect(client)
+    cm2, b = connect(client)
+    try:
+        a.set_pane(target_spp=6, estimator="nee")
+        b.set_pane(target_spp=6, estimator="nee")
+        a.wait_json("pane")
+        ack_b = b.wait_json("pane")
+        assert app.state.hub.active() == 1
+        sa, sb = a.wait_stats(spp=6), b.wait_stats(spp=6)
+        assert sa["viewers"] == 2 or sb["viewers"] == 2
+        fa = [m for m in a.messages if m[0] == "frame" and m[1]["spp"] == 6][-1][2]
+        fb = [m for m in b.messages if m[0] == "frame" and m[1]["spp"] == 6][-1][2]
+        np.testing.assert_array_equal(fa, fb)
+        # a different setting is a render of its own
+        b.set_pane(target_spp=6, estimator="bsdf")
+        b.wait_json("pane")
+        assert app.state.hub.active() == 2
+    finally:
+        cm1.__exit__(None, None, None)
+        cm2.__exit__(None, None, None)
+
+
+def test_render_stops_when_the_last_viewer_leaves(client, app):
+    baseline = {t.ident for t in threading.enumerate()}
+    cm1, a = connect(client)
+    cm2, b = connect(client)
+    a.set_pane(target_spp=4096, estimator="mis")
+    b.set_pane(target_spp=4096, estimator="mis")
+    a.wait_frame()
+    b.wait_frame()
+    assert app.state.hub.active() == 1 and len(render_threads()) == 1
+    cm1.__exit__(None, None, None)
+    time.sleep(0.3)
+    assert app.state.hub.active() == 1          # b still watches
+    n = len([m for m in b.messages if m[0] == "frame"])
+    b.wait(lambda m: m[0] == "frame", 10)
+    assert len([m for m in b.messages if m[0] == "frame"]) > n
+    cm2.__exit__(None, None, None)
+    wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10, "render to stop")
+    wait_until(lambda: not new_threads(baseline), 10, "no threads left behind")
+
+
+def test_render_thread_pool_is_closed():
+    """A render with a thread pool of its own: the pool's threads end with the render."""
+    app = create_app(max_resolution=256, render_threads=2)
+    baseline = {t.ident for t in threading.enumerate()}
+    with TestClient(app) as client:
+        with client.websocket_connect("/ws") as ws:
+            page = Page(ws)
+            page.set_pane(target_spp=4096)
+            page.wait_frame()
+            page.wait_frame()
+            assert len(new_threads(baseline)) >= 2      # the job thread and its pool
+        wait_until(lambda: app.state.hub.active() == 0, 10)
+        wait_until(lambda: not new_threads(baseline), 10, "render and pool threads to end")
+
+
+def test_render_cap_is_honoured(client):
+    app = create_app(max_renders=2, max_resolution=256, render_threads=1)
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(pane=0, target_spp=4096, estimator="mis")
+        page.set_pane(pane=1, target_spp=4096, estimator="bsdf")
+        page.wait_json("pane", pane=0)
+        page.wait_json("pane", pane=1)
+        page.set_pane(pane=2, target_spp=4096, estimator="nee")
+        err = page.wait_json("error")
+        assert err["code"] == "render_limit" and err["request"] == "set_pane"
+        assert app.state.hub.active() == 2
+        # the same settings as a running render share it: no new render needed
+        page.set_pane(pane=2, target_spp=4096, estimator="mis")
+        page.wait_json("pane", pane=2)
+        assert app.state.hub.active() == 2
+        # a pane may change its own render at the cap (leaving frees its slot)
+        page.set_pane(pane=1, target_spp=4096, estimator="nee")
+        page.wait_json("pane", pane=1)
+        assert app.state.hub.active() == 2
+        # a second page is capped too
+        with c.websocket_connect("/ws") as ws2:
+            other = Page(ws2)
+            other.set_pane(target_spp=8, estimator="bsdf", max_depth=2)
+            assert other.wait_json("error")["code"] == "render_limit"
+    wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)
+
+
+# -- robustness -----------------------------------------------------------------------------
+
+BAD_MESSAGES = [
+    ("malformed json", '{"type": "set_pane", "pane": 0,', "invalid_json"),
+    ("not an object", '[1, 2, 3]', "invalid_message"),
+    ("a bare string", '"hello"', "invalid_message"),
+    ("unknown type", {"type": "shutdown"}, "invalid_message"),
+    ("no type", {"pane": 0}, "invalid_message"),
+    ("unknown field", {"type": "set_pane", "pane": 0, "scene": "cbox", "evil": 1}, "invalid_message"),
+    ("unknown setting", {"type": "set_pane", "pane": 0, "scene": "cbox", "settings": {"threads": 64}},
+     "invalid_message"),
+    ("unknown estimator", {"type": "set_pane", "pane": 0, "scene": "cbox", "settings": {"estimator": "magic"}},
+     "invalid_message"),
+    ("string for int", {"type": "set_pane", "pane": 0, "scene": "cbox", "target_spp": "16"}, "invalid_message"),
+    ("bool for int", {"type": "set_pane", "pane": 0, "scene": "cbox", "target_spp": True}, "invalid_message"),
+    ("pane id out of range", {"type": "set_pane", "pane": 99, "scene": "cbox"}, "invalid_message"),
+    ("max_depth 0", {"type": "set_pane", "pane": 0, "scene": "cbox", "settings": {"max_depth": 0}},
+     "invalid_settings"),
+    ("too many spp", {"type": "set_pane", "pane": 0, "scene": "cbox", "target_spp": 10**6}, "limit"),
+    ("too large an image", {"type": "set_pane", "pane": 0, "scene": "cbox",
+                            "settings": {"width": 4096, "height": 4096}}, "limit"),
+    ("traversal", {"type": "set_pane", "pane": 0, "scene": "../../etc/passwd"}, "invalid_message"),
+    ("absolute path", {"type": "set_pane", "pane": 0, "scene": "/etc/passwd"}, "invalid_message"),
+    ("url-encoded traversal", {"type": "set_pane", "pane": 0, "scene": "%2e%2e%2f%2e%2e%2fetc%2fpasswd"},
+     "invalid_message"),
+    ("encoded dots only", {"type": "set_pane", "pane": 0, "scene": "%2e%2e%2f"}, "invalid_message"),
+    ("windows path", {"type": "set_pane", "pane": 0, "scene": "C:\\Windows\\win.ini"}, "invalid_message"),
+    ("a file name", {"type": "set_pane", "pane": 0, "scene": "cbox.xml"}, "invalid_message"),
+    ("a relative path", {"type": "set_pane", "pane": 0, "scene": "scenes/cbox"}, "invalid_message"),
+    ("unlisted scene", {"type": "set_pane", "pane": 0, "scene": "passwd"}, "unknown_scene"),
+    ("unknown pane", {"type": "control", "action": "pause", "pane": 5}, "unknown_pane"),
+    ("bad action", {"type": "control", "action": "explode"}, "invalid_message"),
+    ("inspect off-image", {"type": "inspect", "pane": 0, "x": 5000, "y": 1}, "invalid_message"),
+    ("huge number", '{"type": "set_pane", "pane": 0, "scene": "cbox", "target_spp": 1' + "0" * 400 + "}",
+     "invalid_message"),
+]
+
+
+def test_bad_messages_get_an_error_and_change_nothing(page, app):
+    page.set_pane(target_spp=4096, estimator="nee")
+    ack = page.wait_json("pane")
+    page.wait_frame(gen=ack["gen"])
+    for name, msg, code in BAD_MESSAGES:
+        page.send(msg)
+        err = page.wait_json("error", timeout=10)
+        assert err["code"] == code, (name, err)
+        assert isinstance(err["message"], str) and err["message"], name
+        assert "Traceback" not in err["message"]
+        after = page.roundtrip()
+        assert not [m for m in after if m[0] == "json" and m[1]["type"] in ("pane", "error")], (name, after)
+        assert app.state.hub.active() == 1, name
+    page.ws.send_bytes(os.urandom(512))
+    assert page.wait_json("error")["code"] == "binary_not_accepted"
+    page.send('{"type": "ping", "pad": "' + "x" * (MAX_MESSAGE_BYTES + 10) + '"}')
+    assert page.wait_json("error")["code"] == "too_large"
+    page.send("\x00\xff garbage")
+    assert page.wait_json("error")["code"] == "invalid_json"
+    # the render carried on unchanged all along
+    _, h, _ = page.wait_frame()
+    assert h["gen"] == ack["gen"]
+    assert app.state.hub.active() == 1
+    st = page.wait_stats()
+    assert st["gen"] == ack["gen"] and st["state"] == "rendering"
+
+
+def test_http_serves_only_the_page_and_its_assets(client):
+    r = client.get("/")
+    assert r.status_code == 200 and "PathLab" in r.text
+    assert "default-src 'self'" in r.headers["content-security-policy"]
+    assert client.get("/static/app.js").status_code == 200
+    for path in ("/static/../../etc/passwd", "/static/..%2f..%2fetc%2fpasswd", "/static/%2e%2e/%2e%2e/etc/passwd",
+                 "/static/../server/app.py", "/static/%2e%2e/server/app.py", "/static//etc/passwd",
+                 "/scenes/cbox.xml", "/static/../scenes/cbox.xml"):
+        r = client.get(path)
+        assert r.status_code == 404, path
+        assert "root:" not in r.text and "def create_app" not in r.text
+    assert client.get("/api/scenes").json()["default_scene"] == "cbox"
+
+
+def test_cross_origin_pages_cannot_connect(client):
+    from starlette.websockets import WebSocketDisconnect
+    with pytest.raises(WebSocketDisconnect):
+        with client.websocket_connect("/ws", headers={"origin": "http://evil.example"}) as ws:
+            ws.receive_text()
+    with client.websocket_connect("/ws", headers={"origin": "http://testserver"}) as ws:
+        assert json.loads(ws.receive_text())["type"] == "welcome"
+
+
+class ExplodingRender(Render):
+    def step(self, spp=1):
+        if self.spp >= 2:
+            raise RuntimeError("the integrator exploded\ninternal detail")
+        return super().step(spp)
+
+
+def test_a_render_crash_is_reported_and_the_server_stays_up(client, app):
+    app.state.hub.render_factory = ExplodingRender
+    with client.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(target_spp=64)
+        ack = page.wait_json("pane")
+        err = page.wait_json("error")
+        assert err["code"] == "render_failed" and err["pane"] == 0 and err["gen"] == ack["gen"]
+        assert "exploded" in err["message"] and "internal detail" not in err["message"]
+        wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)
+        # the page can go on: a fresh render on the same connection works
+        app.state.hub.render_factory = Render
+        page.send({"type": "control", "action": "reset"})
+        g = page.wait_json("pane")["gen"]
+        page.wait_stats(gen=g, spp=4, timeout=30)
+    assert client.get("/api/status").json()["renders"] == 0
+    with client.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(target_spp=1)
+        page.wait_stats(spp=1)
+
+
+def test_a_broken_scene_is_reported(tmp_path):
+    (tmp_path / "broken.xml").write_text("<scene version='3.0.0'><shape type='nonsense'/></scene")
+    app = create_app(scene_dirs=[tmp_path], render_threads=1)
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        assert [s["name"] for s in page.welcome["scenes"]] == ["broken"]
+        page.send({"type": "set_pane", "pane": 0, "scene": "broken"})
+        err = page.wait_json("error")
+        assert err["code"] == "scene_error" and "\n" not in err["message"]
+        assert app.state.hub.active() == 0
+        page.send({"type": "set_pane", "pane": 0, "scene": "cbox"})    # not in this server's folders
+        assert page.wait_json("error")["code"] == "unknown_scene"
+
+
+def test_path_inspector(page):
+    if not page.welcome["inspector"]:
+        page.set_pane(target_spp=1)
+        page.wait_json("pane")
+        page.send({"type": "inspect", "pane": 0, "x": 32, "y": 40})
+        assert page.wait_json("error")["code"] == "inspect_unavailable"
+        pytest.xfail("renderer.inspect.inspect_pixel is not there yet")
+    page.set_pane(target_spp=1)
+    page.wait_json("pane")
+    page.send({"type": "inspect", "pane": 0, "x": 32, "y": 40, "n_paths": 3})
+    res = page.wait_json("inspect", timeout=30)
+    assert res["pane"] == 0 and (res["x"], res["y"]) == (32, 40)
+    assert len(res["paths"]) == 3
+    path = res["paths"][0]
+    assert path["pixel"] == [32, 40] and len(path["radiance"]) == 3
+    assert path["vertices"] and "screen" in path["vertices"][0]

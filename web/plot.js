@@ -1,0 +1,132 @@
+// A log-log plot of error against spp or seconds, one line per pane, with a 1/N guide.
+
+const DPR = () => window.devicePixelRatio || 1;
+
+function decades(lo, hi) {
+  const out = [];
+  for (let e = Math.floor(lo); e <= Math.ceil(hi); e++) out.push(e);
+  return out;
+}
+
+function fmtPow(e) {
+  if (e >= 0 && e <= 4) return String(10 ** e);
+  if (e === -1) return "0.1";
+  if (e === -2) return "0.01";
+  return `1e${e}`;
+}
+
+/**
+ * series: [{label, color, points: [[x, y], ...]}]; xLabel, yLabel: axis titles.
+ */
+export function drawPlot(canvas, series, { xLabel, yLabel }) {
+  const dpr = DPR();
+  const W = Math.max(1, Math.round(canvas.clientWidth * dpr)), H = Math.max(1, Math.round(canvas.clientHeight * dpr));
+  if (canvas.width !== W || canvas.height !== H) { canvas.width = W; canvas.height = H; }
+  const ctx = canvas.getContext("2d");
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  const w = W / dpr, h = H / dpr;
+  ctx.clearRect(0, 0, w, h);
+  const m = { l: 46, r: 10, t: 10, b: 34 };
+  const pts = series.flatMap((s) => s.points).filter(([x, y]) => x > 0 && y > 0 && Number.isFinite(x) && Number.isFinite(y));
+  ctx.font = "11px system-ui, sans-serif";
+  ctx.fillStyle = "#a1a8b3";
+  if (!pts.length) {
+    ctx.fillText("the error appears here once a few passes are done", m.l, h / 2);
+    return;
+  }
+  let x0 = Math.log10(Math.min(...pts.map((p) => p[0]))), x1 = Math.log10(Math.max(...pts.map((p) => p[0])));
+  let y0 = Math.log10(Math.min(...pts.map((p) => p[1]))), y1 = Math.log10(Math.max(...pts.map((p) => p[1])));
+  if (x1 - x0 < 1) { const c = (x0 + x1) / 2; x0 = c - 0.5; x1 = c + 0.5; }
+  if (y1 - y0 < 1) { const c = (y0 + y1) / 2; y0 = c - 0.5; y1 = c + 0.5; }
+  const pad = 0.05;
+  x0 -= (x1 - x0) * pad; x1 += (x1 - x0) * pad; y0 -= (y1 - y0) * pad; y1 += (y1 - y0) * pad;
+  const X = (v) => m.l + (Math.log10(v) - x0) / (x1 - x0) * (w - m.l - m.r);
+  const Y = (v) => h - m.b - (Math.log10(v) - y0) / (y1 - y0) * (h - m.t - m.b);
+
+  // grid and decade labels
+  ctx.strokeStyle = "#2c3036";
+  ctx.lineWidth = 1;
+  ctx.textAlign = "center";
+  for (const e of decades(x0, x1)) {
+    if (e < x0 || e > x1) continue;
+    const x = X(10 ** e);
+    ctx.beginPath(); ctx.moveTo(x, m.t); ctx.lineTo(x, h - m.b); ctx.stroke();
+    ctx.fillText(fmtPow(e), x, h - m.b + 13);
+  }
+  ctx.textAlign = "right";
+  for (const e of decades(y0, y1)) {
+    if (e < y0 || e > y1) continue;
+    const y = Y(10 ** e);
+    ctx.beginPath(); ctx.moveTo(m.l, y); ctx.lineTo(w - m.r, y); ctx.stroke();
+    ctx.fillText(fmtPow(e), m.l - 4, y + 4);
+  }
+  ctx.strokeStyle = "#4a505a";
+  ctx.strokeRect(m.l, m.t, w - m.l - m.r, h - m.t - m.b);
+  ctx.textAlign = "center";
+  ctx.fillText(xLabel, (m.l + w - m.r) / 2, h - 6);
+  ctx.save();
+  ctx.translate(11, (m.t + h - m.b) / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.fillText(yLabel, 0, 0);
+  ctx.restore();
+
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(m.l, m.t, w - m.l - m.r, h - m.t - m.b);
+  ctx.clip();
+  // the 1/N guide through the first point of the first series that has one
+  const first = series.find((s) => s.points.some(([x, y]) => x > 0 && y > 0));
+  if (first) {
+    const [gx, gy] = first.points.find(([x, y]) => x > 0 && y > 0);
+    const a = 10 ** x0, b = 10 ** x1;
+    ctx.setLineDash([5, 4]);
+    ctx.strokeStyle = "#8a909a";
+    ctx.beginPath();
+    ctx.moveTo(X(a), Y(gy * gx / a));
+    ctx.lineTo(X(b), Y(gy * gx / b));
+    ctx.stroke();
+    ctx.setLineDash([]);
+  }
+  for (const s of series) {
+    const p = s.points.filter(([x, y]) => x > 0 && y > 0 && Number.isFinite(y));
+    if (!p.length) continue;
+    ctx.strokeStyle = s.color;
+    ctx.fillStyle = s.color;
+    ctx.lineWidth = 1.8;
+    ctx.beginPath();
+    p.forEach(([x, y], i) => (i ? ctx.lineTo(X(x), Y(y)) : ctx.moveTo(X(x), Y(y))));
+    ctx.stroke();
+    for (const [x, y] of p) { ctx.beginPath(); ctx.arc(X(x), Y(y), 2, 0, 2 * Math.PI); ctx.fill(); }
+  }
+  ctx.restore();
+  ctx.textAlign = "right";
+  ctx.fillStyle = "#8a909a";
+  ctx.fillText("dashed: 1/N", w - m.r - 4, m.t + 12);
+}
+
+/** The heatmap's colour scale: a bar with decade ticks from 10^lo to 10^hi. */
+export function drawLegend(canvas, lut, lo, hi, title) {
+  const dpr = DPR();
+  const W = Math.round(canvas.clientWidth * dpr) || canvas.width, H = Math.round(canvas.clientHeight * dpr) || canvas.height;
+  if (canvas.width !== W || canvas.height !== H) { canvas.width = W; canvas.height = H; }
+  const ctx = canvas.getContext("2d");
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  const w = W / dpr, h = H / dpr;
+  ctx.clearRect(0, 0, w, h);
+  const x0 = 8, x1 = w - 8, barH = 10;
+  for (let i = 0; i < 256; i++) {
+    ctx.fillStyle = `rgb(${lut[3 * i]},${lut[3 * i + 1]},${lut[3 * i + 2]})`;
+    ctx.fillRect(x0 + (x1 - x0) * i / 256, 2, (x1 - x0) / 256 + 1, barH);
+  }
+  ctx.font = "10px system-ui, sans-serif";
+  ctx.fillStyle = "#c9ced6";
+  ctx.textAlign = "center";
+  for (let e = Math.ceil(lo); e <= hi; e++) {
+    const x = x0 + (x1 - x0) * (e - lo) / (hi - lo);
+    ctx.fillRect(x, 2 + barH, 1, 3);
+    ctx.fillText(fmtPow(e) + (e === hi ? "+" : ""), x, barH + 15);
+  }
+  ctx.textAlign = "left";
+  ctx.fillStyle = "#a1a8b3";
+  ctx.fillText(title, x0, h - 1);
+}

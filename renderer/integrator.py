@@ -265,29 +265,49 @@ class PathTracer:
                 scale = np.where(ls.valid, 1 / ls.pdf, 0).astype(np.float32, copy=False)
         contrib = P.beta[:, sel] * f * ls.Le * scale
         # shadow rays only where something could arrive
-        live = np.flatnonzero(vec.max_component(contrib) > 0)
+        live_mask = vec.max_component(contrib) > 0
         if self.rec:
             self.rec.light(P.sid[sel], ls, pdf_bsdf, w, contrib)
+        live = np.flatnonzero(live_mask)
         if len(live) == 0:
             return
-        at = live if n == P.n and isinstance(sel, slice) else sel[live]
-        origin = self.scene.spawn(surf.p[:, at], surf.ng[:, at], surf.mag[at], wi_world[:, live])
-        if ls.finite is True:
-            direction = np.asarray(ls.target[:, live] - origin, np.float32)
-            tfar = np.ones(len(live), np.float32)
+        if 2 * len(live) > n:
+            # most rays are needed: trace them all and switch the rest off (tfar < 0 makes a
+            # ray inactive in Embree, at no cost), which saves gathering every array
+            blocked = self._shadow(surf.p[:, sel], surf.ng[:, sel], surf.mag[sel], wi_world,
+                                   ls.target, ls.wi, ls.finite, n, counters, ~live_mask)
+            blocked = blocked[live]
         else:
-            finite = np.broadcast_to(ls.finite, (n,))[live]
-            direction = np.where(finite, ls.target[:, live] - origin, ls.wi[:, live]).astype(np.float32, copy=False)
+            at = sel[live] if not isinstance(sel, slice) else live
+            blocked = self._shadow(surf.p[:, at], surf.ng[:, at], surf.mag[at], wi_world[:, live],
+                                   ls.target[:, live], ls.wi[:, live],
+                                   ls.finite if ls.finite is True else np.broadcast_to(ls.finite, (n,))[live],
+                                   len(live), counters, None)
+        counters.shadow_rays += len(live)
+        free = live[~blocked]
+        sids = P.sid[sel]
+        if self.rec:
+            self.rec.shadow(sids[live], blocked, contrib[:, live])
+        acc.deposit(sids[free], contrib[:, free], depth + 2, "light",
+                    w[free] if depth == 0 and w is not None else None)
+
+    def _shadow(self, p, ng, mag, wi, target, wi64, finite, n, counters, off):
+        """Occlusion of the segments from p (offset off the surface) to the light samples;
+        rays marked `off` are not traced (reported blocked)."""
+        origin = self.scene.spawn(p, ng, mag, wi)
+        if finite is True:
+            direction = np.asarray(target - origin, np.float32)
+            tfar = np.ones(n, np.float32)
+        else:
+            finite = np.broadcast_to(finite, (n,))
+            direction = np.where(finite, target - origin, wi64).astype(np.float32, copy=False)
             tfar = np.where(finite, np.float32(1.0), SHADOW_FAR).astype(np.float32, copy=False)
+        if off is not None:
+            tfar[off] = -1.0
         t0 = time.perf_counter()
         blocked = self.scene.occluded(origin, direction, tfar)
         counters.embree_seconds += time.perf_counter() - t0
-        counters.shadow_rays += len(live)
-        free = np.flatnonzero(~blocked)
-        if self.rec:
-            self.rec.shadow(P.sid[at], blocked, contrib[:, live])
-        acc.deposit(P.sid[at[free]], contrib[:, live[free]], depth + 2, "light",
-                    w[live[free]] if depth == 0 and w is not None else None)
+        return blocked
 
     # -- Li: the indirect estimator continues the path by sampling the BSDF ----------------
     def indirect(self, P, surf, frame, wo, groups, depth):

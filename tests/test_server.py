@@ -558,3 +558,40 @@ def test_path_inspector(page):
     path = res["paths"][0]
     assert path["pixel"] == [32, 40] and len(path["radiance"]) == 3
     assert path["vertices"] and "screen" in path["vertices"][0]
+
+
+def test_a_slow_page_gets_the_newest_frame_not_a_queue(page, monkeypatch):
+    """Frames wait in a one-frame slot per pane: a page that takes 0.25 s per frame skips
+    the frames it had no time for, ends on the final one, and still gets every point of the
+    error history."""
+    import asyncio
+    from starlette.websockets import WebSocket
+
+    send_bytes = WebSocket.send_bytes
+
+    async def slow(self, data):
+        await asyncio.sleep(0.25)
+        await send_bytes(self, data)
+
+    monkeypatch.setattr(WebSocket, "send_bytes", slow)
+    page.set_pane(target_spp=48)
+    page.wait_stats(spp=48, timeout=60)
+    frames = [m[1] for m in page.messages if m[0] == "frame" and m[1]["buffer"] == "mean"]
+    assert frames[-1]["spp"] == 48
+    assert len(frames) < frames[-1]["seq"]          # some snapshots were never sent
+    history = [p[0] for m in page.messages if m[0] == "json" and m[1]["type"] == "stats" for p in m[1]["history"]]
+    assert len(history) == frames[-1]["seq"] and history[-1] == 48
+
+
+def test_resolution_and_reference_downsampling():
+    from server.scenes import downsample
+    from server.session import resolve_resolution
+    assert resolve_resolution(256, 256, None, None, 1024) == (256, 256)
+    assert resolve_resolution(2048, 1024, None, None, 1024) == (1024, 512)
+    assert resolve_resolution(384, 256, 96, None, 1024) == (96, 64)
+    with pytest.raises(Exception):
+        resolve_resolution(256, 256, 2048, 2048, 1024)
+    ref = np.random.default_rng(1).random((8, 12, 3), dtype=np.float32)
+    small = downsample(ref, 6, 4)
+    np.testing.assert_allclose(small[1, 2], ref[2:4, 4:6].mean(axis=(0, 1)), rtol=1e-6)
+    assert downsample(ref, 5, 4) is None and downsample(ref, 12, 8) is ref

@@ -324,9 +324,9 @@ class Hub:
                 job = RenderJob(self, next(self._ids), key, scene, settings, reference, label)
                 self.jobs.append(job)
                 job.thread.start()
+            job.add(new)            # before leaving `old`, which may be a viewer of the same job
             if old is not None:
                 self._leave_locked(old)
-            job.add(new)
             return job
 
     def leave(self, sub: Subscriber):

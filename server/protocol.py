@@ -159,14 +159,20 @@ def parse_message(text: str):
         raise ProtocolError("invalid_message", describe(errors)) from None
 
 
+_TAGS = {"set_pane", "remove_pane", "control", "sync", "inspect", "ping"}
+
+
 def describe(errors) -> str:
     """Pydantic's errors as one short line: 'settings.estimator: Input should be ...'."""
     parts = []
     for err in errors[:3]:
-        loc = ".".join(str(p) for p in err["loc"] if not isinstance(p, str) or not p.startswith(
-            ("SetPane", "RemovePane", "Control", "Sync", "Inspect", "Ping", "function-")))
-        loc = re.sub(r"^(set_pane|remove_pane|control|sync|inspect|ping)\.?", "", loc)
-        parts.append(f"{loc}: {err['msg']}" if loc else err["msg"])
+        loc = [str(p) for p in err["loc"]]
+        if loc and loc[0] in _TAGS:
+            loc = loc[1:]
+        msg = err["msg"]
+        if loc == ["scene"] and err["type"] == "string_pattern_mismatch":
+            msg = "a scene is chosen by its name in the server's listing (letters, digits, _ and -), not by a path"
+        parts.append(f"{'.'.join(loc)}: {msg}" if loc else msg)
     more = f" (+{len(errors) - 3} more)" if len(errors) > 3 else ""
     return "; ".join(parts)[:300] + more
 

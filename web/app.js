@@ -369,7 +369,7 @@ function applyPreset(id) {
   $("scene").value = preset.scene;
   state.sync = preset.sync;
   $("sync").value = preset.sync;
-  $("time-row").hidden = preset.sync !== "time";
+  syncChanged();
   state.paused = false;
   state.panes = preset.panes.map((p, i) => newPane(i, p));
   state.selected = 0;
@@ -510,7 +510,7 @@ function drawOverlays() {
   }
   const d = state.display;
   const legend = $("legend");
-  legend.hidden = d.heatmap === "none";
+  legend.hidden = !state.panes.some((p) => { const m = rt.get(p.id)?.shown?.mode; return m && m !== "color"; });
   if (!legend.hidden) drawLegend(legend, COLORMAPS[d.colormap], d.heatMax - HEAT_DECADES, d.heatMax, HEAT_TITLES[d.heatmap]);
   const anyRef = state.panes.some((p) => rt.get(p.id)?.display?.layers.reference);
   const hint = $("ref-hint");
@@ -711,7 +711,7 @@ function wire() {
   $("preset").addEventListener("change", () => { applyPreset($("preset").value); $("preset").value = ""; });
   $("sync").addEventListener("change", () => {
     state.sync = $("sync").value;
-    $("time-row").hidden = state.sync !== "time";
+    syncChanged();
     sendSync();
   });
   $("time-budget").addEventListener("change", () => {
@@ -747,6 +747,12 @@ function wire() {
   $("help-close").addEventListener("click", () => toggleHelp(false));
   $("help").addEventListener("click", (ev) => { if (ev.target === $("help")) toggleHelp(false); });
   new ResizeObserver(() => { layoutPanes(); if (state.view.fitted) fit(); else drawAll(); scheduleStats(); }).observe($("panes"));
+}
+
+/** Equal-time comparisons read best against render time. */
+function syncChanged() {
+  $("time-row").hidden = state.sync !== "time";
+  if (state.sync === "time") { state.plotX = "seconds"; $("plot-x").value = "seconds"; scheduleStats(); }
 }
 
 function updateBounceHint() {

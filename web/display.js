@@ -46,7 +46,8 @@ void main() {
 export function choose(layers, p) {
   const main = p.component === "total" ? "mean" : p.component;
   if (p.showReference && p.component === "total" && layers.reference) return { mode: "color", a: "reference" };
-  if (p.heatmap === "stderr" && layers.stderr) return { mode: "stderr", a: "stderr", b: "stderr" };
+  // the heatmaps are of the whole image (its statistics), not of a part of it
+  if (p.heatmap === "stderr" && layers.stderr && p.component === "total") return { mode: "stderr", a: "stderr", b: "stderr" };
   if (p.heatmap === "relstderr" && layers.stderr && layers.mean && p.component === "total")
     return { mode: "relstderr", a: "mean", b: "stderr" };
   if (p.heatmap === "relerr" && layers.reference && layers.mean && p.component === "total")

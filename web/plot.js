@@ -113,7 +113,7 @@ export function drawLegend(canvas, lut, lo, hi, title) {
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   const w = W / dpr, h = H / dpr;
   ctx.clearRect(0, 0, w, h);
-  const x0 = 8, x1 = w - 8, barH = 10;
+  const x0 = 16, x1 = w - 16, barH = 10;
   for (let i = 0; i < 256; i++) {
     ctx.fillStyle = `rgb(${lut[3 * i]},${lut[3 * i + 1]},${lut[3 * i + 2]})`;
     ctx.fillRect(x0 + (x1 - x0) * i / 256, 2, (x1 - x0) / 256 + 1, barH);

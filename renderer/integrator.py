@@ -314,19 +314,30 @@ class PathTracer:
         """Sample wi from the BSDF: β ← β · f·cosθ / p, and spawn the next ray."""
         base = 1 + DIMS_PER_BOUNCE * depth
         u1, u2 = rng.uniform2(P.key, base + 2)
-        u3, _ = rng.uniform2(P.key, base + 3)
-        wi = np.empty_like(wo)
-        weight = np.empty_like(P.beta)
-        for k, idx in groups:
-            bs = self.kernels[k].sample(wo[:, idx], u1[idx], u2[idx], u3[idx])
-            wi[:, idx] = bs.wi
-            weight[:, idx] = bs.weight
+        # the third dimension only chooses between reflection and refraction
+        u3 = rng.uniform2(P.key, base + 3)[0] if self.needs_u3 else u1
+        if len(groups) == 1 and isinstance(groups[0][1], slice):     # one kernel: no scatter
+            k = groups[0][0]
+            bs = self.kernels[k].sample(wo, u1, u2, u3)
+            wi, weight = bs.wi, bs.weight
             if self.kernel_tinted[k]:
-                weight[:, idx] *= np.take(self.tint, surf.material[idx], axis=1)
-            P.pdf_prev[idx] = bs.pdf
-            P.delta_prev[idx] = bs.delta
+                weight = weight * np.take(self.tint, surf.material, axis=1)
+            P.pdf_prev, P.delta_prev = bs.pdf, bs.delta
             if bs.eta is not None:
-                P.eta2[idx] *= bs.eta * bs.eta
+                P.eta2 = P.eta2 * (bs.eta * bs.eta)
+        else:
+            wi = np.empty_like(wo)
+            weight = np.empty_like(P.beta)
+            for k, idx in groups:
+                bs = self.kernels[k].sample(wo[:, idx], u1[idx], u2[idx], u3[idx])
+                wi[:, idx] = bs.wi
+                weight[:, idx] = bs.weight
+                if self.kernel_tinted[k]:
+                    weight[:, idx] *= np.take(self.tint, surf.material[idx], axis=1)
+                P.pdf_prev[idx] = bs.pdf
+                P.delta_prev[idx] = bs.delta
+                if bs.eta is not None:
+                    P.eta2[idx] *= bs.eta * bs.eta
         s, t = frame
         d = vec.normalize(vec.to_world(wi, s, t, surf.ns)).astype(np.float32, copy=False)
         P.beta *= weight
@@ -379,6 +390,7 @@ class PathTracer:
         used = np.unique(self.kernel_of_material[self.scene.used_materials]) \
             if self.scene.used_materials else np.zeros(0, int)
         self.used_kernels = [int(k) for k in used]
+        self.needs_u3 = any(self.kernels[k].name == "dielectric" for k in self.used_kernels)
 
     def _material_groups(self, material):
         """[(kernel, paths)] for the BSDF kernels present: a slice when one kernel serves

@@ -15,10 +15,9 @@ from __future__ import annotations
 
 import itertools
 import logging
-import math
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

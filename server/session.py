@@ -14,7 +14,6 @@ import math
 from collections import deque
 from dataclasses import dataclass, field
 
-import numpy as np
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from renderer import SceneError, Settings, SettingsError

@@ -332,7 +332,7 @@ def test_two_clients_with_the_same_settings_share_one_render(client, app):
         a.set_pane(target_spp=6, estimator="nee")
         b.set_pane(target_spp=6, estimator="nee")
         a.wait_json("pane")
-        ack_b = b.wait_json("pane")
+        b.wait_json("pane")
         assert app.state.hub.active() == 1
         sa, sb = a.wait_stats(spp=6), b.wait_stats(spp=6)
         assert sa["viewers"] == 2 or sb["viewers"] == 2

@@ -3,7 +3,6 @@ compares panes side by side, inspects paths, and its renders end when it goes aw
 from __future__ import annotations
 
 import io
-import os
 import subprocess
 import sys
 import threading

@@ -307,15 +307,14 @@ class Hub:
         self._ids = itertools.count(1)
 
     def swap(self, old: Subscriber | None, new: Subscriber, key, scene, settings, reference,
-             fresh=False, label="") -> RenderJob:
+             candidates=None, label="") -> RenderJob:
         """Atomically move a pane from `old` (or nothing) to a job for key: an existing one with
-        the buffers needed, else a new one if the cap allows (counting the slot that leaving
-        `old` frees). On RenderLimit nothing has changed."""
+        the buffers needed (only among `candidates` when given), else a new one if the cap
+        allows (counting the slot that leaving `old` frees). On RenderLimit nothing changed."""
         buffers = frozenset(settings.buffers)
         with self.lock:
-            job = None
-            if not fresh:
-                job = next((j for j in self.jobs if j.joinable(key, buffers, new.target_spp)), None)
+            pool = self.jobs if candidates is None else [j for j in self.jobs if j in candidates]
+            job = next((j for j in pool if j.joinable(key, buffers, new.target_spp)), None)
             if job is None:
                 frees = old is not None and old.job in self.jobs and old.job.viewers() == 1
                 if len(self.jobs) - frees >= self.max_renders:

@@ -134,7 +134,9 @@ class Session:
     async def on_ping(self, msg: P.Ping):
         self.send({"type": "pong"})
 
-    async def on_set_pane(self, msg: P.SetPane, fresh: bool = False):
+    async def on_set_pane(self, msg: P.SetPane, restart: set | None = None):
+        """restart (for reset): a set of jobs started by this reset; the pane starts again from
+        0 spp in one of them (panes of the page with equal settings still share) or a new one."""
         cfg = self.ctx.config
         entry = self.ctx.catalog.get(msg.scene)
         if entry is None:
@@ -162,7 +164,7 @@ class Session:
         old = self.panes.get(msg.pane)
         layers = layers_for(msg.view)
 
-        if (old is not None and not fresh and old.key == key and old.sub.job is not None
+        if (old is not None and restart is None and old.key == key and old.sub.job is not None
                 and old.sub.job.error is None and not old.sub.job.cancelled
                 and frozenset(buffers) <= old.sub.job.buffers
                 and (old.sub.latest is None or old.sub.latest.spp <= msg.target_spp)
@@ -184,8 +186,8 @@ class Session:
         sub = Subscriber(pane=msg.pane, gen=self.ctx.gen, target_spp=msg.target_spp,
                          notify=self.notify_threadsafe, layers=layers, paused=msg.paused)
         try:
-            self.ctx.hub.swap(old.sub if old else None, sub, key, scene, settings, reference,
-                              fresh=fresh, label=f"{entry.name}/{settings.estimator}")
+            job = self.ctx.hub.swap(old.sub if old else None, sub, key, scene, settings, reference,
+                                    candidates=restart, label=f"{entry.name}/{settings.estimator}")
         except RenderLimit as e:
             raise P.ProtocolError("render_limit", str(e)) from None
         pane = Pane(spec=msg, key=key, settings=settings, gen=sub.gen, sub=sub, width=width,
@@ -196,6 +198,8 @@ class Session:
         self.panes[msg.pane] = pane
         self.send(self._pane_message(pane))
         self._update_gates()
+        if restart is not None:
+            restart.add(job)
 
     async def on_remove_pane(self, msg: P.RemovePane):
         pane = self._pane(msg.pane)
@@ -206,11 +210,16 @@ class Session:
 
     async def on_control(self, msg: P.Control):
         panes = [self._pane(msg.pane)] if msg.pane is not None else list(self.panes.values())
+        if msg.action == "reset":
+            # leave every old render first, so that their slots count for the new ones
+            for pane in panes:
+                self.ctx.hub.leave(pane.sub)
+            restarted = set()
+            for pane in panes:
+                await self.on_set_pane(pane.spec, restart=restarted)
+            return
         for pane in panes:
             sub, job = pane.sub, pane.sub.job
-            if msg.action == "reset":
-                await self.on_set_pane(pane.spec, fresh=True)
-                continue
             if job is None:
                 continue
             if msg.action == "pause":

@@ -595,3 +595,25 @@ def test_resolution_and_reference_downsampling():
     small = downsample(ref, 6, 4)
     np.testing.assert_allclose(small[1, 2], ref[2:4, 4:6].mean(axis=(0, 1)), rtol=1e-6)
     assert downsample(ref, 5, 4) is None and downsample(ref, 12, 8) is ref
+
+
+def test_reset_of_all_panes_keeps_them_sharing_and_within_the_cap():
+    app = create_app(max_renders=2, max_resolution=256, render_threads=1)
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        for pane, (est, spp) in enumerate([("bsdf", 1), ("bsdf", 4), ("nee", 1), ("nee", 4)]):
+            page.set_pane(pane=pane, target_spp=spp, estimator=est)
+        for pane in range(4):
+            page.seen_or_wait(lambda m, p=pane: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == p
+                              and m[1]["state"] == "done", 30, f"pane {pane} done")
+        assert app.state.hub.active() == 2
+        n = len(page.messages)
+        page.send({"type": "control", "action": "reset"})
+        acks = [page.wait_json("pane") for _ in range(4)]
+        assert not [m for m in page.messages[n:] if m[0] == "json" and m[1]["type"] == "error"]
+        assert len({a["gen"] for a in acks}) == 4
+        for a in acks:
+            _, h, _ = page.wait_frame(gen=a["gen"], buffer="mean")
+            assert h["spp"] == 1
+        assert app.state.hub.active() == 2
+    wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)

@@ -655,7 +655,7 @@ function toggleHelp(show) {
 
 function control(action) {
   if (action === "pause" || action === "step") state.paused = true;
-  if (action === "resume" || action === "reset") state.paused = action === "reset" ? state.paused : false;
+  if (action === "resume") state.paused = false;
   send({ type: "control", action, pane: null });
 }
 

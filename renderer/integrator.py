@@ -275,14 +275,16 @@ class PathTracer:
             # most rays are needed: trace them all and switch the rest off (tfar < 0 makes a
             # ray inactive in Embree, at no cost), which saves gathering every array
             blocked = self._shadow(surf.p[:, sel], surf.ng[:, sel], surf.mag[sel], wi_world,
-                                   ls.target, ls.wi, ls.finite, n, counters, ~live_mask)
+                                   ls.target, ls.wi, ls.finite, n, counters, ~live_mask,
+                                   None if surf.inset is None else surf.inset[sel])
             blocked = blocked[live]
         else:
             at = sel[live] if not isinstance(sel, slice) else live
             blocked = self._shadow(surf.p[:, at], surf.ng[:, at], surf.mag[at], wi_world[:, live],
                                    ls.target[:, live], ls.wi[:, live],
                                    ls.finite if ls.finite is True else np.broadcast_to(ls.finite, (n,))[live],
-                                   len(live), counters, None)
+                                   len(live), counters, None,
+                                   None if surf.inset is None else surf.inset[at])
         counters.shadow_rays += len(live)
         free = live[~blocked]
         sids = P.sid[sel]
@@ -291,10 +293,10 @@ class PathTracer:
         acc.deposit(sids[free], contrib[:, free], depth + 2, "light",
                     w[free] if depth == 0 and w is not None else None)
 
-    def _shadow(self, p, ng, mag, wi, target, wi64, finite, n, counters, off):
+    def _shadow(self, p, ng, mag, wi, target, wi64, finite, n, counters, off, inset):
         """Occlusion of the segments from p (offset off the surface) to the light samples;
         rays marked `off` are not traced (reported blocked)."""
-        origin = self.scene.spawn(p, ng, mag, wi)
+        origin = self.scene.spawn(p, ng, mag, wi, inset)
         if finite is True:
             direction = np.asarray(target - origin, np.float32)
             tfar = np.ones(n, np.float32)
@@ -344,7 +346,7 @@ class PathTracer:
         if self.rec:
             self.rec.bsdf(P.sid, d, P.pdf_prev, P.delta_prev, weight)
         P.d = d
-        P.o = self.scene.spawn(surf.p, surf.ng, surf.mag, d)
+        P.o = self.scene.spawn(surf.p, surf.ng, surf.mag, d, surf.inset)
 
     def russian_roulette(self, P, depth):
         """Survive with q = clamp(max(β)·η², 0.05, 0.95); survivors carry β/q (unbiased)."""

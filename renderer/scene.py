@@ -25,6 +25,8 @@ from .lights import LightData
 
 OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5
+#: how far a level-5 icosphere lies inside its sphere, at most (2.85e-4 r), with a margin
+SPHERE_INSET = 3.2e-4
 
 
 @dataclass
@@ -39,6 +41,8 @@ class Surface:
     light_tri: np.ndarray  # int32 index into the emitting triangles, −1 if none
     sphere: np.ndarray     # int32 sphere index, −1 if none
     emitter: np.ndarray    # int32 emitter id, −1 if the surface does not emit
+    #: float32 inward offset of sphere points (past the inscribed icosphere), or None
+    inset: np.ndarray | None = None
 
 
 class Scene:
@@ -295,7 +299,12 @@ class Scene:
                 ns[:, hs] = nsph
             mag[hs] = (vec.max_abs_component(self.sph_center[:, sphere[hs]]) + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
-        return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, light_tri, sphere, emitter)
+            inset = np.zeros(len(prim), np.float32)
+            inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]]
+        else:
+            inset = None
+        return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, light_tri,
+                       sphere, emitter, inset)
 
     def _refine_spheres(self, hs, sph, o, d, p, t):
         """Replace icosphere hits by the exact ray-sphere intersection: the near root from
@@ -314,12 +323,17 @@ class Scene:
         dq = q - c
         p[:, hs] = c + dq * (r / np.maximum(vec.length(dq), 1e-300))
 
-    def spawn(self, surf_p, ng, mag, direction):
+    def spawn(self, surf_p, ng, mag, direction, inset=None):
         """Ray origins just off the surface, on the side `direction` leaves by (float32):
         δ = 2⁻¹⁹·mag is ≥ 16 float32 ulps of the largest coordinate, so the rounding of p
         (½ ulp) and of the sum (½ ulp) cannot bring the origin back through the surface."""
-        side = np.copysign(mag * np.float32(OFFSET_SCALE), vec.dot(direction, ng))
-        return surf_p + side * ng
+        cos = vec.dot(direction, ng)
+        off = mag * np.float32(OFFSET_SCALE)
+        if inset is not None:
+            # into a sphere: past its inscribed icosphere too, or a grazing ray could slip
+            # between the two and never be found
+            return surf_p + np.where(cos < 0, -np.maximum(off, inset), off) * ng
+        return surf_p + np.copysign(off, cos) * ng
 
     def camera(self, width=None, height=None) -> Camera:
         return Camera(self.sensor, width, height)

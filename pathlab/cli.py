@@ -1,76 +1,114 @@
-"""`pathlab`: render scenes from the command line, and serve the web viewer.
+"""`pathlab`: render, compare, bench and sweep scenes from the command line; serve the viewer.
 
-Every user error (bad scene, bad option, unwritable output) is one line on stderr and a
-non-zero exit; Ctrl-C stops a render cleanly and still writes what was rendered so far.
+Every user error (bad scene, bad option, unwritable output) is one line on stderr,
+`pathlab: error: ...`, and a non-zero exit; Ctrl-C stops a render cleanly and still writes
+what was rendered so far. The commands are thin wrappers of `renderer.batch`, which offers
+the same operations to Python.
 """
 from __future__ import annotations
 
-import hashlib
 import os
 import sys
-import time
 from pathlib import Path
 
 import click
 
 import renderer
 from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS, PathLabError
-from renderer.imageio import FORMATS, save_image, save_json
+from renderer import batch
+from renderer.imageio import FORMATS
+from renderer.settings import BUFFERS
 
-SCENES_DIR = Path(__file__).resolve().parent.parent / "scenes"
+SCENES_DIR = batch.SCENES_DIR
 
 
 def resolve_scene(name: str) -> Path:
     """A path, or the name of a built-in scene ('cbox', 'veach_mis', ...)."""
-    p = Path(name)
-    if p.exists():
-        return p
-    builtin = SCENES_DIR / (name if name.endswith(".xml") else name + ".xml")
-    if builtin.exists():
-        return builtin
-    raise click.UsageError(f"no scene file {name!r} (and no built-in scene of that name)")
+    try:
+        return batch.resolve_scene(name)
+    except batch.BatchError as e:
+        raise click.UsageError(str(e)) from None
 
 
 def parse_resolution(value):
-    if value is None:
-        return None, None
     try:
-        w, h = (int(x) for x in value.lower().split("x"))
-    except ValueError:
-        raise click.BadParameter(f"{value!r} is not WxH, e.g. 256x256", param_hint="--resolution")
-    if not (1 <= w <= 16384 and 1 <= h <= 16384):
-        raise click.BadParameter("width and height must be in 1..16384", param_hint="--resolution")
-    return w, h
+        return batch.parse_resolution(value)
+    except batch.BatchError as e:
+        raise click.BadParameter(str(e).removeprefix("resolution "), param_hint="--resolution") from None
 
 
-def check_output(out: Path):
-    if out.suffix.lower() not in FORMATS:
-        raise click.BadParameter(f"{out.name}: the output must end in {', '.join(FORMATS)}",
-                                 param_hint="--out")
-    parent = out.parent if str(out.parent) else Path(".")
-    if not parent.is_dir():
-        raise click.BadParameter(f"folder {str(parent)!r} does not exist", param_hint="--out")
-    if not os.access(parent, os.W_OK):
-        raise click.BadParameter(f"folder {str(parent)!r} is not writable", param_hint="--out")
+def check_output(out: Path, formats=FORMATS):
+    try:
+        batch.check_output(out, formats)
+    except batch.BatchError as e:
+        raise click.BadParameter(str(e), param_hint="--out") from None
 
 
 def file_sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    return batch.file_sha256(path)
 
 
-estimator_options = [
-    click.option("--estimator", type=click.Choice(ESTIMATORS), default="mis", show_default=True,
-                 help="bsdf: plain path tracing; nee: light sampling for direct light; mis: both, weighted"),
-    click.option("--heuristic", type=click.Choice(HEURISTICS), default="balance", show_default=True),
-    click.option("--light-selection", type=click.Choice(LIGHT_SELECTIONS), default="power", show_default=True),
+def _define(text):
+    if "=" not in text:
+        raise click.BadParameter(f"{text!r} is not NAME=VALUE", param_hint="-D")
+    k, v = text.split("=", 1)
+    return k, v
+
+
+def _defines(values):
+    return dict(_define(d) for d in values)
+
+
+def _buffers(ctx, param, value):
+    names = tuple(b.strip() for b in (value or "").split(",") if b.strip())
+    for b in names:
+        if b not in BUFFERS:
+            raise click.BadParameter(f"unknown buffer {b!r}; choose from {', '.join(BUFFERS)}")
+    return names
+
+
+def _list_of(kind, what):
+    def callback(ctx, param, value):
+        if value is None:
+            return None
+        try:
+            return batch._positive_list(value, what, kind)
+        except batch.BatchError as e:
+            raise click.BadParameter(str(e).split(": ", 1)[-1]) from None
+    return callback
+
+
+def _estimators(ctx, param, value):
+    try:
+        return batch._estimator_list(value)
+    except batch.BatchError as e:
+        raise click.BadParameter(str(e)) from None
+
+
+estimator_option = click.option(
+    "--estimator", type=click.Choice(ESTIMATORS), default="mis", show_default=True,
+    help="bsdf: plain path tracing; nee: light sampling for direct light; mis: both, weighted")
+
+setting_options = [
+    click.option("--heuristic", type=click.Choice(HEURISTICS), default="balance", show_default=True,
+                 help="MIS weights"),
+    click.option("--light-selection", type=click.Choice(LIGHT_SELECTIONS), default="power", show_default=True,
+                 help="how a light is picked for light sampling"),
     click.option("--hemisphere", type=click.Choice(HEMISPHERES), default="cosine", show_default=True,
                  help="how plain path tracing samples diffuse surfaces"),
     click.option("--max-depth", type=int, default=None, help="longest path in segments (-1: unlimited); default: the scene's"),
     click.option("--rr-depth", type=int, default=None, help="depth where Russian roulette starts; default: the scene's"),
     click.option("--no-rr", is_flag=True, help="disable Russian roulette"),
+    click.option("--hide-emitters/--show-emitters", default=None,
+                 help="hide lights seen directly; default: the scene's"),
     click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True),
     click.option("--threads", type=click.IntRange(1, 64), default=None, help="worker threads (default: all cores)"),
+    click.option("--resolution", default=None, help="override the film size, WxH"),
+    click.option("-D", "defines", multiple=True, help="scene parameter NAME=VALUE (for $NAME)"),
 ]
+
+# kept for callers of the earlier interface: --estimator and the setting options
+estimator_options = [estimator_option] + setting_options[:-2]
 
 
 def with_options(options):
@@ -81,13 +119,27 @@ def with_options(options):
     return deco
 
 
-def make_settings(estimator, heuristic, light_selection, hemisphere, max_depth, rr_depth, no_rr,
-                  seed, threads, width=None, height=None, buffers=()):
+def make_settings(estimator="mis", heuristic="balance", light_selection="power", hemisphere="cosine",
+                  max_depth=None, rr_depth=None, no_rr=False, seed=0, threads=None, width=None,
+                  height=None, buffers=(), hide_emitters=None):
     return renderer.Settings(estimator=estimator, heuristic=heuristic,
                              light_selection=light_selection, hemisphere=hemisphere,
                              max_depth=max_depth, rr_depth=rr_depth, russian_roulette=not no_rr,
-                             seed=seed, threads=threads, width=width, height=height,
-                             buffers=tuple(buffers))
+                             hide_emitters=hide_emitters, seed=seed, threads=threads,
+                             width=width, height=height, buffers=tuple(buffers))
+
+
+def _settings_from(opts, estimator="mis", buffers=()):
+    """Settings and the film size from the shared options (consumes them from opts)."""
+    width, height = parse_resolution(opts.pop("resolution"))
+    keys = ("heuristic", "light_selection", "hemisphere", "max_depth", "rr_depth", "no_rr",
+            "seed", "threads", "hide_emitters")
+    return make_settings(estimator=estimator, width=width, height=height, buffers=buffers,
+                         **{k: opts.pop(k) for k in keys})
+
+
+def _progress(quiet):
+    return False if quiet else None       # None: a bar when stderr is a terminal
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -101,75 +153,142 @@ def cli():
 @click.option("--spp", type=click.IntRange(min=1), default=None, help="samples per pixel (default: the scene's)")
 @click.option("--time", "time_budget", type=click.FloatRange(min=0, min_open=True), default=None,
               help="render for this many seconds instead of a fixed spp")
-@click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help="output image: .npy, .exr (with variance / stderr / buffers) or .png")
-@click.option("--resolution", default=None, help="override the film size, WxH")
-@click.option("--exposure", type=float, default=0.0, show_default=True, help="PNG exposure in stops")
-@click.option("--buffers", default="", help="extra EXR layers: emitted,direct,indirect,bounces,strategies")
-@click.option("-D", "defines", multiple=True, help="scene parameter NAME=VALUE (for $NAME)")
+@click.option("--out", "outs", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              multiple=True, help="output image: .npy, .exr (with variance / stderr / buffers) or "
+                                  ".png; may be given more than once")
+@click.option("--exposure", type=float, default=0.0, show_default=True, help="PNG exposure in stops (EV)")
+@click.option("--buffers", default="", callback=_buffers,
+              help="extra layers: emitted,direct,indirect,bounces,strategies")
+@click.option("--reference", type=click.Path(path_type=Path), default=None,
+              help="a reference image (.npy / .exr): report the relMSE")
+@click.option("--downsample-reference", is_flag=True,
+              help="box-filter a larger reference (an integer multiple) down to the render size")
 @click.option("--quiet", "-q", is_flag=True, help="no progress bar")
-@with_options(estimator_options)
-def render(scene, spp, time_budget, out, resolution, exposure, buffers, defines, quiet, **opts):
-    """Render SCENE (an XML file or a built-in scene name) to OUT and OUT.json."""
+@estimator_option
+@with_options(setting_options)
+def render(scene, spp, time_budget, outs, exposure, buffers, reference, downsample_reference,
+           quiet, estimator, defines, **opts):
+    """Render SCENE (an XML file or a built-in scene name) to OUT and OUT.json.
+
+    An .exr holds the mean (RGB), variance, stderr and the --buffers layers: emitted, direct,
+    indirect (Le, Ld, Li); bounce0.. (paths of 1, 2, ... segments); strategy_light,
+    strategy_bsdf and, under MIS, mis_weight_light / mis_weight_bsdf (the mean MIS weight
+    of each strategy per pixel). .png and .npy write those layers beside the image as
+    OUT.LAYER.png|npy."""
     path = resolve_scene(scene)
-    check_output(out)
-    width, height = parse_resolution(resolution)
+    for out in outs:
+        check_output(out)
     if spp is not None and time_budget is not None:
         raise click.UsageError("give --spp or --time, not both")
-    defaults = dict(_define(d) for d in defines)
-    buffer_list = tuple(b for b in buffers.split(",") if b)
-    sc = renderer.load_scene(path, defaults)
-    settings = make_settings(**opts, width=width, height=height, buffers=buffer_list)
-    target = spp if spp is not None else (None if time_budget else sc.sensor.spp)
-    r = renderer.Render(sc, settings)
-    interrupted = False
-    t0 = time.perf_counter()
-    bar = None
-    if not quiet and sys.stderr.isatty():
-        from tqdm import tqdm
-        bar = tqdm(total=target, unit="spp", desc=path.stem, file=sys.stderr)
-    try:
-        while True:
-            elapsed = time.perf_counter() - t0
-            if target is not None and r.spp >= target:
-                break
-            if time_budget is not None and elapsed >= time_budget:
-                break
-            r.step(1)
-            if bar is not None:
-                bar.update(1)
-                bar.set_postfix_str(f"{r.stats['samples_per_second'] / 1e6:.2f} M samples/s")
-    except KeyboardInterrupt:
-        interrupted = True
-        r.cancel()
-    finally:
-        if bar is not None:
-            bar.close()
-        r.close()
-    if r.spp == 0:
-        raise click.ClickException("interrupted before the first pass finished; nothing written")
-    layers = {"variance": r.variance(), "stderr": r.stderr()}
-    for name in r.film.buffers:
-        layers[name] = r.buffer(name)
-    save_image(out, r.mean(), layers, exposure=exposure)
-    meta = {
-        "scene": str(path), "scene_sha256": file_sha256(path), "version": renderer.__version__,
-        "settings": settings.to_dict(), "spp": r.spp, "seconds": time.perf_counter() - t0,
-        "width": r.width, "height": r.height, "interrupted": interrupted,
-        "counters": r.stats,
-    }
-    save_json(out.with_suffix(".json"), meta)
-    click.echo(f"{out}: {r.width}x{r.height}, {r.spp} spp, {meta['seconds']:.2f} s"
-               + (" (interrupted)" if interrupted else ""), err=True)
-    if interrupted:
+    settings = _settings_from(opts, estimator, buffers)
+    res = batch.render(path, settings, spp=spp, time=time_budget, out=list(outs), exposure=exposure,
+                       defaults=_defines(defines), reference=reference,
+                       downsample_reference=downsample_reference, progress=_progress(quiet))
+    h, w = res.image.shape[:2]
+    note = f", relMSE {res.relmse:.4g}" if res.relmse is not None else ""
+    for out in outs:
+        click.echo(f"{out}: {w}x{h}, {res.spp} spp, {res.seconds:.2f} s{note}"
+                   + (" (interrupted)" if res.interrupted else ""), err=True)
+    if res.interrupted:
         sys.exit(130)
 
 
-def _define(text):
-    if "=" not in text:
-        raise click.BadParameter(f"{text!r} is not NAME=VALUE", param_hint="-D")
-    k, v = text.split("=", 1)
-    return k, v
+@cli.command()
+@click.argument("scene")
+@click.option("--estimators", default="bsdf,nee,mis", show_default=True, callback=_estimators,
+              help="the rows, comma-separated")
+@click.option("--spp", "spp_list", default="1,4,16", show_default=True, callback=_list_of(int, "--spp"),
+              help="the columns: samples per pixel, comma-separated")
+@click.option("--equal-time", default=None, callback=_list_of(float, "--equal-time"),
+              help="the columns are time budgets instead: seconds, comma-separated")
+@click.option("--reference", type=click.Path(path_type=Path), default=None,
+              help="reference image (.npy / .exr): relMSE under each cell")
+@click.option("--downsample-reference", is_flag=True,
+              help="box-filter a larger reference (an integer multiple) down to the render size")
+@click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="the grid, a .png (and OUT.json with the figures)")
+@click.option("--exposure", type=float, default=0.0, show_default=True, help="exposure in stops (EV)")
+@click.option("--quiet", "-q", is_flag=True, help="no progress bar")
+@with_options(setting_options)
+def compare(scene, estimators, spp_list, equal_time, reference, downsample_reference, out,
+            exposure, quiet, defines, **opts):
+    """A labelled grid of SCENE: rows estimators, columns spp (or --equal-time seconds),
+    all with the same seed; relMSE under each cell with --reference."""
+    path = resolve_scene(scene)
+    check_output(out, (".png",))
+    settings = _settings_from(opts)
+    res = batch.compare(path, estimators, spp_list, equal_time=equal_time, reference=reference,
+                        downsample_reference=downsample_reference, out=out, exposure=exposure,
+                        settings=settings, defaults=_defines(defines), progress=_progress(quiet))
+    click.echo(f"{'estimator':<16} {'column':>8} {'spp':>6} {'seconds':>8} {'relMSE':>10}")
+    for c in res.cells:
+        col = batch._column_label(res.mode, c["column"])
+        err = f"{c['relmse']:.4g}" if c["relmse"] is not None else "-"
+        click.echo(f"{c['label']:<16} {col:>8} {c['spp']:>6} {c['seconds']:>8.2f} {err:>10}")
+    click.echo(f"{out}: {len(res.rows)}x{len(res.columns)} grid", err=True)
+
+
+@cli.command()
+@click.argument("scene")
+@click.option("--reference", type=click.Path(path_type=Path), required=True,
+              help="reference image (.npy / .exr) of the same size")
+@click.option("--downsample-reference", is_flag=True,
+              help="box-filter a larger reference (an integer multiple) down to the render size")
+@click.option("--estimators", default="bsdf,nee,mis", show_default=True, callback=_estimators,
+              help="comma-separated")
+@click.option("--budget", type=click.FloatRange(min=0, min_open=True), default=10.0, show_default=True,
+              help="seconds of rendering per estimator")
+@click.option("--max-spp", type=click.IntRange(min=1), default=None, help="stop each series at this spp")
+@click.option("--peer", type=click.Choice(batch.PEERS), default=None,
+              help="also measure another renderer on the same scene (needs Mitsuba 3 installed)")
+@click.option("--peer-variant", default="auto", show_default=True,
+              help="Mitsuba variant (auto: llvm_ad_rgb if it works, else scalar_rgb)")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="folder for bench.csv, bench.json and bench.png (created if missing)")
+@click.option("--quiet", "-q", is_flag=True, help="no progress bar")
+@with_options(setting_options)
+def bench(scene, reference, downsample_reference, estimators, budget, max_spp, peer, peer_variant,
+          out, quiet, defines, **opts):
+    """relMSE against seconds and against spp for each estimator (CSV, JSON and a log-log
+    plot with the 1/N guide and the efficiency table 1 / (relMSE × seconds))."""
+    path = resolve_scene(scene)
+    settings = _settings_from(opts)
+    res = batch.bench(path, reference, estimators, budget, out=out, peer=peer,
+                      peer_variant=peer_variant, max_spp=max_spp, settings=settings,
+                      defaults=_defines(defines), downsample_reference=downsample_reference,
+                      progress=_progress(quiet))
+    click.echo(f"{'estimator':<26} {'spp':>6} {'seconds':>8} {'relMSE':>10} {'efficiency':>11}")
+    for s in res.summary:
+        click.echo(f"{s['label']:<26} {s['spp']:>6} {s['seconds']:>8.2f} {s['relmse']:>10.4g} "
+                   f"{s['efficiency']:>11.4g}")
+    click.echo(f"{out}: bench.csv, bench.json, bench.png" + (" (interrupted)" if res.interrupted else ""),
+               err=True)
+    if res.interrupted:
+        sys.exit(130)
+
+
+@cli.command()
+@click.argument("spec", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="folder for the images and index.json / index.csv (created if missing)")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="local worker processes (default: one per core; 1: in this process)")
+@click.option("--scheduler", default=None, help="address of a running Dask scheduler, e.g. tcp://host:8786")
+@click.option("--quiet", "-q", is_flag=True, help="no progress bar")
+def sweep(spec, out, workers, scheduler, quiet):
+    """Render every scene x settings x spp of SPEC (.toml or .json) into OUT.
+
+    Each image is rendered in chunks of passes with their own seeds, merged in chunk order:
+    the images are bit-identical however many workers ran them. SPEC keys: scenes, spp,
+    seed, chunk, resolution, formats, exposure, buffers, defines, references,
+    downsample_reference, and [settings] (lists are swept)."""
+    if workers is not None and scheduler is not None:
+        raise click.UsageError("give --workers or --scheduler, not both")
+    res = batch.sweep(spec, out, workers=workers, scheduler=scheduler, progress=_progress(quiet))
+    click.echo(f"{res.out}: {len(res.jobs)} of {res.index['jobs_planned']} images, index.json, index.csv"
+               + (" (interrupted)" if res.interrupted else ""), err=True)
+    if res.interrupted:
+        sys.exit(130)
 
 
 @cli.command()
@@ -182,23 +301,34 @@ def serve(host, port, scene):
     run_server(host=host, port=port, scene=scene)
 
 
+def _fail(message, code=2):
+    message = " ".join(str(message).split()) or "failed"
+    click.echo(f"pathlab: error: {message}", err=True)
+    sys.exit(code)
+
+
 def main(argv=None):
     try:
         cli.main(args=argv, prog_name="pathlab", standalone_mode=False)
-    except click.exceptions.Abort:
-        click.echo("pathlab: aborted", err=True)
+    except click.exceptions.Abort as e:
+        interrupted = isinstance(e.__cause__, KeyboardInterrupt)
+        click.echo("pathlab: interrupted; nothing written" if interrupted else "pathlab: aborted", err=True)
+        sys.exit(130)
+    except KeyboardInterrupt:
+        click.echo("pathlab: interrupted; nothing written", err=True)
         sys.exit(130)
     except click.ClickException as e:
-        click.echo(f"pathlab: error: {e.format_message()}", err=True)
-        sys.exit(e.exit_code or 2)
+        _fail(e.format_message(), e.exit_code or 2)
     except PathLabError as e:
-        click.echo(f"pathlab: error: {e}", err=True)
-        sys.exit(2)
+        _fail(e)
     except (OSError, ValueError) as e:
-        click.echo(f"pathlab: error: {e}", err=True)
-        sys.exit(2)
+        _fail(e)
     except SystemExit:
         raise
+    except Exception as e:  # noqa: BLE001 - one line, not a traceback; PATHLAB_DEBUG shows it
+        if os.environ.get("PATHLAB_DEBUG"):
+            raise
+        _fail(f"{type(e).__name__}: {e} (set PATHLAB_DEBUG=1 for the traceback)", 1)
 
 
 if __name__ == "__main__":

@@ -126,12 +126,22 @@ class PathTracer:
             if self.scene.env_radiance is not None:
                 self.escaped(P, np.flatnonzero(~hit), depth, acc)
             keep = np.flatnonzero(hit)
+            lost = None
             if len(keep) < P.n:
-                P = P.take(keep)
-                prim, u, v, tt = prim[keep], u[keep], v[keep], tt[keep]
+                if self.rec is None and 8 * (P.n - len(keep)) < P.n:
+                    # a few misses: cheaper to carry them, dead (β = 0), to the end of the
+                    # bounce than to compact every array twice
+                    lost = np.flatnonzero(~hit)
+                    prim[lost] = 0
+                    P.beta[:, lost] = 0
+                else:
+                    P = P.take(keep)
+                    prim, u, v, tt = prim[keep], u[keep], v[keep], tt[keep]
             if not P.n:
                 break
             surf = self.scene.surface(prim, u, v, tt, P.o, P.d)
+            if lost is not None:
+                surf.emitter[lost] = -1
             if self.rec:
                 self.rec.vertex(depth, P.sid, surf, P.beta)
             if self.has_emitters:

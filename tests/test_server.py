@@ -156,15 +156,15 @@ def test_welcome_lists_scenes_and_limits(page):
 
 
 def test_frames_have_valid_headers_and_spp_grows(page):
-    page.set_pane(target_spp=6)
+    page.set_pane(target_spp=12)
     ack = page.wait_json("pane")
     assert ack["width"] == 64 and ack["height"] == 64 and ack["gen"] >= 1
-    last = page.wait_stats(spp=6)
+    last = page.wait_stats(spp=12)
     assert last["state"] == "done" and last["gen"] == ack["gen"]
     frames = [m for m in page.messages if m[0] == "frame" and m[1]["buffer"] == "mean"]
     assert frames, page.summary()
     spps = [f[1]["spp"] for f in frames]
-    assert spps == sorted(spps) and spps[-1] == 6 and len(set(spps)) >= 2
+    assert spps == sorted(spps) and spps[-1] == 12 and len(set(spps)) >= 2
     seqs = [f[1]["seq"] for f in frames]
     assert seqs == sorted(seqs) and len(set(seqs)) == len(seqs)
     for _, h, px in frames:
@@ -176,7 +176,7 @@ def test_frames_have_valid_headers_and_spp_grows(page):
     assert last["samples_per_second"] > 0 and last["rel_stderr"] > 0
     assert ack["has_reference"] and 0 < last["relmse"] < 10
     history = [p for m in page.messages if m[0] == "json" and m[1]["type"] == "stats" for p in m[1]["history"]]
-    assert [p[0] for p in history] == sorted(set(p[0] for p in history)) and history[-1][0] == 6
+    assert [p[0] for p in history] == sorted(set(p[0] for p in history)) and history[-1][0] == 12
 
 
 def test_raw_frame_layout(page):
@@ -292,8 +292,9 @@ def test_reset_starts_again_from_zero(page):
     page.send({"type": "control", "action": "reset"})
     g2 = page.wait_json("pane")["gen"]
     assert g2 > g
-    _, h, _ = page.wait_frame(gen=g2, buffer="mean")
-    assert h["spp"] == 1
+    st = page.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["gen"] == g2
+                           and m[1]["history"], 30)[1]
+    assert st["history_reset"] and st["history"][0][0] == 1
 
 
 def test_equal_spp_sync_keeps_panes_together(page):
@@ -612,8 +613,9 @@ def test_reset_of_all_panes_keeps_them_sharing_and_within_the_cap():
         acks = [page.wait_json("pane") for _ in range(4)]
         assert not [m for m in page.messages[n:] if m[0] == "json" and m[1]["type"] == "error"]
         assert len({a["gen"] for a in acks}) == 4
-        for a in acks:
-            _, h, _ = page.wait_frame(gen=a["gen"], buffer="mean")
-            assert h["spp"] == 1
+        for a in acks:          # each starts again from its first pass
+            st = page.seen_or_wait(lambda m, g=a["gen"]: m[0] == "json" and m[1]["type"] == "stats"
+                                   and m[1]["gen"] == g and m[1]["history"], 30)[1]
+            assert st["history_reset"] and st["history"][0][0] == 1
         assert app.state.hub.active() == 2
     wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)

@@ -49,6 +49,7 @@ SCENES_DIR = Path(__file__).resolve().parent.parent / "scenes"
 STEP_SECONDS = 0.25          # a step of passes lasts about this long (progress, Ctrl-C latency)
 DEFAULT_CHUNK = 16           # passes per sweep chunk
 PEERS = ("mitsuba",)
+DASK_CONNECT_TIMEOUT = 15    # seconds to reach a Dask scheduler
 
 
 class BatchError(PathLabError):
@@ -220,7 +221,7 @@ def _integrator(sc, st) -> dict:
 
 
 def _stamp() -> dict:
-    return {"pathlab": __version__, "python": platform.python_version(), "numpy": np.__version__,
+    return {"renderer": "pathlab", "version": __version__, "python": platform.python_version(), "numpy": np.__version__,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
 
 
@@ -1327,7 +1328,7 @@ def _dask_client(address):
     except ImportError:
         raise BatchError("--scheduler needs Dask distributed (pip install 'pathlab[sweep]')") from None
     try:
-        return Client(address, timeout=15)
+        return Client(address, timeout=DASK_CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as e:
         raise BatchError(f"cannot reach the Dask scheduler at {address}: {str(e).splitlines()[0]}") from None
 

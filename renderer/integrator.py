@@ -198,11 +198,11 @@ class PathTracer:
         def pdf_light():
             # pdf_light of the point hit, had light sampling chosen it (incl. selection)
             p = np.zeros(len(lit))
-            tri = surf.light_tri[lit]
+            tri = np.take(self.scene.tri_light, surf.prim[lit])
             on_tri = tri >= 0
             if on_tri.any():
                 p[on_tri] = self.lights.pdf_triangle(tri[on_tri], surf.t[lit][on_tri], cos_l[lit][on_tri])
-            sph = surf.sphere[lit]
+            sph = surf.sphere[lit] if surf.sphere is not None else np.full(len(lit), -1)
             on_sph = np.flatnonzero(sph >= 0)
             if len(on_sph):
                 ref = P.o[:, lit[on_sph]].astype(np.float64, copy=False)

@@ -107,27 +107,37 @@ class Render:
                 results = [self._chunk(*j) for j in jobs]
             else:
                 results = list(self._pool.map(lambda j: self._chunk(*j), jobs))
-            for c in results:
-                self.counters.merge(c)
+            for counters, _ in results:
+                if counters is not None:
+                    self.counters.merge(counters)
+            if any(acc is None for _, acc in results):
+                break                     # cancelled inside these passes: drop them whole
+            for (a, b, _, _), (_, acc) in zip(jobs, results):
+                self._add(a, b, n, acc)
             self.film.spp += n
             done += n
         self.counters.seconds += time.perf_counter() - t0
         return done
 
     def _chunk(self, a, b, first_pass, n_passes):
-        """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1 and add
-        them to the film pass by pass."""
+        """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1.
+        Returns (counters, accumulator); (None, None) when cancelled before it started."""
+        if self._cancel.is_set():
+            return None, None
         P = self.width * self.height
         pix = np.arange(a, b, dtype=np.int64)
-        k = b - a
-        passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), k)
+        passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), b - a)
         pixel = np.tile(pix, n_passes)
         keys = rng.sample_keys(self.settings.seed, passes * P + pixel)
         counters = Counters()
         acc = self.tracer.trace(keys, pixel, counters)
         counters.samples = len(keys)
+        return counters, acc
+
+    def _add(self, a, b, n_passes, acc):
+        """Add a chunk to the film pass by pass (the order that makes images bit-identical)."""
+        k = b - a
         for i in range(n_passes):
             part = slice(i * k, (i + 1) * k)
             extra = {name: buf[:, part] for name, buf in acc.buffers.items()}
             self.film.add(slice(a, b), acc.L[:, part], extra)
-        return counters

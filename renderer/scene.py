@@ -38,8 +38,8 @@ class Surface:
     mag: np.ndarray        # float32 offset scale
     t: np.ndarray          # float64 distance along the (unit) ray
     material: np.ndarray   # int32 material index
-    light_tri: np.ndarray  # int32 index into the emitting triangles, −1 if none
-    sphere: np.ndarray     # int32 sphere index, −1 if none
+    prim: np.ndarray       # int32 triangle hit (for the rarely needed per-triangle ids)
+    sphere: np.ndarray | None   # int32 sphere index, −1 if none (None: no spheres in the scene)
     emitter: np.ndarray    # int32 emitter id, −1 if the surface does not emit
     #: float32 inward offset of sphere points (past the inscribed icosphere), or None
     inset: np.ndarray | None = None
@@ -59,9 +59,8 @@ class Scene:
         #: (9, T) float64 v0, e1, e2 and (4, T) float32 unit normal, offset scale
         self.tri_geom = np.ascontiguousarray(self.tri_f[0:9])
         self.tri_nmag = self.tri_f[9:13].astype(np.float32, copy=False)
-        #: (4, T) int32: material, emitting-triangle index, sphere, emitter — one gather
-        self.tri_i = np.vstack((self.tri_material, self.tri_light, self.tri_sphere,
-                                self.tri_emitter)).astype(np.int32)
+        #: (2, T) int32: material and emitter, gathered at every hit
+        self.tri_i = np.vstack((self.tri_material, self.tri_emitter)).astype(np.int32)
         self._build_bvh()
         self.build_seconds = time.perf_counter() - t0
 
@@ -276,8 +275,8 @@ class Scene:
         p = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
         nm = np.take(self.tri_nmag, prim, axis=1)
         ng, mag = nm[0:3], nm[3]
-        ids = np.take(self.tri_i, prim, axis=1)
-        material, light_tri, sphere, emitter = ids
+        material, emitter = np.take(self.tri_i, prim, axis=1)
+        sphere = np.take(self.tri_sphere, prim) if len(self.sph_radius) else None
         ns = ng
         if self.tri_smooth is not None:
             sm = np.flatnonzero(np.take(self.tri_smooth, prim))
@@ -288,7 +287,7 @@ class Scene:
                 n_s = vec.normalize(w0 * sn[0:3] + w1 * sn[3:6] + w2 * sn[6:9])
                 ns = ng.copy()
                 ns[:, sm] = n_s
-        hs = np.flatnonzero(sphere >= 0) if len(self.sph_radius) else ()
+        hs = np.flatnonzero(sphere >= 0) if sphere is not None else ()
         if len(hs):
             t = t.astype(np.float64, copy=False)
             self._refine_spheres(hs, sphere[hs], o[:, hs].astype(np.float64, copy=False),
@@ -303,7 +302,7 @@ class Scene:
             inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]]
         else:
             inset = None
-        return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, light_tri,
+        return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, prim,
                        sphere, emitter, inset)
 
     def _refine_spheres(self, hs, sph, o, d, p, t):

@@ -294,30 +294,32 @@ class _Bar:
     """A progress line on stderr (only on a terminal, only once a render lasts > 0.5 s):
     spp, samples/s and the time left."""
 
-    def __init__(self, desc: str, enabled: bool | None = None):
+    WIDTH = 30
+
+    def __init__(self, desc: str, enabled: bool | None = None, stream=None):
+        self.stream = stream or sys.stderr
         if enabled is None:
-            enabled = sys.stderr.isatty()
+            enabled = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.enabled = enabled
         self.desc = desc
-        self.bar = None
+        self.shown = False
         self.t0 = time.perf_counter()
 
     def update(self, fraction: float, text: str):
-        if not self.enabled:
+        if not self.enabled or time.perf_counter() - self.t0 < 0.5:
             return
-        if self.bar is None:
-            if time.perf_counter() - self.t0 < 0.5:
-                return
-            from tqdm import tqdm
-            self.bar = tqdm(total=1000, desc=self.desc, file=sys.stderr, leave=False,
-                            bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}")
-        self.bar.n = int(1000 * min(max(fraction, 0.0), 1.0))
-        self.bar.set_postfix_str(text)
+        fraction = min(max(fraction, 0.0), 1.0)
+        full = int(round(fraction * self.WIDTH))
+        bar = "#" * full + "-" * (self.WIDTH - full)
+        self.stream.write(f"\r{self.desc}: {100 * fraction:3.0f}% [{bar}] {text}\x1b[K")
+        self.stream.flush()
+        self.shown = True
 
     def close(self):
-        if self.bar is not None:
-            self.bar.close()
-            self.bar = None
+        if self.shown:
+            self.stream.write("\r\x1b[K")
+            self.stream.flush()
+            self.shown = False
 
 
 def _progress_text(spp, rate, left=None) -> str:

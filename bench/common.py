@@ -1,0 +1,129 @@
+"""Shared helpers of the benchmark: paths, error metric, machine facts, subprocess workers."""
+from __future__ import annotations
+
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+BENCH = Path(__file__).resolve().parent
+ROOT = BENCH.parent
+SCENES = ROOT / "scenes"
+REFERENCE_DIRS = [SCENES / "references", ROOT.parent / "shared" / "references", BENCH / "references"]
+
+# The scenes of the benchmark: XML file, the reference to judge against.
+SCENE_FILES = {
+    "cbox": SCENES / "cbox.xml",
+    "veach_mis": SCENES / "veach_mis.xml",
+    "many_lights": SCENES / "many_lights.xml",
+}
+
+
+def rel_mse(x, r) -> float:
+    """mean((x − r)² / (r² + 0.01)) over every pixel and channel."""
+    x = np.asarray(x, np.float64)
+    r = np.asarray(r, np.float64)
+    return float(np.mean((x - r) ** 2 / (r * r + 1e-2)))
+
+
+def reference_floor(ref, ref_stderr) -> float:
+    """The relMSE that the reference's own noise adds to every measurement: an independent
+    render x has E[relMSE] ≈ relMSE_true(x) + mean(se_ref² / (r² + 0.01))."""
+    if ref_stderr is None:
+        return 0.0
+    r = np.asarray(ref, np.float64)
+    return float(np.mean(np.asarray(ref_stderr, np.float64) ** 2 / (r * r + 1e-2)))
+
+
+def find_reference(name):
+    """(image, stderr or None, path) of a converged render of scene `name`, or None."""
+    for d in REFERENCE_DIRS:
+        p = d / f"{name}.npy"
+        if p.exists():
+            se = d / f"{name}.stderr.npy"
+            return np.load(p), (np.load(se) if se.exists() else None), p
+    return None
+
+
+def loadavg() -> tuple[float, float, float]:
+    return os.getloadavg()
+
+
+def peak_rss_mb() -> float:
+    """Peak resident set size of this process (VmHWM), MB."""
+    try:
+        for line in open("/proc/self/status"):
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def cpu_seconds() -> float:
+    u = resource.getrusage(resource.RUSAGE_SELF)
+    return u.ru_utime + u.ru_stime
+
+
+def machine() -> dict:
+    cpu = "unknown"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = 0.0
+    try:
+        for line in open("/proc/meminfo"):
+            if line.startswith("MemTotal:"):
+                mem = int(line.split()[1]) / 1024 ** 2
+    except OSError:
+        pass
+    versions = {"python": platform.python_version(), "numpy": np.__version__}
+    for mod in ("embreex", "mitsuba", "drjit"):
+        try:
+            from importlib.metadata import version
+            versions[mod] = version(mod)
+        except Exception:
+            versions[mod] = "not installed"
+    return {"nproc": os.cpu_count(), "affinity": len(os.sched_getaffinity(0)),
+            "cpu": cpu, "memory_gb": round(mem, 1), "kernel": platform.release(),
+            "versions": versions}
+
+
+def run_worker(module: str, args: dict, timeout: float = 1800, env: dict | None = None,
+               argv: tuple = ()) -> dict:
+    """Run `python -m bench.<module>` with a JSON job on stdin; the worker prints one JSON
+    line starting with RESULT. Each measurement gets its own process, so that peak memory and
+    JIT caches are its own."""
+    e = dict(os.environ)
+    e["PYTHONPATH"] = str(ROOT) + os.pathsep + e.get("PYTHONPATH", "")
+    if env:
+        e.update(env)
+    t0 = time.perf_counter()
+    p = subprocess.run([sys.executable, "-m", f"bench.{module}", *argv], input=json.dumps(args),
+                       capture_output=True, text=True, timeout=timeout, cwd=ROOT, env=e)
+    for line in p.stdout.splitlines()[::-1]:
+        if line.startswith("RESULT "):
+            out = json.loads(line[7:])
+            out.setdefault("process_seconds", time.perf_counter() - t0)
+            return out
+    if p.returncode == 0 and not p.stdout.strip():
+        p.stderr = p.stderr or "no result"
+    return {"error": (p.stderr or p.stdout)[-2000:], "returncode": p.returncode}
+
+
+def worker_main(fn):
+    """The entry point of a worker module: job from stdin, result to stdout."""
+    job = json.loads(sys.stdin.read())
+    out = fn(job)
+    out["peak_rss_mb"] = peak_rss_mb()
+    print("RESULT " + json.dumps(out), flush=True)

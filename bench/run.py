@@ -1,0 +1,675 @@
+"""PathLab's benchmark: run time against error, peers, scaling, memory, profile.
+
+    python bench/run.py --out bench/RESULTS.md          # the full run (about 15–20 minutes)
+    python bench/run.py --quick --out /tmp/quick.md     # a smoke run (about 2 minutes)
+
+Options: --only scenes,scaling,threads,interactive,memory,profile (default: all);
+--no-peers (skip Mitsuba 3); --json PATH (raw results; default beside --out).
+Every measurement runs in a subprocess of its own (bench/pathlab_job.py, bench/peers.py);
+the plots are written beside --out. See bench/README.md for what is measured and how.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+if __package__ in (None, ""):
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from bench import peers as _peers                                       # noqa: E402
+from bench import profile as _profile                                   # noqa: E402
+from bench.common import (ROOT, SCENE_FILES, find_reference, loadavg,  # noqa: E402
+                          machine, run_worker)
+
+SECTIONS = ("scenes", "scaling", "threads", "interactive", "memory", "profile")
+THREADS = 2
+
+
+def doubling(n):
+    out, s = [], 1
+    while s < n:
+        out.append(s)
+        s *= 2
+    return out + [n]
+
+
+CONFIG = {
+    "full": {
+        "scenes": {
+            "cbox": {"spp": 256, "mitsuba": [4, 16, 64, 256],
+                     "pathlab": [("mis", {"estimator": "mis"}), ("nee", {"estimator": "nee"}),
+                                 ("bsdf", {"estimator": "bsdf"})]},
+            "veach_mis": {"spp": 128, "mitsuba": [4, 16, 64, 128],
+                          "pathlab": [("mis", {"estimator": "mis"}),
+                                      ("mis, uniform selection", {"estimator": "mis", "light_selection": "uniform"}),
+                                      ("nee", {"estimator": "nee"}), ("bsdf", {"estimator": "bsdf"})]},
+            "many_lights": {"spp": 128, "mitsuba": [4, 16, 64, 128],
+                            "pathlab": [("mis, power selection", {"estimator": "mis", "light_selection": "power"}),
+                                        ("mis, uniform selection", {"estimator": "mis", "light_selection": "uniform"}),
+                                        ("nee, power selection", {"estimator": "nee", "light_selection": "power"}),
+                                        ("nee, uniform selection", {"estimator": "nee", "light_selection": "uniform"})]},
+        },
+        "resolution": [64, 128, 256, 512, 1024], "resolution_samples": 1 << 21,
+        "triangles": [1_000, 10_000, 100_000, 1_000_000], "triangles_spp": 8,
+        "lights": [10, 100, 1_000, 10_000], "lights_spp": 8,
+        "threads_spp": 32, "threads_order": [1, 2, 1, 2],
+        "interactive_repeats": 15, "memory_size": 2048, "memory_spp": 1, "profile_spp": 16,
+    },
+    "quick": {
+        "scenes": {
+            "cbox": {"spp": 16, "mitsuba": [4, 16],
+                     "pathlab": [("mis", {"estimator": "mis"}), ("nee", {"estimator": "nee"}),
+                                 ("bsdf", {"estimator": "bsdf"})]},
+            "veach_mis": {"spp": 8, "mitsuba": [8],
+                          "pathlab": [("mis", {"estimator": "mis"}),
+                                      ("mis, uniform selection", {"estimator": "mis", "light_selection": "uniform"})]},
+            "many_lights": {"spp": 8, "mitsuba": [8],
+                            "pathlab": [("mis, power selection", {"estimator": "mis", "light_selection": "power"}),
+                                        ("mis, uniform selection", {"estimator": "mis", "light_selection": "uniform"})]},
+        },
+        "resolution": [64, 256], "resolution_samples": 1 << 18,
+        "triangles": [1_000, 100_000], "triangles_spp": 2,
+        "lights": [10, 10_000], "lights_spp": 2,
+        "threads_spp": 4, "threads_order": [1, 2],
+        "interactive_repeats": 5, "memory_size": 2048, "memory_spp": 1, "profile_spp": 2,
+    },
+}
+
+
+# -- efficiency ------------------------------------------------------------------------------
+def last(run):
+    pts = run["result"].get("points") or []
+    return pts[-1] if pts else None
+
+
+def efficiency(point, cpu=False):
+    if not point or not point.get("relmse"):
+        return None
+    s = point["cpu_seconds"] if cpu else point["seconds"]
+    return 1.0 / (point["relmse"] * s) if s > 0 else None
+
+
+def relmse_at(points, T):
+    """relMSE at time T, interpolated log-log between the (seconds, relMSE) points; outside
+    their range extrapolated from the nearest one with relMSE ∝ 1/seconds."""
+    pts = sorted((p["seconds"], p["relmse"]) for p in points if p.get("relmse"))
+    if not pts:
+        return None
+    if T <= pts[0][0]:
+        return pts[0][1] * pts[0][0] / T
+    if T >= pts[-1][0]:
+        return pts[-1][1] * pts[-1][0] / T
+    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+        if t0 <= T <= t1:
+            a = (math.log(T) - math.log(t0)) / (math.log(t1) - math.log(t0)) if t1 > t0 else 0
+            return math.exp(math.log(e0) + a * (math.log(e1) - math.log(e0)))
+    return None
+
+
+# -- running -----------------------------------------------------------------------------------
+class Bench:
+    def __init__(self, mode, use_peers, log=print):
+        self.mode = mode
+        self.cfg = CONFIG[mode]
+        self.use_peers = use_peers
+        self.log = log
+        self.data = {"mode": mode, "loads": []}
+
+    def job(self, module, job, **kw):
+        l0 = loadavg()
+        t0 = time.perf_counter()
+        r = run_worker(module, job, **kw)
+        l1 = loadavg()
+        self.data["loads"].append(l1[0])
+        r["load_before"], r["load_after"] = l0, l1
+        dt = time.perf_counter() - t0
+        status = "error: " + r["error"].strip().splitlines()[-1] if "error" in r else "ok"
+        self.log(f"  [{dt:6.1f} s, load {l1[0]:.1f}] {job.get('label', job.get('kind'))}: {status}")
+        return r
+
+    def pathlab(self, job):
+        job = dict(job)
+        job["settings"] = dict(job.get("settings", {}))
+        job["settings"].setdefault("threads", THREADS)
+        return self.job("pathlab_job", job)
+
+    def scenes(self):
+        status = _peers.available() if self.use_peers else {v: "skipped (--no-peers)" for v in _peers.VARIANTS}
+        self.data["peers"] = status
+        env = _peers.environment()
+        self.data["peer_env"] = env
+        out = {}
+        for name, sc in self.cfg["scenes"].items():
+            self.log(f"scene {name}")
+            runs = []
+            ref = find_reference(name)
+            refname = name if ref is not None else None
+            configs = list(sc["pathlab"])
+            # PathLab's first estimator, then the peers, then the rest: the pairs compared
+            # most are measured back to back, under the most similar load
+            order = [("pathlab", configs[0])] + [("mitsuba", v) for v in _peers.VARIANTS] + \
+                    [("pathlab", c) for c in configs[1:]]
+            for kind, what in order:
+                if kind == "pathlab":
+                    label, st = what
+                    r = self.pathlab({"kind": "converge", "label": f"{name} PathLab {label}",
+                                      "scene": str(SCENE_FILES[name]), "reference": refname,
+                                      "settings": st, "schedule": doubling(sc["spp"]), "seed": 1})
+                    runs.append({"renderer": "PathLab", "label": f"PathLab {label}", "settings": st, "result": r})
+                else:
+                    if status.get(what) != "ok":
+                        runs.append({"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}",
+                                     "result": {"error": status.get(what)}, "missing": True})
+                        continue
+                    r = self.job("peers", {"label": f"{name} Mitsuba 3 {what}", "variant": what,
+                                           "scene": str(SCENE_FILES[name]), "reference": refname,
+                                           "schedule": sc["mitsuba"], "threads": THREADS, "seed": 1},
+                                 env=env, argv=("--job",))
+                    runs.append({"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}", "result": r})
+            out[name] = {"runs": runs, "reference": str(ref[2]) if ref else None, "spp": sc["spp"]}
+        self.data["scenes"] = out
+
+    def scaling(self):
+        c = self.cfg
+        cbox = str(SCENE_FILES["cbox"])
+        self.log("scaling: resolution")
+        res = []
+        for n in c["resolution"]:
+            spp = max(1, c["resolution_samples"] // (n * n))
+            r = self.pathlab({"kind": "cost", "label": f"cbox mis {n}² × {spp} spp", "scene": cbox,
+                              "spp": spp, "settings": {"estimator": "mis", "width": n, "height": n}})
+            res.append({"size": n, "result": r})
+        self.log("scaling: triangles")
+        tri = []
+        for t in c["triangles"]:
+            r = self.pathlab({"kind": "cost", "label": f"cbox + mesh of {t} triangles",
+                              "generate": {"kind": "mesh", "triangles": t}, "spp": c["triangles_spp"],
+                              "settings": {"estimator": "mis"}})
+            tri.append({"triangles": t, "result": r})
+        self.log("scaling: lights")
+        lights = []
+        for n in c["lights"]:
+            for sel in ("power", "uniform"):
+                r = self.pathlab({"kind": "cost", "label": f"cbox with {n} lamps, {sel} selection",
+                                  "generate": {"kind": "lights", "lights": n}, "spp": c["lights_spp"],
+                                  "settings": {"estimator": "mis", "light_selection": sel}})
+                lights.append({"lights": n, "selection": sel, "result": r})
+        self.data["scaling"] = {"resolution": res, "triangles": tri, "lights": lights}
+
+    def threads(self):
+        self.log("threads")
+        c = self.cfg
+        runs = []
+        for t in c["threads_order"]:
+            r = self.pathlab({"kind": "cost", "label": f"cbox mis 256², {t} thread(s)",
+                              "scene": str(SCENE_FILES["cbox"]), "spp": c["threads_spp"],
+                              "settings": {"estimator": "mis", "threads": t}})
+            runs.append({"threads": t, "result": r})
+        self.data["threads"] = runs
+
+    def interactive(self):
+        self.log("interactive")
+        self.data["interactive"] = self.pathlab({"kind": "interactive", "label": "cbox mis 256², step(1)",
+                                                 "scene": str(SCENE_FILES["cbox"]), "warmup": 2,
+                                                 "repeats": self.cfg["interactive_repeats"],
+                                                 "settings": {"estimator": "mis"}})
+
+    def memory(self):
+        self.log("memory")
+        n = self.cfg["memory_size"]
+        self.data["memory"] = self.pathlab({"kind": "memory", "label": f"cbox mis {n}²",
+                                            "scene": str(SCENE_FILES["cbox"]), "spp": self.cfg["memory_spp"],
+                                            "settings": {"estimator": "mis", "width": n, "height": n}})
+
+    def profile(self):
+        self.log("profile")
+        if not _profile.available():
+            self.data["profile"] = {"error": "py-spy not installed (pip install py-spy)"}
+            return
+        l0 = loadavg()
+        t0 = time.perf_counter()
+        r = _profile.record(spp=self.cfg["profile_spp"], threads=1)
+        r["load_before"], r["load_after"] = l0, loadavg()
+        self.log(f"  [{time.perf_counter() - t0:6.1f} s] py-spy of cbox mis: {r.get('samples', r.get('error'))}")
+        self.data["profile"] = r
+
+
+# -- reporting ---------------------------------------------------------------------------------
+def g(x, digits=3):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "–"
+    if isinstance(x, int):
+        return f"{x:,}"
+    if x == 0:
+        return "0"
+    a = abs(x)
+    if a >= 1e5 or a < 1e-3:
+        return f"{x:.{digits - 1}e}"
+    return f"{x:.{max(0, digits - 1 - int(math.floor(math.log10(a))))}f}"
+
+
+def mega(x):
+    return "–" if x is None else f"{x / 1e6:.2f} M"
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def peer_runs(runs):
+    return {r["renderer"].split()[-1]: r for r in runs if r["renderer"].startswith("Mitsuba") and not r.get("missing")
+            and "error" not in r["result"]}
+
+
+def busy(data):
+    return max(data.get("loads", []), default=0) > 0.75 * (data.get("machine", {}).get("nproc") or 2) + 1
+
+
+def evaluate(data):
+    """The targets of the issue: (name, measured text, met?)."""
+    T = []
+    sc = data.get("scenes", {})
+
+    def eff_of(scene, label):
+        for r in sc.get(scene, {}).get("runs", []):
+            if r["label"] == label and "error" not in r["result"]:
+                return efficiency(last(r)), r
+        return None, None
+
+    e_mis, mis_run = eff_of("cbox", "PathLab mis")
+    for v, need in (("scalar_rgb", 1.5), ("llvm_ad_rgb", 0.5)):
+        e_p, _ = eff_of("cbox", f"Mitsuba 3 {v}")
+        status = data.get("peers", {}).get(v, "?")
+        if e_mis and e_p:
+            x = e_mis / e_p
+            T.append((f"Cornell box mis efficiency ≥ {need}× Mitsuba 3 {v}", f"{x:.2f}×", x >= need))
+        else:
+            T.append((f"Cornell box mis efficiency ≥ {need}× Mitsuba 3 {v}", status if status != "ok" else "–", None))
+    if mis_run:
+        res = mis_run["result"]
+        T.append(("≥ 50 % of render wall time inside Embree (Render.stats['embree_share'], 2 threads)",
+                  f"{100 * res['embree_share']:.0f} % (per thread: {100 * res['embree_thread_share']:.0f} %; "
+                  f"Embree run() alone: {100 * res.get('embree_run_share', 0):.0f} %)", res["embree_share"] >= 0.5))
+    th = data.get("threads")
+    if th:
+        best = {}
+        for r in th:
+            if "error" not in r["result"]:
+                best[r["threads"]] = min(best.get(r["threads"], 1e9), r["result"]["seconds"])
+        if 1 in best and 2 in best:
+            x = best[1] / best[2]
+            T.append(("≥ 1.7× from one thread to two", f"{x:.2f}×", x >= 1.7))
+            one = [r["result"] for r in th if r["threads"] == 1 and "error" not in r["result"]]
+            if one:
+                T.append(("≥ 50 % of wall time inside Embree, one thread (where the share is of wall time)",
+                          f"{100 * one[0]['embree_share']:.0f} % (Embree run() alone: "
+                          f"{100 * one[0].get('embree_run_share', 0):.0f} %)", one[0]["embree_share"] >= 0.5))
+    for est in ("mis", "nee"):
+        ep, _ = eff_of("many_lights", f"PathLab {est}, power selection")
+        eu, _ = eff_of("many_lights", f"PathLab {est}, uniform selection")
+        if ep and eu:
+            T.append((f"many lights: power selection ≥ 3× the efficiency of uniform ({est})", f"{ep / eu:.2f}×",
+                      ep / eu >= 3))
+    ml = sc.get("many_lights", {}).get("runs", [])
+    pl = next((r for r in ml if r["label"] == "PathLab mis, power selection" and "error" not in r["result"]), None)
+    llvm = peer_runs(ml).get("llvm_ad_rgb")
+    if pl and llvm and last(pl).get("relmse") and last(llvm).get("relmse"):
+        Tc = min(last(pl)["seconds"], last(llvm)["seconds"])
+        a, b = relmse_at(pl["result"]["points"], Tc), relmse_at(llvm["result"]["points"], Tc)
+        T.append(("many lights: at equal time a lower error than Mitsuba 3 llvm_ad_rgb",
+                  f"at {Tc:.1f} s: relMSE {g(a)} vs {g(b)} ({b / a:.2f}× lower)", a < b))
+    elif sc.get("many_lights"):
+        T.append(("many lights: at equal time a lower error than Mitsuba 3 llvm_ad_rgb",
+                  data.get("peers", {}).get("llvm_ad_rgb", "no reference") if not llvm else "no reference", None))
+    lights = data.get("scaling", {}).get("lights", [])
+    pw = {r["lights"]: r["result"] for r in lights if r["selection"] == "power" and "error" not in r["result"]}
+    if len(pw) > 1:
+        lo, hi = min(pw), max(pw)
+        x = pw[hi]["seconds"] / pw[lo]["seconds"]
+        xc = pw[hi]["cpu_seconds"] / pw[lo]["cpu_seconds"]
+        judged = xc if busy(data) else x
+        T.append((f"light selection O(1): {hi:,} lights cost about what {lo} do (≤ 1.25×)",
+                  f"{x:.2f}× the wall time, {xc:.2f}× the CPU time per spp"
+                  + (" (judged on CPU time: the machine was busy)" if busy(data) else ""), judged <= 1.25))
+    it = data.get("interactive")
+    if it and "error" not in it:
+        T.append(("interactive: 256² one-spp pass of the Cornell box ≤ 150 ms (median)",
+                  f"{1000 * it['median']:.0f} ms (min {1000 * it['min']:.0f} ms)", it["median"] <= 0.150))
+    mem = data.get("memory")
+    if mem and "error" not in mem:
+        T.append((f"memory: a {mem['width']}² render under 2 GB peak RSS",
+                  f"{mem['peak_rss_mb']:.0f} MiB (before the render: {mem['rss_before_render_mb']:.0f} MiB)",
+                  mem["peak_rss_mb"] < 2048))
+    return T
+
+
+def report(data, args, plots):
+    L = []
+    m = data["machine"]
+    loads = data["loads"]
+    L.append("# PathLab benchmark results\n")
+    L.append(f"- date: {data['date']} ({data['duration_s'] / 60:.1f} minutes), mode: **{data['mode']}**")
+    L.append(f"- command: `{data['command']}` (commit {data['commit']})")
+    L.append(f"- machine: {m['nproc']} cores (affinity {m['affinity']}), {m['cpu']}, {m['memory_gb']} GB memory, "
+             f"Linux {m['kernel']}")
+    L.append("- software: " + ", ".join(f"{k} {v}" for k, v in m["versions"].items()))
+    L.append(f"- load average (1 min): {data['load_start'][0]:.2f} at the start, {data['load_end'][0]:.2f} at the end, "
+             f"{min(loads, default=0):.2f}–{max(loads, default=0):.2f} after the measurements "
+             f"(per measurement in bench/results.json)")
+    if busy(data):
+        L.append(f"- **the machine was busy** (load above its {m['nproc']} cores during the run): absolute times "
+                 "are inflated; the ratios of measurements taken back to back are what this run can tell, "
+                 "and CPU-second efficiencies are given beside the wall-time ones.")
+    L.append(f"- PathLab and Mitsuba 3 both use {THREADS} threads; every measurement runs in a fresh process.\n")
+
+    L.append("## Targets\n")
+    rows = [(name, text, "met" if ok else ("**not met**" if ok is False else "n/a")) for name, text, ok in evaluate(data)]
+    L.append(table(["target", "measured", ""], rows))
+    L.append("")
+
+    if "scenes" in data:
+        L.append("## Error against time\n")
+        L.append("Efficiency = 1 / (relMSE × seconds) at the largest spp of each run (PathLab renders "
+                 "progressively and is timed cumulatively; Mitsuba 3 renders each spp anew and is timed "
+                 "per render, after an untimed warm-up render). relMSE = mean((x − r)² / (r² + 0.01)). "
+                 "'floor' is the part of relMSE that the reference's own noise contributes "
+                 "(mean of se_ref² / (r² + 0.01)); 'relMSE − floor' estimates the error against the true image. "
+                 "The ratios compare each run with each Mitsuba 3 variant on the same scene at the same spp.\n")
+        peers = data.get("peers", {})
+        L.append("Peers: " + "; ".join(f"Mitsuba 3 {v}: {s}" for v, s in peers.items()) +
+                 (f" (DRJIT_LIBLLVM_PATH={data['peer_env'].get('DRJIT_LIBLLVM_PATH')})" if data.get("peer_env") else "") + "\n")
+        if "convergence" in plots:
+            L.append(f"![relMSE against seconds]({plots['convergence']})\n")
+        for name, s in data["scenes"].items():
+            runs = s["runs"]
+            pr = peer_runs(runs)
+            ref = s["reference"]
+            floor = next((r["result"].get("reference_floor") for r in runs if "reference_floor" in r["result"]), None)
+            first = next((r["result"] for r in runs if "width" in r["result"]), {})
+            L.append(f"### {name} ({first.get('width', '?')}×{first.get('height', '?')}, reference "
+                     f"`{os.path.relpath(ref, ROOT) if ref else 'none'}`, floor {g(floor)})\n")
+            if ref:
+                rimg = find_reference(name)[0]
+                L.append("Reference image mean RGB: " + ", ".join(f"{c:.4f}" for c in rimg.reshape(-1, 3).mean(0)) + "\n")
+            rows = []
+            for r in runs:
+                res = r["result"]
+                if "error" in res:
+                    rows.append([r["label"], "–", "–", "–", "–", "–", "–", "–", "–", "–", "–", "–",
+                                 (res["error"] or "").strip().splitlines()[-1][:80] if res.get("error") else "–"])
+                    continue
+                p = last(r)
+                e, ec = efficiency(p), efficiency(p, cpu=True)
+                ratios = []
+                for v in _peers.VARIANTS:
+                    q = pr.get(v)
+                    ep = efficiency(last(q)) if q else None
+                    ratios.append(f"{e / ep:.2f}×" if e and ep and q is not r else "–")
+                sps = res.get("samples_per_second") or p.get("samples_per_second")
+                rows.append([r["label"], p["spp"], g(p["seconds"]), mega(sps), g(p.get("relmse")),
+                             g(p["relmse"] - floor) if p.get("relmse") and floor is not None else "–",
+                             g(e), g(ec), *ratios, f"{res.get('peak_rss_mb', 0):.0f}",
+                             ", ".join(f"{c:.4f}" for c in res.get("mean_rgb", [])),
+                             f"{res['load_after'][0]:.1f}"])
+            L.append(table(["run", "spp", "seconds", "samples/s", "relMSE", "relMSE − floor", "efficiency",
+                            "efficiency (CPU s)", "vs scalar_rgb", "vs llvm_ad_rgb", "peak RSS MiB",
+                            "image mean RGB", "load"], rows))
+            L.append("")
+            rows = []
+            for r in runs:
+                res = r["result"]
+                if r["renderer"] != "PathLab" or "error" in res:
+                    continue
+                rps = res["rays_per_second"]
+                er = res.get("embree_run_rays_per_second", {})
+                rows.append([r["label"], mega(rps.get("camera")), mega(rps.get("extension")), mega(rps.get("shadow")),
+                             mega(rps.get("total")), g(res["rays_per_sample"]),
+                             f"{100 * res['embree_share']:.0f} %", f"{100 * res['embree_thread_share']:.0f} %",
+                             f"{100 * res.get('embree_run_share', 0):.0f} %",
+                             f"{mega(er.get('INTERSECT'))} / {mega(er.get('OCCLUDED'))}"])
+            if rows:
+                L.append(table(["PathLab run", "camera rays/s", "extension rays/s", "shadow rays/s", "all rays/s",
+                                "rays/sample", "embree_share", "Embree per thread", "Embree run() per thread",
+                                "Embree rays/s in run(): intersect / occluded (per thread)"], rows))
+                L.append("")
+            # equal-time comparison with every peer
+            rows = []
+            for r in runs:
+                if r["renderer"] != "PathLab" or "error" in r["result"] or not last(r).get("relmse"):
+                    continue
+                for v, q in pr.items():
+                    if not last(q).get("relmse"):
+                        continue
+                    Tc = min(last(r)["seconds"], last(q)["seconds"])
+                    a, b = relmse_at(r["result"]["points"], Tc), relmse_at(q["result"]["points"], Tc)
+                    rows.append([r["label"], f"Mitsuba 3 {v}", g(Tc), g(a), g(b), f"{b / a:.2f}×"])
+            if rows:
+                L.append("Equal time (relMSE interpolated log-log at the shorter of the two final times):\n")
+                L.append(table(["PathLab run", "peer", "seconds", "PathLab relMSE", "peer relMSE",
+                                "peer / PathLab"], rows))
+                L.append("")
+
+    if "scaling" in data:
+        S = data["scaling"]
+        L.append("## Scaling (Cornell box, mis, 2 threads)\n")
+        if "scaling" in plots:
+            L.append(f"![cost against resolution, triangles and lights]({plots['scaling']})\n")
+        rows = []
+        for x in S["resolution"]:
+            r = x["result"]
+            if "error" in r:
+                rows.append([f"{x['size']}²", "error", "", "", "", ""])
+                continue
+            rows.append([f"{x['size']}²", r["spp"], g(r["seconds"]), mega(r["samples_per_second"]),
+                         g(1e9 / r["samples_per_second"]), g(1e9 * r["cpu_seconds"] / r["samples"]),
+                         f"{100 * r['embree_thread_share']:.0f} %", f"{r['peak_rss_mb']:.0f}"])
+        L.append("Resolution (about the same number of samples at every size):\n")
+        L.append(table(["image", "spp", "seconds", "samples/s", "ns per sample", "CPU ns per sample",
+                        "Embree per thread", "peak RSS MiB"], rows))
+        L.append("")
+        rows = []
+        for x in S["triangles"]:
+            r = x["result"]
+            if "error" in r:
+                rows.append([g(x["triangles"]), "error", "", "", "", "", ""])
+                continue
+            er = r.get("embree_run_rays_per_second", {})
+            rows.append([f"{r['n_triangles']:,}", g(r["build_seconds"]), g(r["seconds"] / r["spp"]),
+                         g(r["cpu_seconds"] / r["spp"]), mega(r["samples_per_second"]),
+                         f"{100 * r['embree_thread_share']:.0f} %",
+                         f"{mega(er.get('INTERSECT'))} / {mega(er.get('OCCLUDED'))}", f"{r['peak_rss_mb']:.0f}"])
+        L.append("Triangles (a displaced sphere with smooth normals added to the box; 256²):\n")
+        L.append(table(["triangles", "scene build s (compile + BVH)", "seconds per spp", "CPU s per spp", "samples/s",
+                        "Embree per thread", "Embree rays/s: intersect / occluded", "peak RSS MiB"], rows))
+        L.append("")
+        rows = []
+        for x in S["lights"]:
+            r = x["result"]
+            if "error" in r:
+                rows.append([g(x["lights"]), x["selection"], "error", "", "", ""])
+                continue
+            rows.append([f"{x['lights']:,}", x["selection"], f"{r['n_lights']:,}", g(r["build_seconds"]),
+                         g(r["seconds"] / r["spp"]), g(r["cpu_seconds"] / r["spp"]), mega(r["samples_per_second"]),
+                         f"{100 * r['embree_thread_share']:.0f} %"])
+        L.append("Lights (the box's light replaced by a grid of N small square lamps of equal total power; 256²):\n")
+        L.append(table(["lamps", "selection", "light primitives", "scene build s", "seconds per spp", "CPU s per spp",
+                        "samples/s",
+                        "Embree per thread"], rows))
+        L.append("")
+    if "threads" in data:
+        rows = []
+        for x in data["threads"]:
+            r = x["result"]
+            if "error" in r:
+                continue
+            rows.append([x["threads"], r["spp"], g(r["seconds"]), g(r["cpu_seconds"]), mega(r["samples_per_second"]),
+                         f"{100 * r['embree_share']:.0f} %", f"{100 * r.get('embree_run_share', 0):.0f} %",
+                         f"{r['load_after'][0]:.1f}"])
+        L.append("Threads (Cornell box mis 256², alternating; the best of each count is used for the ratio):\n")
+        L.append(table(["threads", "spp", "seconds", "CPU seconds", "samples/s", "embree_share",
+                        "Embree run() per thread", "load"], rows))
+        L.append("")
+    if "interactive" in data and "error" not in data["interactive"]:
+        it = data["interactive"]
+        L.append("## Interactive pass\n")
+        L.append(f"Cornell box 256², mis, {it['threads']} threads, Render.step(1) after two warm-up passes: median "
+                 f"{1000 * it['median']:.0f} ms, min {1000 * it['min']:.0f} ms, all: "
+                 + ", ".join(f"{1000 * t:.0f}" for t in it["step_seconds"]) + " ms.\n")
+    if "memory" in data and "error" not in data["memory"]:
+        mm = data["memory"]
+        L.append("## Memory\n")
+        L.append(f"Cornell box {mm['width']}×{mm['height']}, mis, {mm['spp']} spp, {mm['threads']} threads, in a "
+                 f"subprocess: peak RSS (VmHWM) {mm['peak_rss_mb']:.0f} MiB; {mm['rss_before_render_mb']:.0f} MiB "
+                 f"after loading the scene, before the render; render {mm['render_seconds']:.1f} s.\n")
+    pf = data.get("profile")
+    if pf:
+        L.append("## Profile\n")
+        if "error" in pf:
+            L.append(f"not measured: {pf['error']}\n")
+        else:
+            L.append(f"py-spy at 200 Hz of `python -m bench.pathlab_job` (Cornell box mis 256², "
+                     f"{pf['job']['spp']} spp, one thread), {pf['samples']} samples inside Render.step "
+                     f"(load {pf['load_after'][0]:.1f}). Self time is where the samples' innermost Python frame "
+                     f"was: a line that calls into numpy or Embree counts that call.\n")
+            L.append(table(["inclusive: phase", "share"], [(k, f"{100 * v:.1f} %") for k, v in pf["inclusive_phases"]]))
+            L.append("")
+            L.append(table(["self: line", "share"], [(f"`{k}`", f"{100 * v:.1f} %") for k, v in pf["self_by_line"][:15]]))
+            L.append("")
+    L.append("## How to read this\n")
+    L.append("See bench/README.md: what each figure is, how the references were made, and how to "
+             "reproduce a single measurement.\n")
+    return "\n".join(L)
+
+
+def plot(data, outdir: Path):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except Exception:
+        return {}
+    plots = {}
+    sc = data.get("scenes")
+    if sc:
+        fig, axes = plt.subplots(1, len(sc), figsize=(5.2 * len(sc), 4.4), squeeze=False)
+        for ax, (name, s) in zip(axes[0], sc.items()):
+            floor = None
+            for r in s["runs"]:
+                res = r["result"]
+                pts = [p for p in res.get("points", []) if p.get("relmse")]
+                floor = res.get("reference_floor", floor)
+                if not pts:
+                    continue
+                style = "-o" if r["renderer"] == "PathLab" else "--s"
+                ax.loglog([p["seconds"] for p in pts], [p["relmse"] for p in pts], style, ms=3, label=r["label"])
+            if floor:
+                ax.axhline(floor, color="gray", lw=0.8, ls=":", label="reference floor")
+            if not ax.lines:
+                ax.text(0.5, 0.5, "no reference", ha="center", transform=ax.transAxes)
+            ax.set_title(name)
+            ax.set_xlabel("seconds")
+            ax.set_ylabel("relMSE")
+            ax.grid(True, which="both", alpha=0.3)
+            if ax.lines:
+                ax.legend(fontsize=7)
+        fig.tight_layout()
+        p = outdir / "convergence.png"
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        plots["convergence"] = p.name
+    S = data.get("scaling")
+    if S:
+        fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+        ok = lambda xs: [x for x in xs if "error" not in x["result"]]
+        res = ok(S["resolution"])
+        if res:
+            ax = axes[0]
+            ax.loglog([x["size"] ** 2 for x in res], [1e9 / x["result"]["samples_per_second"] for x in res], "-o")
+            ax.set_xlabel("pixels")
+            ax.set_ylabel("ns per sample")
+            ax.set_title("resolution")
+            ax.grid(True, which="both", alpha=0.3)
+        tri = ok(S["triangles"])
+        if tri:
+            ax = axes[1]
+            ax.loglog([x["result"]["n_triangles"] for x in tri], [1e9 / x["result"]["samples_per_second"] for x in tri],
+                      "-o", label="ns per sample")
+            ax.loglog([x["result"]["n_triangles"] for x in tri], [1e9 * x["result"]["build_seconds"] / 65536 for x in tri],
+                      "--s", label="scene build, ns per pixel of 256²")
+            ax.set_xlabel("triangles")
+            ax.set_title("triangles")
+            ax.legend(fontsize=8)
+            ax.grid(True, which="both", alpha=0.3)
+        li = ok(S["lights"])
+        if li:
+            ax = axes[2]
+            for sel in ("power", "uniform"):
+                xs = [x for x in li if x["selection"] == sel]
+                ax.semilogx([x["lights"] for x in xs], [1e9 / x["result"]["samples_per_second"] for x in xs], "-o",
+                            label=f"{sel} selection")
+            ax.set_ylim(bottom=0)
+            ax.set_xlabel("lamps")
+            ax.set_ylabel("ns per sample")
+            ax.set_title("lights")
+            ax.legend(fontsize=8)
+            ax.grid(True, which="both", alpha=0.3)
+        fig.tight_layout()
+        p = outdir / "scaling.png"
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        plots["scaling"] = p.name
+    return plots
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="a smoke run of about two minutes")
+    ap.add_argument("--out", default=str(ROOT / "bench" / "RESULTS.md"))
+    ap.add_argument("--json", default=None, help="raw results (default: results.json beside --out)")
+    ap.add_argument("--only", default=",".join(SECTIONS), help="comma-separated: " + ",".join(SECTIONS))
+    ap.add_argument("--no-peers", action="store_true", help="skip Mitsuba 3")
+    a = ap.parse_args(argv)
+    only = [s.strip() for s in a.only.split(",") if s.strip()]
+    bad = [s for s in only if s not in SECTIONS]
+    if bad:
+        ap.error(f"unknown section(s) {', '.join(bad)}")
+    out = Path(a.out).resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    b = Bench("quick" if a.quick else "full", not a.no_peers)
+    d = b.data
+    d["command"] = "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    d["date"] = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    d["machine"] = machine()
+    try:
+        d["commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                                     text=True).stdout.strip() or "?"
+    except OSError:
+        d["commit"] = "?"
+    d["load_start"] = loadavg()
+    t0 = time.perf_counter()
+    for s in SECTIONS:
+        if s in only:
+            getattr(b, s)()
+    d["duration_s"] = time.perf_counter() - t0
+    d["load_end"] = loadavg()
+    plots = plot(d, out.parent)
+    out.write_text(report(d, a, plots) + "\n")
+    jpath = Path(a.json) if a.json else out.parent / "results.json"
+    jpath.write_text(json.dumps(d, indent=1, default=str) + "\n")
+    print(f"wrote {out}, {jpath}" + "".join(f", {out.parent / p}" for p in plots.values()))
+    for name, text, ok in evaluate(d):
+        print(f"  {'met' if ok else ('NOT MET' if ok is False else 'n/a'):8s} {name}: {text}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -107,10 +107,6 @@ setting_options = [
     click.option("-D", "defines", multiple=True, help="scene parameter NAME=VALUE (for $NAME)"),
 ]
 
-# kept for callers of the earlier interface: --estimator and the setting options
-estimator_options = [estimator_option] + setting_options[:-2]
-
-
 def with_options(options):
     def deco(f):
         for opt in reversed(options):
@@ -200,7 +196,7 @@ def render(scene, spp, time_budget, outs, exposure, buffers, reference, downsamp
 @click.option("--spp", "spp_list", default="1,4,16", show_default=True, callback=_list_of(int, "--spp"),
               help="the columns: samples per pixel, comma-separated")
 @click.option("--equal-time", default=None, callback=_list_of(float, "--equal-time"),
-              help="the columns are time budgets instead: seconds, comma-separated")
+              help="the columns are time budgets instead of --spp: seconds, comma-separated")
 @click.option("--reference", type=click.Path(path_type=Path), default=None,
               help="reference image (.npy / .exr): relMSE under each cell")
 @click.option("--downsample-reference", is_flag=True,

@@ -614,8 +614,6 @@ def _positive_list(values, name, kind) -> list:
             x = kind(v)
             if kind is int and isinstance(v, float) and v != int(v):
                 raise ValueError
-            if isinstance(v, str) and kind is int and str(x) != v.strip().lstrip("+"):
-                raise ValueError
         except (TypeError, ValueError):
             raise BatchError(f"{name}: {v!r} is not a {'whole number' if kind is int else 'number'}") from None
         if not (x > 0 and math.isfinite(x)):
@@ -832,14 +830,14 @@ def bench_figure(records, summary, title=""):
     """relMSE against spp and against seconds (log-log, with 1/N guides) and the
     efficiency table, as a matplotlib Figure (no pyplot: safe in notebooks and servers)."""
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(11, 6.2))
+    fig = Figure(figsize=(11, 6))
     gs = fig.add_gridspec(2, 2, height_ratios=[3.2, 1.1], hspace=0.35, wspace=0.25)
     ax_spp, ax_t, ax_tab = fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1]), fig.add_subplot(gs[1, :])
     series = {}
     for rec in records:
         series.setdefault((rec["renderer"], rec["estimator"]), []).append(rec)
     for (rend, est), pts in series.items():
-        label = pts[0]["label"] if rend == "pathlab" else pts[0]["label"]
+        label = pts[0]["label"]
         style = "-o" if rend == "pathlab" else "--s"
         spp = [p["spp"] for p in pts]
         sec = [p["seconds"] for p in pts]
@@ -868,7 +866,7 @@ def bench_figure(records, summary, title=""):
     ax_spp.set_title("relMSE against spp", fontsize=10)
     ax_t.set_title("relMSE against time", fontsize=10)
     ax_tab.axis("off")
-    cells = [[s["label"] + ("" if s["renderer"] == "pathlab" else ""), str(s["spp"]), f"{s['seconds']:.2f}",
+    cells = [[s["label"], str(s["spp"]), f"{s['seconds']:.2f}",
               f"{s['relmse']:.4g}", f"{s['efficiency']:.4g}"] for s in summary]
     if cells:
         tab = ax_tab.table(cellText=cells, colLabels=["estimator", "spp", "seconds", "relMSE",
@@ -910,7 +908,10 @@ def mitsuba_xml(path: Path, sc, st: Settings) -> str:
                 return
         ET.SubElement(parent, tag, {"name": name, "value": value})
 
-    for film in root.iter("film"):
+    for sensor in root.iter("sensor"):
+        film = sensor.find("film")
+        if film is None:
+            film = ET.SubElement(sensor, "film", {"type": "hdrfilm"})
         set_child(film, "integer", "width", str(w))
         set_child(film, "integer", "height", str(h))
     integrators = root.findall("integrator")
@@ -981,7 +982,7 @@ def run_mitsuba_peer(path: Path, sc, st: Settings, ref, budget: float, max_spp=N
         xml = Path(tmp) / path.name
         xml.write_text(mitsuba_xml(path, sc, st))
         cfg = {"xml": str(xml), "scene_dir": str(path.resolve().parent), "variant": variant,
-               "seed": st.seed, "budget": budget, "max_spp": max_spp, "out_dir": tmp,
+               "seed": st.seed % (1 << 31), "budget": budget, "max_spp": max_spp, "out_dir": tmp,
                "defines": {k: str(v) for k, v in (defaults or {}).items()}}
         try:
             proc = subprocess.run([sys.executable, "-c", _MITSUBA_WORKER], input=json.dumps(cfg),

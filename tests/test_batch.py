@@ -4,18 +4,26 @@ local process pool and on a Dask LocalCluster."""
 from __future__ import annotations
 
 import _thread
+import functools
 import json
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from renderer import Render, Settings, batch
+from renderer import Render, Settings, batch, load_scene
 from renderer.batch import BatchError
 
-from conftest import REFCHECK, SCENES, builtin_scene
-
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = ROOT / "scenes"
 REF = SCENES / "references" / "cbox.npy"
+REFCHECK = ROOT.parent / "shared" / "tools" / "refcheck.py"
+
+
+@functools.lru_cache(maxsize=None)
+def builtin_scene(name: str):
+    return load_scene(SCENES / f"{name}.xml")
 
 
 @pytest.fixture(scope="module")
@@ -33,9 +41,9 @@ def ref16_file(ref16, tmp_path_factory):
 
 def test_relmse_is_the_refcheck_yardstick():
     import importlib.util
-    spec = importlib.util.spec_from_file_location("refcheck", REFCHECK)
     if not REFCHECK.exists():
         pytest.skip("no shared refcheck tool")
+    spec = importlib.util.spec_from_file_location("refcheck", REFCHECK)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     rng = np.random.default_rng(1)

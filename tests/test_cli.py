@@ -23,8 +23,8 @@ from PIL import Image
 import renderer
 from renderer import Render, Settings, load_scene
 
-from conftest import ROOT, SCENES
-
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = ROOT / "scenes"
 REF = SCENES / "references" / "cbox.npy"
 
 

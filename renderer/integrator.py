@@ -206,7 +206,9 @@ class PathTracer:
             on_sph = np.flatnonzero(sph >= 0)
             if len(on_sph):
                 ref = P.o[:, lit[on_sph]].astype(np.float64, copy=False)
-                p[on_sph] = self.lights.pdf_sphere(self.scene.sphere_light[sph[on_sph]], ref)
+                at = lit[on_sph]
+                p[on_sph] = self.lights.pdf_sphere(self.scene.sphere_light[sph[on_sph]], ref,
+                                                   surf.t[at], cos_l[at])
             return p
 
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], pdf_light)

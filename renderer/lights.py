@@ -18,9 +18,12 @@ from . import sampling, vec
 from .light_selection import AliasTable, selection_weights
 
 TRIANGLE, SPHERE, POINT, ENV = 0, 1, 2, 3
+SPHERE_INSET = 3.2e-4      # as scene.SPHERE_INSET: depth of the inscribed icosphere, relative
 
 
 class LightSample(NamedTuple):
+    """One light sample per shading point. `finite`, `delta` and `valid` may be plain bools
+    where every sample shares the value (one kind of light): they broadcast like arrays."""
     wi: np.ndarray        # (3, N) float64 unit direction from the shading point to the light
     target: np.ndarray    # (3, N) float64 end of the shadow ray (already off the light's surface)
     finite: np.ndarray    # (N,) bool: False for the environment (shadow ray to infinity)
@@ -46,6 +49,7 @@ class LightData:
     sph_radius: np.ndarray         # (ns,)
     sph_radiance: np.ndarray       # (3, ns)
     sph_emitter: np.ndarray
+    sph_flip: np.ndarray           # (ns,) bool: normals inward (emits into the sphere)
     pt_pos: np.ndarray             # (3, np)
     pt_intensity: np.ndarray
     env_radiance: np.ndarray | None
@@ -178,8 +182,29 @@ class LightSampler:
         pdf = sampling.pdf_uniform_cone(omc)
         valid = outside & (omc > 0)
         target = q + nl * (self.offset_scale * (vec.max_abs_component(c) + r))
+        pdf = np.where(valid, pdf, 0)
+        flip = np.take(d.sph_flip, sph)
+        if flip.any():
+            # a sphere lit from inside: uniform points on its area, p_ω = r²_pq / (A cosθy)
+            w = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64)
+            qa = c + r * w
+            na = -w                                       # inward normal
+            toa = qa - p
+            d2 = vec.dot(toa, toa)
+            wia = toa / np.sqrt(np.where(d2 > 0, d2, 1))
+            cos_l = -vec.dot(wia, na)
+            # inside, with room for the rounding of points on the sphere itself
+            inside = dc2 < r * r * (1 + 1e-4)
+            ok = inside & (cos_l > 0) & (d2 > 0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                pdfa = np.where(ok, d2 / (4 * np.pi * r * r * cos_l), 0)
+            # the shadow ray ends inside the inscribed icosphere, or it would hit it
+            ta = qa + na * np.maximum(self.offset_scale * (vec.max_abs_component(c) + r),
+                                      SPHERE_INSET * r)
+            wi, target = np.where(flip, wia, wi), np.where(flip, ta, target)
+            pdf, valid = np.where(flip, pdfa, pdf), np.where(flip, ok, valid)
         Le = np.take(d.sph_radiance, sph, 1).astype(np.float32, copy=False) * valid
-        return wi, target, True, Le, np.where(valid, pdf, 0), False, valid
+        return wi, target, True, Le, pdf, False, valid
 
     def _sample_points(self, p, pt, u1, u2):
         d = self.d
@@ -206,8 +231,9 @@ class LightSampler:
                 * dist * dist / np.abs(cos_l)
         return np.where(np.abs(cos_l) > 0, p, 0)
 
-    def pdf_sphere(self, sph, ref):
-        """P(select) / (2π(1 − cosθmax)) as seen from the ray origin ref (3, N)."""
+    def pdf_sphere(self, sph, ref, dist=None, cos_l=None):
+        """P(select) / (2π(1 − cosθmax)) as seen from the ray origin ref (3, N); for a
+        sphere lit from inside, P(select) · r² / (4π R² |cosθy|) at the point hit."""
         c = np.take(self.d.sph_center, sph, 1)
         r = np.take(self.d.sph_radius, sph)
         to = c - ref
@@ -215,8 +241,15 @@ class LightSampler:
         sin2 = np.minimum(r * r / np.maximum(dc2, 1e-300), 1)
         omc = sin2 / (1 + np.sqrt(1 - sin2))
         outside = dc2 > r * r * (1 + 1e-9)
-        return np.where(outside & (omc > 0),
-                        np.take(self.pmf_sph, sph) * sampling.pdf_uniform_cone(np.maximum(omc, 1e-300)), 0)
+        pmf = np.take(self.pmf_sph, sph)
+        p = np.where(outside & (omc > 0), pmf * sampling.pdf_uniform_cone(np.maximum(omc, 1e-300)), 0)
+        flip = np.take(self.d.sph_flip, sph)
+        if flip.any() and dist is not None:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                pa = pmf * dist * dist / (4 * np.pi * r * r * np.abs(cos_l))
+            inside = dc2 < r * r * (1 + 1e-4)
+            p = np.where(flip, np.where(inside & (np.abs(cos_l) > 0), pa, 0), p)
+        return p
 
     def pdf_env(self):
         return self.pmf_env / (4 * np.pi)

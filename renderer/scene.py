@@ -88,7 +88,7 @@ class Scene:
     # -- geometry ----------------------------------------------------------------------
     def _compile_shapes(self, shape_descs: list[ShapeDesc]):
         tris, mats, emitters, spheres_of_tri, vnormals = [], [], [], [], []
-        sph_c, sph_r, sph_mat, sph_em = [], [], [], []
+        sph_c, sph_r, sph_mat, sph_em, sph_flip = [], [], [], [], []
         self.emitter_radiance = []        # per emitter id: radiance (3,)
         self.emitter_source = []
         for shape in shape_descs:
@@ -101,7 +101,7 @@ class Scene:
             v, f, vn, sph = self._shape_triangles(shape)
             if sph is not None:
                 sph_c.append(shape.center); sph_r.append(shape.radius)
-                sph_mat.append(mat); sph_em.append(em)
+                sph_mat.append(mat); sph_em.append(em); sph_flip.append(shape.flip_normals)
                 sph_id = len(sph_c) - 1
             else:
                 sph_id = -1
@@ -146,6 +146,8 @@ class Scene:
         self.sph_radius = np.array(sph_r, np.float64)
         self.sph_material = np.array(sph_mat, np.int32)
         self.sph_emitter = np.array(sph_em, np.int32)
+        #: +1 for outward normals, −1 for flip_normals (inward: seen and lit from inside)
+        self.sph_sign = np.where(np.array(sph_flip, bool), -1.0, 1.0)
         if T:
             lo, hi = P.reshape(-1, 3).min(0), P.reshape(-1, 3).max(0)
         else:
@@ -224,7 +226,7 @@ class Scene:
             tri_emitter=em_of, tri_mag=F[12, em_tris],
             sph_center=self.sph_center[:, sph_lit], sph_radius=self.sph_radius[sph_lit],
             sph_radiance=rad[:, sph_em[sph_lit]] if len(sph_lit) else np.zeros((3, 0)),
-            sph_emitter=sph_em[sph_lit],
+            sph_emitter=sph_em[sph_lit], sph_flip=self.sph_sign[sph_lit] < 0,
             pt_pos=np.array([e.position for e in points], np.float64).reshape(-1, 3).T,
             pt_intensity=np.array([e.intensity for e in points], np.float64).reshape(-1, 3).T,
             env_radiance=np.asarray(envs[0].radiance, np.float64) if envs else None,
@@ -292,14 +294,17 @@ class Scene:
             t = t.astype(np.float64, copy=False)
             self._refine_spheres(hs, sphere[hs], o[:, hs].astype(np.float64, copy=False),
                                  d[:, hs].astype(np.float64, copy=False), p, t)
-            nsph = ((p[:, hs] - self.sph_center[:, sphere[hs]]) / self.sph_radius[sphere[hs]]).astype(np.float32, copy=False)
+            sign = self.sph_sign[sphere[hs]]
+            nsph = ((p[:, hs] - self.sph_center[:, sphere[hs]])
+                    * (sign / self.sph_radius[sphere[hs]])).astype(np.float32, copy=False)
             ng[:, hs] = nsph
             if ns is not ng:
                 ns[:, hs] = nsph
             mag[hs] = (vec.max_abs_component(self.sph_center[:, sphere[hs]]) + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
             inset = np.zeros(len(prim), np.float32)
-            inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]]
+            # signed like the normal: the side "into the sphere" is −ng, or +ng when flipped
+            inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]] * sign
         else:
             inset = None
         return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, prim,
@@ -330,8 +335,9 @@ class Scene:
         off = mag * np.float32(OFFSET_SCALE)
         if inset is not None:
             # into a sphere: past its inscribed icosphere too, or a grazing ray could slip
-            # between the two and never be found
-            return surf_p + np.where(cos < 0, -np.maximum(off, inset), off) * ng
+            # between the two and never be found (inset < 0: a sphere with flipped normals)
+            into = np.where(inset >= 0, cos < 0, cos > 0)
+            off = np.where(into, np.maximum(off, np.abs(inset)), off)
         return surf_p + np.copysign(off, cos) * ng
 
     def camera(self, width=None, height=None) -> Camera:

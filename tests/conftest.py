@@ -1,22 +1,9 @@
-"""Shared fixtures: project paths, the shared reference material, scenes loaded once."""
+"""Shared fixtures: the built-in scenes, loaded once per session."""
 from __future__ import annotations
-
-import functools
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-SCENES = ROOT / "scenes"
-SHARED = ROOT.parent / "shared"
-REFERENCES = SHARED / "references" if (SHARED / "references").is_dir() else SCENES / "references"
-REFCHECK = SHARED / "tools" / "refcheck.py"
-
-
-@functools.lru_cache(maxsize=None)
-def builtin_scene(name: str):
-    from renderer import load_scene
-    return load_scene(SCENES / f"{name}.xml")
+from common import REFCHECK, REFERENCES, ROOT, SCENES, SHARED, builtin_scene  # noqa: F401 (re-exported)
 
 
 @pytest.fixture(scope="session")

@@ -18,7 +18,7 @@ import pytest
 
 from renderer import Render, Settings
 
-from conftest import REFCHECK, REFERENCES, builtin_scene
+from common import REFCHECK, REFERENCES, builtin_scene
 
 SPP = 64
 SEED = 7

@@ -9,7 +9,7 @@ from renderer import Render, Settings
 from renderer.loader import load_description
 from renderer.scene import Scene
 
-from conftest import REFERENCES, SCENES
+from common import REFERENCES, SCENES
 from scenegen import random_scenes, transformed
 
 SPP = 32

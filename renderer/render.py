@@ -69,6 +69,11 @@ class Render:
     def buffer(self, name):
         return self.film.buffer(name)
 
+    def sums(self):
+        """The film's raw float64 sums: (sum, sum of squares, {buffer: sum}), each (3, W·H)
+        in row-major pixel order, and spp — what merging independent renders needs."""
+        return self.film.sum, self.film.sumsq, dict(self.film.buffers), self.film.spp
+
     def cancel(self):
         """Ask a running step() to stop after the passes it has finished."""
         self._cancel.set()
@@ -89,8 +94,15 @@ class Render:
         spp = int(spp)
         if spp < 1:
             raise ValueError("spp must be ≥ 1")
-        self._cancel.clear()
         t0 = time.perf_counter()
+        try:
+            return self._step(spp)
+        finally:
+            # cleared at the end, so that a cancel() arriving just before a step still stops it
+            self._cancel.clear()
+            self.counters.seconds += time.perf_counter() - t0
+
+    def _step(self, spp):
         P = self.width * self.height
         # tiles of pixels, at least one per thread; a small tile is traced for several
         # passes at once so that every chunk holds about a wave of paths
@@ -112,12 +124,26 @@ class Render:
                     self.counters.merge(counters)
             if any(acc is None for _, acc in results):
                 break                     # cancelled inside these passes: drop them whole
-            for (a, b, _, _), (_, acc) in zip(jobs, results):
-                self._add(a, b, n, acc)
-            self.film.spp += n
+            self._commit(jobs, results, n)
             done += n
-        self.counters.seconds += time.perf_counter() - t0
         return done
+
+    def _commit(self, jobs, results, n):
+        """Add a round of passes to the film; an interrupt (Ctrl-C) arriving meanwhile is
+        held until the round is complete, so the film never holds part of a pass."""
+        i = 0
+        interrupted = None
+        while i < len(jobs):
+            try:
+                (a, b, _, _), (_, acc) = jobs[i], results[i]
+                self._add(a, b, n, acc)
+                i += 1
+            except KeyboardInterrupt as e:      # pragma: no cover - timing dependent
+                interrupted = e
+                i += 1
+        self.film.spp += n
+        if interrupted is not None:
+            raise interrupted
 
     def _chunk(self, a, b, first_pass, n_passes):
         """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1.

@@ -19,7 +19,8 @@ class Settings:
     'nee' direct illumination by light sampling + BSDF-sampled indirect light,
     'mis' one light and one BSDF sample per vertex, combined by `heuristic`.
     max_depth / rr_depth / hide_emitters: None takes the scene's integrator values.
-    buffers: extra images to keep (see BUFFERS)."""
+    buffers: extra images to keep (see BUFFERS): 'bounces' keeps bounce0 .. bounce15 (paths
+    of 1 to 16 segments; longer paths count in the image and in 'indirect' only)."""
     estimator: str = "mis"
     heuristic: str = "balance"
     light_selection: str = "power"

@@ -86,7 +86,8 @@ class LightSampler:
             kinds.append(np.full(npt, POINT)); refs.append(np.arange(npt))
             power.append(_mean_rgb(data.pt_intensity) * 4 * np.pi)
             emitter.append(-2 - np.arange(npt)); share.append(np.ones(npt))
-        #: (17, nt) float32 per emitting triangle: v0, e1, e2, n, Le, 1/area, offset
+        #: (17, nt) float32 per emitting triangle: v0, e1, e2, n, Le, P(select)/area, offset
+        #: (row 15 is filled in once the selection probabilities are known)
         self.tri_table = np.vstack((data.tri_v0, data.tri_e1, data.tri_e2, data.tri_n,
                                     data.tri_radiance, 1 / np.maximum(data.tri_area, 1e-300)[None],
                                     (offset_scale * data.tri_mag)[None])).astype(np.float32, copy=False)
@@ -108,6 +109,11 @@ class LightSampler:
             target[self.ref[sel]] = pmf[sel]
         if np.any(self.kind == ENV):
             self.pmf_env = float(pmf[self.kind == ENV][0])
+        self.pmf_pt = np.zeros(npt)
+        self.pmf_pt[self.ref[self.kind == POINT]] = pmf[self.kind == POINT]
+        self.pmf_tri_area = self.pmf_tri / np.maximum(data.tri_area, 1e-300)
+        if nt:
+            self.tri_table[15] = self.pmf_tri_area
         self.has_env = bool(np.any(self.kind == ENV))
         self._samplers = {TRIANGLE: self._sample_triangles, SPHERE: self._sample_spheres,
                           POINT: self._sample_points, ENV: self._sample_env}
@@ -120,10 +126,8 @@ class LightSampler:
         for the selection and for the point on the light."""
         n = p.shape[1]
         pick = self.table.sample(*us)
-        pmf = np.take(self.table.pmf, pick)
-        if self.single_kind is not None:      # one kind of light: no sorting by kind
-            r = LightSample(*self._samplers[self.single_kind](p, np.take(self.ref, pick), *ul))
-            return r._replace(pdf=r.pdf * pmf)
+        if self.single_kind is not None:      # one kind of light: pick is its index
+            return LightSample(*self._samplers[self.single_kind](p, pick, *ul))
         kind = np.take(self.kind, pick)
         ref = np.take(self.ref, pick)
         out = LightSample(np.zeros((3, n)), np.zeros((3, n)), np.ones(n, bool),
@@ -136,7 +140,6 @@ class LightSampler:
             r = fn(p[:, sel], ref[sel], ul[0][sel], ul[1][sel])
             for field, value in zip(LightSample._fields, r):
                 getattr(out, field)[..., sel] = value
-        out.pdf[:] *= pmf
         return out
 
     def _sample_triangles(self, p, tri, u1, u2):
@@ -183,6 +186,7 @@ class LightSampler:
         valid = outside & (omc > 0)
         target = q + nl * (self.offset_scale * (vec.max_abs_component(c) + r))
         pdf = np.where(valid, pdf, 0)
+        pmf = np.take(self.pmf_sph, sph)
         flip = np.take(d.sph_flip, sph)
         if flip.any():
             # a sphere lit from inside: uniform points on its area, p_ω = r²_pq / (A cosθy)
@@ -204,7 +208,7 @@ class LightSampler:
             wi, target = np.where(flip, wia, wi), np.where(flip, ta, target)
             pdf, valid = np.where(flip, pdfa, pdf), np.where(flip, ok, valid)
         Le = np.take(d.sph_radiance, sph, 1).astype(np.float32, copy=False) * valid
-        return wi, target, True, Le, pdf, False, valid
+        return wi, target, True, Le, pdf * pmf, False, valid
 
     def _sample_points(self, p, pt, u1, u2):
         d = self.d
@@ -215,20 +219,19 @@ class LightSampler:
         wi = to / np.sqrt(np.where(valid, dist2, 1))
         # a delta light: Le stands for I / r², the pdf is the selection probability alone
         Le = (np.take(d.pt_intensity, pt, 1) / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
-        return wi, pos, True, Le, np.ones(p.shape[1]), True, valid
+        return wi, pos, True, Le, np.take(self.pmf_pt, pt), True, valid
 
     def _sample_env(self, p, _ref, u1, u2):
         wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)
         n = p.shape[1]
         Le = np.broadcast_to(self.d.env_radiance.reshape(3, 1), (3, n)).astype(np.float32, copy=False)
-        return wi, p + wi, False, Le, np.full(n, 1 / (4 * np.pi)), False, True
+        return wi, p + wi, False, Le, np.full(n, self.pmf_env / (4 * np.pi)), False, True
 
     # -- pdf_light of a BSDF-sampled ray that hit a light --------------------------------
     def pdf_triangle(self, light_tri, dist, cos_l):
         """p_ω = P(select) / area · r² / |cosθy| for rays that hit emitting triangles."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            p = np.take(self.pmf_tri, light_tri) / np.take(self.d.tri_area, light_tri) \
-                * dist * dist / np.abs(cos_l)
+            p = np.take(self.pmf_tri_area, light_tri) * dist * dist / np.abs(cos_l)
         return np.where(np.abs(cos_l) > 0, p, 0)
 
     def pdf_sphere(self, sph, ref, dist=None, cos_l=None):

@@ -387,13 +387,16 @@ def area_scene():
     return _AREA_SCENE["scene"], _AREA_SCENE["expected"]
 
 
-@pytest.mark.parametrize("selection", ["power", "uniform"])
-@pytest.mark.parametrize("variant", ESTIMATOR_VARIANTS, ids=variant_id)
+# plain path tracing selects no area lights, so one light selection covers it
+AREA_CASES = [(s, v) for s in ("power", "uniform") for v in ESTIMATOR_VARIANTS
+              if not (v["estimator"] == "bsdf" and s == "uniform")]
+
+
+@pytest.mark.parametrize("selection,variant", AREA_CASES,
+                         ids=[f"{s}-{variant_id(v)}" for s, v in AREA_CASES])
 def test_area_lights_over_plane(selection, variant):
     """L = ρ/π (E_rect + E_sphere): a rectangle light parallel to the plane and a sphere
     light wholly above its horizon, direct light only."""
-    if variant["estimator"] == "bsdf" and selection == "uniform":
-        pytest.skip("plain path tracing does not select lights")
     scene, expected = area_scene()
     spp = 64
     mean, var = render(scene, spp, seed=8, max_depth=2, light_selection=selection, **variant)

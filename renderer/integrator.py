@@ -151,6 +151,8 @@ class PathTracer:
             frame = vec.onb(surf.ns)
             wo = vec.to_local(-P.d, *frame, surf.ns)
             groups = self._material_groups(surf.material)
+            if self.any_tinted:
+                surf.tint = np.take(self.tint, surf.material, axis=1)
             if self.lights.count:
                 self.direct(P, surf, frame, wo, groups, depth, acc, counters)
             self.indirect(P, surf, frame, wo, groups, depth)
@@ -267,7 +269,7 @@ class PathTracer:
             else:
                 f[:, part] = self.kernels[k].eval(wo[:, idx], wi[:, part])
             if self.kernel_tinted[k]:
-                f[:, part] *= np.take(self.tint, surf.material[idx], axis=1)
+                f[:, part] *= surf.tint[:, idx]
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.mis:   # w_light = h(pdf_light, pdf_bsdf); 1 for point lights
                 w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64, copy=False)))
@@ -335,7 +337,7 @@ class PathTracer:
             bs = self.kernels[k].sample(wo, u1, u2, u3)
             wi, weight = bs.wi, bs.weight
             if self.kernel_tinted[k]:
-                weight = weight * np.take(self.tint, surf.material, axis=1)
+                weight = weight * surf.tint
             P.pdf_prev, P.delta_prev = bs.pdf, bs.delta
             if bs.eta is not None:
                 P.eta2 = P.eta2 * (bs.eta * bs.eta)
@@ -347,7 +349,7 @@ class PathTracer:
                 wi[:, idx] = bs.wi
                 weight[:, idx] = bs.weight
                 if self.kernel_tinted[k]:
-                    weight[:, idx] *= np.take(self.tint, surf.material[idx], axis=1)
+                    weight[:, idx] *= surf.tint[:, idx]
                 P.pdf_prev[idx] = bs.pdf
                 P.delta_prev[idx] = bs.delta
                 if bs.eta is not None:
@@ -404,6 +406,7 @@ class PathTracer:
         used = np.unique(self.kernel_of_material[self.scene.used_materials]) \
             if self.scene.used_materials else np.zeros(0, int)
         self.used_kernels = [int(k) for k in used]
+        self.any_tinted = any(self.kernel_tinted[k] for k in self.used_kernels)
         self.needs_u3 = any(self.kernels[k].name == "dielectric" for k in self.used_kernels)
 
     def _material_groups(self, material):

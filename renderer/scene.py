@@ -43,6 +43,8 @@ class Surface:
     emitter: np.ndarray    # int32 emitter id, −1 if the surface does not emit
     #: float32 inward offset of sphere points (past the inscribed icosphere), or None
     inset: np.ndarray | None = None
+    #: (3, N) float32 colour of each path's material, for BSDF kernels shared by colours
+    tint: np.ndarray | None = None
 
 
 class Scene:

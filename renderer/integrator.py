@@ -44,8 +44,9 @@ class Counters:
     extension_rays: int = 0
     shadow_rays: int = 0
     paths_alive: list = field(default_factory=list)
-    embree_seconds: float = 0.0
-    seconds: float = 0.0
+    embree_seconds: float = 0.0     # thread-seconds inside Embree calls
+    trace_seconds: float = 0.0      # thread-seconds tracing (all threads added up)
+    seconds: float = 0.0            # wall-clock seconds of the render
     samples: int = 0
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False, compare=False)
 
@@ -55,6 +56,7 @@ class Counters:
             self.extension_rays += other.extension_rays
             self.shadow_rays += other.shadow_rays
             self.embree_seconds += other.embree_seconds
+            self.trace_seconds += other.trace_seconds
             self.samples += other.samples
             for i, a in enumerate(other.paths_alive):
                 if i < len(self.paths_alive):
@@ -67,8 +69,10 @@ class Counters:
         return {"rays": {"camera": self.camera_rays, "extension": self.extension_rays,
                          "shadow": self.shadow_rays, "total": rays},
                 "paths_alive": list(self.paths_alive), "samples": self.samples,
-                "embree_seconds": self.embree_seconds, "seconds": self.seconds,
-                "embree_share": self.embree_seconds / self.seconds if self.seconds else 0.0}
+                "embree_seconds": self.embree_seconds, "trace_seconds": self.trace_seconds,
+                "seconds": self.seconds,
+                # the share of the tracing threads' time spent inside Embree
+                "embree_share": self.embree_seconds / self.trace_seconds if self.trace_seconds else 0.0}
 
 
 class PathTracer:

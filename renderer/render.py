@@ -156,7 +156,9 @@ class Render:
         pixel = np.tile(pix, n_passes)
         keys = rng.sample_keys(self.settings.seed, passes * P + pixel)
         counters = Counters()
+        t0 = time.perf_counter()
         acc = self.tracer.trace(keys, pixel, counters)
+        counters.trace_seconds = time.perf_counter() - t0
         counters.samples = len(keys)
         return counters, acc
 

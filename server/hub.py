@@ -215,7 +215,13 @@ class RenderJob:
 
     def _run(self):
         r = None
+        slot = False
         try:
+            # a replaced render stops only after the pass under way: until it has, the new
+            # one waits here, so that no more than max_renders renders use CPU and memory
+            while not (slot := self.hub.slots.acquire(timeout=0.05)):
+                if self.cancelled:
+                    return
             r = self.hub.render_factory(self.scene, self.settings)
             with self.cond:
                 self.render = r
@@ -267,6 +273,8 @@ class RenderJob:
                     r.close()
                 except Exception:
                     log.exception("closing render %s", self.ident)
+            if slot:
+                self.hub.slots.release()
             self.hub._discard(self)
             self.finished.set()
 
@@ -302,6 +310,9 @@ class Hub:
     def __init__(self, max_renders: int = 4, render_factory=None):
         self.max_renders = max_renders
         self.render_factory = render_factory or renderer.Render
+        #: held by a job thread while it has a Render: jobs that were cancelled but are still
+        #: finishing a pass count too, so a burst of changes cannot pile renders up
+        self.slots = threading.BoundedSemaphore(max(1, max_renders))
         self.lock = threading.Lock()
         self.jobs: list[RenderJob] = []
         self._ids = itertools.count(1)

@@ -1,7 +1,9 @@
 """One WebSocket = one page: its panes, their subscriptions, and the single sender task.
 
 Every message from the page is validated first; a bad one gets an ``error`` message back and
-changes nothing. The sender is the only coroutine that writes to the socket: it first sends
+changes nothing. A reader task reads and parses up to INBOX messages ahead of the handler, so
+that a set_pane which a later set_pane of the same pane replaces (a burst from a dragged
+slider) is skipped instead of starting and stopping a render; it gets no ``pane`` ack. The sender is the only coroutine that writes to the socket: it first sends
 queued JSON messages (acks, errors, inspector results) in order, then for each pane the newest
 snapshot it has not sent yet. Job threads only set a pane's one-frame slot and wake it.
 """
@@ -23,6 +25,7 @@ from .hub import RenderLimit, Subscriber, next_milestone
 
 log = logging.getLogger("pathlab.server")
 
+INBOX = 64                # messages read ahead of the one being handled
 TIME_SLACK = 0.1          # seconds a pane may run ahead of the slowest in equal-time sync
 HEATMAP_LAYERS = {"stderr": "stderr", "relstderr": "stderr"}
 
@@ -63,6 +66,9 @@ class Session:
         self.panes: dict[int, Pane] = {}
         self.outbox: deque = deque()
         self.wake = asyncio.Event()
+        self.inbox: deque = deque()         # (kind, parsed message) read ahead; None: the end
+        self.arrived = asyncio.Event()
+        self.room = asyncio.Event()
         self.loop = asyncio.get_running_loop()
         self.sync_mode = "none"
         self.target_seconds: float | None = None
@@ -92,36 +98,92 @@ class Session:
     async def run(self):
         self.send(self.ctx.welcome())
         sender = asyncio.create_task(self._sender())
+        reader = asyncio.create_task(self._reader())
         try:
             while True:
+                while not self.inbox:
+                    self.arrived.clear()
+                    await self.arrived.wait()
+                item = self.inbox.popleft()
+                self.room.set()
+                if item is None or sender.done():
+                    break
+                kind, value = item
+                if kind == "message" and self._superseded(value):
+                    continue
+                await self.handle(kind, value)
+        finally:
+            self.closed = True
+            sender.cancel()
+            reader.cancel()
+            for pane in self.panes.values():
+                self.ctx.hub.leave(pane.sub)
+            self.panes.clear()
+            for task in (sender, reader):
+                try:
+                    await task
+                except (asyncio.CancelledError, Exception):
+                    pass
+
+    async def _reader(self):
+        """Read and parse messages ahead of the handler, at most INBOX of them (then the
+        socket is not read, and TCP holds the page back). None marks the end."""
+        try:
+            while True:
+                while len(self.inbox) >= INBOX:
+                    self.room.clear()
+                    await self.room.wait()
                 message = await self.ws.receive()
                 if message["type"] == "websocket.disconnect":
                     break
                 if message.get("text") is not None:
-                    await self.handle_text(message["text"])
+                    try:
+                        self.inbox.append(("message", P.parse_message(message["text"])))
+                    except P.ProtocolError as e:
+                        self.inbox.append(("invalid", e))
                 else:
-                    self.error("binary_not_accepted", "the server accepts only JSON text messages")
-                if sender.done():
-                    break
-        except WebSocketDisconnect:
+                    self.inbox.append(("invalid", P.ProtocolError(
+                        "binary_not_accepted", "the server accepts only JSON text messages")))
+                self.arrived.set()
+        except (WebSocketDisconnect, RuntimeError):
             pass
         finally:
-            self.closed = True
-            sender.cancel()
-            for pane in self.panes.values():
-                self.ctx.hub.leave(pane.sub)
-            self.panes.clear()
-            try:
-                await sender
-            except (asyncio.CancelledError, Exception):
-                pass
+            self.inbox.clear()          # the page has gone: nothing read is answered any more
+            self.inbox.append(None)
+            self.arrived.set()
+
+    def _superseded(self, msg) -> bool:
+        """A set_pane whose pane a later set_pane, already read, replaces whole, with only
+        set_panes, pings and invalid messages between them: a burst (a dragged slider)
+        starts only the render it ends with. Nothing else depends on the skipped state."""
+        if not isinstance(msg, P.SetPane):
+            return False
+        for item in self.inbox:
+            if item is None:
+                return False
+            kind, later = item
+            if kind != "message":
+                continue
+            if isinstance(later, P.SetPane):
+                if later.pane == msg.pane:
+                    return True
+            elif not isinstance(later, P.Ping):
+                return False
+        return False
 
     async def handle_text(self, text: str):
         try:
             msg = P.parse_message(text)
         except P.ProtocolError as e:
-            self.error(e.code, e.message)
+            await self.handle("invalid", e)
             return
+        await self.handle("message", msg)
+
+    async def handle(self, kind: str, value):
+        if kind == "invalid":
+            self.error(value.code, value.message)
+            return
+        msg = value
         try:
             await getattr(self, "on_" + msg.type)(msg)
         except P.ProtocolError as e:

@@ -19,6 +19,7 @@ from .protocol import SCENE_NAME
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 BUILTIN_SCENES = PROJECT_ROOT / "scenes"
 SHARED_REFERENCES = PROJECT_ROOT.parent / "shared" / "references"
+MAX_DOWNSAMPLED = 8         # box-filtered references kept per scene (the oldest goes first)
 
 
 @dataclass
@@ -55,7 +56,12 @@ class SceneEntry:
             if ref is None:
                 return None
             if (width, height) not in self._downsampled:
-                self._downsampled[width, height] = downsample(ref, width, height)
+                small = downsample(ref, width, height)
+                if small is None:
+                    return None     # not cached: a page may ask for any of a million sizes
+                if len(self._downsampled) >= MAX_DOWNSAMPLED:
+                    self._downsampled.pop(next(iter(self._downsampled)))
+                self._downsampled[width, height] = small
             return self._downsampled[width, height]
 
 

@@ -5,7 +5,7 @@
     # uvicorn.run(app, host="127.0.0.1", port=8000, ws_per_message_deflate=False)
 
 Routes: ``/`` the page, ``/static/...`` its files (from ``web/``), ``/api/scenes`` the scene
-listing, ``/api/status`` how many renders run, ``/ws`` the WebSocket (see server.protocol).
+listing, ``/api/status`` how many renders (and render threads) run, ``/ws`` the WebSocket (see server.protocol).
 """
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ from starlette.staticfiles import StaticFiles
 from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
 
 from . import protocol as P
-from .hub import Hub
+from .hub import THREAD_PREFIX, Hub
 from .scenes import PROJECT_ROOT, SceneCatalog
 from .session import Session
 
@@ -118,7 +118,8 @@ def create_app(scene_dirs=None, max_renders: int = 4, max_resolution: int = 1024
 
     @app.get("/api/status")
     async def status():
-        return {"renders": ctx.hub.active(), "max_renders": config.max_renders}
+        return {"renders": ctx.hub.active(), "max_renders": config.max_renders,
+                "render_threads": alive_render_threads()}
 
     @app.websocket("/ws")
     async def ws_endpoint(ws: WebSocket):
@@ -134,6 +135,12 @@ def create_app(scene_dirs=None, max_renders: int = 4, max_resolution: int = 1024
 
     app.mount("/static", StaticFiles(directory=WEB_DIR), name="static")
     return app
+
+
+def alive_render_threads() -> int:
+    """Threads of render jobs still alive (a job leaves the hub's list when it is cancelled,
+    its thread a moment later, once the pass under way has stopped)."""
+    return sum(1 for t in threading.enumerate() if t.name.startswith(THREAD_PREFIX))
 
 
 def same_origin(origin: str | None, host: str | None) -> bool:

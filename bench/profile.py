@@ -55,7 +55,7 @@ def _where(frame):
 
 
 def summarise(lines, job=None):
-    by_func, by_line, incl = Counter(), Counter(), Counter()
+    by_func, by_line, incl, by_own = Counter(), Counter(), Counter(), Counter()
     total = 0
     for line in lines:
         stack, _, count = line.rpartition(" ")
@@ -73,9 +73,14 @@ def summarise(lines, job=None):
         by_line[f"{_name(leaf)} ({_where(leaf)})"] += n
         for name in set(names):
             incl[name] += n
+        # the innermost frame in PathLab's own code: numpy's Python wrappers (np.take,
+        # np.stack, …) are charged to the renderer line that called them
+        own = next((f for f in reversed(frames) if "renderer/" in f), leaf)
+        by_own[f"{_name(own)} ({_where(own)})"] += n
     share = lambda c: [(k, v / total) for k, v in c.most_common(18)] if total else []
     phases = [(p, incl[p] / total) for p in PHASES if incl.get(p)] if total else []
     return {"samples": total, "self_by_function": share(by_func), "self_by_line": share(by_line),
+            "self_by_renderer_line": share(by_own),
             "inclusive_phases": sorted(phases, key=lambda x: -x[1]), "job": job}
 
 
@@ -94,6 +99,7 @@ def main(argv=None):
         return 1
     print(f"{r['samples']} samples inside Render.step")
     for title, key in (("self time by function", "self_by_function"), ("self time by line", "self_by_line"),
+                       ("self time by renderer line (numpy wrappers charged to their caller)", "self_by_renderer_line"),
                        ("inclusive time of the phases", "inclusive_phases")):
         print(f"\n{title}:")
         for k, v in r[key]:

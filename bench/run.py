@@ -286,7 +286,7 @@ def evaluate(data):
         return None, None
 
     e_mis, mis_run = eff_of("cbox", "PathLab mis")
-    for v, need in (("scalar_rgb", 1.5), ("llvm_ad_rgb", 0.5)):
+    for v, need in (("scalar_rgb", 1.5), ("llvm_ad_rgb", 0.5)) if "cbox" in sc else ():
         e_p, _ = eff_of("cbox", f"Mitsuba 3 {v}")
         status = data.get("peers", {}).get(v, "?")
         if e_mis and e_p:
@@ -542,7 +542,8 @@ def report(data, args, plots):
                      f"was: a line that calls into numpy or Embree counts that call.\n")
             L.append(table(["inclusive: phase", "share"], [(k, f"{100 * v:.1f} %") for k, v in pf["inclusive_phases"]]))
             L.append("")
-            L.append(table(["self: line", "share"], [(f"`{k}`", f"{100 * v:.1f} %") for k, v in pf["self_by_line"][:15]]))
+            L.append(table(["self: renderer line (numpy's Python wrappers charged to the caller)", "share"],
+                           [(f"`{k}`", f"{100 * v:.1f} %") for k, v in pf["self_by_renderer_line"][:15]]))
             L.append("")
     L.append("## How to read this\n")
     L.append("See bench/README.md: what each figure is, how the references were made, and how to "
@@ -590,38 +591,43 @@ def plot(data, outdir: Path):
     if S:
         fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
         ok = lambda xs: [x for x in xs if "error" not in x["result"]]
+
+        def cost(ax, xs, key, label=""):
+            ax.semilogx(xs, [1e9 / r["samples_per_second"] for r in key], "-o", label=f"{label}wall".strip())
+            ax.semilogx(xs, [1e9 * r["cpu_seconds"] / r["samples"] for r in key], "--s", ms=4,
+                        label=f"{label}CPU (both threads)".strip())
+            ax.set_ylim(bottom=0)
+            ax.set_ylabel("ns per sample")
+            ax.grid(True, which="both", alpha=0.3)
+
         res = ok(S["resolution"])
         if res:
-            ax = axes[0]
-            ax.loglog([x["size"] ** 2 for x in res], [1e9 / x["result"]["samples_per_second"] for x in res], "-o")
-            ax.set_xlabel("pixels")
-            ax.set_ylabel("ns per sample")
-            ax.set_title("resolution")
-            ax.grid(True, which="both", alpha=0.3)
+            cost(axes[0], [x["size"] ** 2 for x in res], [x["result"] for x in res])
+            axes[0].set_xlabel("pixels")
+            axes[0].set_title("resolution")
+            axes[0].legend(fontsize=8)
         tri = ok(S["triangles"])
         if tri:
             ax = axes[1]
-            ax.loglog([x["result"]["n_triangles"] for x in tri], [1e9 / x["result"]["samples_per_second"] for x in tri],
-                      "-o", label="ns per sample")
-            ax.loglog([x["result"]["n_triangles"] for x in tri], [1e9 * x["result"]["build_seconds"] / 65536 for x in tri],
-                      "--s", label="scene build, ns per pixel of 256²")
+            xs = [x["result"]["n_triangles"] for x in tri]
+            cost(ax, xs, [x["result"] for x in tri])
+            ax2 = ax.twinx()
+            ax2.loglog(xs, [x["result"]["build_seconds"] for x in tri], ":^", color="gray", label="scene build")
+            ax2.set_ylabel("scene build seconds (compile + BVH)")
             ax.set_xlabel("triangles")
             ax.set_title("triangles")
-            ax.legend(fontsize=8)
-            ax.grid(True, which="both", alpha=0.3)
+            h1, l1 = ax.get_legend_handles_labels()
+            h2, l2 = ax2.get_legend_handles_labels()
+            ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper left")
         li = ok(S["lights"])
         if li:
             ax = axes[2]
             for sel in ("power", "uniform"):
                 xs = [x for x in li if x["selection"] == sel]
-                ax.semilogx([x["lights"] for x in xs], [1e9 / x["result"]["samples_per_second"] for x in xs], "-o",
-                            label=f"{sel} selection")
-            ax.set_ylim(bottom=0)
+                cost(ax, [x["lights"] for x in xs], [x["result"] for x in xs], f"{sel} selection, ")
             ax.set_xlabel("lamps")
-            ax.set_ylabel("ns per sample")
             ax.set_title("lights")
             ax.legend(fontsize=8)
-            ax.grid(True, which="both", alpha=0.3)
         fig.tight_layout()
         p = outdir / "scaling.png"
         fig.savefig(p, dpi=110)

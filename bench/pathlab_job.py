@@ -77,6 +77,7 @@ def summary(r, wall, cpu, timed):
            "rays_per_second": {k: v / sec for k, v in st["rays"].items()} if sec else {},
            "rays_per_sample": st["rays"]["total"] / max(st["samples"], 1),
            "embree_seconds": st["embree_seconds"], "embree_share": st["embree_share"],
+           "trace_seconds": st.get("trace_seconds"),
            "threads": r.threads, "paths_alive": st["paths_alive"],
            "embree_thread_share": st["embree_seconds"] / (sec * r.threads) if sec else 0.0}
     if timed is not None:

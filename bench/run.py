@@ -25,8 +25,8 @@ if __package__ in (None, ""):
 
 from bench import peers as _peers                                       # noqa: E402
 from bench import profile as _profile                                   # noqa: E402
-from bench.common import (ROOT, SCENE_FILES, find_reference, loadavg,  # noqa: E402
-                          machine, run_worker)
+from bench.common import (ROOT, SCENE_FILES, children_cpu_seconds,  # noqa: E402
+                          find_reference, loadavg, machine, machine_busy_seconds, run_worker)
 
 SECTIONS = ("scenes", "scaling", "threads", "interactive", "memory", "profile")
 THREADS = 2
@@ -115,23 +115,48 @@ def relmse_at(points, T):
 
 # -- running -----------------------------------------------------------------------------------
 class Bench:
-    def __init__(self, mode, use_peers, log=print):
+    def __init__(self, mode, use_peers, log=print, wait_quiet=0.0):
+        self.wait_quiet = wait_quiet
         self.mode = mode
         self.cfg = CONFIG[mode]
         self.use_peers = use_peers
         self.log = log
         self.data = {"mode": mode, "loads": []}
 
+    def quiet(self):
+        """With --wait-quiet S: before a measurement, wait up to S seconds for the other
+        processes to use less than a quarter of a core (probed over 2 s)."""
+        if not self.wait_quiet:
+            return 0.0
+        t0 = time.perf_counter()
+        while True:
+            b0 = machine_busy_seconds()
+            time.sleep(2.0)
+            busy = (machine_busy_seconds() - b0) / 2.0
+            waited = time.perf_counter() - t0
+            if busy < 0.25 or waited >= self.wait_quiet:
+                self.data.setdefault("waited_s", []).append(waited)
+                return busy
+
     def job(self, module, job, **kw):
+        self.quiet()
         l0 = loadavg()
+        b0, c0 = machine_busy_seconds(), children_cpu_seconds()
         t0 = time.perf_counter()
         r = run_worker(module, job, **kw)
+        dt = time.perf_counter() - t0
+        b1, c1 = machine_busy_seconds(), children_cpu_seconds()
         l1 = loadavg()
         self.data["loads"].append(l1[0])
         r["load_before"], r["load_after"] = l0, l1
-        dt = time.perf_counter() - t0
+        # the cores that other processes kept busy while this measurement ran: the machine's
+        # busy CPU time minus the worker's own, over the wall time
+        others = max(0.0, ((b1 - b0) - (c1 - c0)) / dt) if dt > 0 else float("nan")
+        r["other_cores"] = others
+        self.data.setdefault("other_cores", []).append(others)
         status = "error: " + r["error"].strip().splitlines()[-1] if "error" in r else "ok"
-        self.log(f"  [{dt:6.1f} s, load {l1[0]:.1f}] {job.get('label', job.get('kind'))}: {status}")
+        self.log(f"  [{dt:6.1f} s, load {l1[0]:.1f}, others {others:.2f} cores] "
+                 f"{job.get('label', job.get('kind'))}: {status}")
         return r
 
     def pathlab(self, job):
@@ -233,6 +258,7 @@ class Bench:
         if not _profile.available():
             self.data["profile"] = {"error": "py-spy not installed (pip install py-spy)"}
             return
+        self.quiet()
         l0 = loadavg()
         t0 = time.perf_counter()
         r = _profile.record(spp=self.cfg["profile_spp"], threads=1)
@@ -271,7 +297,8 @@ def peer_runs(runs):
 
 
 def busy(data):
-    return max(data.get("loads", []), default=0) > 0.75 * (data.get("machine", {}).get("nproc") or 2) + 1
+    """Other processes kept more than a quarter of a core busy during some measurement."""
+    return max(data.get("other_cores", []), default=0) > 0.25
 
 
 def evaluate(data):
@@ -296,8 +323,8 @@ def evaluate(data):
             T.append((f"Cornell box mis efficiency ≥ {need}× Mitsuba 3 {v}", status if status != "ok" else "–", None))
     if mis_run:
         res = mis_run["result"]
-        T.append(("≥ 50 % of render wall time inside Embree (Render.stats['embree_share'], 2 threads)",
-                  f"{100 * res['embree_share']:.0f} % (per thread: {100 * res['embree_thread_share']:.0f} %; "
+        T.append(("≥ 50 % of render time inside Embree calls (Render.stats['embree_share'], Cornell box mis, 2 threads)",
+                  f"{100 * res['embree_share']:.0f} % (of wall × threads: {100 * res['embree_thread_share']:.0f} %; "
                   f"Embree run() alone: {100 * res.get('embree_run_share', 0):.0f} %)", res["embree_share"] >= 0.5))
     th = data.get("threads")
     if th:
@@ -365,10 +392,19 @@ def report(data, args, plots):
     L.append(f"- load average (1 min): {data['load_start'][0]:.2f} at the start, {data['load_end'][0]:.2f} at the end, "
              f"{min(loads, default=0):.2f}–{max(loads, default=0):.2f} after the measurements "
              f"(per measurement in bench/results.json)")
+    oc = data.get("other_cores", [])
+    if oc:
+        L.append(f"- CPU used by other processes during each measurement (machine busy time from /proc/stat "
+                 f"minus the worker's own CPU time, over the wall time): median {sorted(oc)[len(oc) // 2]:.2f}, "
+                 f"max {max(oc):.2f} cores of {m['nproc']} (column \"others' cores\")")
     if busy(data):
-        L.append(f"- **the machine was busy** (load above its {m['nproc']} cores during the run): absolute times "
-                 "are inflated; the ratios of measurements taken back to back are what this run can tell, "
-                 "and CPU-second efficiencies are given beside the wall-time ones.")
+        L.append("- **the machine was busy** (other processes used more than a quarter of a core during some "
+                 "measurements): absolute times are inflated there; the ratios of measurements taken back to back "
+                 "are what this run can tell, and CPU-second figures are given beside the wall-time ones.")
+    if data.get("waited_s"):
+        w = data["waited_s"]
+        L.append(f"- run with --wait-quiet: waited {sum(w):.0f} s in all for quiet moments before measurements "
+                 f"(longest {max(w):.0f} s)")
     L.append(f"- PathLab and Mitsuba 3 both use {THREADS} threads; every measurement runs in a fresh process.\n")
 
     L.append("## Targets\n")
@@ -419,10 +455,10 @@ def report(data, args, plots):
                              g(p["relmse"] - floor) if p.get("relmse") and floor is not None else "–",
                              g(e), g(ec), *ratios, f"{res.get('peak_rss_mb', 0):.0f}",
                              ", ".join(f"{c:.4f}" for c in res.get("mean_rgb", [])),
-                             f"{res['load_after'][0]:.1f}"])
+                             f"{res.get('other_cores', float('nan')):.2f}"])
             L.append(table(["run", "spp", "seconds", "samples/s", "relMSE", "relMSE − floor", "efficiency",
                             "efficiency (CPU s)", "vs scalar_rgb", "vs llvm_ad_rgb", "peak RSS MiB",
-                            "image mean RGB", "load"], rows))
+                            "image mean RGB", "others' cores"], rows))
             L.append("")
             rows = []
             for r in runs:
@@ -438,7 +474,7 @@ def report(data, args, plots):
                              f"{mega(er.get('INTERSECT'))} / {mega(er.get('OCCLUDED'))}"])
             if rows:
                 L.append(table(["PathLab run", "camera rays/s", "extension rays/s", "shadow rays/s", "all rays/s",
-                                "rays/sample", "embree_share", "Embree per thread", "Embree run() per thread",
+                                "rays/sample", "embree_share", "Embree / (wall × threads)", "Embree run() / (wall × threads)",
                                 "Embree rays/s in run(): intersect / occluded (per thread)"], rows))
                 L.append("")
             # equal-time comparison with every peer
@@ -513,10 +549,10 @@ def report(data, args, plots):
                 continue
             rows.append([x["threads"], r["spp"], g(r["seconds"]), g(r["cpu_seconds"]), mega(r["samples_per_second"]),
                          f"{100 * r['embree_share']:.0f} %", f"{100 * r.get('embree_run_share', 0):.0f} %",
-                         f"{r['load_after'][0]:.1f}"])
+                         f"{r.get('other_cores', float('nan')):.2f}"])
         L.append("Threads (Cornell box mis 256², alternating; the best of each count is used for the ratio):\n")
         L.append(table(["threads", "spp", "seconds", "CPU seconds", "samples/s", "embree_share",
-                        "Embree run() per thread", "load"], rows))
+                        "Embree run() per thread", "others' cores"], rows))
         L.append("")
     if "interactive" in data and "error" not in data["interactive"]:
         it = data["interactive"]
@@ -643,6 +679,9 @@ def main(argv=None):
     ap.add_argument("--json", default=None, help="raw results (default: results.json beside --out)")
     ap.add_argument("--only", default=",".join(SECTIONS), help="comma-separated: " + ",".join(SECTIONS))
     ap.add_argument("--no-peers", action="store_true", help="skip Mitsuba 3")
+    ap.add_argument("--wait-quiet", type=float, default=0.0, metavar="S",
+                    help="before each measurement wait up to S seconds for other processes to "
+                         "use less than a quarter of a core")
     a = ap.parse_args(argv)
     only = [s.strip() for s in a.only.split(",") if s.strip()]
     bad = [s for s in only if s not in SECTIONS]
@@ -650,7 +689,7 @@ def main(argv=None):
         ap.error(f"unknown section(s) {', '.join(bad)}")
     out = Path(a.out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
-    b = Bench("quick" if a.quick else "full", not a.no_peers)
+    b = Bench("quick" if a.quick else "full", not a.no_peers, wait_quiet=a.wait_quiet)
     d = b.data
     d["command"] = "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:])
     d["date"] = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")

@@ -43,7 +43,7 @@ TIMEOUT = 20.0
 
 def run_cli(args, cwd=None, timeout=TIMEOUT, memory=MEMORY_LIMIT):
     """Run `python -m pathlab.cli ARGS` under RLIMIT_AS; returns (returncode, stdout, stderr,
-    wall seconds, peak RSS in MiB). Killed (and failed) after `timeout` seconds."""
+    wall seconds, peak RSS in MiB, as last sampled). Killed (and failed) after `timeout` seconds."""
     def limit():
         resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
 
@@ -52,9 +52,10 @@ def run_cli(args, cwd=None, timeout=TIMEOUT, memory=MEMORY_LIMIT):
         p = subprocess.Popen([sys.executable, "-m", "pathlab.cli", *map(str, args)], cwd=cwd or ROOT,
                              stdin=subprocess.DEVNULL, stdout=out, stderr=err, preexec_fn=limit,
                              env={**os.environ, "PYTHONUNBUFFERED": "1"})
-        status = rusage = None
+        status, peak = None, 0
         while time.monotonic() - t0 < timeout:
-            pid, status, rusage = os.wait4(p.pid, os.WNOHANG)
+            peak = max(peak, _high_water_kib(p.pid))
+            pid, status, _ = os.wait4(p.pid, os.WNOHANG)
             if pid:
                 break
             time.sleep(0.02)
@@ -66,14 +67,26 @@ def run_cli(args, cwd=None, timeout=TIMEOUT, memory=MEMORY_LIMIT):
         p.returncode = os.waitstatus_to_exitcode(status)
         out.seek(0)
         err.seek(0)
-        return p.returncode, out.read(), err.read(), wall, rusage.ru_maxrss / 1024
+        return p.returncode, out.read(), err.read(), wall, peak / 1024
+
+
+def _high_water_kib(pid: int) -> int:
+    """VmHWM of the running process (its own peak since exec; ru_maxrss would include the
+    forking parent's resident set, copied before exec)."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+    except (OSError, ValueError):
+        pass
+    return 0
 
 
 # ====================================================================== hostile corpus ==
 
 # Each subprocess spends ~0.5 s importing numpy and the renderer, so the default profile
 # runs every file through the CLI's main() in this process and a third of them (and the
-# ones that attack the parser or memory) in subprocesses; the slow profile runs all 84.
+# ones that attack the parser or memory) in subprocesses; the slow profile runs all 83.
 ATTACKS = {"entity_bomb.xml", "external_entity.xml", "film200000.xml", "deep_nesting.xml",
            "garbage.bin.xml", "obj_binary.xml", "not_utf8.xml", "doctype_html.xml"}
 SUBPROCESS_SAMPLE = sorted(set(sorted(CORPUS_EXPECT)[::3]) | ATTACKS)

@@ -471,11 +471,13 @@ def report(data, args, plots):
                              mega(rps.get("total")), g(res["rays_per_sample"]),
                              f"{100 * res['embree_share']:.0f} %", f"{100 * res['embree_thread_share']:.0f} %",
                              f"{100 * res.get('embree_run_share', 0):.0f} %",
-                             f"{mega(er.get('INTERSECT'))} / {mega(er.get('OCCLUDED'))}"])
+                             f"{mega(er.get('INTERSECT'))} / {mega(er.get('OCCLUDED'))}",
+                             mega(res["samples_per_second"] / res["embree_run_share"]) if res.get("embree_run_share") else "–"])
             if rows:
                 L.append(table(["PathLab run", "camera rays/s", "extension rays/s", "shadow rays/s", "all rays/s",
                                 "rays/sample", "embree_share", "Embree / (wall × threads)", "Embree run() / (wall × threads)",
-                                "Embree rays/s in run(): intersect / occluded (per thread)"], rows))
+                                "Embree rays/s in run(): intersect / occluded (per thread)",
+                                "samples/s if only Embree run() took time"], rows))
                 L.append("")
             # equal-time comparison with every peer
             rows = []

@@ -108,6 +108,12 @@ def cli_in_process(args):
     return code, out.getvalue(), err.getvalue()
 
 
+# errors of the file as a whole or of its XML syntax: there is no element to name
+FILE_LEVEL = {"deep_nesting.xml", "doctype_html.xml", "empty.xml", "entity_bomb.xml",
+              "external_entity.xml", "garbage.bin.xml", "mismatched_tag.xml", "not_utf8.xml",
+              "truncated.xml", "undefined_entity.xml"}
+
+
 def corpus_problems(name, out, code, stdout, stderr):
     expected, has_line, *also = CORPUS_EXPECT[name]
     lines = stderr.strip().splitlines()
@@ -127,6 +133,8 @@ def corpus_problems(name, out, code, stdout, stderr):
         problems.append("no line number")
     if expected not in line:
         problems.append(f"does not say {expected!r}")
+    if name not in FILE_LEVEL and not re.search(r"<[a-z_]+>", line):
+        problems.append("names no element")
     for extra in also:
         if extra not in line:
             problems.append(f"does not name {extra!r}")

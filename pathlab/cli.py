@@ -11,13 +11,18 @@ import os
 import sys
 from pathlib import Path
 
-import click
+try:
+    # numpy and Embree take a moment to load: a Ctrl-C meanwhile is one line, not a traceback
+    import click
 
-import renderer
-from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS, PathLabError
-from renderer import batch
-from renderer.imageio import FORMATS
-from renderer.settings import BUFFERS
+    import renderer
+    from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS, PathLabError
+    from renderer import batch
+    from renderer.imageio import FORMATS
+    from renderer.settings import BUFFERS
+except KeyboardInterrupt:
+    sys.stderr.write("pathlab: interrupted\n")
+    sys.exit(130)
 
 SCENES_DIR = batch.SCENES_DIR
 

@@ -350,9 +350,6 @@ def test_a_failed_render_leaves_the_older_files_intact(tmp_path):
     assert _temp_files(tmp_path) == []
 
 
-@pytest.mark.xfail(reason="renderer/imageio.py atomic_path: tempfile.mkstemp makes the file 0600 "
-                          "and os.replace keeps that mode, so every output is private, whatever "
-                          "the umask or the mode of the file it replaces", strict=False)
 def test_outputs_get_the_usual_file_mode(tmp_path):
     old = os.umask(0o022)
     try:
@@ -365,9 +362,6 @@ def test_outputs_get_the_usual_file_mode(tmp_path):
     assert modes == {"m.png": 0o644, "m.json": 0o644}, {k: oct(v) for k, v in modes.items()}
 
 
-@pytest.mark.xfail(reason="pathlab/cli.py: a Ctrl-C while the CLI is still importing numpy and "
-                          "the renderer (the first ~0.5 s) ends with a KeyboardInterrupt traceback",
-                   strict=False)
 def test_sigint_during_startup_is_one_line(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--spp", "1",
                           "--out", str(tmp_path / "x.png")], stdin=subprocess.DEVNULL,

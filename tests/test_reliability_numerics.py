@@ -90,14 +90,10 @@ def bsdf_cases():
     return cases
 
 
-# fresnel_conductor(cos, eta=1, k=0) rounds to about -6e-8 at some angles (a conductor that
-# matches the outside medium reflects nothing, and the closed form cancels in float32)
-NEGATIVE_FRESNEL = pytest.mark.xfail(reason="renderer/bsdfs/fresnel.py: fresnel_conductor "
-                                     "returns -6e-8 for eta=1, k=0", strict=False)
 
 
 def _params(cases):
-    return [pytest.param(*c, id=c[0], marks=NEGATIVE_FRESNEL if "eta1.0-k0.0" in c[0] else ())
+    return [pytest.param(*c, id=c[0], marks=())
             for c in cases]
 
 

@@ -544,12 +544,7 @@ def test_a_broken_scene_is_reported(tmp_path):
 
 
 def test_path_inspector(page):
-    if not page.welcome["inspector"]:
-        page.set_pane(target_spp=1)
-        page.wait_json("pane")
-        page.send({"type": "inspect", "pane": 0, "x": 32, "y": 40})
-        assert page.wait_json("error")["code"] == "inspect_unavailable"
-        pytest.xfail("renderer.inspect.inspect_pixel is not there yet")
+    assert page.welcome["inspector"]
     page.set_pane(target_spp=1)
     page.wait_json("pane")
     page.send({"type": "inspect", "pane": 0, "x": 32, "y": 40, "n_paths": 3})

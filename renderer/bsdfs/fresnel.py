@@ -19,7 +19,8 @@ def fresnel_conductor(cos_i, eta, k):
     t3 = c2 * a2pb2 + s2 * s2
     t4 = t2 * s2
     rp = rs * (t3 - t4) / np.maximum(t3 + t4, 1e-30)
-    return (0.5 * (rp + rs)).astype(np.float32, copy=False)
+    # rounding can take it a hair below 0 (η = 1, k = 0 at normal incidence)
+    return np.clip(0.5 * (rp + rs), 0, 1).astype(np.float32, copy=False)
 
 
 def fresnel_dielectric(cos_i, eta):

@@ -3,6 +3,7 @@ compares panes side by side, inspects paths, and its renders end when it goes aw
 from __future__ import annotations
 
 import io
+import os
 import subprocess
 import sys
 import threading
@@ -182,7 +183,7 @@ def test_heatmap_and_step_through_buffers(page, live_server):
     assert not page.errors
 
 
-def test_side_by_side_presets(page, live_server):
+def test_side_by_side_presets(page, live_server, tmp_path):
     """Figure 16.1: direct illumination off (top) and on (bottom) at 1, 4 and 16 spp; the
     three panes of each row share one render. Saved as the README's screenshot."""
     open_viewer(page, live_server, "")
@@ -202,7 +203,10 @@ def test_side_by_side_presets(page, live_server):
     page.keyboard.press("f")
     page.wait_for_timeout(300)
     page.mouse.move(0, 0)
-    page.screenshot(path=str(ROOT / "docs" / "screenshot.png"))
+    # the README's screenshot is refreshed on request only (PATHLAB_SCREENSHOT=1)
+    shot = ROOT / "docs" / "screenshot.png" if os.environ.get("PATHLAB_SCREENSHOT") else tmp_path / "page.png"
+    page.screenshot(path=str(shot))
+    assert shot.stat().st_size > 10_000
     # figure 16.3: light, BSDF and MIS sampling on the Veach plates, advancing at equal spp
     page.select_option("#preset", "fig16.3")
     assert page.locator(".pane").count() == 3

@@ -34,7 +34,7 @@ def server():
 def run(coro, timeout):
     async def bounded():
         return await asyncio.wait_for(coro, timeout)
-    return asyncio.run(bounded())
+    return H.run_async(bounded())
 
 
 def assert_idle(server, result):

@@ -11,6 +11,7 @@ Every loop here is bounded in count and in time, and every address is 127.0.0.1.
 from __future__ import annotations
 
 import asyncio
+import threading
 import json
 import os
 import random
@@ -284,6 +285,24 @@ async def _poll_status(server: Server, stop: asyncio.Event, out: dict, every: fl
             pass
 
 
+def run_async(coro):
+    """asyncio.run() in a thread of its own: works even where the calling thread already
+    runs an event loop (as it does after Playwright's synchronous API in the same process)."""
+    out = {}
+
+    def target():
+        try:
+            out["value"] = asyncio.run(coro)
+        except BaseException as e:          # re-raised in the caller
+            out["error"] = e
+    t = threading.Thread(target=target, name="load-client")
+    t.start()
+    t.join()
+    if "error" in out:
+        raise out["error"]
+    return out.get("value")
+
+
 def warm_up(server: Server) -> dict:
     """One short render of every setting the scenarios use, then leave: loads the scene
     (cached for the server's life) and warms the allocator; returns the baseline."""
@@ -293,7 +312,7 @@ def warm_up(server: Server) -> dict:
             await v.set_pane(pane=i, target_spp=8, **_variant(i))
         await asyncio.sleep(2.0)
         await v.close()
-    asyncio.run(go())
+    run_async(go())
     wait_idle(server)
     time.sleep(0.5)
     return {"rss_mib": server.rss_mib(), "os_threads": server.os_threads()}

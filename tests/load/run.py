@@ -52,14 +52,14 @@ def main(argv=None):
     with H.Server("--max-renders", "4", "--max-resolution", "256", "--max-spp", "65536", host=None) as s:
         fig["listening"] = s.listening()
         fig["baseline"] = H.warm_up(s)
-        fig["viewers"] = asyncio.run(H.viewers_scenario(s, n=a.viewers, seconds=a.seconds))
+        fig["viewers"] = H.run_async(H.viewers_scenario(s, n=a.viewers, seconds=a.seconds))
         fig["after_viewers"] = {"rss_mib": s.rss_mib(), "os_threads": s.os_threads(), **s.status()}
-        fig["churn"] = asyncio.run(H.churn_scenario(s, cycles=100))
-        fig["burst"] = asyncio.run(H.burst_scenario(s, rate=100, seconds=3))
+        fig["churn"] = H.run_async(H.churn_scenario(s, cycles=100))
+        fig["burst"] = H.run_async(H.burst_scenario(s, rate=100, seconds=3))
         H.SMALL = {"width": 256, "height": 256}
-        fig["burst_256"] = asyncio.run(H.burst_scenario(s, rate=100, seconds=3))
+        fig["burst_256"] = H.run_async(H.burst_scenario(s, rate=100, seconds=3))
         H.SMALL = {"width": 32, "height": 32}
-        fig["hostile"] = asyncio.run(H.hostile_scenario(s))
+        fig["hostile"] = H.run_async(H.hostile_scenario(s))
         H.wait_idle(s)
         fig["after_all"] = {"rss_mib": s.rss_mib(), "os_threads": s.os_threads(), **s.status()}
         fig["server_log_tracebacks"] = s.log().count("Traceback")

@@ -115,8 +115,10 @@ def relmse_at(points, T):
 
 # -- running -----------------------------------------------------------------------------------
 class Bench:
-    def __init__(self, mode, use_peers, log=print, wait_quiet=0.0):
+    def __init__(self, mode, use_peers, log=print, wait_quiet=0.0, repeat=1, scenes=None):
         self.wait_quiet = wait_quiet
+        self.repeat = max(1, int(repeat))
+        self.only_scenes = scenes
         self.mode = mode
         self.cfg = CONFIG[mode]
         self.use_peers = use_peers
@@ -172,6 +174,8 @@ class Bench:
         self.data["peer_env"] = env
         out = {}
         for name, sc in self.cfg["scenes"].items():
+            if self.only_scenes and name not in self.only_scenes:
+                continue
             self.log(f"scene {name}")
             runs = []
             ref = find_reference(name)
@@ -181,23 +185,41 @@ class Bench:
             # most are measured back to back, under the most similar load
             order = [("pathlab", configs[0])] + [("mitsuba", v) for v in _peers.VARIANTS] + \
                     [("pathlab", c) for c in configs[1:]]
-            for kind, what in order:
-                if kind == "pathlab":
-                    label, st = what
-                    r = self.pathlab({"kind": "converge", "label": f"{name} PathLab {label}",
-                                      "scene": str(SCENE_FILES[name]), "reference": refname,
-                                      "settings": st, "schedule": doubling(sc["spp"]), "seed": 1})
-                    runs.append({"renderer": "PathLab", "label": f"PathLab {label}", "settings": st, "result": r})
-                else:
-                    if status.get(what) != "ok":
-                        runs.append({"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}",
-                                     "result": {"error": status.get(what)}, "missing": True})
-                        continue
-                    r = self.job("peers", {"label": f"{name} Mitsuba 3 {what}", "variant": what,
-                                           "scene": str(SCENE_FILES[name]), "reference": refname,
-                                           "schedule": sc["mitsuba"], "threads": THREADS, "seed": 1},
-                                 env=env, argv=("--job",))
-                    runs.append({"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}", "result": r})
+            best = {}
+            for rep in range(self.repeat):
+                for i, (kind, what) in enumerate(order):
+                    tag = f" (repeat {rep + 1})" if self.repeat > 1 else ""
+                    if kind == "pathlab":
+                        label, st = what
+                        r = self.pathlab({"kind": "converge", "label": f"{name} PathLab {label}{tag}",
+                                          "scene": str(SCENE_FILES[name]), "reference": refname,
+                                          "settings": st, "schedule": doubling(sc["spp"]), "seed": 1})
+                        run = {"renderer": "PathLab", "label": f"PathLab {label}", "settings": st, "result": r}
+                    elif status.get(what) != "ok":
+                        if rep:
+                            continue
+                        run = {"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}",
+                               "result": {"error": status.get(what)}, "missing": True}
+                    else:
+                        r = self.job("peers", {"label": f"{name} Mitsuba 3 {what}{tag}", "variant": what,
+                                               "scene": str(SCENE_FILES[name]), "reference": refname,
+                                               "schedule": sc["mitsuba"], "threads": THREADS, "seed": 1},
+                                     env=env, argv=("--job",))
+                        run = {"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}", "result": r}
+                    # with --repeat, keep the fastest repeat of each run (the least disturbed; the
+                    # images are the same, the seeds being fixed) and note every repeat's time
+                    fin = last(run)["seconds"] if "error" not in run["result"] and last(run) else None
+                    prev, times = best.get(i, (None, []))
+                    if fin is not None:
+                        times = times + [fin]
+                    if prev is None or "error" in prev["result"] or (fin is not None and fin < last(prev)["seconds"]):
+                        prev = run
+                    best[i] = (prev, times)
+            for i in sorted(best):
+                run, times = best[i]
+                if self.repeat > 1:
+                    run["result"]["repeat_seconds"] = times
+                runs.append(run)
             out[name] = {"runs": runs, "reference": str(ref[2]) if ref else None, "spp": sc["spp"]}
         self.data["scenes"] = out
 
@@ -405,6 +427,10 @@ def report(data, args, plots):
         w = data["waited_s"]
         L.append(f"- run with --wait-quiet: waited {sum(w):.0f} s in all for quiet moments before measurements "
                  f"(longest {max(w):.0f} s)")
+    if data.get("repeat", 1) > 1:
+        L.append(f"- --repeat {data['repeat']}: every run of the error-against-time tables was measured "
+                 f"{data['repeat']} times, interleaved; the fastest is shown (all final times in results.json, "
+                 "`repeat_seconds`)")
     L.append(f"- PathLab and Mitsuba 3 both use {THREADS} threads; every measurement runs in a fresh process.\n")
 
     L.append("## Targets\n")
@@ -512,7 +538,7 @@ def report(data, args, plots):
                          f"{100 * r['embree_thread_share']:.0f} %", f"{r['peak_rss_mb']:.0f}"])
         L.append("Resolution (about the same number of samples at every size):\n")
         L.append(table(["image", "spp", "seconds", "samples/s", "ns per sample", "CPU ns per sample",
-                        "Embree per thread", "peak RSS MiB"], rows))
+                        "Embree / (wall × threads)", "peak RSS MiB"], rows))
         L.append("")
         rows = []
         for x in S["triangles"]:
@@ -527,7 +553,7 @@ def report(data, args, plots):
                          f"{mega(er.get('INTERSECT'))} / {mega(er.get('OCCLUDED'))}", f"{r['peak_rss_mb']:.0f}"])
         L.append("Triangles (a displaced sphere with smooth normals added to the box; 256²):\n")
         L.append(table(["triangles", "scene build s (compile + BVH)", "seconds per spp", "CPU s per spp", "samples/s",
-                        "Embree per thread", "Embree rays/s: intersect / occluded", "peak RSS MiB"], rows))
+                        "Embree / (wall × threads)", "Embree rays/s: intersect / occluded", "peak RSS MiB"], rows))
         L.append("")
         rows = []
         for x in S["lights"]:
@@ -540,8 +566,7 @@ def report(data, args, plots):
                          f"{100 * r['embree_thread_share']:.0f} %"])
         L.append("Lights (the box's light replaced by a grid of N small square lamps of equal total power; 256²):\n")
         L.append(table(["lamps", "selection", "light primitives", "scene build s", "seconds per spp", "CPU s per spp",
-                        "samples/s",
-                        "Embree per thread"], rows))
+                        "samples/s", "Embree / (wall × threads)"], rows))
         L.append("")
     if "threads" in data:
         rows = []
@@ -554,7 +579,7 @@ def report(data, args, plots):
                          f"{r.get('other_cores', float('nan')):.2f}"])
         L.append("Threads (Cornell box mis 256², alternating; the best of each count is used for the ratio):\n")
         L.append(table(["threads", "spp", "seconds", "CPU seconds", "samples/s", "embree_share",
-                        "Embree run() per thread", "others' cores"], rows))
+                        "Embree run() / (wall × threads)", "others' cores"], rows))
         L.append("")
     if "interactive" in data and "error" not in data["interactive"]:
         it = data["interactive"]
@@ -681,6 +706,9 @@ def main(argv=None):
     ap.add_argument("--json", default=None, help="raw results (default: results.json beside --out)")
     ap.add_argument("--only", default=",".join(SECTIONS), help="comma-separated: " + ",".join(SECTIONS))
     ap.add_argument("--no-peers", action="store_true", help="skip Mitsuba 3")
+    ap.add_argument("--repeat", type=int, default=1, metavar="N",
+                    help="measure every run of the scenes section N times, interleaved, and keep the fastest")
+    ap.add_argument("--scenes", default=None, help="comma-separated subset of " + ",".join(SCENE_FILES))
     ap.add_argument("--wait-quiet", type=float, default=0.0, metavar="S",
                     help="before each measurement wait up to S seconds for other processes to "
                          "use less than a quarter of a core")
@@ -691,7 +719,8 @@ def main(argv=None):
         ap.error(f"unknown section(s) {', '.join(bad)}")
     out = Path(a.out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
-    b = Bench("quick" if a.quick else "full", not a.no_peers, wait_quiet=a.wait_quiet)
+    b = Bench("quick" if a.quick else "full", not a.no_peers, wait_quiet=a.wait_quiet, repeat=a.repeat,
+              scenes=[x.strip() for x in a.scenes.split(",")] if a.scenes else None)
     d = b.data
     d["command"] = "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:])
     d["date"] = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
@@ -702,6 +731,7 @@ def main(argv=None):
     except OSError:
         d["commit"] = "?"
     d["load_start"] = loadavg()
+    d["repeat"] = b.repeat
     t0 = time.perf_counter()
     for s in SECTIONS:
         if s in only:

@@ -659,7 +659,6 @@ def plot(data, outdir: Path):
             ax.semilogx(xs, [1e9 / r["samples_per_second"] for r in key], "-o", label=f"{label}wall".strip())
             ax.semilogx(xs, [1e9 * r["cpu_seconds"] / r["samples"] for r in key], "--s", ms=4,
                         label=f"{label}CPU (both threads)".strip())
-            ax.set_ylim(bottom=0)
             ax.set_ylabel("ns per sample")
             ax.grid(True, which="both", alpha=0.3)
 
@@ -691,6 +690,9 @@ def plot(data, outdir: Path):
             ax.set_xlabel("lamps")
             ax.set_title("lights")
             ax.legend(fontsize=8)
+        for ax in axes:
+            if ax.lines:
+                ax.set_ylim(bottom=0, top=1.15 * max(max(l.get_ydata()) for l in ax.lines))
         fig.tight_layout()
         p = outdir / "scaling.png"
         fig.savefig(p, dpi=110)

@@ -274,15 +274,22 @@ def _step(r: Render, n: int) -> int:
             box["error"] = e
 
     t = threading.Thread(target=work, name="pathlab-step", daemon=True)
-    t.start()
     interrupted = False
-    while t.is_alive():
+    started = False
+    while True:
+        # every statement of the wait is inside the try: a Ctrl-C landing anywhere here
+        # must still wait for the step to finish (or the film would be read mid-pass)
         try:
+            if not started:
+                started = True
+                t.start()
+            if interrupted:
+                r.cancel()
+            if not t.is_alive():
+                break
             t.join(0.1)
         except KeyboardInterrupt:
             interrupted = True
-        if interrupted:
-            r.cancel()      # again and again: a cancel before step() began would be cleared
     if "error" in box:
         raise box["error"]
     if interrupted:

@@ -41,6 +41,8 @@ class Render:
         self.threads = self.settings.threads or default_threads()
         self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
         self._cancel = threading.Event()
+        #: held while passes are added to the film, so that a reader never sees half a round
+        self._film_lock = threading.Lock()
 
     def _buffer_names(self):
         return list(_Accumulator(0, set(self.settings.buffers)).buffers)
@@ -58,21 +60,27 @@ class Render:
         return d
 
     def mean(self):
-        return self.film.mean()
+        with self._film_lock:
+            return self.film.mean()
 
     def variance(self):
-        return self.film.variance()
+        with self._film_lock:
+            return self.film.variance()
 
     def stderr(self):
-        return self.film.stderr()
+        with self._film_lock:
+            return self.film.stderr()
 
     def buffer(self, name):
-        return self.film.buffer(name)
+        with self._film_lock:
+            return self.film.buffer(name)
 
     def sums(self):
         """The film's raw float64 sums: (sum, sum of squares, {buffer: sum}), each (3, W·H)
         in row-major pixel order, and spp — what merging independent renders needs."""
-        return self.film.sum, self.film.sumsq, dict(self.film.buffers), self.film.spp
+        with self._film_lock:
+            return (self.film.sum.copy(), self.film.sumsq.copy(),
+                    {k: v.copy() for k, v in self.film.buffers.items()}, self.film.spp)
 
     def cancel(self):
         """Ask a running step() to stop after the passes it has finished."""
@@ -131,6 +139,10 @@ class Render:
     def _commit(self, jobs, results, n):
         """Add a round of passes to the film; an interrupt (Ctrl-C) arriving meanwhile is
         held until the round is complete, so the film never holds part of a pass."""
+        with self._film_lock:
+            self._commit_locked(jobs, results, n)
+
+    def _commit_locked(self, jobs, results, n):
         i = 0
         interrupted = None
         while i < len(jobs):

@@ -363,10 +363,14 @@ def test_outputs_get_the_usual_file_mode(tmp_path):
 
 
 def test_sigint_during_startup_is_one_line(tmp_path):
+    # the interpreter compiles the module it runs before any of its code can catch a Ctrl-C:
+    # compile it first, so that the signal lands where a user's would, in the imports
+    import py_compile
+    py_compile.compile(str(ROOT / "pathlab" / "cli.py"), doraise=True)
     p = subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--spp", "1",
                           "--out", str(tmp_path / "x.png")], stdin=subprocess.DEVNULL,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
-    time.sleep(0.1)
+    time.sleep(0.2)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
     assert "Traceback" not in err, err

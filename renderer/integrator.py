@@ -149,7 +149,7 @@ class PathTracer:
             if self.rec:
                 self.rec.vertex(depth, P.sid, surf, P.beta)
             if self.has_emitters:
-                self.emitted(P, prim, surf, depth, acc)
+                self.emitted(P, surf, depth, acc)
             if self.max_depth != -1 and depth + 1 >= self.max_depth:
                 break
             frame = vec.onb(surf.ns)
@@ -185,7 +185,7 @@ class PathTracer:
         if self.rec:
             self.rec.sky(P.sid[miss], value, w)
 
-    def emitted(self, P, prim, surf, depth, acc):
+    def emitted(self, P, surf, depth, acc):
         """Le(x → −d) of the lights that the rays hit, weighted by the estimator's rule."""
         if depth == 0 and self.hide_emitters:
             return
@@ -454,7 +454,6 @@ class _Accumulator:
     def __init__(self, n, buffers):
         self.L = np.zeros((3, n))
         self.buffers = {}
-        self.want = buffers
         for b in ("emitted", "direct", "indirect"):
             if b in buffers:
                 self.buffers[b] = np.zeros((3, n))

@@ -5,7 +5,7 @@
   build("lights", lights=N)   the box's own light replaced by N small square lamps under the
                               ceiling, in a grid, whose total power equals the original light.
 
-Both are renderer.description records compiled by renderer.scene.Scene, like a loaded file.
+Both are renderer.scene.description records compiled by renderer.scene.Scene, like a loaded file.
 """
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ CEILING_Y = 0.99          # the height of the Cornell box light, just below the 
 
 
 def _cbox():
-    from renderer.loader import load_description
+    from renderer.scene.loader import load_description
     return load_description(str(SCENE_FILES["cbox"]))
 
 
@@ -51,9 +51,9 @@ def displaced_sphere(triangles: int, center=(0.35, 0.25, 0.15), radius=0.3, seed
 
 
 def build(kind: str, triangles: int = 0, lights: int = 0):
-    from renderer.description import EmitterDesc, MeshData, ShapeDesc, Source
-    from renderer.scene import Scene
-    from renderer import transform as tf
+    from renderer.scene.description import EmitterDesc, MeshData, ShapeDesc, Source
+    from renderer.scene.compile import Scene
+    from renderer.scene import transform as tf
 
     desc = _cbox()
     src = Source("bench/gen.py", 0, "shape")

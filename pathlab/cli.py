@@ -2,7 +2,7 @@
 
 Every user error (bad scene, bad option, unwritable output) is one line on stderr,
 `pathlab: error: ...`, and a non-zero exit; Ctrl-C stops a render cleanly and still writes
-what was rendered so far. The commands are thin wrappers of `renderer.batch`, which offers
+what was rendered so far. The commands are thin wrappers of `pathlab.batch`, which offers
 the same operations to Python.
 """
 from __future__ import annotations
@@ -17,7 +17,7 @@ try:
 
     import renderer
     from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS, PathLabError
-    from renderer import batch
+    from pathlab import batch
     from renderer.imageio import FORMATS
     from renderer.settings import BUFFERS
 except KeyboardInterrupt:

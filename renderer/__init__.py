@@ -17,8 +17,7 @@ __version__ = "0.1.0"
 
 def load_scene(path, defaults: dict | None = None):
     """Load a Mitsuba 3 XML scene and compile it (BVH, lights) for rendering."""
-    from .loader import load_description
-    from .scene import Scene
+    from .scene import Scene, load_description
     return Scene(load_description(path, defaults))
 
 

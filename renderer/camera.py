@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .description import SensorDesc
+from .scene.description import SensorDesc
 
 
 class Camera:

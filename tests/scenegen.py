@@ -8,8 +8,8 @@ import copy
 import numpy as np
 from hypothesis import strategies as st
 
-from renderer import transform as T
-from renderer.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
+from renderer.scene import transform as T
+from renderer.scene.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
                                   SceneDescription, SensorDesc, ShapeDesc, Source)
 
 SRC = Source("<generated>", 1, "scene")

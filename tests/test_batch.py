@@ -1,4 +1,4 @@
-"""The Python side of batch rendering (renderer.batch): render, compare, bench and sweep as
+"""The Python side of batch rendering (pathlab.batch): render, compare, bench and sweep as
 a notebook calls them, the chunked seeding of sweeps and their bit-identical merging, on a
 local process pool and on a Dask LocalCluster."""
 from __future__ import annotations
@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from renderer import Render, Settings, batch, load_scene
-from renderer.batch import BatchError
+from pathlab import batch
+from renderer import Render, Settings, load_scene
+from pathlab.batch import BatchError
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"

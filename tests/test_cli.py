@@ -240,7 +240,7 @@ def test_bench_outputs(tmp_path, ref32):
     assert png(out / "bench.png")[1][0] > 400
 
 
-@pytest.mark.skipif(not __import__("renderer.batch").batch.mitsuba_available(),
+@pytest.mark.skipif(not __import__("pathlab.batch").batch.mitsuba_available(),
                     reason="Mitsuba 3 is not installed")
 def test_bench_peer_mitsuba(tmp_path, ref32):
     out = tmp_path / "bench"

@@ -18,11 +18,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from renderer import shapes, transform
-from renderer.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
+from renderer.scene import shapes, transform
+from renderer.scene.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
                                   SceneDescription, SensorDesc, ShapeDesc, Source)
 from renderer.render import Render
-from renderer.scene import Scene
+from renderer.scene.compile import Scene
 from renderer.settings import Settings
 
 try:

@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from renderer import transform as tf
-from renderer.description import Source
+from renderer.scene import transform as tf
+from renderer.scene.description import Source
 from renderer.errors import SceneError
-from renderer.loader import load_description
-from renderer.obj import read_obj
+from renderer.scene.loader import load_description
+from renderer.scene.obj import read_obj
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent

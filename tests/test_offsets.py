@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from renderer import vec
-from renderer.description import EmitterDesc, IntegratorDesc, SceneDescription, SensorDesc, ShapeDesc, Source, MeshData
-from renderer import transform as T
-from renderer.scene import Scene
+from renderer.scene.description import EmitterDesc, IntegratorDesc, SceneDescription, SensorDesc, ShapeDesc, Source, MeshData
+from renderer.scene import transform as T
+from renderer.scene.compile import Scene
 
 SRC = Source("<test>", 1, "test")
 N = 20000

@@ -28,12 +28,12 @@ import numpy as np
 import pytest
 
 from renderer import Render, Settings
-from renderer import transform as T
+from renderer.scene import transform as T
 from renderer.bsdfs import make_bsdf
-from renderer.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
+from renderer.scene.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
                                   SceneDescription, SensorDesc, ShapeDesc, Source)
-from renderer.loader import load_description
-from renderer.scene import Scene
+from renderer.scene.loader import load_description
+from renderer.scene.compile import Scene
 
 from conftest import SCENES
 from scenegen import transformed

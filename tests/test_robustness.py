@@ -6,8 +6,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings as hsettings
 
 from renderer import Render, Settings
-from renderer.loader import load_description
-from renderer.scene import Scene
+from renderer.scene.loader import load_description
+from renderer.scene.compile import Scene
 
 from common import REFERENCES, SCENES
 from scenegen import random_scenes, transformed

@@ -13,15 +13,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from renderer import sampling, transform, vec
+from renderer import sampling, vec
+from renderer.scene import transform
 from renderer.bsdfs import make_bsdf
 from renderer.bsdfs.fresnel import fresnel_conductor, fresnel_dielectric
 from renderer.bsdfs.microfacet import GGX
-from renderer.description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescription,
+from renderer.scene.description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescription,
                                   SensorDesc, ShapeDesc, Source)
 from renderer.light_selection import AliasTable, selection_weights
 from renderer.lights import LightSampler
-from renderer.scene import Scene
+from renderer.scene.compile import Scene
 
 try:
     from . import stats

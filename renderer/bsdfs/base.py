@@ -5,7 +5,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..description import BSDFDesc
+from ..scene.description import BSDFDesc
 
 REGISTRY: dict[str, type["BSDF"]] = {}
 

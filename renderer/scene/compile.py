@@ -17,11 +17,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import shapes, vec
-from .camera import Camera
+from . import shapes
+from .. import vec
+from ..camera import Camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc
-from .errors import SceneError
-from .lights import LightData
+from ..errors import SceneError
+from ..lights import LightData
 
 OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5

@@ -28,7 +28,7 @@ import numpy as np
 from . import transform as tf
 from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescription,
                           SensorDesc, ShapeDesc, Source)
-from .errors import SceneError
+from ..errors import SceneError
 from .obj import read_obj
 
 MAX_FILE_BYTES = 64 * 1024 * 1024       # a scene file larger than this is not a scene

@@ -1,6 +1,6 @@
 """Scripted rendering: the operations behind `pathlab render | compare | bench | sweep`.
 
-    from renderer import batch
+    from pathlab import batch
     res = batch.render("cbox", spp=16, estimator="nee", buffers=("direct",), out="cbox.exr")
     res.image, res.stderr, res.layers["direct"]           # (H, W, 3) float32 arrays
     grid = batch.compare("veach_mis", estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16))
@@ -39,11 +39,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, load_scene
-from .errors import PathLabError, SettingsError
-from .imageio import FORMATS, atomic_path, read_exr, save_image, save_json, tonemap
-from .render import Render
-from .settings import BUFFERS, ESTIMATORS, Settings
+from renderer import __version__, load_scene
+from renderer.errors import PathLabError, SettingsError
+from renderer.imageio import FORMATS, atomic_path, read_exr, save_image, save_json, tonemap
+from renderer.render import Render
+from renderer.settings import BUFFERS, ESTIMATORS, Settings
 
 SCENES_DIR = Path(__file__).resolve().parent.parent / "scenes"
 STEP_SECONDS = 0.25          # a step of passes lasts about this long (progress, Ctrl-C latency)

@@ -25,7 +25,7 @@ import re
 import numpy as np
 
 from .description import MeshData, Source
-from .errors import SceneError
+from ..errors import SceneError
 
 # Statements we read over (texture coordinates, grouping, materials, free-form geometry).
 _IGNORED = frozenset("""vt vp o g s usemtl mtllib l p cstype deg bmat step curv curv2 surf

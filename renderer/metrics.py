@@ -1,0 +1,121 @@
+"""The accuracy yardstick: how far an image lies from a converged reference.
+
+One module for every place that judges an image (tests, `pathlab compare` / `bench`, the
+benchmark scripts, the server's live statistics):
+
+  relMSE            mean over pixels and channels of (x − r)² / (r² + 0.01)
+  masked mean       per-channel image mean over the pixels whose reference stays ≤ 1 in every
+                    channel (emitters seen directly are left out: their pixel-coverage noise
+                    would swamp the mean of a scene with small bright lights)
+  stderr of mean    √(Σ se²) / n over the same pixels (pixels are independent estimates)
+  bias z-score      (mean(x) − mean(r)) / √(se_x² + se_r²): a biased estimator's |z| grows
+                    like √N, an unbiased one's stays of order 1
+
+`check` applies the acceptance rule of the references: every channel mean within 0.5 % of the
+reference's and, where Mitsuba 3's own relMSE at the same spp is known, relMSE ≤ 1.5× it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+RELMSE_EPSILON = 1e-2
+EMITTER_THRESHOLD = 1.0
+MEAN_TOLERANCE = 0.005
+RATIO_TOLERANCE = 1.5
+
+
+def _f64(a) -> np.ndarray:
+    return np.asarray(a, np.float64)
+
+
+def relmse(image, reference) -> float:
+    """mean((x − r)² / (r² + 0.01)) over every pixel and channel."""
+    x, r = _f64(image), _f64(reference)
+    return float(np.mean((x - r) ** 2 / (r * r + RELMSE_EPSILON)))
+
+
+def relmse_map(image, reference) -> np.ndarray:
+    """(H, W) per-pixel relMSE, the mean over channels: the error image."""
+    x, r = _f64(image), _f64(reference)
+    return ((x - r) ** 2 / (r * r + RELMSE_EPSILON)).mean(axis=-1)
+
+
+def mean_mask(reference) -> np.ndarray:
+    """(H, W) bool: the pixels that enter the masked mean (reference ≤ 1 in every channel)."""
+    return _f64(reference).max(axis=-1) <= EMITTER_THRESHOLD
+
+
+def masked_mean(image, mask) -> np.ndarray:
+    """(3,) per-channel mean of the image over the masked pixels."""
+    return _f64(image)[mask].mean(axis=0)
+
+
+def stderr_of_mean(stderr, mask) -> np.ndarray:
+    """(3,) standard error of the masked image mean, from the per-pixel standard errors."""
+    se = _f64(stderr)[mask]
+    return np.sqrt((se * se).sum(axis=0)) / max(len(se), 1)
+
+
+def mean_difference(image, reference) -> np.ndarray:
+    """(3,) relative difference of the masked means, (mean x − mean r) / |mean r|."""
+    keep = mean_mask(reference)
+    mx, mr = masked_mean(image, keep), masked_mean(reference, keep)
+    return (mx - mr) / np.maximum(np.abs(mr), 1e-12)
+
+
+def bias_z(image, stderr, reference, reference_stderr=None) -> np.ndarray:
+    """(3,) z-score of the masked image mean against the reference's; the reference's own
+    standard error is added in quadrature when given."""
+    keep = mean_mask(reference)
+    diff = masked_mean(image, keep) - masked_mean(reference, keep)
+    var = stderr_of_mean(stderr, keep) ** 2
+    if reference_stderr is not None:
+        var = var + stderr_of_mean(reference_stderr, keep) ** 2
+    return diff / np.maximum(np.sqrt(var), 1e-300)
+
+
+@dataclass
+class Check:
+    """The verdict of `check`, with the figures it rests on."""
+    mean_difference: np.ndarray                  # (3,) relative, per channel
+    relmse: float
+    ratio: float | None = None                   # relMSE / Mitsuba 3's at the same spp
+    nonfinite: int = 0
+    problems: list[str] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return not self.problems
+
+    def report(self) -> str:
+        lines = [f"mean {c}: {100 * d:+.3f} %" for c, d in zip("RGB", self.mean_difference)]
+        lines.append(f"relMSE: {self.relmse:.6g}")
+        if self.ratio is not None:
+            lines.append(f"relMSE / Mitsuba 3 relMSE: {self.ratio:.3f}")
+        lines += self.problems
+        lines.append("PASS" if self.passed else "FAIL")
+        return "\n".join(lines)
+
+
+def check(image, reference, mitsuba_relmse: float | None = None,
+          mean_tol: float = MEAN_TOLERANCE, ratio_tol: float = RATIO_TOLERANCE) -> Check:
+    """Judge an image against a reference (both (H, W, 3) linear RGB)."""
+    x, r = _f64(image), _f64(reference)
+    if x.shape != r.shape:
+        raise ValueError(f"image shape {x.shape} != reference shape {r.shape}")
+    bad = int(np.count_nonzero(~np.isfinite(x)))
+    x = np.nan_to_num(x, nan=0.0, posinf=0.0, neginf=0.0) if bad else x
+    diff = mean_difference(x, r)
+    e = relmse(x, r)
+    ratio = e / mitsuba_relmse if mitsuba_relmse else None
+    res = Check(diff, e, ratio, bad)
+    if bad:
+        res.problems.append(f"non-finite values: {bad}")
+    for c, d in zip("RGB", diff):
+        if not abs(d) <= mean_tol:
+            res.problems.append(f"mean {c} off by {100 * d:+.3f} % (tolerance {100 * mean_tol:g} %)")
+    if ratio is not None and not ratio <= ratio_tol:
+        res.problems.append(f"relMSE {ratio:.3f}x Mitsuba 3's (tolerance {ratio_tol:g}x)")
+    return res

@@ -8,11 +8,13 @@
 """
 from __future__ import annotations
 
+import importlib.metadata
+
 from .errors import PathLabError, SceneError, SettingsError
 from .render import Render
 from .settings import Settings, ESTIMATORS, HEURISTICS, LIGHT_SELECTIONS, HEMISPHERES
 
-__version__ = "0.1.0"
+__version__ = importlib.metadata.version("pathlab")     # written once, in pathlab/__init__.py
 
 
 def load_scene(path, defaults: dict | None = None):

@@ -1,4 +1,6 @@
-"""Paths and scenes the tests share (imported by test modules; conftest.py stays fixtures only)."""
+"""Paths and scenes the tests share (imported by test modules; conftest.py stays fixtures only).
+
+Everything here is inside the repository: the tests judge the checkout they belong to."""
 from __future__ import annotations
 
 import functools
@@ -6,10 +8,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
-SHARED = ROOT.parent / "shared"
-REFERENCES = SHARED / "references" if (SHARED / "references").is_dir() else SCENES / "references"
-REFCHECK = SHARED / "tools" / "refcheck.py" if (SHARED / "tools" / "refcheck.py").is_file() \
-    else None
+REFERENCES = SCENES / "references"
+WEB = ROOT / "web"
 
 
 @functools.lru_cache(maxsize=None)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from common import REFCHECK, REFERENCES, ROOT, SCENES, SHARED, builtin_scene  # noqa: F401 (re-exported)
+from common import REFERENCES, ROOT, SCENES, builtin_scene  # noqa: F401 (re-exported)
 
 
 @pytest.fixture(scope="session")

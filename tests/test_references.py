@@ -1,31 +1,26 @@
-"""Every estimator against converged Mitsuba 3 renders of the shared scenes, at 64 spp.
+"""Every estimator against converged Mitsuba 3 renders of the built-in scenes, at 64 spp.
 
-The yardstick is the shared tools/refcheck.py (image mean within 0.5 % per channel; relMSE
-compared with Mitsuba 3's own relMSE at the same spp). For `mis` the tool is run as is.
-Plain path tracing and NEE are far noisier than MIS on these scenes, so their image mean at
-64 spp carries a sampling error comparable with the 0.5 % band; for them the test is a z-test
-of the image mean against the reference with the film's own standard error (|z| < 4), and
-refcheck's figures are reported. The Veach plates then check that MIS beats both.
+The yardstick is renderer/metrics.py (`metrics.check`: image mean within 0.5 % per channel;
+relMSE at most 1.5x Mitsuba 3's own relMSE at the same spp, from the reference's JSON file).
+For `mis` the check is applied as is. Plain path tracing and NEE are far noisier than MIS on
+these scenes, so their image mean at 64 spp carries a sampling error comparable with the
+0.5 % band; for them the test is a z-test of the image mean against the reference with the
+film's own standard error (`metrics.bias_z`, |z| < 4), and the check's figures are reported.
+The Veach plates then check that MIS beats both.
 """
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from renderer import Render, Settings
+from renderer import Render, Settings, metrics
 
-from common import REFCHECK, REFERENCES, builtin_scene
+from common import REFERENCES, builtin_scene
 
 SPP = 64
 SEED = 7
-
-
-def rel_mse(x, r):
-    return float(np.mean((x.astype(np.float64) - r) ** 2 / (r * r + 1e-2)))
 
 
 @pytest.fixture(scope="module")
@@ -44,22 +39,13 @@ def renders():
     return get
 
 
-def refcheck(tmp_path, image, name):
-    path = tmp_path / f"{name}.npy"
-    np.save(path, image)
-    out = subprocess.run([sys.executable, str(REFCHECK), str(path), str(REFERENCES / f"{name}.npy"),
-                          "--spp", str(SPP)], capture_output=True, text=True)
-    print(out.stdout)
-    return out.returncode, out.stdout
+def reference(name):
+    return np.load(REFERENCES / f"{name}.npy")
 
 
-def mean_z(image, stderr, ref):
-    """z-score of the image mean per channel (pixels with reference ≤ 1, as refcheck)."""
-    keep = ref.max(-1) <= 1
-    n = keep.sum()
-    diff = image[keep].mean(0).astype(np.float64) - ref[keep].mean(0)
-    se = np.sqrt((stderr[keep].astype(np.float64) ** 2).sum(0)) / n
-    return diff / np.maximum(se, 1e-12), diff / ref[keep].mean(0)
+def mitsuba_relmse(name, spp=SPP):
+    """Mitsuba 3's own relMSE against the reference at `spp` (recorded with the reference)."""
+    return json.loads((REFERENCES / f"{name}.json").read_text())["mitsuba_relmse"][str(spp)]
 
 
 # Mitsuba 3 picks lights uniformly; on the Veach plates the power-proportional choice sends
@@ -69,47 +55,46 @@ MIS_SETTINGS = {"cbox": {}, "veach_mis": {"light_selection": "uniform"}}
 
 
 @pytest.mark.parametrize("scene", ["cbox", "veach_mis"])
-def test_mis_passes_refcheck(renders, scene, tmp_path):
+def test_mis_passes_the_reference_check(renders, scene):
     image, _ = renders(scene, "mis", **MIS_SETTINGS[scene])
-    code, text = refcheck(tmp_path, image, scene)
-    assert code == 0, text
-    assert "relMSE / Mitsuba 3 relMSE" in text
+    res = metrics.check(image, reference(scene), mitsuba_relmse=mitsuba_relmse(scene))
+    print(res.report())
+    assert res.passed, res.report()
+    assert res.ratio is not None and "relMSE / Mitsuba 3 relMSE" in res.report()
 
 
 @pytest.mark.parametrize("scene", ["cbox", "veach_mis"])
 @pytest.mark.parametrize("estimator", ["bsdf", "nee"])
-def test_noisier_estimators_are_unbiased(renders, scene, estimator, tmp_path):
+def test_noisier_estimators_are_unbiased(renders, scene, estimator):
     image, stderr = renders(scene, estimator)
-    ref = np.load(REFERENCES / f"{scene}.npy")
-    refcheck(tmp_path, image, scene)           # figures in the log
+    ref = reference(scene)
+    print(metrics.check(image, ref, mitsuba_relmse=mitsuba_relmse(scene)).report())  # figures in the log
     assert np.isfinite(image).all()
-    z, rel = mean_z(image, stderr, ref)
+    z = metrics.bias_z(image, stderr, ref)
+    rel = metrics.mean_difference(image, ref)
     assert np.all(np.abs(z) < 4), f"image mean off by {100 * rel} % (z = {z})"
 
 
-def test_cbox_nee_passes_refcheck_mean(renders, tmp_path):
-    """On the Cornell box NEE is precise enough for refcheck's 0.5 % band at 64 spp."""
+def test_cbox_nee_passes_the_mean_check(renders):
+    """On the Cornell box NEE is precise enough for the 0.5 % band at 64 spp."""
     image, _ = renders("cbox", "nee")
-    path = tmp_path / "cbox.npy"
-    np.save(path, image)
-    out = subprocess.run([sys.executable, str(REFCHECK), str(path), str(REFERENCES / "cbox.npy")],
-                         capture_output=True, text=True)
-    assert out.returncode == 0, out.stdout
+    res = metrics.check(image, reference("cbox"))
+    assert res.passed, res.report()
 
 
 def test_veach_mis_beats_light_and_bsdf_sampling(renders):
-    ref = np.load(REFERENCES / "veach_mis.npy")
-    e = {est: rel_mse(renders("veach_mis", est)[0], ref) for est in ("bsdf", "nee", "mis")}
+    ref = reference("veach_mis")
+    e = {est: metrics.relmse(renders("veach_mis", est)[0], ref) for est in ("bsdf", "nee", "mis")}
     print(e)
     assert e["mis"] < e["nee"] and e["mis"] < e["bsdf"], e
 
 
 def test_veach_mis_with_power_selection_is_unbiased(renders):
     image, stderr = renders("veach_mis", "mis")
-    ref = np.load(REFERENCES / "veach_mis.npy")
-    z, rel = mean_z(image, stderr, ref)
+    ref = reference("veach_mis")
+    z = metrics.bias_z(image, stderr, ref)
+    rel = metrics.mean_difference(image, ref)
     assert np.all(np.abs(z) < 4), f"image mean off by {100 * rel} % (z = {z})"
-    mitsuba = json.loads((REFERENCES / "veach_mis.json").read_text())["mitsuba_relmse"][str(SPP)]
     # power selection spends most samples on the fill light: noisier than uniform here,
     # but within a small factor of Mitsuba's
-    assert rel_mse(image, ref) < 3 * mitsuba
+    assert metrics.relmse(image, ref) < 3 * mitsuba_relmse("veach_mis")

@@ -15,7 +15,7 @@ import numpy as np
 BENCH = Path(__file__).resolve().parent
 ROOT = BENCH.parent
 SCENES = ROOT / "scenes"
-REFERENCE_DIRS = [SCENES / "references", ROOT.parent / "shared" / "references", BENCH / "references"]
+REFERENCE_DIRS = [SCENES / "references"]
 
 # The scenes of the benchmark: XML file, the reference to judge against.
 SCENE_FILES = {

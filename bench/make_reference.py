@@ -7,7 +7,7 @@ many-lights room has none, so the benchmark judges it against a long PathLab ren
 estimator `mis`, power-proportional light selection, balance heuristic, the scene's own
 resolution and max_depth, rendered as independent batches of `--batch` spp with seeds
 1000000, 1000001, … (never the benchmark's seeds, so that reference and test renders are
-independent). The batches are pooled into bench/references/NAME.npy (the mean),
+independent). The batches are pooled into scenes/references/NAME.npy (the mean),
 NAME.stderr.npy (per-pixel standard error of that mean) and NAME.json (how it was made).
 A checkpoint after every batch makes the render resumable: run the same command again.
 """
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.common import BENCH, SCENE_FILES, loadavg
+from bench.common import SCENE_FILES, SCENES, loadavg
 
 SEED0 = 1_000_000
 
@@ -31,7 +31,7 @@ def main(argv=None):
     ap.add_argument("--spp", type=int, default=4096)
     ap.add_argument("--batch", type=int, default=64)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--out", default=str(BENCH / "references"))
+    ap.add_argument("--out", default=str(SCENES / "references"))
     a = ap.parse_args(argv)
 
     from renderer import Render, Settings, load_scene

@@ -5,6 +5,7 @@ with a SceneError that names the file, the line and what is wrong (see CORPUS be
 """
 from __future__ import annotations
 
+import json
 import math
 import random
 import re
@@ -139,15 +140,20 @@ def test_every_project_scene_loads(path):
     assert d.sensor.width > 0 and d.shapes
 
 
-def test_shared_scene_copies_match_if_present():
-    shared = Path("/work/shared/scenes")
-    if not shared.is_dir():
-        pytest.skip("no shared scene folder on this machine")
-    for name in ("cbox.xml", "veach_mis.xml"):
-        if (shared / name).exists():
-            a, b = load_description(shared / name), load_description(SCENES / name)
-            assert len(a.shapes) == len(b.shapes)
-            np.testing.assert_allclose(a.sensor.to_world, b.sensor.to_world)
+def test_shipped_references_match_their_scenes():
+    """Every converged reference in scenes/references names a scene shipped beside it, has
+    that scene's film size, and holds the image mean its JSON file records."""
+    refs = sorted((SCENES / "references").glob("*.json"))
+    assert {p.stem for p in refs} >= {"cbox", "veach_mis", "many_lights"}
+    for meta_path in refs:
+        meta = json.loads(meta_path.read_text())
+        d = load_description(SCENES / meta["scene"])
+        assert meta["scene"] == meta_path.stem + ".xml" and d.shapes
+        image = np.load(meta_path.with_suffix(".npy"))
+        stderr = np.load(SCENES / "references" / f"{meta_path.stem}.stderr.npy")
+        assert image.shape == stderr.shape == (d.sensor.height, d.sensor.width, 3)
+        np.testing.assert_allclose(image.reshape(-1, 3).mean(0, dtype=np.float64), meta["mean_rgb"],
+                                   rtol=1e-6)
 
 
 # ======================================================================= transforms ==

@@ -3,12 +3,17 @@
 Every file is written atomically: to a temporary file in the same folder, then renamed over
 the target, so an interrupted or failed write never leaves a truncated file and never
 destroys an older file of the same name.
+
+For the tests that kill a writer at the worst moment, PATHLAB_TEST_PAUSE_BEFORE_RENAME=K:FILE
+makes the K-th atomic write of the process, once its temporary file is complete, write the
+target's name to FILE and wait there before the rename: a deterministic moment to kill it.
 """
 from __future__ import annotations
 
 import json
 import os
 import tempfile
+import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -30,6 +35,7 @@ def atomic_path(path):
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
+        _test_pause(path)
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -37,6 +43,23 @@ def atomic_path(path):
         except OSError:
             pass
         raise
+
+
+_writes = 0
+
+
+def _test_pause(path: Path, seconds: float = 60.0):
+    """The test-only pause point between 'written to the temporary file' and 'renamed'."""
+    global _writes
+    pause = os.environ.get("PATHLAB_TEST_PAUSE_BEFORE_RENAME")
+    if not pause:
+        return
+    _writes += 1
+    k, _, marker = pause.partition(":")
+    if _writes == int(k):
+        with open(marker, "w") as f:
+            f.write(path.name + "\n")
+        time.sleep(seconds)
 
 
 def tonemap(image, exposure: float = 0.0):

@@ -15,6 +15,7 @@
 """
 from __future__ import annotations
 
+import functools
 import json
 import os
 import re
@@ -295,15 +296,29 @@ TEMP_PATTERN = re.compile(r"^\.out\.(png|json)\.[^.]+\.(png|json)$")
 
 
 def _start_long_render(folder: Path, *extra):
+    _one_pass_seconds()        # calibrated before, not beside, the long render
     return subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--time", "120",
                              "--resolution", "48x48", "--out", str(folder / "out.png"), "-q", *extra],
                             stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, cwd=ROOT)
 
 
-def _wait_rendering(p, seconds=5.0):
-    """Give the process time to import and start rendering (it must still be running)."""
-    time.sleep(seconds)
+@functools.lru_cache(maxsize=None)
+def _one_pass_seconds() -> float:
+    """How long `pathlab render` takes on this machine from start to exit for one pass of
+    the long render's scene and size (imports, scene, one pass, writing): measured once."""
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.monotonic()
+        code, _, err, _, _ = run_cli(["render", "cbox", "--spp", 1, "--resolution", "48x48",
+                                      "--out", Path(d) / "x.png", "-q"])
+        assert code == 0, err
+        return time.monotonic() - t0
+
+
+def _wait_rendering(p):
+    """Wait until the process has surely rendered a pass: twice the time a whole one-pass
+    render takes on this machine (it must still be running)."""
+    time.sleep(2 * _one_pass_seconds() + 0.5)
     assert p.poll() is None, p.communicate()
 
 
@@ -367,7 +382,8 @@ def test_sigint_during_startup_is_one_line(tmp_path):
     # compile it first, so that the signal lands where a user's would, in the imports
     import py_compile
     py_compile.compile(str(ROOT / "pathlab" / "cli.py"), doraise=True)
-    p = subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--spp", "1",
+    # a long render, so that even a machine fast enough to be past the imports is still busy
+    p = subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--time", "120",
                           "--out", str(tmp_path / "x.png")], stdin=subprocess.DEVNULL,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
     time.sleep(0.2)
@@ -377,34 +393,90 @@ def test_sigint_during_startup_is_one_line(tmp_path):
     assert p.returncode == 130, err
 
 
+# the files one render writes, in the order it writes them (image, its layers, the sidecar)
+KILL_OUTPUTS = ["out.png", "out.direct.png", "out.indirect.png", "out.json"]
+
+
+def _short_render(folder: Path, env=None):
+    return subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--spp", "16",
+                             "--resolution", "96x96", "--buffers", "direct,indirect", "--out",
+                             str(folder / "out.png"), "-q"], stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT,
+                            env={**os.environ, **(env or {})})
+
+
+def _outputs_are_old_or_complete(folder: Path, old: dict) -> dict:
+    """Every output is byte-for-byte the older file (or absent, if there was none) or a
+    complete new one; returns name → 'old' | 'new'. Removes the temporary files left."""
+    seen = {}
+    for name in KILL_OUTPUTS:
+        path = folder / name
+        if not path.exists() or (name in old and path.read_bytes() == old[name]):
+            assert path.exists() == (name in old), name
+            seen[name] = "old"
+        elif name.endswith(".json"):
+            assert json.loads(path.read_text())["spp"] == 16
+            seen[name] = "new"
+        else:
+            assert _valid_png(path) == (96, 96)
+            seen[name] = "new"
+    temps = _temp_files(folder)
+    assert all(re.match(r"^\.out\.[a-z.]*[^.]+\.(png|json)$", n) for n in temps), temps
+    for t in temps:
+        (folder / t).unlink()
+    return seen
+
+
+def _reset_outputs(folder: Path) -> dict:
+    for name in KILL_OUTPUTS:
+        (folder / name).unlink(missing_ok=True)
+    _old_outputs(folder)
+    return {n: (folder / n).read_bytes() for n in ("out.png", "out.json")}
+
+
 @pytest.mark.slow
-def test_sigkill_at_random_moments_never_leaves_a_broken_file(tmp_path):
-    """Short renders killed at random moments, many of them while writing: out.png and
-    out.json are always either the older files or complete new ones."""
-    rng = np.random.default_rng(7)
-    old_png, old_json = _old_outputs(tmp_path)
-    outcomes = {"old": 0, "new": 0}
-    for _ in range(24):
-        p = subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--spp", "16",
-                              "--resolution", "96x96", "--buffers", "direct,indirect", "--out",
-                              str(tmp_path / "out.png"), "-q"], stdin=subprocess.DEVNULL,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT)
-        time.sleep(rng.uniform(0.5, 4.0))
+def test_sigkill_between_write_and_rename_never_leaves_a_broken_file(tmp_path):
+    """Killed at the worst moment of each write in turn (its temporary file complete, not yet
+    renamed, a pause point the writer offers to tests): the files written before are complete
+    new ones, that file and the later ones are the older ones. Then the same render left
+    alone: every file is new. Both outcomes are seen on every run, whatever the machine."""
+    marker = tmp_path / "paused"
+    out = tmp_path / "out"
+    out.mkdir()
+    for k, name in enumerate(KILL_OUTPUTS, 1):
+        old = _reset_outputs(out)
+        marker.unlink(missing_ok=True)
+        p = _short_render(out, {"PATHLAB_TEST_PAUSE_BEFORE_RENAME": f"{k}:{marker}"})
+        deadline = time.monotonic() + 240
+        while not marker.exists() and p.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert marker.exists() and p.poll() is None, f"write {k} never reached its pause point"
+        assert marker.read_text().strip() == name
         p.kill()
         p.wait(timeout=30)
-        data = (tmp_path / "out.png").read_bytes()
-        if data == old_png:
-            outcomes["old"] += 1
-        else:
-            assert _valid_png(tmp_path / "out.png") == (96, 96)
-            outcomes["new"] += 1
-        js = (tmp_path / "out.json").read_bytes()
-        assert js == old_json or json.loads(js)["spp"] == 16
-        for extra in tmp_path.glob("out.*.png"):
-            _valid_png(extra)
-        assert all(re.match(r"^\.out\.[a-z.]*[^.]+\.(png|json)$", n) for n in _temp_files(tmp_path))
-        for t in _temp_files(tmp_path):
-            (tmp_path / t).unlink()
-        _old_outputs(tmp_path)
-        old_png, old_json = (tmp_path / "out.png").read_bytes(), (tmp_path / "out.json").read_bytes()
-    assert outcomes["old"] > 0
+        seen = _outputs_are_old_or_complete(out, old)
+        assert [seen[n] for n in KILL_OUTPUTS] == ["new"] * (k - 1) + ["old"] * (len(KILL_OUTPUTS) - k + 1)
+    old = _reset_outputs(out)
+    p = _short_render(out)
+    assert p.wait(timeout=240) == 0
+    assert set(_outputs_are_old_or_complete(out, old).values()) == {"new"}
+
+
+@pytest.mark.slow
+def test_sigkill_at_random_moments_never_leaves_a_broken_file(tmp_path):
+    """Short renders killed at random moments, spread over the time one such render takes on
+    this machine (measured first): the outputs are always the older files or complete new
+    ones."""
+    old = _reset_outputs(tmp_path)
+    t0 = time.monotonic()
+    assert _short_render(tmp_path).wait(timeout=240) == 0
+    seconds = time.monotonic() - t0
+    _outputs_are_old_or_complete(tmp_path, old)
+    rng = np.random.default_rng(7)
+    for _ in range(12):
+        old = _reset_outputs(tmp_path)
+        p = _short_render(tmp_path)
+        time.sleep(rng.uniform(0.3, 1.1) * seconds)
+        p.kill()
+        p.wait(timeout=30)
+        _outputs_are_old_or_complete(tmp_path, old)

@@ -52,8 +52,8 @@ def test_sixteen_viewers(server):
     assert not r["failures"], r["failures"][:5]
     assert not r["errors"], r["errors"][:5]
     assert r["max_renders"] <= CAP and r["max_render_threads"] <= CAP, r
-    assert r["frames_per_viewer_per_s"] > 1, r
-    assert r["ping"]["n"] > 16 * 10 and r["ping"]["p95_ms"] < 1000, r["ping"]
+    assert r["least_frames"] >= 1, r                     # every viewer saw its render
+    assert r["ping"]["n"] == 16 * r["rounds"] and r["ping"]["p95_ms"] < 1000, r["ping"]
     assert r["set_pane_ack"]["p95_ms"] < 2000, r["set_pane_ack"]
     assert_idle(server, r)
     assert server.rss_mib() < server.baseline["rss_mib"] + 96, (server.rss_mib(), server.baseline)
@@ -68,7 +68,7 @@ def test_rapid_connect_and_disconnect(server):
 
 def test_burst_of_setting_changes(server):
     r = run(H.burst_scenario(server, rate=100, seconds=3), 120)
-    assert r["sent"] >= 250, r
+    assert r["sent"] == r["planned"] == 300, r
     assert set(r["error_codes"]) <= {"render_limit"}, r["error_codes"]
     assert r["max_renders"] <= CAP, r
     assert all(p is not None and p < 5000 for p in r["final_ping_ms"]), r

@@ -328,8 +328,10 @@ def _variant(i: int) -> dict:
 
 async def viewers_scenario(server: Server, n: int = 16, seconds: float = 10.0,
                            ping_every: float = 0.2, change_every: float = 1.0) -> dict:
-    """n pages watch 4 shared renders for `seconds`; each pings every `ping_every` s and
-    changes its target spp (an in-place change, acked by 'pane') every `change_every` s."""
+    """n pages watch 4 shared renders for about `seconds`: each makes seconds / ping_every
+    rounds (a count, not a deadline: every page makes all of them however fast the machine
+    is), pinging once a round, about every `ping_every` s, and changing its target spp (an
+    in-place change, acked by 'pane') every `change_every` s."""
     stop = asyncio.Event()
     polled: dict = {}
     poller = asyncio.create_task(_poll_status(server, stop, polled))
@@ -340,11 +342,12 @@ async def viewers_scenario(server: Server, n: int = 16, seconds: float = 10.0,
         if err:
             failures.append(err)
     cpu0, t_start = server.cpu_seconds(), time.monotonic()
+    rounds = max(1, round(seconds / ping_every))
 
     async def page_loop(i, v):
         rng = random.Random(i)
         next_change = time.monotonic() + rng.uniform(0, change_every)
-        while time.monotonic() - t_start < seconds:
+        for _ in range(rounds):
             lat = await v.ping()
             if lat is None:
                 failures.append("ping timeout")
@@ -360,15 +363,18 @@ async def viewers_scenario(server: Server, n: int = 16, seconds: float = 10.0,
             await asyncio.sleep(ping_every * rng.uniform(0.5, 1.5))
 
     await asyncio.gather(*[page_loop(i, v) for i, v in enumerate(pages)])
-    busy = (server.cpu_seconds() - cpu0) / (time.monotonic() - t_start)
+    elapsed = time.monotonic() - t_start
+    busy = (server.cpu_seconds() - cpu0) / elapsed
     frames = sum(v.frames for v in pages)
+    least_frames = min(v.frames for v in pages)
     errors = [e for v in pages for e in v.errors]
     await asyncio.gather(*[v.close() for v in pages])
     stop.set()
     await poller
     drain = await asyncio.to_thread(wait_idle, server)
-    return {"viewers": n, "seconds": seconds, "ping": summary_ms(pings), "set_pane_ack": summary_ms(acks),
-            "frames": frames, "frames_per_viewer_per_s": frames / n / seconds,
+    return {"viewers": n, "seconds": elapsed, "rounds": rounds, "ping": summary_ms(pings),
+            "set_pane_ack": summary_ms(acks), "frames": frames, "least_frames": least_frames,
+            "frames_per_viewer_per_s": frames / n / elapsed,
             "errors": errors, "failures": failures, "server_cpu_cores": busy,
             "drain_seconds": drain, **polled}
 
@@ -412,20 +418,21 @@ async def churn_scenario(server: Server, cycles: int = 100, concurrency: int = 4
 
 
 async def burst_scenario(server: Server, rate: float = 100.0, seconds: float = 3.0, pages: int = 1) -> dict:
-    """Each page sends set_pane messages at `rate` per second (new seeds, estimators, spp
-    targets and panes) and pings; the renders stay within the cap and the pings answered."""
+    """Each page sends rate × seconds set_pane messages (a count: all of them are sent however
+    fast the machine is), paced at `rate` per second (new seeds, estimators, spp targets and
+    panes), and pings; the renders stay within the cap and the pings answered."""
     stop = asyncio.Event()
     polled: dict = {}
     poller = asyncio.create_task(_poll_status(server, stop, polled, every=0.1))
     vs = await asyncio.gather(*[Viewer(server.ws_url).open() for _ in range(pages)])
     pings, sent = [], 0
+    count = max(1, round(rate * seconds))
     t0 = time.monotonic()
 
     async def flood(k, v):
         nonlocal sent
         rng = random.Random(k)
-        i = 0
-        while time.monotonic() - t0 < seconds:
+        for i in range(count):
             target = t0 + i / rate
             if target > time.monotonic():
                 await asyncio.sleep(target - time.monotonic())
@@ -439,7 +446,6 @@ async def burst_scenario(server: Server, rate: float = 100.0, seconds: float = 3
                 await v.send({"type": "ping"})
                 f.add_done_callback(lambda fut, tp=tp: pings.append(time.perf_counter() - tp)
                                     if fut.result() == "pong" else None)
-            i += 1
 
     await asyncio.gather(*[flood(k, v) for k, v in enumerate(vs)])
     send_seconds = time.monotonic() - t0
@@ -454,7 +460,8 @@ async def burst_scenario(server: Server, rate: float = 100.0, seconds: float = 3
     stop.set()
     await poller
     drain = await asyncio.to_thread(wait_idle, server)
-    return {"rate_per_page": rate, "pages": pages, "sent": sent, "send_seconds": send_seconds,
+    return {"rate_per_page": rate, "pages": pages, "sent": sent, "planned": count * pages,
+            "send_seconds": send_seconds,
             "acked": acks, "error_codes": codes, "ping": summary_ms(pings),
             "final_ping_ms": [None if x is None else 1000 * x for x in final],
             "drain_seconds": drain, **polled}

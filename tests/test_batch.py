@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 
 from pathlab import batch
-from renderer import Render, Settings, load_scene
+from renderer import Render, Settings, load_scene, metrics
+from renderer.imageio import save_image
 from pathlab.batch import BatchError
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
 REF = SCENES / "references" / "cbox.npy"
-REFCHECK = ROOT.parent / "shared" / "tools" / "refcheck.py"
 
 
 @functools.lru_cache(maxsize=None)
@@ -40,17 +40,42 @@ def ref16_file(ref16, tmp_path_factory):
     return p
 
 
-def test_relmse_is_the_refcheck_yardstick():
-    import importlib.util
-    if not REFCHECK.exists():
-        pytest.skip("no shared refcheck tool")
-    spec = importlib.util.spec_from_file_location("refcheck", REFCHECK)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+def test_relmse_and_the_reference_check_against_hand_computation():
+    """The yardstick (renderer.metrics, behind batch.relmse) on arrays with known answers."""
+    # relMSE = mean((x - r)^2 / (r^2 + 0.01)): r = 0.3 gives the denominator 0.1, r = 0 gives 0.01
+    r = np.array([[[0.3, 0.3, 0.3], [0.0, 0.0, 0.0]]])
+    x = np.array([[[0.4, 0.3, 0.2], [0.1, 0.0, 0.0]]])
+    assert batch.relmse(x, r) == pytest.approx((0.1 + 0 + 0.1 + 1 + 0 + 0) / 6, rel=1e-12)
+    np.testing.assert_allclose(metrics.relmse_map(x, r), [[0.2 / 3, 1 / 3]], rtol=1e-12)
     rng = np.random.default_rng(1)
     x, r = rng.random((5, 7, 3)).astype(np.float32), rng.random((5, 7, 3)).astype(np.float32)
-    assert batch.relmse(x, r) == pytest.approx(mod.rel_mse(x.astype(np.float64), r.astype(np.float64)))
+    by_hand = sum((float(a) - float(b)) ** 2 / (float(b) ** 2 + 0.01)
+                  for a, b in zip(x.ravel(), r.ravel())) / x.size
+    assert batch.relmse(x, r) == pytest.approx(by_hand, rel=1e-12)
     assert batch.relmse(r, r) == 0
+
+    # masked mean and bias z: the third pixel is an emitter (reference > 1) and is left out;
+    # the mean of the other two is 0.6 against 0.5, with standard error sqrt(2 * 0.1^2) / 2
+    ref = np.array([[[0.5] * 3, [0.5] * 3, [2.0] * 3]])
+    img = np.array([[[0.6] * 3, [0.6] * 3, [9.0] * 3]])
+    se = np.full(img.shape, 0.1)
+    np.testing.assert_array_equal(metrics.mean_mask(ref), [[True, True, False]])
+    np.testing.assert_allclose(metrics.mean_difference(img, ref), [0.2] * 3, rtol=1e-12)
+    np.testing.assert_allclose(metrics.bias_z(img, se, ref), [np.sqrt(2)] * 3, rtol=1e-12)
+    np.testing.assert_allclose(metrics.bias_z(img, se, ref, se), [1.0] * 3, rtol=1e-12)
+
+    # the acceptance rule: means within 0.5 %, relMSE within 1.5x Mitsuba 3's
+    ref = np.full((2, 2, 3), 0.5)
+    e = 0.002 ** 2 / 0.26                            # relMSE of 1.004 x ref
+    assert metrics.check(1.004 * ref, ref).passed
+    assert metrics.check(1.004 * ref, ref, mitsuba_relmse=e / 1.4).passed
+    late = metrics.check(1.004 * ref, ref, mitsuba_relmse=e / 1.6)
+    assert not late.passed and late.ratio == pytest.approx(1.6) and "FAIL" in late.report()
+    off = metrics.check(1.006 * ref, ref)
+    assert not off.passed and "mean R off by +0.600 %" in off.report()
+    bad = ref.copy()
+    bad[0, 0, 0] = np.nan
+    assert "non-finite values: 1" in metrics.check(bad, ref).problems
 
 
 def test_render_returns_arrays_and_layers(tmp_path):
@@ -107,9 +132,9 @@ def test_reference_size_checks(tmp_path, ref16):
     np.save(tmp_path / "flat.npy", np.zeros((4, 4)))
     with pytest.raises(BatchError, match="shape"):
         batch.load_reference(tmp_path / "flat.npy")
-    exr = SCENES.parent.parent / "shared" / "references" / "cbox.exr"
-    if exr.exists():
-        assert np.array_equal(batch.load_reference(exr), big)
+    exr = tmp_path / "cbox.exr"                      # an EXR reference, as Mitsuba writes them
+    save_image(exr, big)
+    assert np.array_equal(batch.load_reference(exr), big)
 
 
 def test_compare_cells_are_renders_with_one_seed(tmp_path, ref16, ref16_file):

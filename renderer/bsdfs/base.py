@@ -1,13 +1,28 @@
-"""The BSDF interface and the registry that maps XML names to classes."""
+"""The BSDF interface and the registry that maps XML names to classes.
+
+Each BSDF class owns what the scene file may say about it and how the renderer treats it:
+  params              its Spec: the XML parameters, their kinds, defaults and checks
+  describe(plugin)    a checked <bsdf> element -> BSDFDesc (from_params: the arguments)
+  build(...)          a BSDFDesc's parameters -> the BSDF object
+  is_delta            every lobe is a Dirac delta (eval and pdf are zero: no light sampling)
+  needs_third_random  sample() reads u3 (besides the two numbers of the direction)
+  tint_param          the colour parameter f is linear in, or None: materials differing
+                      only by it share one kernel, tinted per path
+  one_sided           reflects on the front side only (what twosided may wrap)
+"""
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..scene.description import BSDFDesc
+from ..scene.specs import Plugin, Spec
 
 REGISTRY: dict[str, type["BSDF"]] = {}
+
+#: Mitsuba's BSDF for a shape that names none (with its default reflectance, 0.5)
+DEFAULT_BSDF = "diffuse"
 
 
 def register(name: str):
@@ -28,16 +43,46 @@ class BSDFSample(NamedTuple):
 
 class BSDF:
     name = "?"
+    params = Spec({})
     #: every lobe is a Dirac delta: no light sampling, no MIS here
     is_delta = False
+    #: sample() uses u3 (to choose a lobe)
+    needs_third_random = False
+    #: the name of the colour parameter f is linear in (None: none)
+    tint_param: str | None = None
+    #: reflects on the front side only (the twosided adapter may wrap it)
+    one_sided = True
+
+    @classmethod
+    def from_params(cls, plugin: Plugin) -> dict[str, Any]:
+        """The constructor's keyword arguments from a checked <bsdf> element (by default
+        its parameters as read)."""
+        return dict(plugin.values)
+
+    @classmethod
+    def describe(cls, plugin: Plugin) -> BSDFDesc:
+        """The description of a checked <bsdf> element."""
+        return BSDFDesc(type=cls.name, params=cls.from_params(plugin), source=plugin.source,
+                        id=plugin.node.attrs.get("id"))
+
+    @classmethod
+    def build(cls, params: dict[str, Any], nested: list[BSDFDesc], hemisphere: str) -> "BSDF":
+        """The BSDF of a description's parameters (`hemisphere`: how diffuse BSDFs sample)."""
+        return cls(**params)
 
     def sample(self, wo, u1, u2, u3) -> BSDFSample:
         raise NotImplementedError
 
     def eval(self, wo, wi):
+        """f·cosθi; zero for a delta BSDF (no sampled pair lies on a Dirac lobe)."""
+        if self.is_delta:
+            return np.zeros_like(wi)
         raise NotImplementedError
 
     def pdf(self, wo, wi):
+        """pdf_bsdf(wi | wo) in solid angle; zero for a delta BSDF."""
+        if self.is_delta:
+            return np.zeros(wi.shape[1], np.float32)
         raise NotImplementedError
 
     def eval_pdf(self, wo, wi):
@@ -51,13 +96,9 @@ def rgb(value) -> np.ndarray:
 
 
 def make_bsdf(desc: BSDFDesc | None, hemisphere: str = "cosine") -> BSDF:
-    """Build the BSDF an XML description asks for (None: Mitsuba's default diffuse 0.5)."""
+    """Build the BSDF an XML description asks for (None: Mitsuba's default BSDF, every
+    parameter at its default)."""
     if desc is None:
-        return REGISTRY["diffuse"](reflectance=np.full(3, 0.5), hemisphere=hemisphere)
-    cls = REGISTRY[desc.type]
-    if desc.type == "twosided":
-        nested = [make_bsdf(d, hemisphere) for d in desc.nested]
-        return cls(*nested)
-    if desc.type == "diffuse":
-        return cls(hemisphere=hemisphere, **desc.params)
-    return cls(**desc.params)
+        cls = REGISTRY[DEFAULT_BSDF]
+        return cls.build(cls.params.defaults(), [], hemisphere)
+    return REGISTRY[desc.type].build(desc.params, desc.nested, hemisphere)

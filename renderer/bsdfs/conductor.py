@@ -4,13 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..scene.specs import Spec
 from .base import BSDF, BSDFSample, register, rgb
-from .fresnel import fresnel_conductor
+from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
 
 
 @register("conductor")
 class Conductor(BSDF):
+    params = Spec(dict(FRESNEL_PARAMS))
     is_delta = True
+
+    @classmethod
+    def from_params(cls, plugin):
+        return fresnel_params(plugin)
 
     def __init__(self, eta, k, specular_reflectance, fresnel_none=False):
         self.eta, self.k = rgb(eta), rgb(k)
@@ -24,9 +30,3 @@ class Conductor(BSDF):
         weight = (F * ok).astype(np.float32, copy=False)
         n = wo.shape[1]
         return BSDFSample(wi, weight, np.ones(n, np.float32), np.ones(n, bool))
-
-    def eval(self, wo, wi):
-        return np.zeros_like(wi)
-
-    def pdf(self, wo, wi):
-        return np.zeros(wi.shape[1], np.float32)

@@ -7,13 +7,20 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..scene.specs import IOR_TABLE, POSITIVE, UNIT, P, Spec, gray
 from .base import BSDF, BSDFSample, register, rgb
 from .fresnel import fresnel_dielectric
 
 
 @register("dielectric")
 class Dielectric(BSDF):
+    params = Spec({"int_ior": P("ior", IOR_TABLE["bk7"], POSITIVE),
+                   "ext_ior": P("ior", IOR_TABLE["air"], POSITIVE),
+                   "specular_reflectance": P("color", gray(1), UNIT),
+                   "specular_transmittance": P("color", gray(1), UNIT)})
     is_delta = True
+    needs_third_random = True           # u3 < F chooses reflection over refraction
+    one_sided = False                   # the side is read from the sign of cosθo
 
     def __init__(self, int_ior, ext_ior, specular_reflectance, specular_transmittance):
         self.eta = np.float32(int_ior / ext_ior)
@@ -31,9 +38,3 @@ class Dielectric(BSDF):
         eta = np.where(reflect, 1, eta_it).astype(np.float32, copy=False)
         weight = weight * (wo[2] != 0)
         return BSDFSample(wi, weight, pdf, np.ones(wo.shape[1], bool), eta)
-
-    def eval(self, wo, wi):
-        return np.zeros_like(wi)
-
-    def pdf(self, wo, wi):
-        return np.zeros(wi.shape[1], np.float32)

@@ -8,11 +8,19 @@ from __future__ import annotations
 import numpy as np
 
 from .. import sampling
+from ..scene.specs import UNIT, P, Spec, gray
 from .base import BSDF, BSDFSample, register, rgb
 
 
 @register("diffuse")
 class Diffuse(BSDF):
+    params = Spec({"reflectance": P("color", gray(0.5), UNIT)})
+    tint_param = "reflectance"          # f = ρ/π is linear in ρ
+
+    @classmethod
+    def build(cls, params, nested, hemisphere):
+        return cls(hemisphere=hemisphere, **params)
+
     def __init__(self, reflectance, hemisphere: str = "cosine"):
         self.rho = rgb(reflectance)
         self.cosine = hemisphere == "cosine"

@@ -1,7 +1,11 @@
-"""Fresnel reflectance of conductors (complex IOR η + ik) and dielectrics (real η)."""
+"""Fresnel reflectance of conductors (complex IOR η + ik) and dielectrics (real η), and
+the XML parameters that give a conductor's η and k."""
 from __future__ import annotations
 
 import numpy as np
+
+from ..scene.specs import NONNEG, UNIT, P, Plugin, gray
+from ..scene.xml import fail
 
 
 def fresnel_conductor(cos_i, eta, k):
@@ -38,3 +42,29 @@ def fresnel_dielectric(cos_i, eta):
     F = np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32, copy=False)
     cos_t = np.where(outside, -ct, ct).astype(np.float32, copy=False)
     return F, cos_t, eta_it, eta_ti
+
+
+#: the Fresnel parameters of both conductors
+FRESNEL_PARAMS = {"material": P("string"), "eta": P("color", None, NONNEG),
+                  "k": P("color", None, NONNEG),
+                  "specular_reflectance": P("color", gray(1), UNIT)}
+
+
+def fresnel_params(p: Plugin) -> dict:
+    """Mitsuba's conductor Fresnel parameters: with neither `eta`/`k` nor a material the
+    material is "none" (eta 0, k 1: F = 1); given eta/k default to 0 / 1; a named
+    material would be read from spectral data files, which PathLab does not have."""
+    v, given = p.values, p.given
+    material = v["material"]
+    has_ior = "eta" in given or "k" in given
+    if material is not None and material.strip().lower() != "none":
+        if has_ior:
+            fail(given["material"], "give either material or eta and k, not both (Mitsuba "
+                                    "rejects this too)")
+        fail(given["material"], f"named conductor material '{material}' is not supported: "
+                                f"give eta and k as <rgb> values, or material=\"none\" for "
+                                f"a perfect mirror (F = 1)")
+    eta = v["eta"] if v["eta"] is not None else gray(0)
+    k = v["k"] if v["k"] is not None else gray(1)
+    return {"eta": eta, "k": k, "specular_reflectance": v["specular_reflectance"],
+            "fresnel_none": not has_ior}

@@ -9,13 +9,54 @@ from __future__ import annotations
 import numpy as np
 
 from .. import vec
+from ..scene.specs import P, Plugin, Spec, in_range
+from ..scene.xml import fail
 from .base import BSDF, BSDFSample, register, rgb
-from .fresnel import fresnel_conductor
+from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
 from .microfacet import GGX
+
+
+def _must_be_true(v: bool) -> str | None:
+    return None if v else "only true (Mitsuba's default: sample visible normals) is supported"
+
+
+def roughness(p: Plugin) -> float:
+    """The GGX α of a <bsdf type="roughconductor">: `alpha`, or equal `alpha_u`/`alpha_v`
+    (PathLab is isotropic), default 0.1 as in Mitsuba."""
+    v, given = p.values, p.given
+    dist = v["distribution"]
+    if dist is None:
+        fail(p.node, "roughconductor needs <string name=\"distribution\" value=\"ggx\"/>: "
+                     "Mitsuba's default is beckmann, which PathLab does not implement")
+    if dist != "ggx":
+        fail(p.where("distribution"), f"distribution '{dist}' is not supported; PathLab "
+                                      f"implements ggx only")
+    if "alpha_u" in given or "alpha_v" in given:
+        if "alpha" in given:
+            fail(given["alpha"], "give either alpha or alpha_u/alpha_v, not both")
+        if "alpha_u" not in given or "alpha_v" not in given:
+            fail(p.node, "both alpha_u and alpha_v must be given (as in Mitsuba)")
+        if v["alpha_u"] != v["alpha_v"]:
+            fail(given["alpha_v"], f"anisotropic roughness (alpha_u {v['alpha_u']:g} != "
+                                   f"alpha_v {v['alpha_v']:g}) is not supported")
+        return v["alpha_u"]
+    return 0.1 if v["alpha"] is None else v["alpha"]   # Mitsuba's default alpha
 
 
 @register("roughconductor")
 class RoughConductor(BSDF):
+    params = Spec({
+        "distribution": P("string", None, None, ("ggx", "beckmann")),
+        "alpha": P("float", None, in_range(0, 1, lo_open=True)),
+        "alpha_u": P("float", None, in_range(0, 1, lo_open=True)),
+        "alpha_v": P("float", None, in_range(0, 1, lo_open=True)),
+        "sample_visible": P("boolean", True, _must_be_true),
+        **FRESNEL_PARAMS})
+
+    @classmethod
+    def from_params(cls, plugin):
+        return {"alpha": roughness(plugin), **fresnel_params(plugin)}
+
     def __init__(self, alpha, eta, k, specular_reflectance, fresnel_none=False):
         self.ggx = GGX(alpha)
         self.eta, self.k = rgb(eta), rgb(k)

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import BSDF, BSDFSample, register
+from ..scene.description import BSDFDesc
+from ..scene.specs import Plugin, Spec
+from ..scene.xml import fail
+from .base import REGISTRY, BSDF, register, make_bsdf
 
 
 def _flip(w, back):
@@ -13,10 +16,32 @@ def _flip(w, back):
 
 @register("twosided")
 class TwoSided(BSDF):
+    params = Spec({}, nested={"bsdf": 2})
+    one_sided = False
+
+    @classmethod
+    def describe(cls, plugin: Plugin) -> BSDFDesc:
+        """No parameters; the nested BSDFs (front, optional back), each one-sided."""
+        items = plugin.nested.get("bsdf", [])
+        if not items:
+            fail(plugin.node, "twosided needs a nested <bsdf> (or <ref>) for its front side "
+                              "(and optionally a second one for the back)")
+        for node, bsdf in items:
+            if not REGISTRY[bsdf.type].one_sided:
+                fail(node, f"a {bsdf.type} BSDF cannot be nested in twosided (Mitsuba allows "
+                           f"only materials without transmission)")
+        return BSDFDesc(type=cls.name, params={}, source=plugin.source,
+                        id=plugin.node.attrs.get("id"), nested=[bsdf for _, bsdf in items])
+
+    @classmethod
+    def build(cls, params, nested, hemisphere):
+        return cls(*[make_bsdf(d, hemisphere) for d in nested])
+
     def __init__(self, front: BSDF, back: BSDF | None = None):
         self.front = front
         self.back = back if back is not None else front
         self.is_delta = front.is_delta and self.back.is_delta
+        self.needs_third_random = front.needs_third_random or self.back.needs_third_random
 
     def _both(self, method, wo, *args):
         back = wo[2] < 0

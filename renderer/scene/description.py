@@ -1,8 +1,8 @@
 """What a scene file says, validated: the output of the loader, the input of the compiler.
 
-The loader (loader.py) turns Mitsuba 3 XML into these plain records; scene.py turns them into
-triangle arrays, lights and an Embree BVH. Every record keeps `source` (file, line, element)
-so that later stages can still point at the place in the file.
+The loader (loader.py) turns Mitsuba 3 XML into these plain records; compile.py turns them
+into triangle arrays, lights and an Embree BVH. Every record keeps `source` (file, line,
+element) so that later stages can still point at the place in the file.
 
 All vectors are numpy float64 arrays; colours are linear-sRGB triples (shape (3,)); transforms
 are 4x4 float64 matrices acting on column vectors (p_world = M @ [p, 1]).

@@ -20,15 +20,16 @@ from fastapi import FastAPI, WebSocket
 from fastapi.responses import FileResponse, JSONResponse
 from starlette.staticfiles import StaticFiles
 
+from pathlab import resources
 from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
 
 from . import protocol as P
 from .hub import THREAD_PREFIX, Hub
-from .scenes import PROJECT_ROOT, SceneCatalog
+from .scenes import SceneCatalog
 from .session import Session
 
 log = logging.getLogger("pathlab.server")
-WEB_DIR = PROJECT_ROOT / "web"
+WEB_DIR = resources.web_dir()
 
 CSP = ("default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
        "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'; form-action 'none'")

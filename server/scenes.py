@@ -2,7 +2,7 @@
 
 A page names a scene; only names in the listing are accepted, so no path from a page ever
 reaches the filesystem. References (converged images) are looked up beside the scenes
-(``references/NAME.npy``) and, for the built-in scenes, in the shared references folder.
+(``references/NAME.npy``); the built-in scenes and theirs are where pathlab.resources says.
 """
 from __future__ import annotations
 
@@ -12,13 +12,12 @@ from pathlib import Path
 
 import numpy as np
 
+from pathlab import resources
 from renderer import load_scene
 
 from .protocol import SCENE_NAME
 
-PROJECT_ROOT = Path(__file__).resolve().parent.parent
-BUILTIN_SCENES = PROJECT_ROOT / "scenes"
-SHARED_REFERENCES = PROJECT_ROOT.parent / "shared" / "references"
+BUILTIN_SCENES = resources.scenes_dir()
 MAX_DOWNSAMPLED = 8         # box-filtered references kept per scene (the oldest goes first)
 
 
@@ -100,10 +99,8 @@ class SceneCatalog:
                 name = path.stem
                 if not SCENE_NAME.match(name) or name in self.entries or not path.is_file():
                     continue
-                refs = [d / "references" / f"{name}.npy"]
-                if d == BUILTIN_SCENES.resolve():
-                    refs.append(SHARED_REFERENCES / f"{name}.npy")
-                self.entries[name] = SceneEntry(name, path, tuple(refs))
+                refs = (d / "references" / f"{name}.npy",)
+                self.entries[name] = SceneEntry(name, path, refs)
 
     def names(self) -> list[str]:
         return list(self.entries)

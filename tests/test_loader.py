@@ -152,8 +152,9 @@ def test_shipped_references_match_their_scenes():
         image = np.load(meta_path.with_suffix(".npy"))
         stderr = np.load(SCENES / "references" / f"{meta_path.stem}.stderr.npy")
         assert image.shape == stderr.shape == (d.sensor.height, d.sensor.width, 3)
+        # (recorded from a float32 sum: equal to about 1e-5)
         np.testing.assert_allclose(image.reshape(-1, 3).mean(0, dtype=np.float64), meta["mean_rgb"],
-                                   rtol=1e-6)
+                                   rtol=1e-4)
 
 
 # ======================================================================= transforms ==

@@ -503,7 +503,7 @@ HOSTILE = {
     "many keys": ("{" + ",".join(f'"k{i}": {i}' for i in range(1000)) + "}", "invalid_message"),
 }
 
-TRAVERSAL_SCENES = ["..", "../scenes/cbox", "../../etc/passwd", "/etc/passwd", "/work/main/scenes/cbox.xml",
+TRAVERSAL_SCENES = ["..", "../scenes/cbox", "../../etc/passwd", "/etc/passwd", str(ROOT / "scenes" / "cbox.xml"),
                     "%2e%2e%2fetc%2fpasswd", "..%2F..%2Fetc%2Fpasswd", "%252e%252e", "cbox/../cbox",
                     "cbox.xml", "cbox\\..\\cbox", "C:\\Windows\\win.ini", "cbox\u0000", "~root",
                     "scenes/cbox", "file:///etc/passwd", "\u2025/cbox", "cbox ", "x" * 65, "references"]

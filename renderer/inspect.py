@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import rng
-from .integrator import Counters, PathTracer
+from .integrator import PathTracer
+from .wavefront import Counters
 
 
 def _v(x):

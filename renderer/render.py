@@ -20,8 +20,9 @@ import numpy as np
 
 from . import rng
 from .film import Film
-from .integrator import Counters, PathTracer, _Accumulator
+from .integrator import PathTracer
 from .settings import Settings
+from .wavefront import Accumulator, Counters
 
 
 def default_threads() -> int:
@@ -45,7 +46,7 @@ class Render:
         self._film_lock = threading.Lock()
 
     def _buffer_names(self):
-        return list(_Accumulator(0, set(self.settings.buffers)).buffers)
+        return list(Accumulator(0, set(self.settings.buffers)).buffers)
 
     # -- the public interface -------------------------------------------------------------
     @property

@@ -3,6 +3,16 @@
 The value of random dimension `dim` of sample `index` under `seed` is a hash of the three
 (a SplitMix64-style finaliser), so a pixel's image is the same however the samples are
 batched, chunked or spread over threads. uniform() returns float32 in [0, 1).
+
+Which dimension serves what is one table: each entry is a uniform2 pair.
+
+  dim                          pair used for
+  PIXEL = 0                    the jitter inside the pixel
+  then per bounce d, dimension 1 + DIMS_PER_BOUNCE·d + offset:
+    LIGHT_SELECT = 0           which light (alias table: column, alias)
+    LIGHT_POINT = 1            the point on that light
+    BSDF_DIR = 2               the BSDF sample's direction
+    BSDF_LOBE_RR = 3           [0] the lobe (reflect or refract), [1] Russian roulette
 """
 from __future__ import annotations
 
@@ -28,6 +38,16 @@ def sample_keys(seed: int, index: np.ndarray) -> np.ndarray:
     """One 64-bit key per sample: the start of its private stream."""
     with np.errstate(over="ignore"):
         return _mix(index.astype(np.uint64) * _GOLD ^ seed_key(seed))
+
+
+PIXEL = 0
+LIGHT_SELECT, LIGHT_POINT, BSDF_DIR, BSDF_LOBE_RR = range(4)
+DIMS_PER_BOUNCE = 4
+
+
+def bounce_dim(depth: int, offset: int) -> int:
+    """The dimension of pair `offset` (LIGHT_SELECT, ...) at bounce `depth`."""
+    return 1 + DIMS_PER_BOUNCE * depth + offset
 
 
 _MASK24 = np.uint64((1 << 24) - 1)

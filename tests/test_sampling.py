@@ -20,7 +20,7 @@ from renderer.bsdfs.fresnel import fresnel_conductor, fresnel_dielectric
 from renderer.bsdfs.microfacet import GGX
 from renderer.scene.description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescription,
                                   SensorDesc, ShapeDesc, Source)
-from renderer.light_selection import AliasTable, selection_weights
+from renderer.lights.selection import AliasTable, selection_weights
 from renderer.lights import LightSampler
 from renderer.scene.compile import Scene
 
@@ -704,7 +704,7 @@ def test_triangle_light_solid_angle(p):
     E[valid · cosθ / pdf_ω] = its projected solid angle (Lambert's polygon formula)."""
     center, half = (0.1, 0.2, 2.0), (0.5, 0.7)
     scene = build([rect_light(center, half, 2.0)])
-    ls = LightSampler(scene.light_data)
+    ls = LightSampler(scene.lights)
     n = 400_000
     s = draw(ls, p, n, seed=1000 + int(10 * p[0]))
     p = np.asarray(p, np.float64)
@@ -726,14 +726,14 @@ def test_triangle_light_solid_angle(p):
     q = s.target - np.array([[0], [0], [-1.0]]) * 2.0 ** -19 * 2.0
     dist = vec.length(q - p[:, None])
     cos_l = s.wi[2]                       # the light faces down: cosθy = wi · (0, 0, 1)
-    np.testing.assert_allclose(ls.pdf_triangle(np.zeros(n, np.int64), dist, cos_l), s.pdf, rtol=1e-5)
+    np.testing.assert_allclose(ls.area.pdf_light(np.zeros(n, np.int64), None, dist, cos_l), s.pdf, rtol=1e-5)
 
 
 def test_small_far_triangle_light():
     """A small far light: E[1/pdf] ≈ A cosθ / r²."""
     center, half = (3.0, 0.0, 40.0), (0.05, 0.05)
     scene = build([rect_light(center, half, 1.0)])
-    ls = LightSampler(scene.light_data)
+    ls = LightSampler(scene.lights)
     s = draw(ls, [0, 0, 0], 100_000, seed=31)
     r2 = 3.0 ** 2 + 40.0 ** 2
     approx = 4 * half[0] * half[1] * (40.0 / np.sqrt(r2)) / r2
@@ -745,7 +745,7 @@ def test_small_far_triangle_light():
 
 def test_triangle_light_back_side_is_invalid():
     scene = build([rect_light((0, 0, 2.0), (0.5, 0.5), 1.0)])
-    ls = LightSampler(scene.light_data)
+    ls = LightSampler(scene.lights)
     s = draw(ls, [0.2, 0.1, 3.0], 10_000, seed=32)      # above a light that faces down
     assert not s.valid.any()
     assert np.all(s.Le == 0) and np.all(s.pdf == 0)
@@ -771,7 +771,7 @@ def test_sphere_light_cone_sampling(dist, radius):
     c = np.array([0.3, -0.2, 0.5]) + dist * np.array([0.48, 0.6, 0.64])
     p = np.array([0.3, -0.2, 0.5])
     scene = build([sphere_light(c, radius, 3.0)])
-    ls = LightSampler(scene.light_data)
+    ls = LightSampler(scene.lights)
     sin2 = radius ** 2 / dist ** 2
     omc = sin2 / (1 + np.sqrt(1 - sin2))
     n = 200_000
@@ -784,7 +784,7 @@ def test_sphere_light_cone_sampling(dist, radius):
     s = draw(ls, p, 50_000, seed=1200 + int(dist))
     assert s.valid.all()
     np.testing.assert_allclose(s.pdf, 1 / (2 * np.pi * omc), rtol=1e-6)
-    np.testing.assert_allclose(ls.pdf_sphere(np.zeros(1, np.int64), p.reshape(3, 1)), 1 / (2 * np.pi * omc), rtol=1e-6)
+    np.testing.assert_allclose(ls.spheres.pdf_light(np.zeros(1, np.int64), p.reshape(3, 1)), 1 / (2 * np.pi * omc), rtol=1e-6)
     np.testing.assert_allclose(s.Le, 3.0)
     # the points: on the sphere (pushed out by the offset), on the cap visible from p
     off = 2.0 ** -19 * (np.abs(c).max() + radius)
@@ -799,15 +799,15 @@ def test_sphere_light_cone_sampling(dist, radius):
 
 def test_sphere_light_from_inside_is_invalid():
     scene = build([sphere_light([0, 0, 0], 1.0, 1.0)])
-    ls = LightSampler(scene.light_data)
+    ls = LightSampler(scene.lights)
     s = draw(ls, [0.1, 0.2, 0.3], 1000, seed=33)
     assert not s.valid.any() and np.all(s.Le == 0)
-    assert np.all(ls.pdf_sphere(np.zeros(1, np.int64), np.array([[0.1], [0.2], [0.3]])) == 0)
+    assert np.all(ls.spheres.pdf_light(np.zeros(1, np.int64), np.array([[0.1], [0.2], [0.3]])) == 0)
 
 
 def test_environment_light_sampling():
     scene = build([], [EmitterDesc("constant", SRC, radiance=np.array([1.0, 2.0, 3.0]))])
-    ls = LightSampler(scene.light_data)
+    ls = LightSampler(scene.lights)
     n = 200_000
 
     def sample(u1, u2, u3, u4):
@@ -820,7 +820,7 @@ def test_environment_light_sampling():
                            stats.sphere_domain(), n=n, bins=(20, 20), dims=4, seed=34,
                            name="environment light", **LEVEL)
     stats.check(r)
-    assert np.isclose(ls.pdf_env(), 1 / (4 * np.pi))
+    assert np.isclose(ls.environment.pdf_light(np.zeros(1, np.int64)), 1 / (4 * np.pi))
 
 
 @pytest.mark.parametrize("policy", ["power", "uniform"])
@@ -833,7 +833,7 @@ def test_light_sampler_mixed_scene(policy):
     pt, I = np.array([-1.0, 1.0, 1.5]), 3.0
     scene = build([rect_light(center, half, L_rect), sphere_light(c_sph, r_sph, L_sph)],
                   [point_light(pt, I)])
-    ls = LightSampler(scene.light_data, policy)
+    ls = LightSampler(scene.lights, policy)
     assert ls.count == 4
     # the selection weights by the documented rules
     area = 4 * half[0] * half[1]

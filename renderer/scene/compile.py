@@ -22,7 +22,7 @@ from .. import vec
 from ..camera import Camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc
 from ..errors import SceneError
-from ..lights import LightData
+from ..lights import AreaLights, EnvironmentLight, PointLights, SceneLights, SphereLights
 
 OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5
@@ -205,37 +205,41 @@ class Scene:
 
     # -- lights ------------------------------------------------------------------------
     def _compile_lights(self, desc: SceneDescription):
+        """scene.lights: the emitters by kind (sphere lights are analytic: their icosphere
+        triangles are not area lights; nor are triangles of zero area)."""
         em_tris = np.flatnonzero(self.tri_emitter >= 0)
         if self.tri_sphere.size:
-            em_tris = em_tris[self.tri_sphere[em_tris] < 0]   # sphere lights are analytic
+            em_tris = em_tris[self.tri_sphere[em_tris] < 0]
         em_tris = em_tris[self.tri_area[em_tris] > 0]
         F = self.tri_f
-        #: index of each triangle among the emitting triangles (−1: not one)
-        self.tri_light = np.full(self.n_triangles, -1, np.int32)
-        self.tri_light[em_tris] = np.arange(len(em_tris), dtype=np.int32)
+        of_triangle = np.full(self.n_triangles, -1, np.int32)
+        of_triangle[em_tris] = np.arange(len(em_tris), dtype=np.int32)
         rad = np.array(self.emitter_radiance).reshape(-1, 3).T
         em_of = self.tri_emitter[em_tris]
+        area = AreaLights(
+            of_triangle=of_triangle, v0=F[0:3, em_tris], e1=F[3:6, em_tris], e2=F[6:9, em_tris],
+            n=F[9:12, em_tris], area=self.tri_area[em_tris],
+            radiance=rad[:, em_of] if len(em_tris) else np.zeros((3, 0)),
+            emitter=em_of, mag=F[12, em_tris], offset_scale=OFFSET_SCALE)
+        sph_em = self.sph_emitter
+        sph_lit = np.flatnonzero(sph_em >= 0)
+        of_sphere = np.full(len(sph_em), -1, np.int32)
+        of_sphere[sph_lit] = np.arange(len(sph_lit), dtype=np.int32)
+        spheres = SphereLights(
+            of_sphere=of_sphere, center=self.sph_center[:, sph_lit], radius=self.sph_radius[sph_lit],
+            radiance=rad[:, sph_em[sph_lit]] if len(sph_lit) else np.zeros((3, 0)),
+            emitter=sph_em[sph_lit], flip=self.sph_sign[sph_lit] < 0, inset=SPHERE_INSET,
+            offset_scale=OFFSET_SCALE)
         points = [e for e in desc.emitters if e.type == "point"]
         envs = [e for e in desc.emitters if e.type == "constant"]
         lo, hi = self.bbox
-        sph_em = self.sph_emitter
-        sph_lit = np.flatnonzero(sph_em >= 0)
-        self.sphere_light = np.full(len(sph_em), -1, np.int32)
-        self.sphere_light[sph_lit] = np.arange(len(sph_lit), dtype=np.int32)
-        self.light_data = LightData(
-            tri_index=em_tris, tri_v0=F[0:3, em_tris], tri_e1=F[3:6, em_tris],
-            tri_e2=F[6:9, em_tris], tri_n=F[9:12, em_tris], tri_area=self.tri_area[em_tris],
-            tri_radiance=rad[:, em_of] if len(em_tris) else np.zeros((3, 0)),
-            tri_emitter=em_of, tri_mag=F[12, em_tris],
-            sph_center=self.sph_center[:, sph_lit], sph_radius=self.sph_radius[sph_lit],
-            sph_radiance=rad[:, sph_em[sph_lit]] if len(sph_lit) else np.zeros((3, 0)),
-            sph_emitter=sph_em[sph_lit], sph_flip=self.sph_sign[sph_lit] < 0,
-            pt_pos=np.array([e.position for e in points], np.float64).reshape(-1, 3).T,
-            pt_intensity=np.array([e.intensity for e in points], np.float64).reshape(-1, 3).T,
-            env_radiance=np.asarray(envs[0].radiance, np.float64) if envs else None,
-            bound_center=(lo + hi) / 2, bound_radius=float(np.linalg.norm(hi - lo) / 2))
-        self.env_radiance = self.light_data.env_radiance
-        self.has_area_lights = len(em_tris) > 0 or len(sph_lit) > 0
+        self.lights = SceneLights(
+            area=area, spheres=spheres,
+            points=PointLights(
+                position=np.array([e.position for e in points], np.float64).reshape(-1, 3).T,
+                intensity=np.array([e.intensity for e in points], np.float64).reshape(-1, 3).T),
+            environment=EnvironmentLight(np.asarray(envs[0].radiance, np.float64),
+                                         float(np.linalg.norm(hi - lo) / 2)) if envs else None)
         self.n_lights = len(em_tris) + len(sph_lit) + len(points) + len(envs)
 
     # -- Embree ------------------------------------------------------------------------

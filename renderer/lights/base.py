@@ -1,0 +1,42 @@
+"""The contract every kind of light keeps, and the sample it returns.
+
+One object holds all the lights of one kind as arrays with named fields (structure of
+arrays); light i of the kind is entry i of each array. Every kind provides
+
+  count                          how many lights of the kind
+  delta                          True when no BSDF sample can hit them (point lights)
+  power(), emitter, share        Φ of each light, its scene emitter and its share of that
+                                 emitter's area: what light selection weighs (selection.py)
+  selected(pmf)                  the same lights, told the probability of picking each
+  sample(p, i, u1, u2)           a point on light i for each shading point p: a LightSample
+                                 whose pdf is in solid angle and includes P(select)
+
+and the kinds a ray can hit (delta False) also
+
+  pdf_light(i, origin, dist, cos_l)   the pdf with which sample() would have produced the
+                                      point that a BSDF-sampled ray from `origin` hit on
+                                      light i (distance dist, cosθy = cos_l): the MIS weight's
+  radiance                            the emitted radiance Le
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+
+class LightSample(NamedTuple):
+    """One light sample per shading point. `finite`, `delta` and `valid` may be plain bools
+    where every sample shares the value (one kind of light): they broadcast like arrays."""
+    wi: np.ndarray        # (3, N) unit direction from the shading point to the light
+    target: np.ndarray    # (3, N) end of the shadow ray (already off the light's surface)
+    finite: np.ndarray    # (N,) bool: False for the environment (shadow ray to infinity)
+    Le: np.ndarray        # (3, N) float32 radiance arriving (point lights: I / r²)
+    pdf: np.ndarray       # (N,) float64 solid-angle pdf incl. selection (delta: selection only)
+    delta: np.ndarray     # (N,) bool: a point light (no BSDF sample can reach it)
+    valid: np.ndarray     # (N,) bool: the sample can contribute (front side, pdf > 0)
+
+
+def mean_rgb(rgb):
+    """The mean of the three channels of (3, n) colours: the scalar that power weighs."""
+    return np.asarray(rgb, np.float64).mean(axis=0)

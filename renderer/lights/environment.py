@@ -1,0 +1,40 @@
+"""The constant environment: radiance Le from every direction, sampled uniformly on the
+sphere, p_ω = 1 / 4π. Its shadow rays go to infinity."""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .. import sampling
+from .base import LightSample, mean_rgb
+
+
+@dataclass
+class EnvironmentLight:
+    radiance: np.ndarray           # (3,) float64 Le
+    bound_radius: float            # the scene's bounding sphere, for the sky's power
+    pmf: np.ndarray | None = None  # (1,) P(select), once selected()
+    delta = False
+    count = 1
+
+    def power(self):
+        """Φ = Le · π · πR²: the radiance through the scene's bounding disk."""
+        r = max(self.bound_radius, 1e-6)
+        return np.array([mean_rgb(self.radiance.reshape(3, 1))[0] * np.pi * np.pi * r * r])
+
+    emitter = np.array([-1])
+    share = np.ones(1)
+
+    def selected(self, pmf):
+        return replace(self, pmf=pmf)
+
+    def sample(self, p, i, u1, u2) -> LightSample:
+        wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)
+        n = p.shape[1]
+        Le = np.broadcast_to(self.radiance.reshape(3, 1), (3, n)).astype(np.float32, copy=False)
+        return LightSample(wi, p + wi, False, Le, np.full(n, float(self.pmf[0]) / (4 * np.pi)), False, True)
+
+    def pdf_light(self, i, origin=None, dist=None, cos_l=None):
+        """P(select) / 4π for every ray that leaves the scene."""
+        return np.full(len(i), float(self.pmf[0]) / (4 * np.pi))

@@ -1,0 +1,46 @@
+"""Point lights: a delta light, reached only by light sampling. Le stands for I / r² and
+the pdf is the selection probability alone (the direction is certain)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .. import vec
+from .base import LightSample, mean_rgb
+
+
+@dataclass
+class PointLights:
+    position: np.ndarray           # (3, n) float64
+    intensity: np.ndarray          # (3, n) float64 I
+    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
+    delta = True
+
+    @property
+    def count(self):
+        return self.position.shape[1]
+
+    def power(self):
+        """Φ = I · 4π of each point light."""
+        return mean_rgb(self.intensity) * 4 * np.pi
+
+    @property
+    def emitter(self):
+        return -2 - np.arange(self.count)        # each its own emitter, apart from the shapes
+
+    @property
+    def share(self):
+        return np.ones(self.count)
+
+    def selected(self, pmf):
+        return replace(self, pmf=pmf)
+
+    def sample(self, p, i, u1, u2) -> LightSample:
+        pos = np.take(self.position, i, 1)
+        to = pos - p
+        dist2 = vec.dot(to, to)
+        valid = dist2 > 0
+        wi = to / np.sqrt(np.where(valid, dist2, 1))
+        Le = (np.take(self.intensity, i, 1) / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
+        return LightSample(wi, pos, True, Le, np.take(self.pmf, i), True, valid)

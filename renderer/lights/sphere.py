@@ -1,0 +1,113 @@
+"""Sphere lights, sampled inside the cone they subtend (uniform in solid angle), which
+never wastes a sample on the far side: p_ω = 1 / (2π(1 − cosθmax)), sin²θmax = r² / d².
+
+A sphere with inward normals (lit from inside) is sampled by area instead: uniform points,
+p_ω = r²_pq / (4πR² cosθy). All in float64: the cone of a small far sphere is too narrow
+for float32.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .. import sampling, vec
+from .base import LightSample, mean_rgb
+
+
+@dataclass
+class SphereLights:
+    """Every emitting sphere of the scene, float64 arrays (3, n) / (n,)."""
+    of_sphere: np.ndarray          # (S,) the light of each scene sphere, −1 if none
+    center: np.ndarray             # (3, n)
+    radius: np.ndarray             # (n,)
+    radiance: np.ndarray           # (3, n) Le
+    emitter: np.ndarray            # (n,) the scene emitter of each sphere
+    flip: np.ndarray               # (n,) bool: normals inward (emits into the sphere)
+    inset: float                   # depth of the traced icosphere inside the sphere, relative
+    offset_scale: float
+    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
+    delta = False
+
+    @property
+    def count(self):
+        return len(self.radius)
+
+    def power(self):
+        """Φ = Le · 4πr² · π of each sphere."""
+        return mean_rgb(self.radiance) * 4 * np.pi * self.radius ** 2 * np.pi
+
+    @property
+    def share(self):
+        return np.ones(self.count)
+
+    def selected(self, pmf):
+        return replace(self, pmf=pmf)
+
+    def sample(self, p, i, u1, u2) -> LightSample:
+        c = np.take(self.center, i, 1)
+        r = np.take(self.radius, i)
+        to = c - p
+        dc2 = vec.dot(to, to)
+        dc = np.sqrt(dc2)
+        outside = dc2 > r * r * (1 + 1e-9)
+        axis = to / np.where(dc > 0, dc, 1)
+        # the cone the sphere subtends: sin²θmax = r²/d², 1 − cosθmax = sin² / (1 + cosθmax)
+        sin2 = np.minimum(r * r / np.where(outside, dc2, 1), 1)
+        cos_max = np.sqrt(1 - sin2)
+        omc = sin2 / (1 + cos_max)
+        s, t = vec.onb(axis)
+        wl = sampling.square_to_uniform_cone(u1, u2, omc)
+        wi = vec.to_world(wl, s, t, axis)
+        # first intersection of p + τ wi with the sphere (tangent rays clamp to the tangent)
+        b = vec.dot(wi, to)
+        tau = b - np.sqrt(np.maximum(b * b - (dc2 - r * r), 0))
+        q = p + tau * wi
+        nl = (q - c) / r[None, :]
+        pdf = sampling.pdf_uniform_cone(omc)
+        valid = outside & (omc > 0)
+        target = q + nl * (self.offset_scale * (vec.max_abs_component(c) + r))
+        pdf = np.where(valid, pdf, 0)
+        pmf = np.take(self.pmf, i)
+        flip = np.take(self.flip, i)
+        if flip.any():
+            # a sphere lit from inside: uniform points on its area, p_ω = r²_pq / (A cosθy)
+            w = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64)
+            qa = c + r * w
+            na = -w                                       # inward normal
+            toa = qa - p
+            d2 = vec.dot(toa, toa)
+            wia = toa / np.sqrt(np.where(d2 > 0, d2, 1))
+            cos_l = -vec.dot(wia, na)
+            # inside, with room for the rounding of points on the sphere itself
+            inside = dc2 < r * r * (1 + 1e-4)
+            ok = inside & (cos_l > 0) & (d2 > 0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                pdfa = np.where(ok, d2 / (4 * np.pi * r * r * cos_l), 0)
+            # the shadow ray ends inside the inscribed icosphere, or it would hit it
+            ta = qa + na * np.maximum(self.offset_scale * (vec.max_abs_component(c) + r),
+                                      self.inset * r)
+            wi, target = np.where(flip, wia, wi), np.where(flip, ta, target)
+            pdf, valid = np.where(flip, pdfa, pdf), np.where(flip, ok, valid)
+        Le = np.take(self.radiance, i, 1).astype(np.float32, copy=False) * valid
+        return LightSample(wi, target, True, Le, pdf * pmf, False, valid)
+
+    def pdf_light(self, i, origin, dist=None, cos_l=None):
+        """P(select) / (2π(1 − cosθmax)) as seen from the ray origin (3, N); for a sphere
+        lit from inside, P(select) · r² / (4π R² |cosθy|) at the point hit."""
+        c = np.take(self.center, i, 1)
+        r = np.take(self.radius, i)
+        to = c - origin
+        dc2 = vec.dot(to, to)
+        sin2 = np.minimum(r * r / np.maximum(dc2, 1e-300), 1)
+        omc = sin2 / (1 + np.sqrt(1 - sin2))
+        outside = dc2 > r * r * (1 + 1e-9)
+        pmf = np.take(self.pmf, i)
+        p = np.where(outside & (omc > 0), pmf * sampling.pdf_uniform_cone(np.maximum(omc, 1e-300)), 0)
+        flip = np.take(self.flip, i)
+        if flip.any() and dist is not None:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                pa = pmf * dist * dist / (4 * np.pi * r * r * np.abs(cos_l))
+            inside = dc2 < r * r * (1 + 1e-4)
+            p = np.where(flip, np.where(inside & (np.abs(cos_l) > 0), pa, 0), p)
+        return p

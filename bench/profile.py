@@ -22,9 +22,9 @@ from bench.common import ROOT, SCENE_FILES
 
 PHASES = ["Scene.intersect", "Scene.occluded", "Scene.surface", "PathTracer.emitted",
           "PathTracer.direct", "LightSampler.sample", "PathTracer.indirect",
-          "PathTracer.russian_roulette", "_Paths.take", "_Accumulator.deposit", "Scene.spawn",
+          "PathTracer.russian_roulette", "Paths.take", "Accumulator.deposit", "Scene.spawn",
           "Film.add", "vec.onb", "vec.to_local", "vec.to_world", "onb", "to_local", "to_world",
-          "sample_keys", "uniform2", "Camera.generate_rays", "PathTracer._material_groups"]
+          "sample_keys", "uniform2", "Camera.generate_rays", "Materials.groups"]
 
 
 def available() -> bool:

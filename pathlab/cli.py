@@ -18,14 +18,12 @@ try:
     import renderer
     from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS, PathLabError
     from pathlab import batch
+    from pathlab.common import column_label, estimator_list, positive_list
     from renderer.imageio import FORMATS
     from renderer.settings import BUFFERS
 except KeyboardInterrupt:
     sys.stderr.write("pathlab: interrupted\n")
     sys.exit(130)
-
-SCENES_DIR = batch.SCENES_DIR
-
 
 def resolve_scene(name: str) -> Path:
     """A path, or the name of a built-in scene ('cbox', 'veach_mis', ...)."""
@@ -47,10 +45,6 @@ def check_output(out: Path, formats=FORMATS):
         batch.check_output(out, formats)
     except batch.BatchError as e:
         raise click.BadParameter(str(e), param_hint="--out") from None
-
-
-def file_sha256(path: Path) -> str:
-    return batch.file_sha256(path)
 
 
 def _define(text):
@@ -77,7 +71,7 @@ def _list_of(kind, what):
         if value is None:
             return None
         try:
-            return batch._positive_list(value, what, kind)
+            return positive_list(value, what, kind)
         except batch.BatchError as e:
             raise click.BadParameter(str(e).split(": ", 1)[-1]) from None
     return callback
@@ -85,7 +79,7 @@ def _list_of(kind, what):
 
 def _estimators(ctx, param, value):
     try:
-        return batch._estimator_list(value)
+        return estimator_list(value)
     except batch.BatchError as e:
         raise click.BadParameter(str(e)) from None
 
@@ -223,7 +217,7 @@ def compare(scene, estimators, spp_list, equal_time, reference, downsample_refer
                         settings=settings, defaults=_defines(defines), progress=_progress(quiet))
     click.echo(f"{'estimator':<16} {'column':>8} {'spp':>6} {'seconds':>8} {'relMSE':>10}")
     for c in res.cells:
-        col = batch._column_label(res.mode, c["column"])
+        col = column_label(res.mode, c["column"])
         err = f"{c['relmse']:.4g}" if c["relmse"] is not None else "-"
         click.echo(f"{c['label']:<16} {col:>8} {c['spp']:>6} {c['seconds']:>8.2f} {err:>10}")
     click.echo(f"{out}: {len(res.rows)}x{len(res.columns)} grid", err=True)

@@ -31,6 +31,17 @@ class Film:
             for name, value in extra.items():
                 self.buffers[name][:, pixels] += value
 
+    def add_sums(self, total, total_sq, buffers: dict, spp: int):
+        """Add the sums of `spp` passes rendered elsewhere (another film's sum, sumsq and
+        buffers, e.g. a chunk of passes with a seed of its own): the mean and variance below
+        then hold for all the passes together. Added in a fixed order, the result is
+        bit-identical wherever the parts were rendered."""
+        self.sum += total
+        self.sumsq += total_sq
+        for name, value in buffers.items():
+            self.buffers[name] += value
+        self.spp += spp
+
     def _image(self, flat):
         return flat.T.reshape(self.height, self.width, 3)
 

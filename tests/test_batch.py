@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from pathlab import batch
+from pathlab import sweep as sweep_module
 from renderer import Render, Settings, load_scene, metrics
 from renderer.imageio import save_image
 from pathlab.batch import BatchError
@@ -263,6 +264,6 @@ def test_sweep_spec_errors(tmp_path, change, words):
 
 def test_sweep_bad_scheduler(tmp_path, monkeypatch):
     pytest.importorskip("distributed")
-    monkeypatch.setattr(batch, "DASK_CONNECT_TIMEOUT", 2)
+    monkeypatch.setattr(sweep_module, "DASK_CONNECT_TIMEOUT", 2)
     with pytest.raises(BatchError, match="Dask scheduler"):
         batch.sweep(SPEC, tmp_path / "o", scheduler="tcp://127.0.0.1:1", progress=False)

@@ -271,16 +271,20 @@ def test_pause_step_resume(page):
     assert not [m for m in page.roundtrip() if m[0] == "frame"]
     page.send({"type": "control", "action": "step"})
     page.wait_stats(spp=1)
+    t0 = time.monotonic()
     page.send({"type": "control", "action": "step"})
     st = page.wait_stats(spp=2)
-    time.sleep(0.3)
+    # a step's round trip is one pass and its snapshot on this machine: a render that went
+    # on would show a frame within a few of them, so "no frame" is waited for that long
+    quiet = 3 * (time.monotonic() - t0)
+    time.sleep(max(0.3, quiet))
     assert not [m for m in page.roundtrip() if m[0] == "frame" and m[1]["spp"] > 2]
     page.send({"type": "control", "action": "resume"})
     page.wait(lambda m: m[0] == "frame" and m[1]["spp"] > 2, 15, "frames after resume")
     page.send({"type": "control", "action": "pause"})
     st = page.wait_stats(state="paused")
     spp = st["spp"]
-    time.sleep(0.4)
+    time.sleep(max(0.4, quiet))
     later = [m[1]["spp"] for m in page.roundtrip() if m[0] == "frame"]
     assert all(s <= spp for s in later)
 
@@ -321,7 +325,9 @@ def test_equal_time_sync_stops_at_the_time_budget(page):
     for p in (0, 1):
         st = page.seen_or_wait(lambda m, p=p: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == p
                                and m[1]["state"] == "done", 30, f"pane {p} out of time")[1]
-        assert 0.3 < st["seconds"] < 1.5
+        # the budget is checked between chunks of passes: it can be overrun by a pass or two,
+        # whose time (seconds / spp, measured by this render) is allowed on top of 1 s
+        assert 0.3 < st["seconds"] < 1.5 + 2 * st["seconds"] / st["spp"], st
 
 
 # -- sharing, stopping, the cap -------------------------------------------------------------
@@ -359,7 +365,9 @@ def test_render_stops_when_the_last_viewer_leaves(client, app):
     b.wait_frame()
     assert app.state.hub.active() == 1 and len(render_threads()) == 1
     cm1.__exit__(None, None, None)
-    time.sleep(0.3)
+    # the server has seen a leave once a stats message counts one viewer
+    b.wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["viewers"] == 1, 15,
+           "stats after the first viewer left")
     assert app.state.hub.active() == 1          # b still watches
     n = len([m for m in b.messages if m[0] == "frame"])
     b.wait(lambda m: m[0] == "frame", 10)
@@ -557,25 +565,33 @@ def test_path_inspector(page):
 
 
 def test_a_slow_page_gets_the_newest_frame_not_a_queue(page, monkeypatch):
-    """Frames wait in a one-frame slot per pane: a page that takes 0.25 s per frame skips
+    """Frames wait in a one-frame slot per pane: a page that takes as long per frame as the
+    whole render took on this machine (a first, calibration render; at least 0.25 s) skips
     the frames it had no time for, ends on the final one, and still gets every point of the
     error history."""
     import asyncio
     from starlette.websockets import WebSocket
 
+    page.set_pane(target_spp=48)
+    t0 = time.monotonic()
+    page.wait_stats(spp=48, timeout=60)
+    delay = max(0.25, time.monotonic() - t0)
     send_bytes = WebSocket.send_bytes
 
     async def slow(self, data):
-        await asyncio.sleep(0.25)
+        await asyncio.sleep(delay)
         await send_bytes(self, data)
 
     monkeypatch.setattr(WebSocket, "send_bytes", slow)
-    page.set_pane(target_spp=48)
-    page.wait_stats(spp=48, timeout=60)
-    frames = [m[1] for m in page.messages if m[0] == "frame" and m[1]["buffer"] == "mean"]
+    page.send({"type": "control", "action": "reset"})
+    g = page.wait_json("pane")["gen"]
+    page.wait_stats(gen=g, spp=48, timeout=60 + 10 * delay)
+    frames = [m[1] for m in page.messages if m[0] == "frame" and m[1]["buffer"] == "mean"
+              and m[1]["gen"] == g]
     assert frames[-1]["spp"] == 48
     assert len(frames) < frames[-1]["seq"]          # some snapshots were never sent
-    history = [p[0] for m in page.messages if m[0] == "json" and m[1]["type"] == "stats" for p in m[1]["history"]]
+    history = [p[0] for m in page.messages if m[0] == "json" and m[1]["type"] == "stats"
+               and m[1]["gen"] == g for p in m[1]["history"]]
     assert len(history) == frames[-1]["seq"] and history[-1] == 48
 
 

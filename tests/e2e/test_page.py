@@ -164,7 +164,7 @@ def test_heatmap_and_step_through_buffers(page, live_server):
     colour = canvas_pixels(page)
     page.select_option("#heatmap", "relerr")
     assert page.locator("#legend").is_visible()
-    page.wait_for_timeout(200)
+    page.wait_for_function("() => window.pathlab.rt.get(0).shown.mode === 'relerr'")
     heat = canvas_pixels(page)
     assert np.abs(heat - colour).mean() > 5
     page.select_option("#heatmap", "stderr")
@@ -201,7 +201,7 @@ def test_side_by_side_presets(page, live_server, tmp_path):
     page.keyboard.press("+")
     assert len({page.locator(".pane canvas").nth(i).bounding_box()["width"] for i in range(6)}) == 1
     page.keyboard.press("f")
-    page.wait_for_timeout(300)
+    page.wait_for_function("() => window.pathlab.state.view.fitted")
     page.mouse.move(0, 0)
     # the README's screenshot is refreshed on request only (PATHLAB_SCREENSHOT=1)
     shot = ROOT / "docs" / "screenshot.png" if os.environ.get("PATHLAB_SCREENSHOT") else tmp_path / "page.png"

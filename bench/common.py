@@ -1,4 +1,7 @@
-"""Shared helpers of the benchmark: paths, error metric, machine facts, subprocess workers."""
+"""Shared helpers of the benchmark: paths, references, machine facts, subprocess workers.
+
+relMSE and efficiency are pathlab's (renderer.metrics, pathlab.bench); built-in scenes and
+their references are found through pathlab.resources."""
 from __future__ import annotations
 
 import json
@@ -12,43 +15,33 @@ from pathlib import Path
 
 import numpy as np
 
+from pathlab import resources
+from renderer.metrics import relmse
+
 BENCH = Path(__file__).resolve().parent
 ROOT = BENCH.parent
-SCENES = ROOT / "scenes"
-REFERENCE_DIRS = [SCENES / "references"]
 
-# The scenes of the benchmark: XML file, the reference to judge against.
-SCENE_FILES = {
-    "cbox": SCENES / "cbox.xml",
-    "veach_mis": SCENES / "veach_mis.xml",
-    "many_lights": SCENES / "many_lights.xml",
-}
-
-
-def rel_mse(x, r) -> float:
-    """mean((x − r)² / (r² + 0.01)) over every pixel and channel."""
-    x = np.asarray(x, np.float64)
-    r = np.asarray(r, np.float64)
-    return float(np.mean((x - r) ** 2 / (r * r + 1e-2)))
+# The scenes of the benchmark, each judged against the reference of the same name.
+SCENE_FILES = {name: resources.builtin_scene(name) for name in ("cbox", "veach_mis", "many_lights")}
 
 
 def reference_floor(ref, ref_stderr) -> float:
     """The relMSE that the reference's own noise adds to every measurement: an independent
-    render x has E[relMSE] ≈ relMSE_true(x) + mean(se_ref² / (r² + 0.01))."""
+    render x has E[relMSE] ≈ relMSE_true(x) + mean(se_ref² / (r² + 0.01)), the relMSE of the
+    reference displaced by its standard error."""
     if ref_stderr is None:
         return 0.0
     r = np.asarray(ref, np.float64)
-    return float(np.mean(np.asarray(ref_stderr, np.float64) ** 2 / (r * r + 1e-2)))
+    return relmse(r + np.asarray(ref_stderr, np.float64), r)
 
 
 def find_reference(name):
-    """(image, stderr or None, path) of a converged render of scene `name`, or None."""
-    for d in REFERENCE_DIRS:
-        p = d / f"{name}.npy"
-        if p.exists():
-            se = d / f"{name}.stderr.npy"
-            return np.load(p), (np.load(se) if se.exists() else None), p
-    return None
+    """(image, stderr or None, path) of the converged render of built-in scene `name`, or None."""
+    p = resources.reference(name)
+    if p is None:
+        return None
+    se = p.with_name(f"{name}.stderr.npy")
+    return np.load(p), (np.load(se) if se.exists() else None), p
 
 
 def loadavg() -> tuple[float, float, float]:

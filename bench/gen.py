@@ -9,8 +9,6 @@ Both are renderer.scene.description records compiled by renderer.scene.Scene, li
 """
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 
 from bench.common import SCENE_FILES

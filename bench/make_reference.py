@@ -7,8 +7,9 @@ many-lights room has none, so the benchmark judges it against a long PathLab ren
 estimator `mis`, power-proportional light selection, balance heuristic, the scene's own
 resolution and max_depth, rendered as independent batches of `--batch` spp with seeds
 1000000, 1000001, … (never the benchmark's seeds, so that reference and test renders are
-independent). The batches are pooled into scenes/references/NAME.npy (the mean),
-NAME.stderr.npy (per-pixel standard error of that mean) and NAME.json (how it was made).
+independent). The batches' film sums are pooled (renderer.film.Film.add_sums) into
+scenes/references/NAME.npy (the mean), NAME.stderr.npy (per-pixel standard error of that
+mean) and NAME.json (how it was made).
 A checkpoint after every batch makes the render resumable: run the same command again.
 """
 from __future__ import annotations
@@ -20,7 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.common import SCENE_FILES, SCENES, loadavg
+from bench.common import SCENE_FILES, loadavg, reference_floor
+from pathlab import resources
 
 SEED0 = 1_000_000
 
@@ -31,49 +33,49 @@ def main(argv=None):
     ap.add_argument("--spp", type=int, default=4096)
     ap.add_argument("--batch", type=int, default=64)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--out", default=str(SCENES / "references"))
+    ap.add_argument("--out", default=str(resources.references_dir()))
     a = ap.parse_args(argv)
 
     from renderer import Render, Settings, load_scene
+    from renderer.film import Film
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     ckpt = out / f".{a.scene}.partial.npz"
     scene = load_scene(str(SCENE_FILES[a.scene]))
-    S = Q = None
-    spp = batches = 0
+    film = None
+    batches = 0
     seconds = 0.0
     if ckpt.exists():
         z = np.load(ckpt)
-        S, Q, spp, batches, seconds = z["S"], z["Q"], int(z["spp"]), int(z["batches"]), float(z["seconds"])
-        print(f"resuming at {spp} spp")
-    while spp < a.spp:
-        b = min(a.batch, a.spp - spp)
+        film = Film(int(z["width"]), int(z["height"]))
+        film.add_sums(z["S"], z["Q"], {}, int(z["spp"]))
+        batches, seconds = int(z["batches"]), float(z["seconds"])
+        print(f"resuming at {film.spp} spp")
+    while film is None or film.spp < a.spp:
+        b = min(a.batch, a.spp - (film.spp if film else 0))
         t0 = time.perf_counter()
         with Render(scene, Settings(estimator="mis", light_selection="power", heuristic="balance",
                                     seed=SEED0 + batches, threads=a.threads)) as r:
             r.step(b)
-            m = r.mean().astype(np.float64)
-            v = r.variance().astype(np.float64)
+            total, total_sq, _, spp = r.sums()
+            film = film or Film(r.width, r.height)
         seconds += time.perf_counter() - t0
-        s, q = m * b, v * (b - 1) + m * m * b
-        S = s if S is None else S + s
-        Q = q if Q is None else Q + q
-        spp += b
+        film.add_sums(total, total_sq, {}, spp)
         batches += 1
-        np.savez(ckpt, S=S, Q=Q, spp=spp, batches=batches, seconds=seconds)
-        print(f"{spp}/{a.spp} spp, {seconds:.0f} s, load {loadavg()[0]:.1f}", flush=True)
-    mean = S / spp
-    var = np.maximum(Q - S * S / spp, 0) / (spp - 1)
-    stderr = np.sqrt(var / spp)
-    np.save(out / f"{a.scene}.npy", mean.astype(np.float32))
-    np.save(out / f"{a.scene}.stderr.npy", stderr.astype(np.float32))
+        np.savez(ckpt, S=film.sum, Q=film.sumsq, spp=film.spp, width=film.width, height=film.height,
+                 batches=batches, seconds=seconds)
+        print(f"{film.spp}/{a.spp} spp, {seconds:.0f} s, load {loadavg()[0]:.1f}", flush=True)
+    spp = film.spp
+    mean, stderr = film.mean(), film.stderr()
+    np.save(out / f"{a.scene}.npy", mean)
+    np.save(out / f"{a.scene}.stderr.npy", stderr)
     rel = stderr / np.maximum(mean, 1e-3)
     meta = {"scene": f"{a.scene}.xml", "renderer": "PathLab mis, power light selection, balance heuristic",
             "spp": spp, "batches": batches, "batch_spp": a.batch, "seeds": f"{SEED0}..{SEED0 + batches - 1}",
             "threads": a.threads, "seconds": round(seconds, 1),
-            "mean_rgb": mean.reshape(-1, 3).mean(0).tolist(),
+            "mean_rgb": mean.reshape(-1, 3).mean(0, dtype=np.float64).tolist(),
             "median_relative_stderr": float(np.median(rel)),
-            "relmse_floor": float(np.mean(stderr ** 2 / (mean ** 2 + 1e-2))),
+            "relmse_floor": reference_floor(mean, stderr),
             "command": f"python -m bench.make_reference --scene {a.scene} --spp {a.spp} --batch {a.batch} --threads {a.threads}"}
     (out / f"{a.scene}.json").write_text(json.dumps(meta, indent=1) + "\n")
     ckpt.unlink(missing_ok=True)

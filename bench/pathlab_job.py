@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from bench.common import cpu_seconds, find_reference, peak_rss_mb, reference_floor, rel_mse, worker_main
+from bench.common import cpu_seconds, find_reference, peak_rss_mb, reference_floor, worker_main
 
 
 class TimedEmbree:
@@ -69,7 +69,7 @@ def settings(job, **over):
     return Settings(**kw)
 
 
-def summary(r, wall, cpu, timed):
+def summary(r, cpu, timed):
     st = r.stats
     sec = st["seconds"]
     out = {"spp": st["spp"], "seconds": sec, "cpu_seconds": cpu, "samples": st["samples"],
@@ -88,7 +88,9 @@ def summary(r, wall, cpu, timed):
 
 
 def converge(job):
+    """pathlab.bench.series to each spp of the schedule, with the CPU seconds so far."""
     from renderer import Render
+    from pathlab.bench import series
     scene, load_s = make_scene(job)
     timed = TimedEmbree(scene.embree) if job.get("time_embree", True) and scene.embree is not None else None
     ref = find_reference(job["reference"]) if job.get("reference") else None
@@ -97,20 +99,15 @@ def converge(job):
         w.step(1)
     if timed is not None:
         scene.embree = timed
-    points = []
-    cpu = 0.0
+    c0 = cpu_seconds()
     with Render(scene, settings(job, seed=job.get("seed", 1))) as r:
-        for spp in job["schedule"]:
-            c0 = cpu_seconds()
-            r.step(spp - r.spp)
-            cpu += cpu_seconds() - c0
-            p = {"spp": r.spp, "seconds": r.stats["seconds"], "cpu_seconds": cpu}
-            if ref is not None:
-                img = r.mean()
-                p["relmse"] = rel_mse(img, ref[0])
-            points.append(p)
-        out = summary(r, None, cpu, timed)
+        points = series(r, ref[0] if ref is not None else None, schedule=job["schedule"],
+                        extra=lambda: {"cpu_seconds": cpu_seconds() - c0})
+        out = summary(r, points[-1]["cpu_seconds"], timed)
         img = r.mean()
+    if ref is None:
+        for p in points:
+            del p["relmse"]
     out.update(points=points, load_seconds=load_s, n_triangles=int(scene.n_triangles),
                n_lights=int(scene.n_lights), mean_rgb=img.reshape(-1, 3).mean(0).tolist(),
                width=r.width, height=r.height)
@@ -133,7 +130,7 @@ def cost(job):
     c0 = cpu_seconds()
     with Render(scene, settings(job, seed=1)) as r:
         r.step(job["spp"])
-        out = summary(r, None, cpu_seconds() - c0, timed)
+        out = summary(r, cpu_seconds() - c0, timed)
         out["mean_rgb"] = r.mean().reshape(-1, 3).mean(0).tolist()
         out["width"], out["height"] = r.width, r.height
     out.update(load_seconds=load_s, build_seconds=getattr(scene, "build_seconds", None),

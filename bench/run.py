@@ -5,8 +5,9 @@
 
 Options: --only scenes,scaling,threads,interactive,memory,profile (default: all);
 --no-peers (skip Mitsuba 3); --json PATH (raw results; default beside --out).
-Every measurement runs in a subprocess of its own (bench/pathlab_job.py, bench/peers.py);
-the plots are written beside --out. See bench/README.md for what is measured and how.
+Every measurement runs in a subprocess of its own (bench/pathlab_job.py, which measures with
+pathlab.bench.series, and pathlab.mitsuba's worker for Mitsuba 3); the plots are written
+beside --out. See bench/README.md for what is measured and how.
 """
 from __future__ import annotations
 
@@ -23,21 +24,17 @@ from pathlib import Path
 if __package__ in (None, ""):
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from bench import peers as _peers                                       # noqa: E402
 from bench import profile as _profile                                   # noqa: E402
 from bench.common import (ROOT, SCENE_FILES, children_cpu_seconds,  # noqa: E402
-                          find_reference, loadavg, machine, machine_busy_seconds, run_worker)
+                          find_reference, loadavg, machine, machine_busy_seconds, reference_floor,
+                          run_worker)
+from pathlab import mitsuba                                             # noqa: E402
+from pathlab.bench import doubling, efficiency                          # noqa: E402
+from pathlab.common import BatchError                                   # noqa: E402
 
 SECTIONS = ("scenes", "scaling", "threads", "interactive", "memory", "profile")
 THREADS = 2
-
-
-def doubling(n):
-    out, s = [], 1
-    while s < n:
-        out.append(s)
-        s *= 2
-    return out + [n]
+PEER_VARIANTS = ("scalar_rgb", "llvm_ad_rgb")      # the order of the report's columns
 
 
 CONFIG = {
@@ -89,11 +86,11 @@ def last(run):
     return pts[-1] if pts else None
 
 
-def efficiency(point, cpu=False):
+def point_efficiency(point, cpu=False):
+    """pathlab.bench.efficiency of a point, on wall or CPU seconds (None without relMSE)."""
     if not point or not point.get("relmse"):
         return None
-    s = point["cpu_seconds"] if cpu else point["seconds"]
-    return 1.0 / (point["relmse"] * s) if s > 0 else None
+    return efficiency(point["relmse"], point["cpu_seconds"] if cpu else point["seconds"])
 
 
 def relmse_at(points, T):
@@ -140,12 +137,13 @@ class Bench:
                 self.data.setdefault("waited_s", []).append(waited)
                 return busy
 
-    def job(self, module, job, **kw):
+    def job(self, label, run):
+        """One measurement: run() in a subprocess, with the load and others' CPU around it."""
         self.quiet()
         l0 = loadavg()
         b0, c0 = machine_busy_seconds(), children_cpu_seconds()
         t0 = time.perf_counter()
-        r = run_worker(module, job, **kw)
+        r = run()
         dt = time.perf_counter() - t0
         b1, c1 = machine_busy_seconds(), children_cpu_seconds()
         l1 = loadavg()
@@ -157,21 +155,45 @@ class Bench:
         r["other_cores"] = others
         self.data.setdefault("other_cores", []).append(others)
         status = "error: " + r["error"].strip().splitlines()[-1] if "error" in r else "ok"
-        self.log(f"  [{dt:6.1f} s, load {l1[0]:.1f}, others {others:.2f} cores] "
-                 f"{job.get('label', job.get('kind'))}: {status}")
+        self.log(f"  [{dt:6.1f} s, load {l1[0]:.1f}, others {others:.2f} cores] {label}: {status}")
         return r
 
     def pathlab(self, job):
         job = dict(job)
         job["settings"] = dict(job.get("settings", {}))
         job["settings"].setdefault("threads", THREADS)
-        return self.job("pathlab_job", job)
+        return self.job(job.get("label", job["kind"]), lambda: run_worker("pathlab_job", job))
+
+    def mitsuba(self, label, variant, name, schedule):
+        """Mitsuba 3 on a built-in scene (pathlab.mitsuba): one untimed warm-up render, then
+        an independent render at each spp of the schedule, 2 threads."""
+        ref = find_reference(name)
+
+        def run():
+            try:
+                r = mitsuba.render_series(SCENE_FILES[name], variant=variant, seed=1000, seed_step=1,
+                                          schedule=schedule, threads=THREADS, warmup_spp=schedule[0],
+                                          warmup_seed=10_000, reference=ref[0] if ref else None,
+                                          timeout=1800)
+            except BatchError as e:
+                return {"error": str(e)}
+            del r["image"]
+            r["mitsuba"] = r.pop("version")
+            if ref is not None:
+                r["reference"] = str(ref[2])
+                r["reference_floor"] = reference_floor(ref[0], ref[1])
+            return r
+        return self.job(label, run)
 
     def scenes(self):
-        status = _peers.available() if self.use_peers else {v: "skipped (--no-peers)" for v in _peers.VARIANTS}
+        if self.use_peers and mitsuba.available():
+            status = mitsuba.variant_status(PEER_VARIANTS)
+        elif self.use_peers:
+            status = {v: "not installed (pip install mitsuba)" for v in PEER_VARIANTS}
+        else:
+            status = {v: "skipped (--no-peers)" for v in PEER_VARIANTS}
         self.data["peers"] = status
-        env = _peers.environment()
-        self.data["peer_env"] = env
+        self.data["peer_env"] = mitsuba.environment()
         out = {}
         for name, sc in self.cfg["scenes"].items():
             if self.only_scenes and name not in self.only_scenes:
@@ -183,7 +205,7 @@ class Bench:
             configs = list(sc["pathlab"])
             # PathLab's first estimator, then the peers, then the rest: the pairs compared
             # most are measured back to back, under the most similar load
-            order = [("pathlab", configs[0])] + [("mitsuba", v) for v in _peers.VARIANTS] + \
+            order = [("pathlab", configs[0])] + [("mitsuba", v) for v in PEER_VARIANTS] + \
                     [("pathlab", c) for c in configs[1:]]
             best = {}
             for rep in range(self.repeat):
@@ -201,10 +223,7 @@ class Bench:
                         run = {"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}",
                                "result": {"error": status.get(what)}, "missing": True}
                     else:
-                        r = self.job("peers", {"label": f"{name} Mitsuba 3 {what}{tag}", "variant": what,
-                                               "scene": str(SCENE_FILES[name]), "reference": refname,
-                                               "schedule": sc["mitsuba"], "threads": THREADS, "seed": 1},
-                                     env=env, argv=("--job",))
+                        r = self.mitsuba(f"{name} Mitsuba 3 {what}{tag}", what, name, sc["mitsuba"])
                         run = {"renderer": f"Mitsuba 3 {what}", "label": f"Mitsuba 3 {what}", "result": r}
                     # with --repeat, keep the fastest repeat of each run (the least disturbed; the
                     # images are the same, the seeds being fixed) and note every repeat's time
@@ -331,7 +350,7 @@ def evaluate(data):
     def eff_of(scene, label):
         for r in sc.get(scene, {}).get("runs", []):
             if r["label"] == label and "error" not in r["result"]:
-                return efficiency(last(r)), r
+                return point_efficiency(last(r)), r
         return None, None
 
     e_mis, mis_run = eff_of("cbox", "PathLab mis")
@@ -470,11 +489,11 @@ def report(data, args, plots):
                                  (res["error"] or "").strip().splitlines()[-1][:80] if res.get("error") else "–"])
                     continue
                 p = last(r)
-                e, ec = efficiency(p), efficiency(p, cpu=True)
+                e, ec = point_efficiency(p), point_efficiency(p, cpu=True)
                 ratios = []
-                for v in _peers.VARIANTS:
+                for v in PEER_VARIANTS:
                     q = pr.get(v)
-                    ep = efficiency(last(q)) if q else None
+                    ep = point_efficiency(last(q)) if q else None
                     ratios.append(f"{e / ep:.2f}×" if e and ep and q is not r else "–")
                 sps = res.get("samples_per_second") or p.get("samples_per_second")
                 rows.append([r["label"], p["spp"], g(p["seconds"]), mega(sps), g(p.get("relmse")),

@@ -1,6 +1,7 @@
 """Mitsuba 3 as a peer renderer: the same scene file, rendered in a subprocess
 (`python -m pathlab.mitsuba_worker`), timed render by render.
 
+    python -m pathlab.mitsuba                     # the libLLVM found, which variants render
     mitsuba.variant_status()                      # {'llvm_ad_rgb': 'ok' or why not, ...}
     mitsuba.choose_variant("auto")                # the first variant that really renders
     mitsuba.render_series(xml, variant="scalar_rgb", schedule=[1, 4, 16], reference=ref)
@@ -133,7 +134,8 @@ def _failure(proc, msgs) -> str:
         return err
     lines = [line for line in proc.stderr.strip().splitlines() if line.strip()]
     first = next((line for line in lines if "ERROR" in line or "rror:" in line), None)
-    return (first or (lines[-1] if lines else f"exit status {proc.returncode}")).strip()[:300]
+    text = first or (lines[-1] if lines else f"exit status {proc.returncode}")
+    return re.sub(r"\b0x[0-9a-f]+:? ?", "", text).strip()[:200]    # LLVM prints node addresses
 
 
 @functools.cache
@@ -237,3 +239,7 @@ def peer_series(path: Path, sc, st: Settings, reference, budget: float, max_spp=
         return render_series(xml, variant=variant, seed=st.seed % (1 << 31), budget=budget,
                              max_spp=max_spp, defines=defaults, reference=reference,
                              scene_dir=Path(path).parent, timeout=60 + 8 * budget)
+
+
+if __name__ == "__main__":
+    print(json.dumps({"libllvm": find_libllvm(), "variants": variant_status()}, indent=1, ensure_ascii=False))

@@ -15,6 +15,7 @@ from renderer.render import Render
 STEP_SECONDS = 0.25          # a step of passes lasts about this long (progress, Ctrl-C latency)
 BAR_DELAY = 0.5              # the bar appears once an operation lasts this long
 BAR_STEPS = 1000             # the bar's resolution
+BAR_FORMAT = "{desc}: {percentage:3.0f}% |{bar:30}| "
 
 
 def step_render(r: Render, n: int) -> int:
@@ -70,14 +71,13 @@ class Progress:
         if enabled:
             from tqdm.auto import tqdm
             self.bar = tqdm(total=BAR_STEPS, desc=desc, file=stream, delay=BAR_DELAY, leave=False,
-                            bar_format="{desc}: {percentage:3.0f}% |{bar:30}| {postfix}")
+                            bar_format=BAR_FORMAT)
 
     def update(self, fraction: float, text: str):
         if self.bar is None:
             return
-        self.bar.n = int(round(min(max(fraction, 0.0), 1.0) * BAR_STEPS))
-        self.bar.set_postfix_str(text, refresh=False)
-        self.bar.refresh()
+        self.bar.bar_format = BAR_FORMAT + text.replace("{", "{{").replace("}", "}}")
+        self.bar.update(int(round(min(max(fraction, 0.0), 1.0) * BAR_STEPS)) - self.bar.n)
 
     def close(self):
         if self.bar is not None:

@@ -388,6 +388,15 @@ def test_obj_shape_in_scene(tmp_path):
     assert c.mesh.normals is None and c.smooth_normals and c.flip_normals
 
 
+def tokenizing_seconds(path: Path) -> float:
+    """This machine's time to split a file into lines and words in Python: a floor for any
+    reader of it, and the unit of the OBJ reader's time bounds (so they hold on a slow machine
+    too): the reader may take five times as long as splitting the text (about 1.4 times here)."""
+    start = time.perf_counter()
+    [line.split() for line in path.read_text().splitlines()]
+    return time.perf_counter() - start
+
+
 def test_obj_speed(tmp_path):
     n = 160                                     # ~50k triangles with normals
     lines = [f"v {i % n} {i // n} {((i * 7) % 13) * 0.1}" for i in range(n * n)]
@@ -400,7 +409,8 @@ def test_obj_speed(tmp_path):
     obj = write(tmp_path / "grid.obj", "\n".join(lines) + "\n")
     start = time.perf_counter()
     m = read_obj(obj)
-    assert time.perf_counter() - start < 5
+    elapsed = time.perf_counter() - start
+    assert elapsed < 5 * tokenizing_seconds(obj), elapsed
     assert m.faces.shape == (2 * (n - 1) ** 2, 3) and m.vertices.shape == (n * n, 3)
 
 
@@ -417,7 +427,8 @@ def test_obj_million_triangles(tmp_path):
         fh.write("".join(f"f {a}//1 {b}//1 {c}//1\n" for a, b, c in tris))
     start = time.perf_counter()
     m = read_obj(tmp_path / "big.obj")
-    assert time.perf_counter() - start < 30
+    elapsed = time.perf_counter() - start
+    assert elapsed < 5 * tokenizing_seconds(tmp_path / "big.obj"), elapsed
     assert m.faces.shape == (len(tris), 3) and m.normals.shape == (n * n, 3)
 
 
@@ -571,7 +582,11 @@ def test_oversized_file_is_refused_quickly(tmp_path):
     start = time.perf_counter()
     with pytest.raises(SceneError, match="limited to 64 MiB"):
         load_description(big)
-    assert time.perf_counter() - start < 1
+    refused = time.perf_counter() - start
+    # refused before it is read: sooner than this machine reads it once
+    start = time.perf_counter()
+    big.read_bytes()
+    assert refused < time.perf_counter() - start, refused
 
 
 def test_invalid_defaults_argument(tmp_path):
@@ -675,13 +690,28 @@ def test_corpus_is_complete():
     assert files == set(CORPUS_EXPECT), "every corpus file needs an expected message"
 
 
+def small_scene_seconds() -> float:
+    """This machine's time to load a small valid scene (the Cornell box; the fastest of
+    three): the unit of the corpus's time bound, so that it holds on a slow machine too."""
+    times = []
+    for _ in range(3):
+        start = time.perf_counter()
+        load_description(SCENES / "cbox.xml")
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
 @pytest.mark.parametrize("name", sorted(CORPUS_EXPECT))
 def test_corpus_file_fails_cleanly(name):
     expected, has_line, *also = CORPUS_EXPECT[name]
+    unit = small_scene_seconds()
     start = time.perf_counter()
     with pytest.raises(SceneError) as e:
         load_description(CORPUS / name)
-    assert time.perf_counter() - start < 5
+    # a hostile file costs about what a small scene does, never a blow-up (a few ms here;
+    # the bound, a thousand small scenes, only turns a hang into a failure)
+    elapsed = time.perf_counter() - start
+    assert elapsed < 1000 * unit, (elapsed, unit)
     message = str(e.value)
     assert name in message
     assert expected in message

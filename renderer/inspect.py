@@ -95,8 +95,7 @@ def inspect_pixel(scene, settings, x: int, y: int, n_paths: int = 4, seed: int |
     n_paths = int(max(1, min(n_paths, 64)))
     P = cam.width * cam.height
     pixel = np.full(n_paths, y * cam.width + x, np.int64)
-    index = np.arange(n_paths, dtype=np.int64) * P + pixel          # pass k of this pixel
-    keys = rng.sample_keys(tracer.s.seed, index)
+    keys = rng.pixel_sample_keys(tracer.s.seed, np.arange(n_paths), pixel, P)   # pass k of this pixel
     rec = PathRecorder(n_paths)
     acc = tracer.trace(keys, pixel, Counters(), recorder=rec)
     cam_pos = cam.origin

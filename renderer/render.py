@@ -167,7 +167,7 @@ class Render:
         pix = np.arange(a, b, dtype=np.int64)
         passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), b - a)
         pixel = np.tile(pix, n_passes)
-        keys = rng.sample_keys(self.settings.seed, passes * P + pixel)
+        keys = rng.pixel_sample_keys(self.settings.seed, passes, pixel, P)
         counters = Counters()
         t0 = time.perf_counter()
         acc = self.tracer.trace(keys, pixel, counters)

@@ -40,6 +40,12 @@ def sample_keys(seed: int, index: np.ndarray) -> np.ndarray:
         return _mix(index.astype(np.uint64) * _GOLD ^ seed_key(seed))
 
 
+def pixel_sample_keys(seed: int, passes: np.ndarray, pixels: np.ndarray, n_pixels: int) -> np.ndarray:
+    """The keys of the samples of pass k in pixel p (of n_pixels = P): sample index k·P + p,
+    so every (pass, pixel) owns one stream however the passes are grouped."""
+    return sample_keys(seed, np.asarray(passes, np.int64) * n_pixels + np.asarray(pixels, np.int64))
+
+
 PIXEL = 0
 LIGHT_SELECT, LIGHT_POINT, BSDF_DIR, BSDF_LOBE_RR = range(4)
 DIMS_PER_BOUNCE = 4

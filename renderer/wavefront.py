@@ -150,7 +150,7 @@ class Materials:
     def __init__(self, materials, bsdfs, used_materials, hemisphere):
         kernels, tints, of_material, shared = {}, [], [], set()
         for m, desc in enumerate(materials):
-            param = None if desc is None else tint_param(bsdfs[m])
+            param = None if desc is None else bsdfs[m].tint_param
             if param is not None:
                 key = (desc.type, param)
                 tint = np.asarray(desc.params[param], np.float32)
@@ -180,7 +180,7 @@ class Materials:
         used = np.unique(self.kernel_of_material[used_materials]) if used_materials else np.zeros(0, int)
         self.used = [int(k) for k in used]
         self.any_tinted = any(self.tinted[k] for k in self.used)
-        self.needs_third_random = any(needs_third_random(self.kernels[k]) for k in self.used)
+        self.needs_third_random = any(self.kernels[k].needs_third_random for k in self.used)
 
     def groups(self, material):
         """[(kernel, paths)] for the kernels present: a slice when one kernel serves every
@@ -244,14 +244,6 @@ class Materials:
                     eta = np.ones(n, np.float32)
                 eta[idx] = bs.eta
         return BSDFSample(wi, weight, pdf, delta, eta)
-
-
-def tint_param(bsdf):
-    return getattr(bsdf, "tint_param", "reflectance" if bsdf.name == "diffuse" else None)
-
-
-def needs_third_random(bsdf):
-    return getattr(bsdf, "needs_third_random", bsdf.name == "dielectric")
 
 
 def occluded(scene, surf, at: Smooth, ls, wi, live, counters):

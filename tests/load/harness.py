@@ -150,7 +150,9 @@ def _decode_addr(hexaddr: str) -> str:
 
 
 def wait_idle(server: Server, timeout: float = 20.0) -> float:
-    """Seconds until the server reports no render and no render thread (or the timeout)."""
+    """Seconds until the server reports no render and no render thread, or inf after
+    `timeout`: a bound that only turns a hang into a failure (a render that was left stops
+    within one wave of paths, well under a second here even at 256x256)."""
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
         st = server.status()
@@ -184,6 +186,7 @@ class Viewer:
         self.frames = 0
         self.frame_bytes = 0
         self.counts: dict[str, int] = {}
+        self.done_panes: set[int] = set()       # panes whose render reached its target
         self.errors: list[tuple[str, str]] = []
         self.closed_code = None
         self._pongs: list[asyncio.Future] = []
@@ -208,6 +211,8 @@ class Viewer:
                 d = json.loads(m)
                 t = d.get("type")
                 self.counts[t] = self.counts.get(t, 0) + 1
+                if t == "stats" and d.get("state") == "done":
+                    self.done_panes.add(d.get("pane"))
                 if t == "pong" and self._pongs:
                     _resolve(self._pongs.pop(0), "pong")
                 elif t == "pane" and self._acks:
@@ -303,14 +308,20 @@ def run_async(coro):
     return out.get("value")
 
 
-def warm_up(server: Server) -> dict:
-    """One short render of every setting the scenarios use, then leave: loads the scene
-    (cached for the server's life) and warms the allocator; returns the baseline."""
+def warm_up(server: Server, timeout: float = 120.0) -> dict:
+    """One short render of every setting the scenarios use, each to its end (however long
+    that takes on this machine; `timeout` only turns a hang into a failure), then leave:
+    loads the scene (cached for the server's life) and warms the allocator; returns the
+    baseline."""
     async def go():
         v = await Viewer(server.ws_url).open()
         for i in range(4):
             await v.set_pane(pane=i, target_spp=8, **_variant(i))
-        await asyncio.sleep(2.0)
+        deadline = time.monotonic() + timeout
+        while len(v.done_panes) < 4:
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"warm-up renders not done after {timeout} s: {v.done_panes}")
+            await asyncio.sleep(0.05)
         await v.close()
     run_async(go())
     wait_idle(server)

@@ -143,10 +143,9 @@ class PathTracer:
         lit = on[cos_on > 0]
         if len(lit) == 0:
             return
-        w = self.emission_weight(
-            P.delta_prev[lit], P.pdf_prev[lit],
-            lambda: self.lights.pdf_light(surf.prim[lit], None if surf.sphere is None else surf.sphere[lit],
-                                          P.o[:, lit], surf.t[lit], cos_on[cos_on > 0]))
+        sphere = None if surf.sphere is None else surf.sphere[lit]
+        w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], lambda: self.lights.pdf_light(
+            surf.prim[lit], sphere, P.o[:, lit], surf.t[lit], cos_on[cos_on > 0]))
         Le = np.take(self.emitter_radiance, surf.emitter[lit], axis=1)
         value = P.beta[:, lit] * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[lit], value, depth + 1, "bsdf" if depth else None,
@@ -189,9 +188,9 @@ class PathTracer:
         w = None
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.mis:
-                w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64, copy=False)))
-            scale = np.where(ls.valid, (1 if w is None else w) / ls.pdf, 0).astype(np.float32, copy=False)
-        Ld = P.beta[:, at.sel] * f * ls.Le * scale      # β · f·cosθ · Le · w / p
+                w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64)))
+            scale = np.where(ls.valid, (1 if w is None else w) / ls.pdf, 0).astype(np.float32)
+        Ld = P.beta[:, at.sel] * f * ls.Le * scale      # β · Ld = β · f·cosθ · Le · w / p
         if self.rec:
             self.rec.light(P.sid[at.sel], ls, pdf_bsdf, w, Ld)
         live = np.flatnonzero(vec.max_component(Ld) > 0)   # shadow rays where light may arrive

@@ -33,7 +33,8 @@ class EnvironmentLight:
         wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)
         n = p.shape[1]
         Le = np.broadcast_to(self.radiance.reshape(3, 1), (3, n)).astype(np.float32, copy=False)
-        return LightSample(wi, p + wi, False, Le, np.full(n, float(self.pmf[0]) / (4 * np.pi)), False, True)
+        pdf = np.full(n, float(self.pmf[0]) / (4 * np.pi))
+        return LightSample(wi, p + wi, False, Le, pdf, False, True)
 
     def pdf_light(self, i, origin=None, dist=None, cos_l=None):
         """P(select) / 4π for every ray that leaves the scene."""

@@ -42,5 +42,6 @@ class PointLights:
         dist2 = vec.dot(to, to)
         valid = dist2 > 0
         wi = to / np.sqrt(np.where(valid, dist2, 1))
-        Le = (np.take(self.intensity, i, 1) / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
+        I = np.take(self.intensity, i, 1)
+        Le = (I / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
         return LightSample(wi, pos, True, Le, np.take(self.pmf, i), True, valid)

@@ -232,10 +232,21 @@ def test_compare_equal_time(tmp_path):
     assert png(out)[1][0] > 0
 
 
+def first_pass_seconds(estimator: str, size: int) -> float:
+    """This machine's time for the first pass of the Cornell box at size x size."""
+    r = Render(load_scene(SCENES / "cbox.xml"), Settings(estimator=estimator, width=size, height=size))
+    t0 = time.perf_counter()
+    r.step(1)
+    r.close()
+    return time.perf_counter() - t0
+
+
 def test_bench_outputs(tmp_path, ref32):
     out = tmp_path / "bench"
+    # room for the points at 1 and 2 spp however fast the machine: 0.6 s, or 20 passes
+    budget = max(0.6, 20 * first_pass_seconds("mis", 32))
     p = pathlab("bench", "cbox", "--reference", ref32, "--resolution", "32x32", "--estimators", "nee,mis",
-                "--budget", 0.6, "--max-spp", 8, "--out", out)
+                "--budget", budget, "--max-spp", 8, "--out", out)
     assert "efficiency" in p.stdout
     rows = read_csv(out / "bench.csv")
     assert {r["estimator"] for r in rows} == {"nee", "mis"}
@@ -246,7 +257,7 @@ def test_bench_outputs(tmp_path, ref32):
     assert [int(r["spp"]) for r in nee][:2] == [1, 2]
     assert all(int(r["spp"]) <= 8 for r in rows)
     meta = json.loads((out / "bench.json").read_text())
-    assert len(meta["summary"]) == 2 and meta["budget"] == 0.6
+    assert len(meta["summary"]) == 2 and meta["budget"] == budget
     assert png(out / "bench.png")[1][0] > 400
 
 

@@ -21,10 +21,10 @@ from collections import Counter
 from bench.common import ROOT, SCENE_FILES
 
 PHASES = ["Scene.intersect", "Scene.occluded", "Scene.surface", "PathTracer.emitted",
-          "PathTracer.direct", "LightSampler.sample", "PathTracer.indirect",
+          "PathTracer.direct", "LightSampler.sample", "AreaLights.sample", "PathTracer.indirect",
           "PathTracer.russian_roulette", "Paths.take", "Accumulator.deposit", "Scene.spawn",
-          "Film.add", "vec.onb", "vec.to_local", "vec.to_world", "onb", "to_local", "to_world",
-          "sample_keys", "uniform2", "Camera.generate_rays", "Materials.groups"]
+          "Film.add", "onb", "to_local", "to_world", "sample_keys", "uniform2",
+          "Camera.generate_rays", "Materials.groups", "Materials.sample"]
 
 
 def available() -> bool:

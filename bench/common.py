@@ -21,6 +21,9 @@ from renderer.metrics import relmse
 BENCH = Path(__file__).resolve().parent
 ROOT = BENCH.parent
 
+THREADS = 2                                       # PathLab's and Mitsuba 3's, in every measurement
+PEER_VARIANTS = ("scalar_rgb", "llvm_ad_rgb")      # the Mitsuba 3 variants, in the report's order
+
 # The scenes of the benchmark, each judged against the reference of the same name.
 SCENE_FILES = {name: resources.builtin_scene(name) for name in ("cbox", "veach_mis", "many_lights")}
 

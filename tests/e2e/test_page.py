@@ -191,6 +191,7 @@ def test_side_by_side_presets(page, live_server, tmp_path):
     assert page.locator(".pane").count() == 6
     targets = [1, 4, 16, 1, 4, 16]
     for i, spp in enumerate(targets):
+        # a hang guard, not a speed bound: all six are done in about 13 s on 2 cores
         st = wait_pane(page, i, f"r.state === 'done' && r.spp === {spp}", timeout=90_000)
         assert st["estimator"] == ("bsdf" if i < 3 else "nee")
     assert live_server.hub.active() == 2

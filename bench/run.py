@@ -143,7 +143,6 @@ class Bench:
                                           timeout=1800)
             except BatchError as e:
                 return {"error": str(e)}
-            del r["image"]
             r["mitsuba"] = r.pop("version")
             if ref is not None:
                 r["reference"] = str(ref[2])

@@ -184,7 +184,7 @@ def render_series(xml, *, variant: str = "auto", seed: int = 0, seed_step: int =
     `budget` seconds (up to max_spp); render i has seed `seed + i·seed_step`. Each point has
     spp, seconds, cpu_seconds, samples_per_second, and relmse when a reference (H, W, 3) is
     given. Returns {variant, version, threads, load_seconds, warmup_seconds, points, width,
-    height, mean_rgb, peak_rss_mb, image (the last render)}."""
+    height, mean_rgb (of the last render), peak_rss_mb}."""
     check_available()
     if (schedule is None) == (budget is None):
         raise BatchError("render_series: give a schedule or a budget")
@@ -224,15 +224,13 @@ def render_series(xml, *, variant: str = "auto", seed: int = 0, seed_step: int =
             "threads": info.get("threads"), "load_seconds": info.get("load_seconds"),
             "warmup_seconds": next((m["warmup"] for m in msgs if "warmup" in m), None),
             "points": points, "width": int(img.shape[1]), "height": int(img.shape[0]),
-            "mean_rgb": img.reshape(-1, 3).mean(0).tolist(), "peak_rss_mb": done.get("peak_rss_mb"),
-            "image": img}
+            "mean_rgb": img.reshape(-1, 3).mean(0).tolist(), "peak_rss_mb": done.get("peak_rss_mb")}
 
 
 def peer_series(path: Path, sc, st: Settings, reference, budget: float, max_spp=None,
                 variant: str = "auto", defaults: dict | None = None) -> dict:
     """Mitsuba 3 beside `pathlab bench`: the scene file rewritten to our film size and
     integrator depths, rendered at 1, 2, 4, ... spp while one fits in the budget."""
-    check_available()
     with tempfile.TemporaryDirectory(prefix="pathlab-mitsuba-xml-") as tmp:
         xml = Path(tmp) / Path(path).name
         xml.write_text(mitsuba_xml(path, sc, st))

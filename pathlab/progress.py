@@ -54,6 +54,8 @@ def step_render(r: Render, n: int) -> int:
 
 
 def _in_notebook() -> bool:
+    """A Jupyter kernel, where tqdm.auto draws a widget (stderr is no terminal there)."""
+    import tqdm.auto  # noqa: F401 - makes the choice below, with its warning silenced
     from tqdm.autonotebook import tqdm as chosen
     from tqdm.std import tqdm as terminal
     return chosen is not terminal

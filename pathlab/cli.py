@@ -25,6 +25,7 @@ except KeyboardInterrupt:
     sys.stderr.write("pathlab: interrupted\n")
     sys.exit(130)
 
+
 def resolve_scene(name: str) -> Path:
     """A path, or the name of a built-in scene ('cbox', 'veach_mis', ...)."""
     try:

@@ -3,9 +3,10 @@ environment, then used from a folder outside the repository, it renders and comp
 built-in scenes and serves the page, all from the files it carries (the page and the scenes
 with their references inside the pathlab package, see pathlab/resources.py).
 
-The environment sees the test environment's packages (--system-site-packages) so that the
-heavy dependencies need not be downloaded again; the wheel itself goes in with --no-deps, and
-every check below asserts that the installed copy, not this checkout, is the one that runs.
+The new environment sees the test environment's site-packages folders (listed in a .pth file,
+after its own) so that the heavy dependencies need not be downloaded again; .pth files in those
+folders are not run, so an editable install of this checkout there stays invisible. The wheel
+itself goes in with --no-deps, and the checks assert that the installed copy is the one that runs.
 """
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ def run(cmd, cwd, env, timeout=120):
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
-    """(venv folder, a working folder outside the repository, the environment to run in)."""
+    """(venv folder, a working folder outside the repository, the environment to run in, the wheel)."""
     base = tmp_path_factory.mktemp("wheel")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
     env["PYTHONNOUSERSITE"] = "1"
@@ -42,7 +43,11 @@ def installed(tmp_path_factory):
          "--disable-pip-version-check", "-q", "-w", str(base / "dist"), str(ROOT)], base, env, 300)
     (wheel,) = (base / "dist").glob("pathlab-*.whl")
     venv = base / "venv"
-    run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], base, env)
+    run([sys.executable, "-m", "venv", str(venv)], base, env)
+    site = run([str(venv / "bin" / "python"), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
+               base, env).strip()
+    ours = [p for p in sys.path if Path(p).name in ("site-packages", "dist-packages")]
+    (Path(site) / "test-environment.pth").write_text("".join(p + "\n" for p in ours))
     run([str(venv / "bin" / "python"), "-m", "pip", "install", "--no-deps", "--disable-pip-version-check",
          "-q", str(wheel)], base, env, 300)
     work = base / "work"

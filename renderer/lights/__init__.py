@@ -47,7 +47,7 @@ class LightSampler:
         self.count = sum(counts)
         pmf = {}
         if self.count:
-            weights = selection_weights(np.concatenate([kinds[name].power() for name in in_table]),
+            weights = selection_weights(np.concatenate([kinds[name].power for name in in_table]),
                                         np.concatenate([kinds[name].emitter for name in in_table]),
                                         np.concatenate([kinds[name].share for name in in_table]),
                                         policy)

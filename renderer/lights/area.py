@@ -15,7 +15,8 @@ from .base import LightSample, mean_rgb
 
 
 class Gather32(NamedTuple):
-    """What sampling gathers per triangle, in float32 (the precision of shading points)."""
+    """What sample() gathers per triangle, in float32 (the precision of shading points);
+    pdf_light of a ray that hits the triangle reads the float64 pmf_per_area."""
     v0: np.ndarray                 # (3, n)
     e1: np.ndarray
     e2: np.ndarray
@@ -56,6 +57,7 @@ class AreaLights:
     def count(self):
         return len(self.area)
 
+    @property
     def power(self):
         """Φ = Le · area · π of each triangle."""
         return mean_rgb(self.radiance) * self.area * np.pi

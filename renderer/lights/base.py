@@ -5,7 +5,7 @@ arrays); light i of the kind is entry i of each array. Every kind provides
 
   count                          how many lights of the kind
   delta                          True when no BSDF sample can hit them (point lights)
-  power(), emitter, share        Φ of each light, its scene emitter and its share of that
+  power, emitter, share          Φ of each light, its scene emitter and its share of that
                                  emitter's area: what light selection weighs (selection.py)
   selected(pmf)                  the same lights, told the probability of picking each
   sample(p, i, u1, u2)           a point on light i for each shading point p: a LightSample

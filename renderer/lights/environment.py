@@ -18,6 +18,7 @@ class EnvironmentLight:
     delta = False
     count = 1
 
+    @property
     def power(self):
         """Φ = Le · π · πR²: the radiance through the scene's bounding disk."""
         r = max(self.bound_radius, 1e-6)

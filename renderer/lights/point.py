@@ -21,6 +21,7 @@ class PointLights:
     def count(self):
         return self.position.shape[1]
 
+    @property
     def power(self):
         """Φ = I · 4π of each point light."""
         return mean_rgb(self.intensity) * 4 * np.pi

@@ -33,6 +33,7 @@ class SphereLights:
     def count(self):
         return len(self.radius)
 
+    @property
     def power(self):
         """Φ = Le · 4πr² · π of each sphere."""
         return mean_rgb(self.radiance) * 4 * np.pi * self.radius ** 2 * np.pi

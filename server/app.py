@@ -5,11 +5,19 @@
     # uvicorn.run(app, host="127.0.0.1", port=8000, ws_per_message_deflate=False)
 
 Routes: ``/`` the page, ``/static/...`` its files (from ``web/``), ``/api/scenes`` the scene
-listing, ``/api/status`` how many renders (and render threads) run, ``/ws`` the WebSocket (see server.protocol).
+listing, ``/api/status`` the connected viewers and the renders (the instructor's panel, ``/?instructor=1``,
+shows it), ``/ws`` the WebSocket (see server.protocol).
+
+Limits for a server on a LAN (ServerConfig): renders held in total (max_renders, and
+max_memory_mib of their films), the largest image side and target spp, messages a second per
+connection (pings are free) and connections per client address. Each refusal is an
+``error`` message with a code (``render_limit``, ``limit``, ``rate_limit``,
+``connection_limit``) and a sentence the page shows.
 """
 from __future__ import annotations
 
 import asyncio
+import json
 import logging
 import threading
 from contextlib import asynccontextmanager
@@ -24,24 +32,28 @@ from pathlab import resources
 from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
 
 from . import protocol as P
-from .hub import THREAD_PREFIX, Hub
+from .hub import THREAD_PREFIX, Hub, cpu_cores
 from .scenes import SceneCatalog
 from .session import Session
 
 log = logging.getLogger("pathlab.server")
 WEB_DIR = resources.web_dir()
 
+CONNECTION_LIMIT_CLOSE = 4008      # the close code after a connection_limit error
 CSP = ("default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
        "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'; form-action 'none'")
 
 
 @dataclass
 class ServerConfig:
-    max_renders: int = 4
+    max_renders: int = 64
     max_resolution: int = 1024
     max_spp: int = 65536
-    render_threads: int | None = None
+    render_threads: int = 1
     default_scene: str | None = None
+    max_memory_mib: int = 1024
+    max_messages_per_second: float = 20.0
+    max_connections_per_client: int = 16
 
 
 @dataclass
@@ -51,6 +63,9 @@ class ServerContext:
     hub: Hub
     gen: int = 0
     inspect_lock: asyncio.Lock = field(default_factory=asyncio.Lock)
+    sessions: set = field(default_factory=set)
+    connections: dict = field(default_factory=dict)     # client address -> open connections
+    refused_connections: int = 0
 
     def inspector_available(self) -> bool:
         try:
@@ -68,23 +83,45 @@ class ServerContext:
                 "default_scene": default,
                 "limits": {"max_renders": c.max_renders, "max_resolution": c.max_resolution,
                            "max_spp": c.max_spp, "max_panes": P.MAX_PANES,
-                           "max_message_bytes": P.MAX_MESSAGE_BYTES},
+                           "max_message_bytes": P.MAX_MESSAGE_BYTES,
+                           "max_memory_mib": c.max_memory_mib,
+                           "max_messages_per_second": c.max_messages_per_second,
+                           "max_connections_per_client": c.max_connections_per_client},
                 "options": {"estimators": list(ESTIMATORS), "heuristics": list(HEURISTICS),
                             "light_selections": list(LIGHT_SELECTIONS), "hemispheres": list(HEMISPHERES),
                             "components": list(P.COMPONENT_GROUPS), "heatmaps": list(P.HEATMAPS),
                             "sync_modes": list(P.SYNC_MODES)},
                 "inspector": self.inspector_available()}
 
+    def status(self) -> dict:
+        """The instructor's view: every connected viewer and every render held."""
+        hub = self.hub
+        return {"renders": hub.active(), "max_renders": self.config.max_renders,
+                "render_threads": alive_render_threads(), "workers": hub.scheduler.workers,
+                "most_running": hub.scheduler.most_running,
+                "memory_mib": round(hub.memory() / 2**20, 3),
+                "max_memory_mib": self.config.max_memory_mib, "freed": hub.evictions,
+                "refused_connections": self.refused_connections,
+                "viewers": [s.describe() for s in list(self.sessions)], "jobs": hub.describe()}
 
-def create_app(scene_dirs=None, max_renders: int = 4, max_resolution: int = 1024, max_spp: int = 65536,
+
+def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 1024, max_spp: int = 65536,
                *, default_scene: str | None = None, render_threads: int | None = None,
-               render_factory=None, preload: bool = False) -> FastAPI:
+               max_memory_mib: int = 1024, max_messages_per_second: float = 20.0,
+               max_connections_per_client: int = 16, render_factory=None,
+               preload: bool = False) -> FastAPI:
     """The viewer app. scene_dirs: folders of *.xml scenes (None: the built-in scenes); the
-    caps bound concurrent renders, pixels per side and target spp. render_threads is passed
-    to each render's Settings.threads; render_factory replaces renderer.Render (for tests)."""
-    config = ServerConfig(max_renders, max_resolution, max_spp, render_threads, default_scene)
+    caps bound the renders held (count and MiB), pixels per side, target spp, messages a
+    second per connection and connections per client address. render_threads (default 1)
+    is each render's Settings.threads; the renders share cores // render_threads worker
+    threads. render_factory replaces renderer.Render (for tests)."""
+    threads = render_threads or 1
+    config = ServerConfig(max_renders, max_resolution, max_spp, threads, default_scene,
+                          max_memory_mib, max_messages_per_second, max_connections_per_client)
     catalog = SceneCatalog(scene_dirs)
-    ctx = ServerContext(config, catalog, Hub(max_renders, render_factory))
+    hub = Hub(max_renders, render_factory, workers=max(1, cpu_cores() // threads),
+              max_memory=max_memory_mib << 20)
+    ctx = ServerContext(config, catalog, hub)
 
     @asynccontextmanager
     async def lifespan(app):
@@ -119,16 +156,30 @@ def create_app(scene_dirs=None, max_renders: int = 4, max_resolution: int = 1024
 
     @app.get("/api/status")
     async def status():
-        return {"renders": ctx.hub.active(), "max_renders": config.max_renders,
-                "render_threads": alive_render_threads()}
+        return ctx.status()
 
     @app.websocket("/ws")
     async def ws_endpoint(ws: WebSocket):
         if not same_origin(ws.headers.get("origin"), ws.headers.get("host")):
             await ws.close(code=1008)
             return
+        address = ws.client.host if ws.client else "?"
         await ws.accept()
-        await Session(ws, ctx).run()
+        if ctx.connections.get(address, 0) >= config.max_connections_per_client:
+            ctx.refused_connections += 1
+            await ws.send_text(json.dumps({
+                "type": "error", "code": "connection_limit",
+                "message": f"this server allows {config.max_connections_per_client} connections "
+                           f"from one address ({address}); close a tab or ask the instructor"}))
+            await ws.close(code=CONNECTION_LIMIT_CLOSE)
+            return
+        ctx.connections[address] = ctx.connections.get(address, 0) + 1
+        try:
+            await Session(ws, ctx, address).run()
+        finally:
+            ctx.connections[address] -= 1
+            if not ctx.connections[address]:
+                del ctx.connections[address]
 
     @app.exception_handler(404)
     async def not_found(request, exc):
@@ -139,8 +190,8 @@ def create_app(scene_dirs=None, max_renders: int = 4, max_resolution: int = 1024
 
 
 def alive_render_threads() -> int:
-    """Threads of render jobs still alive (a job leaves the hub's list when it is cancelled,
-    its thread a moment later, once the pass under way has stopped)."""
+    """The scheduler's worker threads still alive (at most its `workers`; they end a moment
+    after the last render stops)."""
     return sum(1 for t in threading.enumerate() if t.name.startswith(THREAD_PREFIX))
 
 

@@ -1,20 +1,36 @@
-"""Shared progressive renders, each run by its own worker thread.
+"""Shared progressive renders, time-sliced fairly over a fixed pool of worker threads.
 
 A RenderJob owns one renderer.Render. Every pane that watches it is a Subscriber; panes of
-any page with the same scene and settings share one job. The job thread renders in chunks of
-passes, stopping exactly at each subscriber's limit (its target spp, the equal-spp gate of its
-page, a paused pane's last pass), so that every pane sees the image at exactly the spp it
-asked for. After each chunk it makes a Snapshot (encoded layers and statistics) and puts it in
+any page with the same scene and settings share one job. A job renders in slices of passes,
+stopping exactly at each subscriber's limit (its target spp, the equal-spp gate of its page,
+a paused pane's last pass), so that every pane sees the image at exactly the spp it asked
+for. After each slice it makes a Snapshot (encoded layers and statistics) and puts it in
 each subscriber's one-frame slot: a slow page just finds a newer snapshot there, never a queue.
 
-Threads: the job thread alone touches its Render; the event loop changes subscribers only
-through RenderJob methods, under the job's condition variable. Lock order: Hub.lock before a
-job's condition, never the reverse.
+Scheduling: the Scheduler runs every job that wants passes on at most `workers` threads
+(the cores, each render single-threaded), one slice (about SLICE_SECONDS) at a time. Jobs
+that have no frame yet go first, in the order they came; the others by the render time they
+have had, least first, so that every render progresses at the same rate of CPU time however
+many there are. A job that wakes up after idling starts at the least time of the others, not
+at its own (it cannot claim the time it did not use). Images do not depend on any of this:
+a render's passes are bit-identical however they are grouped into slices.
+
+Memory: a render holds its film (3 float64 sums per pixel for the mean, the squares and each
+extra buffer) and one snapshot (float16 layers): render_bytes(). The Hub holds at most
+`max_renders` jobs and `max_memory` bytes of them; at either bound the job idle the longest
+(every viewer has its spp, or is paused) is freed and its viewers are told (`evicted`); if
+every job is rendering for someone, a new one is refused (RenderLimit).
+
+Threads: a job's Render is touched by one worker at a time (a job is either queued, running
+or neither); the event loop changes subscribers only through RenderJob methods, under the
+job's condition variable. Lock order: Hub.lock, then a job's condition, then the scheduler's
+condition; never the reverse.
 """
 from __future__ import annotations
 
 import itertools
 import logging
+import os
 import threading
 import time
 from dataclasses import dataclass
@@ -22,13 +38,15 @@ from dataclasses import dataclass
 import numpy as np
 
 import renderer
+from renderer.wavefront import Accumulator
 
 from .protocol import COMPONENT_GROUPS, buffers_for, encode_layer
 
 log = logging.getLogger("pathlab.server")
 
-CHUNK_SECONDS = 0.15      # aim for a snapshot about this often once a pass is fast
+SLICE_SECONDS = 0.15      # aim for a slice (and a snapshot) about this long once a pass is fast
 THREAD_PREFIX = "pathlab-render-"
+LINGER_SECONDS = 1.0      # an idle worker thread waits this long for work, then ends
 
 
 class RenderLimit(Exception):
@@ -93,6 +111,17 @@ def mean_metrics(mean, stderr, reference):
     return rel_stderr, relmse_est, relmse
 
 
+def render_bytes(width: int, height: int, buffers) -> int:
+    """What a render holds: its film, 3 float64 sums per pixel for the mean, the squares and
+    each extra buffer (24 bytes each), and a snapshot of float16 layers (6 bytes each)."""
+    sums = 2 + len(Accumulator(0, set(buffers)).buffers)
+    return width * height * sums * (24 + 6)
+
+
+def cpu_cores() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
 class RenderJob:
     def __init__(self, hub: "Hub", ident: int, key, scene, settings, reference, label=""):
         self.hub = hub
@@ -103,21 +132,25 @@ class RenderJob:
         self.settings = settings
         self.buffers = frozenset(settings.buffers)
         self.reference = reference
+        self.memory = render_bytes(settings.width, settings.height, settings.buffers)
         self.cond = threading.Condition()
         self.subs: list[Subscriber] = []
         self.cancelled = False
+        self.evicted = False         # freed to make room for other renders
         self.refresh = False
         self.render = None
         self.spp = 0                 # passes in the latest snapshot
-        self.rendering_to = 0        # passes when the chunk under way is done
+        self.rendering_to = 0        # passes when the slice under way is done
         self.seconds = 0.0
         self.pass_seconds = None     # running estimate of one pass's time
         self.seq = 0
         self.latest: Snapshot | None = None
         self.history: list[list] = []  # [spp, seconds, rel_stderr, relmse_est, relmse]
         self.error: str | None = None
+        self.vtime = 0.0             # render time had, for the scheduler's order
+        self.longest_slice = 0.0     # seconds
+        self.last_active = time.monotonic()
         self.finished = threading.Event()
-        self.thread = threading.Thread(target=self._run, name=f"{THREAD_PREFIX}{ident}", daemon=True)
 
     # -- called from the event loop ---------------------------------------------------------
     def add(self, sub: Subscriber):
@@ -127,18 +160,20 @@ class RenderJob:
             self._offer(sub, self.latest)
             if self.latest is not None and not sub.layers <= self.latest.layers.keys():
                 self.refresh = True
-            self.cond.notify_all()
+        self.hub.scheduler.wake(self)
 
     def remove(self, sub: Subscriber) -> bool:
         """Drop a subscriber; returns True (and stops the job) when it was the last."""
         with self.cond:
             if sub in self.subs:
                 self.subs.remove(sub)
-            if not self.subs:
-                self._stop_locked()
-                return True
-            self.cond.notify_all()
-            return False
+            last = not self.subs
+            if last:
+                self.cancelled = True
+                if self.render is not None:
+                    self.render.cancel()
+        self.hub.scheduler.wake(self)
+        return last
 
     def update(self, sub: Subscriber, **fields):
         """Change a subscriber's scheduling fields (target_spp, paused, gates, layers, ...)."""
@@ -156,7 +191,7 @@ class RenderJob:
                 if not sub.layers <= self.latest.layers.keys():
                     self.refresh = True
                 self._offer(sub, self.latest)
-            self.cond.notify_all()
+        self.hub.scheduler.wake(self)
 
     def step(self, sub: Subscriber):
         """Pause the pane and render exactly one more pass for it."""
@@ -166,7 +201,7 @@ class RenderJob:
                 sub.paused = True
                 sub.hold = self.rendering_to
             sub.step_until = base + 1
-            self.cond.notify_all()
+        self.hub.scheduler.wake(self)
 
     def viewers(self) -> int:
         with self.cond:
@@ -177,17 +212,34 @@ class RenderJob:
             return (self.key == key and buffers <= self.buffers and not self.cancelled
                     and self.error is None and self.rendering_to <= target_spp)
 
-    def stop(self):
+    def stop(self, evicted: bool = False):
         with self.cond:
-            self._stop_locked()
+            self.cancelled = True
+            self.evicted = evicted
+            if self.render is not None:
+                self.render.cancel()
+            notify = [s.notify for s in self.subs] if evicted else []
+        self.hub.scheduler.wake(self)
+        for f in notify:
+            f()
 
-    def _stop_locked(self):
-        self.cancelled = True
-        if self.render is not None:
-            self.render.cancel()
-        self.cond.notify_all()
+    def idle(self) -> bool:
+        """Has a frame and no viewer wants more passes now (all done, or paused)."""
+        with self.cond:
+            return (not self.cancelled and self.latest is not None and not self.refresh
+                    and self._plan() == 0)
 
-    # -- the worker thread ------------------------------------------------------------------
+    def describe(self) -> dict:
+        with self.cond:
+            return {"id": self.ident, "label": self.label, "width": self.settings.width,
+                    "height": self.settings.height, "spp": self.spp,
+                    "target_spp": max((s.target_spp for s in self.subs), default=0),
+                    "viewers": len(self.subs), "seconds": round(self.seconds, 3),
+                    "memory_mib": round(self.memory / 2**20, 3), "error": self.error,
+                    "state": ("error" if self.error else "idle" if self.latest is not None
+                              and self._plan() == 0 else "rendering" if self.latest else "waiting")}
+
+    # -- run by a worker thread -------------------------------------------------------------
     def _offer(self, sub: Subscriber, snap: Snapshot | None):
         if snap is not None and snap.spp <= sub.cap() and (sub.latest is None or snap.seq > sub.latest.seq):
             sub.latest = snap
@@ -206,59 +258,63 @@ class RenderJob:
         n = min(limits) - self.spp
         if self.pass_seconds is None:
             return 1
-        # grow geometrically at first (1, 2, 4, ... passes), then chunks of ~CHUNK_SECONDS
-        n = min(n, max(1, self.spp), max(1, int(CHUNK_SECONDS / max(self.pass_seconds, 1e-6))))
+        # grow geometrically at first (1, 2, 4, ... passes), then slices of ~SLICE_SECONDS
+        n = min(n, max(1, self.spp), max(1, int(SLICE_SECONDS / max(self.pass_seconds, 1e-6))))
         gates = [s.gate_seconds for s in self.subs if s.gate_seconds is not None and not s.paused]
         if gates:
             n = min(n, max(1, int((min(gates) - self.seconds) / max(self.pass_seconds, 1e-6))))
         return int(n)
 
-    def _run(self):
-        r = None
-        slot = False
+    def notify_all(self):
+        with self.cond:
+            notify = [s.notify for s in self.subs]
+        for f in notify:
+            f()
+
+    def run_slice(self) -> bool:
+        """One slice: create the Render if needed, render the planned passes, snapshot.
+        Returns whether the job goes on (False: it was stopped or failed, and is closed)."""
         try:
-            # a replaced render stops only after the pass under way: until it has, the new
-            # one waits here, so that no more than max_renders renders use CPU and memory
-            while not (slot := self.hub.slots.acquire(timeout=0.05)):
+            if self.cancelled:
+                return self._close()
+            if self.render is None:
+                r = self.hub.render_factory(self.scene, self.settings)
+                with self.cond:
+                    self.render = r
                 if self.cancelled:
-                    return
-            r = self.hub.render_factory(self.scene, self.settings)
+                    return self._close()
+            r = self.render
             with self.cond:
-                self.render = r
                 if self.cancelled:
-                    return
-            while True:
-                with self.cond:
-                    while True:
-                        if self.cancelled:
-                            return
-                        n = self._plan()
-                        if n or self.refresh:
-                            break
-                        self.cond.wait()
-                    self.refresh = False
-                    self.rendering_to = self.spp + n
-                    layers = set().union(*(s.layers for s in self.subs)) if self.subs else {"mean"}
-                if n:
-                    t0 = time.perf_counter()
-                    done = r.step(n)
-                    dt = time.perf_counter() - t0
-                    if done:
-                        per = dt / done
-                        self.pass_seconds = per if self.pass_seconds is None else 0.5 * (self.pass_seconds + per)
-                if self.cancelled:
-                    return
-                snap = self._snapshot(r, layers)
-                with self.cond:
-                    self.latest = snap
-                    self.spp = snap.spp
-                    self.rendering_to = snap.spp
-                    self.seconds = snap.seconds
-                    for s in self.subs:
-                        self._offer(s, snap)
-                    notify = [s.notify for s in self.subs]
-                for f in notify:
-                    f()
+                    return self._close()
+                n = self._plan()
+                if not (n or self.refresh):
+                    return True
+                self.refresh = False
+                self.rendering_to = self.spp + n
+                layers = set().union(*(s.layers for s in self.subs)) if self.subs else {"mean"}
+            if n:
+                t0 = time.perf_counter()
+                done = r.step(n)
+                dt = time.perf_counter() - t0
+                if done:
+                    per = dt / done
+                    self.pass_seconds = per if self.pass_seconds is None else 0.5 * (self.pass_seconds + per)
+            if self.cancelled:
+                return self._close()
+            snap = self._snapshot(r, layers)
+            with self.cond:
+                self.latest = snap
+                self.spp = snap.spp
+                self.rendering_to = snap.spp
+                self.seconds = snap.seconds
+                self.last_active = time.monotonic()
+                for s in self.subs:
+                    self._offer(s, snap)
+                notify = [s.notify for s in self.subs]
+            for f in notify:
+                f()
+            return True
         except Exception as e:  # a crash in the renderer ends this render, not the server
             log.exception("render %s failed", self.label or self.ident)
             msg = str(e).strip().splitlines()[0] if str(e).strip() else ""
@@ -267,16 +323,22 @@ class RenderJob:
                 notify = [s.notify for s in self.subs]
             for f in notify:
                 f()
-        finally:
-            if r is not None:
-                try:
-                    r.close()
-                except Exception:
-                    log.exception("closing render %s", self.ident)
-            if slot:
-                self.hub.slots.release()
-            self.hub._discard(self)
-            self.finished.set()
+            return self._close()
+
+    def wants_slice(self) -> bool:
+        with self.cond:
+            return self.cancelled or self.refresh or self._plan() > 0
+
+    def _close(self) -> bool:
+        if self.render is not None:
+            try:
+                self.render.close()
+            except Exception:
+                log.exception("closing render %s", self.ident)
+            self.render = None
+        self.hub._discard(self)
+        self.finished.set()
+        return False
 
     def _snapshot(self, r, layers) -> Snapshot:
         stats = dict(r.stats)
@@ -304,39 +366,155 @@ class RenderJob:
         return Snapshot(self.seq, spp, seconds, w, h, encoded, stats, len(self.history))
 
 
-class Hub:
-    """All render jobs of a server, with the cap on how many may exist at once."""
+class Scheduler:
+    """At most `workers` threads run slices of the jobs that want passes (see the module
+    docstring for the order). Worker threads start when there is more work than running
+    workers and end after LINGER_SECONDS without work, so an idle server has none."""
 
-    def __init__(self, max_renders: int = 4, render_factory=None):
+    def __init__(self, workers: int):
+        self.workers = max(1, workers)
+        self.cond = threading.Condition()
+        self.ready: list[RenderJob] = []
+        self.running: set[RenderJob] = set()
+        self.rewake: set[RenderJob] = set()     # woken while running: queue it again after
+        self.alive = 0
+        self.closed = False
+        self.most_running = 0                   # the most slices ever run at once
+        self._order = itertools.count()
+        self._names = itertools.count(1)
+
+    @staticmethod
+    def _key(job: RenderJob):
+        if job.cancelled:
+            return (0, 0.0)                     # closing a render frees its memory: first
+        if job.latest is None:
+            return (1, job.ident)               # no frame yet: in the order they came
+        return (2, job.vtime)                   # the least render time had
+
+    def wake(self, job: RenderJob):
+        """The job may want a slice (or closing): queue it unless queued or running."""
+        with self.cond:
+            if job in self.running:
+                self.rewake.add(job)
+                return
+            if job in self.ready or job.finished.is_set():
+                return
+            others = [j.vtime for j in self.ready + list(self.running) if j.latest is not None]
+            if others:
+                job.vtime = max(job.vtime, min(others))
+            self.ready.append(job)
+            if self.alive - len(self.running) < len(self.ready) and self.alive < self.workers:
+                self.alive += 1
+                threading.Thread(target=self._work, name=f"{THREAD_PREFIX}{next(self._names)}",
+                                 daemon=True).start()
+            self.cond.notify()
+
+    def ahead(self, job: RenderJob) -> int | None:
+        """How many queued renders get a slice before this one, which has no frame yet."""
+        with self.cond:
+            if job not in self.ready or job.latest is not None:
+                return None
+            k = self._key(job)
+            return sum(1 for j in self.ready if self._key(j) < k)
+
+    def queued(self, job: RenderJob) -> bool:
+        with self.cond:
+            return job in self.ready or job in self.running
+
+    def _next(self) -> RenderJob | None:
+        with self.cond:
+            while not self.ready:
+                if self.closed or not self.cond.wait(LINGER_SECONDS) and not self.ready:
+                    self.alive -= 1
+                    return None
+            job = min(self.ready, key=self._key)
+            self.ready.remove(job)
+            self.running.add(job)
+            self.most_running = max(self.most_running, len(self.running))
+            waiting = [j for j in self.ready if j.latest is None] if job.latest is None else []
+        for j in waiting:            # their place in the queue changed
+            j.notify_all()
+        return job
+
+    def _work(self):
+        while (job := self._next()) is not None:
+            t0 = time.perf_counter()
+            goes_on = job.run_slice()
+            dt = time.perf_counter() - t0
+            again = goes_on and job.wants_slice()
+            with self.cond:
+                self.running.discard(job)
+                job.vtime += dt
+                job.longest_slice = max(job.longest_slice, dt)
+                if goes_on and (again or job in self.rewake):
+                    self.ready.append(job)
+                self.rewake.discard(job)
+
+    def close(self):
+        with self.cond:
+            self.closed = True
+            self.cond.notify_all()
+
+
+class Hub:
+    """All render jobs of a server: at most max_renders of them and max_memory bytes held."""
+
+    def __init__(self, max_renders: int = 64, render_factory=None, *, workers: int | None = None,
+                 max_memory: int = 1 << 30):
         self.max_renders = max_renders
+        self.max_memory = max_memory
         self.render_factory = render_factory or renderer.Render
-        #: held by a job thread while it has a Render: jobs that were cancelled but are still
-        #: finishing a pass count too, so a burst of changes cannot pile renders up
-        self.slots = threading.BoundedSemaphore(max(1, max_renders))
+        self.scheduler = Scheduler(workers or cpu_cores())
         self.lock = threading.Lock()
         self.jobs: list[RenderJob] = []
+        self.evictions = 0
         self._ids = itertools.count(1)
 
     def swap(self, old: Subscriber | None, new: Subscriber, key, scene, settings, reference,
              candidates=None, label="") -> RenderJob:
         """Atomically move a pane from `old` (or nothing) to a job for key: an existing one with
-        the buffers needed (only among `candidates` when given), else a new one if the cap
-        allows (counting the slot that leaving `old` frees). On RenderLimit nothing changed."""
+        the buffers needed (only among `candidates` when given), else a new one, freeing idle
+        ones if the bounds need it (the job that leaving `old` frees counts as freed). On
+        RenderLimit nothing changed."""
         buffers = frozenset(settings.buffers)
         with self.lock:
             pool = self.jobs if candidates is None else [j for j in self.jobs if j in candidates]
             job = next((j for j in pool if j.joinable(key, buffers, new.target_spp)), None)
             if job is None:
-                frees = old is not None and old.job in self.jobs and old.job.viewers() == 1
-                if len(self.jobs) - frees >= self.max_renders:
-                    raise RenderLimit(f"the server runs at most {self.max_renders} renders at once")
+                frees = old.job if old is not None and old.job in self.jobs and old.job.viewers() == 1 else None
+                need = render_bytes(settings.width, settings.height, settings.buffers)
+                for victim in self._room_locked(need, frees):
+                    self.jobs.remove(victim)
+                    self.evictions += 1
+                    victim.stop(evicted=True)
                 job = RenderJob(self, next(self._ids), key, scene, settings, reference, label)
                 self.jobs.append(job)
-                job.thread.start()
             job.add(new)            # before leaving `old`, which may be a viewer of the same job
             if old is not None:
                 self._leave_locked(old)
             return job
+
+    def _room_locked(self, need: int, frees) -> list[RenderJob]:
+        """The idle jobs to free, oldest first, so that one more job of `need` bytes fits."""
+        if need > self.max_memory:
+            raise RenderLimit(f"this render needs {need / 2**20:.0f} MiB, more than the "
+                              f"{self.max_memory / 2**20:.0f} MiB the server keeps for renders: "
+                              "choose a lower resolution or fewer layers")
+        held = [j for j in self.jobs if j is not frees]
+        count, memory = len(held), sum(j.memory for j in held)
+        idle = sorted((j for j in held if j.idle() and not self.scheduler.queued(j)),
+                      key=lambda j: j.last_active)
+        victims = []
+        while count >= self.max_renders or memory + need > self.max_memory:
+            if not idle:
+                bound = (f"at most {self.max_renders} renders" if count >= self.max_renders
+                         else f"{self.max_memory / 2**20:.0f} MiB of renders")
+                raise RenderLimit(f"the server is full: it holds {bound} and every one is "
+                                  "rendering for a viewer; try again when one finishes")
+            victim = idle.pop(0)
+            victims.append(victim)
+            count, memory = count - 1, memory - victim.memory
+        return victims
 
     def leave(self, sub: Subscriber):
         with self.lock:
@@ -356,6 +534,20 @@ class Hub:
         with self.lock:
             return len(self.jobs)
 
+    def memory(self) -> int:
+        with self.lock:
+            return sum(j.memory for j in self.jobs)
+
+    def describe(self) -> list[dict]:
+        with self.lock:
+            jobs = list(self.jobs)
+        out = []
+        for j in jobs:
+            d = j.describe()
+            d["ahead"] = self.scheduler.ahead(j)
+            out.append(d)
+        return out
+
     def shutdown(self, timeout: float = 10.0):
         with self.lock:
             jobs = list(self.jobs)
@@ -364,7 +556,8 @@ class Hub:
             j.stop()
         deadline = time.monotonic() + timeout
         for j in jobs:
-            j.thread.join(max(0.0, deadline - time.monotonic()))
+            j.finished.wait(max(0.0, deadline - time.monotonic()))
+        self.scheduler.close()
 
 
 def next_milestone(spp: int) -> int:

@@ -2,7 +2,9 @@
 from __future__ import annotations
 
 import argparse
+import ipaddress
 import logging
+import sys
 from pathlib import Path
 
 from .app import create_app
@@ -25,10 +27,48 @@ def serve(host: str = "127.0.0.1", port: int = 8000, scene: str = "cbox", scene_
     if scene and scene not in names:
         raise SystemExit(f"no scene named {scene!r}; the scene folders hold: {', '.join(names) or 'nothing'}")
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
+    if not is_loopback(host):
+        c = app.state.ctx.config
+        print(f"warning: {host} is reachable from other machines: anyone on the network can open "
+              f"the viewer and start renders (limits: {c.max_renders} renders, {c.max_memory_mib} MiB "
+              f"of them, {c.max_resolution} px a side, {c.max_spp} spp, {c.max_messages_per_second:g} "
+              f"messages/s a page, {c.max_connections_per_client} connections an address)",
+              file=sys.stderr, flush=True)
     shown = f"[{host}]" if ":" in host else host
     print(f"PathLab viewer on http://{shown}:{port}/  (scene {scene}; Ctrl+C stops)", flush=True)
     uvicorn.run(app, host=host, port=port, ws_per_message_deflate=False, ws_max_size=1 << 20,
                 log_level="warning")
+
+
+def is_loopback(host: str) -> bool:
+    """127.0.0.0/8, ::1 and localhost; any other address (0.0.0.0, a LAN address) is not."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def add_limit_options(ap: argparse.ArgumentParser) -> None:
+    """The server's limits as options (also those of `pathlab serve`)."""
+    ap.add_argument("--max-renders", type=int, default=64,
+                    help="renders held at once, shared ones counted once (default 64)")
+    ap.add_argument("--max-memory", type=int, default=1024, dest="max_memory_mib",
+                    help="MiB the held renders' films may take (default 1024)")
+    ap.add_argument("--max-resolution", type=int, default=1024, help="pixels a side (default 1024)")
+    ap.add_argument("--max-spp", type=int, default=65536, help="the largest target spp (default 65536)")
+    ap.add_argument("--max-messages-per-second", type=float, default=20.0,
+                    help="messages a page may send a second, pings aside (default 20)")
+    ap.add_argument("--max-connections-per-client", type=int, default=16,
+                    help="connections from one address (default 16)")
+
+
+def limit_options(a: argparse.Namespace) -> dict:
+    return {"max_renders": a.max_renders, "max_memory_mib": a.max_memory_mib,
+            "max_resolution": a.max_resolution, "max_spp": a.max_spp,
+            "max_messages_per_second": a.max_messages_per_second,
+            "max_connections_per_client": a.max_connections_per_client}
 
 
 def main(argv=None) -> None:
@@ -38,9 +78,6 @@ def main(argv=None) -> None:
     ap.add_argument("--scene", default="cbox", help="scene to open: a built-in name or an XML path")
     ap.add_argument("--scene-dir", action="append", dest="scene_dirs",
                     help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
-    ap.add_argument("--max-renders", type=int, default=4)
-    ap.add_argument("--max-resolution", type=int, default=1024)
-    ap.add_argument("--max-spp", type=int, default=65536)
+    add_limit_options(ap)
     a = ap.parse_args(argv)
-    serve(a.host, a.port, a.scene, a.scene_dirs, max_renders=a.max_renders,
-          max_resolution=a.max_resolution, max_spp=a.max_spp)
+    serve(a.host, a.port, a.scene, a.scene_dirs, **limit_options(a))

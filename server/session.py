@@ -5,14 +5,21 @@ changes nothing. A reader task reads and parses up to INBOX messages ahead of th
 that a set_pane which a later set_pane of the same pane replaces (a burst from a dragged
 slider) is skipped instead of starting and stopping a render; it gets no ``pane`` ack. The sender is the only coroutine that writes to the socket: it first sends
 queued JSON messages (acks, errors, inspector results) in order, then for each pane the newest
-snapshot it has not sent yet. Job threads only set a pane's one-frame slot and wake it.
+snapshot it has not sent yet (or, before a pane's first frame, its place in the scheduler's
+queue: a ``queue`` message). Worker threads only set a pane's one-frame slot and wake it.
+
+A connection may send max_messages_per_second messages a second on average (a token bucket
+of twice that many; pings are free, and a skipped set_pane costs nothing); a message over
+the rate is answered with a ``rate_limit`` error and ignored.
 """
 from __future__ import annotations
 
 import asyncio
+import itertools
 import json
 import logging
 import math
+import time
 from collections import deque
 from dataclasses import dataclass, field
 
@@ -28,6 +35,7 @@ log = logging.getLogger("pathlab.server")
 INBOX = 64                # messages read ahead of the one being handled
 TIME_SLACK = 0.1          # seconds a pane may run ahead of the slowest in equal-time sync
 HEATMAP_LAYERS = {"stderr": "stderr", "relstderr": "stderr"}
+SESSION_IDS = itertools.count(1)
 
 
 @dataclass(eq=False)
@@ -45,6 +53,7 @@ class Pane:
     error_sent: bool = False
     history_sent: int = 0
     stats_dirty: bool = True
+    ahead_sent: int | None = None
     info: dict = field(default_factory=dict)
 
     @property
@@ -60,9 +69,17 @@ def layers_for(view: P.View) -> frozenset:
 
 
 class Session:
-    def __init__(self, ws: WebSocket, ctx):
+    def __init__(self, ws: WebSocket, ctx, address: str = "?"):
         self.ws = ws
         self.ctx = ctx                      # the app's ServerContext
+        self.address = address
+        self.ident = next(SESSION_IDS)
+        self.connected = time.monotonic()
+        self.messages = 0
+        self.refused = 0
+        rate = ctx.config.max_messages_per_second
+        self.tokens = self.burst = max(1.0, 2 * rate)
+        self.tokens_at = self.connected
         self.panes: dict[int, Pane] = {}
         self.outbox: deque = deque()
         self.wake = asyncio.Event()
@@ -95,7 +112,31 @@ class Session:
             msg["pane"] = pane
         self.send(msg)
 
+    def describe(self) -> dict:
+        """This viewer, for the instructor's view."""
+        return {"id": self.ident, "address": self.address,
+                "connected_seconds": round(time.monotonic() - self.connected, 1),
+                "messages": self.messages, "refused": self.refused,
+                "panes": [{"pane": i, "scene": p.key[0], "estimator": p.settings.estimator,
+                           "seed": p.settings.seed, "width": p.width, "height": p.height,
+                           "target_spp": p.sub.target_spp,
+                           "spp": p.sub.latest.spp if p.sub.latest else 0,
+                           "render": p.sub.job.ident if p.sub.job else None}
+                          for i, p in sorted(self.panes.items())]}
+
+    def allowed(self) -> bool:
+        """Take a token from the bucket (refilled at max_messages_per_second)."""
+        now = time.monotonic()
+        rate = self.ctx.config.max_messages_per_second
+        self.tokens = min(self.burst, self.tokens + (now - self.tokens_at) * rate)
+        self.tokens_at = now
+        if self.tokens < 1:
+            return False
+        self.tokens -= 1
+        return True
+
     async def run(self):
+        self.ctx.sessions.add(self)
         self.send(self.ctx.welcome())
         sender = asyncio.create_task(self._sender())
         reader = asyncio.create_task(self._reader())
@@ -114,6 +155,7 @@ class Session:
                 await self.handle(kind, value)
         finally:
             self.closed = True
+            self.ctx.sessions.discard(self)
             sender.cancel()
             reader.cancel()
             for pane in self.panes.values():
@@ -184,6 +226,14 @@ class Session:
             self.error(value.code, value.message)
             return
         msg = value
+        self.messages += 1
+        if not isinstance(msg, P.Ping) and not self.allowed():
+            self.refused += 1
+            rate = self.ctx.config.max_messages_per_second
+            self.error("rate_limit", f"too many messages: this server takes {rate:g} a second from "
+                       f"a page; this {msg.type} was ignored, try again in a moment", msg.type,
+                       getattr(msg, "pane", None))
+            return
         try:
             await getattr(self, "on_" + msg.type)(msg)
         except P.ProtocolError as e:
@@ -205,7 +255,8 @@ class Session:
             raise P.ProtocolError("unknown_scene", f"no scene named {msg.scene[:64]!r}; choose one of "
                                   + ", ".join(self.ctx.catalog.names()))
         if msg.target_spp > cfg.max_spp:
-            raise P.ProtocolError("limit", f"target_spp must be ≤ {cfg.max_spp}")
+            raise P.ProtocolError("limit", f"this server renders at most {cfg.max_spp} samples "
+                                  f"per pixel (target_spp must be ≤ {cfg.max_spp})")
         try:
             scene = await asyncio.to_thread(entry.scene)
         except SceneError as e:
@@ -390,8 +441,19 @@ class Session:
             pane.error_sent = True
             await ws.send_text(json.dumps({"type": "error", "code": "render_failed", "pane": pane.spec.pane,
                                            "gen": pane.gen, "message": f"the render failed: {job.error}"}))
+        if job is not None and job.evicted and not pane.error_sent:
+            pane.error_sent = True
+            await ws.send_text(json.dumps({
+                "type": "error", "code": "render_freed", "pane": pane.spec.pane, "gen": pane.gen,
+                "message": "this render was idle and was freed to make room for other viewers' "
+                           "renders; press reset or change a setting to render it again"}))
         snap = sub.latest
         if snap is None:
+            ahead = self.ctx.hub.scheduler.ahead(job) if job is not None else None
+            if ahead is not None and ahead != pane.ahead_sent:
+                pane.ahead_sent = ahead
+                await ws.send_text(json.dumps({"type": "queue", "pane": pane.spec.pane,
+                                               "gen": pane.gen, "ahead": ahead}))
             return
         if pane.reference is not None and not pane.reference_sent:
             pane.reference_sent = True
@@ -450,5 +512,6 @@ def resolve_resolution(sw: int, sh: int, width, height, max_resolution: int) -> 
     if height is None:
         height = max(1, round(width * sh / sw))
     if width > max_resolution or height > max_resolution:
-        raise P.ProtocolError("limit", f"resolution is capped at {max_resolution} pixels a side")
+        raise P.ProtocolError("limit", f"this server renders at most {max_resolution} pixels a "
+                              f"side (asked for {width}×{height})")
     return int(width), int(height)

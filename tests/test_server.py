@@ -420,6 +420,200 @@ def test_render_cap_is_honoured(client):
     wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)
 
 
+# -- scheduling: every render progresses, on no more threads than the cores -----------------
+
+class GatedRender(Render):
+    """A render whose passes wait for `gate`: renders stay queued as long as a test needs."""
+    gate = threading.Event()
+
+    def step(self, spp=1):
+        assert GatedRender.gate.wait(60), "the gate was never opened"
+        return super().step(spp)
+
+
+def test_a_class_of_renders_all_progress_on_at_most_the_cores():
+    """12 pages with 12 distinct settings on one server: every one reaches its 16 spp, and
+    no more worker threads ever run than the cores (each render single-threaded)."""
+    app = create_app(max_resolution=256, max_connections_per_client=32)
+    hub = app.state.hub
+    cores = len(os.sched_getaffinity(0))
+    seen = []
+    stop = threading.Event()
+
+    def watch():
+        while not stop.is_set():
+            seen.append(len(render_threads()))
+            time.sleep(0.01)
+    watcher = threading.Thread(target=watch)
+    with TestClient(app) as c:
+        cms = [c.websocket_connect("/ws") for _ in range(12)]
+        pages = [Page(cm.__enter__()) for cm in cms]
+        watcher.start()
+        try:
+            for i, p in enumerate(pages):
+                p.set_pane(target_spp=16, width=32, height=32, estimator=("mis", "nee", "bsdf")[i % 3], seed=i)
+            for p in pages:
+                p.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["spp"] == 16,
+                               120, "16 spp")
+            assert hub.active() == 12
+            for p in pages:
+                assert not [m for m in p.messages if m[0] == "json" and m[1]["type"] == "error"], p.summary()
+                spps = [m[1]["spp"] for m in p.messages if m[0] == "frame" and m[1]["buffer"] == "mean"]
+                assert spps and spps[-1] == 16 and spps == sorted(spps)
+            status = c.get("/api/status").json()
+            assert status["workers"] == cores and len(status["viewers"]) == 12
+            assert len(status["jobs"]) == 12 and {j["state"] for j in status["jobs"]} == {"idle"}
+        finally:
+            stop.set()
+            watcher.join()
+            for cm in cms:
+                cm.__exit__(None, None, None)
+    assert max(seen) <= cores, max(seen)
+    assert 1 <= hub.scheduler.most_running <= cores
+    wait_until(lambda: hub.active() == 0 and not render_threads(), 10)
+
+
+def test_renders_interleave_by_the_time_each_has_had():
+    """Two long renders on one worker: neither waits for the other to finish, and the render
+    times they have had stay within two of their slices of each other."""
+    app = create_app(max_resolution=256, render_threads=1)
+    hub = app.state.hub
+    hub.scheduler.workers = 1               # one core's worth: the renders must take turns
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(pane=0, target_spp=4096, estimator="nee")
+        page.set_pane(pane=1, target_spp=4096, estimator="bsdf")
+        for pane in (0, 1):
+            page.seen_or_wait(lambda m, p=pane: m[0] == "frame" and m[1]["pane"] == p and m[1]["spp"] >= 8,
+                              60, f"pane {pane} at 8 spp")
+        jobs = {j["id"]: j for j in c.get("/api/status").json()["jobs"]}
+        assert len(jobs) == 2 and all(j["spp"] >= 8 for j in jobs.values())
+        with hub.scheduler.cond:
+            a, b = (j.vtime for j in hub.jobs)
+        longest = max(j.longest_slice for j in hub.jobs)
+        assert abs(a - b) <= 2 * longest, (a, b, longest)
+    wait_until(lambda: hub.active() == 0 and not render_threads(), 10)
+
+
+def test_a_waiting_page_is_told_its_place():
+    """With the workers busy, a new render waits in the queue: its page gets 'queue' messages
+    with the renders ahead of it, counting down, then its frames."""
+    GatedRender.gate.clear()
+    app = create_app(max_resolution=256, max_connections_per_client=32, render_factory=GatedRender)
+    hub = app.state.hub
+    workers = hub.scheduler.workers
+    n = workers + 3
+    with TestClient(app) as c:
+        cms = [c.websocket_connect("/ws") for _ in range(n)]
+        pages = [Page(cm.__enter__()) for cm in cms]
+        try:
+            for i, p in enumerate(pages):
+                p.set_pane(target_spp=2, width=16, height=16, seed=i)
+                p.wait_json("pane")
+            wait_until(lambda: hub.scheduler.most_running == workers, 10, "the workers to be busy")
+            last = pages[-1].wait_json("queue", timeout=10)
+            assert last["ahead"] == n - workers - 1, last
+            GatedRender.gate.set()
+            for p in pages:
+                p.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["spp"] == 2, 60)
+            places = [m[1]["ahead"] for m in pages[-1].messages if m[0] == "json" and m[1]["type"] == "queue"]
+            assert places == sorted(places, reverse=True) and places[0] == n - workers - 1, places
+        finally:
+            GatedRender.gate.set()
+            for cm in cms:
+                cm.__exit__(None, None, None)
+    wait_until(lambda: hub.active() == 0 and not render_threads(), 10)
+
+
+def test_at_the_bound_the_oldest_idle_render_is_freed_and_its_viewer_told():
+    app = create_app(max_renders=2, max_resolution=256, render_threads=1)
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(pane=0, target_spp=2, estimator="bsdf")
+        page.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == 0
+                          and m[1]["state"] == "done", 30, "pane 0 done")
+        page.set_pane(pane=1, target_spp=4096, estimator="nee")
+        page.wait_json("pane", pane=1)
+        # a third render: pane 0's, done and idle, is freed for it
+        page.set_pane(pane=2, target_spp=4096, estimator="mis")
+        page.wait_json("pane", pane=2)
+        err = page.wait_json("error", code="render_freed")
+        assert err["pane"] == 0 and "reset" in err["message"]
+        assert app.state.hub.active() == 2 and app.state.hub.evictions == 1
+        # every render held is rendering: a fourth is refused, with a message that says why
+        page.set_pane(pane=3, target_spp=4096, estimator="mis", seed=3)
+        err = page.wait_json("error", code="render_limit")
+        assert err["pane"] == 3 and "at most 2 renders" in err["message"] and "rendering" in err["message"]
+        # the freed pane starts again on reset, in the room its old render left
+        page.send({"type": "remove_pane", "pane": 1})
+        page.send({"type": "control", "action": "reset", "pane": 0})
+        g = page.wait_json("pane", pane=0)["gen"]
+        page.wait_stats(gen=g, spp=2)
+    wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)
+
+
+def test_memory_bound_refuses_a_render_larger_than_it():
+    app = create_app(max_resolution=256, max_memory_mib=1, render_threads=1)
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(target_spp=2, width=256, height=256)
+        err = page.wait_json("error")
+        assert err["code"] == "render_limit" and "MiB" in err["message"] and "lower resolution" in err["message"]
+        page.set_pane(target_spp=2, width=32, height=32)         # 32x32 is 60 KiB
+        page.wait_stats(spp=2)
+        assert c.get("/api/status").json()["memory_mib"] < 1
+
+
+def test_messages_over_the_rate_are_refused_with_a_message_and_pings_are_free():
+    app = create_app(max_resolution=256, max_messages_per_second=5, render_threads=1)
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        for _ in range(30):
+            page.send({"type": "sync", "mode": "none"})
+        for _ in range(30):
+            page.send({"type": "ping"})
+        for _ in range(30):
+            page.wait_json("pong")
+        refused = [m[1] for m in page.messages if m[0] == "json" and m[1]["type"] == "error"]
+        assert 10 <= 30 - len(refused) <= 12, len(refused)          # the bucket holds 2 s worth
+        assert {e["code"] for e in refused} == {"rate_limit"}
+        assert "5 a second" in refused[0]["message"] and refused[0]["request"] == "sync"
+        assert c.get("/api/status").json()["viewers"][0]["refused"] == len(refused)
+
+
+def test_connections_per_address_are_capped_with_a_message():
+    from starlette.websockets import WebSocketDisconnect
+    app = create_app(max_resolution=256, max_connections_per_client=2)
+    with TestClient(app) as c, c.websocket_connect("/ws") as a, c.websocket_connect("/ws") as b:
+        Page(a), Page(b)
+        with c.websocket_connect("/ws") as third:
+            err = json.loads(third.receive_text())
+            assert err["code"] == "connection_limit" and "2 connections" in err["message"]
+            with pytest.raises(WebSocketDisconnect) as closed:
+                third.receive_text()
+            assert closed.value.code == 4008
+        assert c.get("/api/status").json()["refused_connections"] == 1
+    # a connection that left frees its place
+    with TestClient(app) as c, c.websocket_connect("/ws") as a, c.websocket_connect("/ws") as b:
+        Page(a), Page(b)
+
+
+def test_status_lists_viewers_and_renders(client):
+    with client.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(target_spp=3, estimator="nee", seed=7)
+        page.wait_stats(spp=3)
+        st = client.get("/api/status").json()
+        assert st["renders"] == 1 and st["render_threads"] <= st["workers"]
+        (viewer,) = st["viewers"]
+        assert viewer["address"] == "testclient" and viewer["panes"][0]["spp"] == 3
+        assert viewer["panes"][0]["estimator"] == "nee" and viewer["panes"][0]["seed"] == 7
+        (job,) = st["jobs"]
+        assert job["id"] == viewer["panes"][0]["render"] and job["viewers"] == 1
+        assert job["spp"] == 3 and job["state"] == "idle" and job["label"] == "cbox/nee"
+        assert 0 < job["memory_mib"] == st["memory_mib"]
+
+
 # -- robustness -----------------------------------------------------------------------------
 
 BAD_MESSAGES = [

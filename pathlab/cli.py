@@ -288,13 +288,30 @@ def sweep(spec, out, workers, scheduler, quiet):
 
 
 @cli.command()
-@click.option("--host", default="127.0.0.1", show_default=True)
+@click.option("--host", default="127.0.0.1", show_default=True,
+              help="address to bind; 0.0.0.0 serves the network (a warning says so)")
 @click.option("--port", type=click.IntRange(1, 65535), default=8000, show_default=True)
-@click.option("--scene", default="cbox", show_default=True, help="the scene shown first")
-def serve(host, port, scene):
-    """Start the web viewer (open http://HOST:PORT in a browser)."""
+@click.option("--scene", default="cbox", show_default=True,
+              help="the scene shown first: a name from the scene folders or an XML path")
+@click.option("--scene-dir", "scene_dirs", multiple=True, type=click.Path(file_okay=False),
+              help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
+@click.option("--max-renders", type=click.IntRange(1), default=64, show_default=True,
+              help="renders held at once, shared ones counted once")
+@click.option("--max-memory", "max_memory_mib", type=click.IntRange(1), default=1024, show_default=True,
+              help="MiB the held renders may take")
+@click.option("--max-resolution", type=click.IntRange(1), default=1024, show_default=True,
+              help="pixels a side")
+@click.option("--max-spp", type=click.IntRange(1), default=65536, show_default=True,
+              help="the largest target spp")
+@click.option("--max-messages-per-second", type=click.FloatRange(min=0.1), default=20.0,
+              show_default=True, help="messages a page may send a second (pings aside)")
+@click.option("--max-connections-per-client", type=click.IntRange(1), default=16, show_default=True,
+              help="connections from one address")
+def serve(host, port, scene, scene_dirs, **limits):
+    """Start the web viewer (open http://HOST:PORT in a browser; add ?instructor=1 for the
+    panel of connected viewers and renders)."""
     from server.run import serve as run_server
-    run_server(host=host, port=port, scene=scene)
+    run_server(host=host, port=port, scene=scene, scene_dirs=list(scene_dirs) or None, **limits)
 
 
 def _fail(message, code=2):

@@ -7,7 +7,7 @@ import logging
 import sys
 from pathlib import Path
 
-from .app import create_app
+from .app import ServerConfig, create_app
 
 
 def serve(host: str = "127.0.0.1", port: int = 8000, scene: str = "cbox", scene_dirs=None,
@@ -51,17 +51,20 @@ def is_loopback(host: str) -> bool:
 
 
 def add_limit_options(ap: argparse.ArgumentParser) -> None:
-    """The server's limits as options (also those of `pathlab serve`)."""
-    ap.add_argument("--max-renders", type=int, default=64,
-                    help="renders held at once, shared ones counted once (default 64)")
-    ap.add_argument("--max-memory", type=int, default=1024, dest="max_memory_mib",
-                    help="MiB the held renders' films may take (default 1024)")
-    ap.add_argument("--max-resolution", type=int, default=1024, help="pixels a side (default 1024)")
-    ap.add_argument("--max-spp", type=int, default=65536, help="the largest target spp (default 65536)")
-    ap.add_argument("--max-messages-per-second", type=float, default=20.0,
-                    help="messages a page may send a second, pings aside (default 20)")
-    ap.add_argument("--max-connections-per-client", type=int, default=16,
-                    help="connections from one address (default 16)")
+    """The server's limits as options (`pathlab serve` has the same)."""
+    d = ServerConfig()
+    ap.add_argument("--max-renders", type=int, default=d.max_renders,
+                    help=f"renders held at once, shared ones counted once (default {d.max_renders})")
+    ap.add_argument("--max-memory", type=int, default=d.max_memory_mib, dest="max_memory_mib",
+                    help=f"MiB the held renders may take (default {d.max_memory_mib})")
+    ap.add_argument("--max-resolution", type=int, default=d.max_resolution,
+                    help=f"pixels a side (default {d.max_resolution})")
+    ap.add_argument("--max-spp", type=int, default=d.max_spp,
+                    help=f"the largest target spp (default {d.max_spp})")
+    ap.add_argument("--max-messages-per-second", type=float, default=d.max_messages_per_second,
+                    help=f"messages a page may send a second, pings aside (default {d.max_messages_per_second:g})")
+    ap.add_argument("--max-connections-per-client", type=int, default=d.max_connections_per_client,
+                    help=f"connections from one address (default {d.max_connections_per_client})")
 
 
 def limit_options(a: argparse.Namespace) -> dict:

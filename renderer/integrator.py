@@ -87,11 +87,12 @@ class PathTracer:
             counters.embree_seconds += time.perf_counter() - t0
             if depth:
                 counters.extension_rays += P.n
-            miss = np.flatnonzero(hits[0] < 0)
-            if self.rec:
-                self.rec.escaped(P.sid[miss])
-            if self.lights.environment is not None:
-                self.escaped(P, miss, depth, acc)
+            if self.rec or self.lights.environment is not None:
+                miss = np.flatnonzero(hits[0] < 0)
+                if self.rec:
+                    self.rec.escaped(P.sid[miss])
+                if self.lights.environment is not None:
+                    self.escaped(P, miss, depth, acc)
             P, hits, lost = drop_misses(P, hits, compact_always=self.rec is not None)
             if not P.n:
                 break

@@ -507,7 +507,8 @@ class Hub:
         victims = []
         while count >= self.max_renders or memory + need > self.max_memory:
             if not idle:
-                bound = (f"at most {self.max_renders} renders" if count >= self.max_renders
+                plural = "" if self.max_renders == 1 else "s"
+                bound = (f"at most {self.max_renders} render{plural}" if count >= self.max_renders
                          else f"{self.max_memory / 2**20:.0f} MiB of renders")
                 raise RenderLimit(f"the server is full: it holds {bound} and every one is "
                                   "rendering for a viewer; try again when one finishes")

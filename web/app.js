@@ -60,6 +60,8 @@ const rt = new Map();      // pane id -> { gen, width, height, spp, frames, stat
 const sceneSizes = {};     // scene name -> [width, height] once the server told us
 let ws = null;
 let reconnectDelay = 500;
+let refusal = null;        // the server's connection_limit message, shown until a connection is let in
+const REFUSED_RETRY_MS = 10000;
 
 window.pathlab = { state, rt, get displayKind() { return [...rt.values()][0]?.display?.kind; } };
 
@@ -72,8 +74,13 @@ function connect() {
   ws.onopen = () => { reconnectDelay = 500; setConnection("connected", "ok"); };
   ws.onmessage = (ev) => (typeof ev.data === "string" ? onJSON(JSON.parse(ev.data)) : onFrame(ev.data));
   ws.onclose = () => {
-    setConnection("disconnected — retrying", "bad");
     for (const r of rt.values()) r.gen = -1;
+    if (refusal) {      // the server let us in no further: say why, and ask again slowly
+      setConnection(`refused: ${refusal} (retrying in ${REFUSED_RETRY_MS / 1000} s)`, "bad");
+      setTimeout(connect, REFUSED_RETRY_MS);
+      return;
+    }
+    setConnection("disconnected — retrying", "bad");
     setTimeout(connect, reconnectDelay);
     reconnectDelay = Math.min(reconnectDelay * 2, 5000);
   };
@@ -121,12 +128,14 @@ function onJSON(msg) {
     case "stats": return onStats(msg);
     case "inspect": return onInspect(msg);
     case "error": return onError(msg);
+    case "queue": return onQueue(msg);
     default: return undefined;
   }
 }
 
 function onWelcome(msg) {
   state.welcome = msg;
+  refusal = null;
   const names = msg.scenes.map((s) => s.name);
   if (!names.includes(state.scene)) state.scene = query.get("scene") && names.includes(query.get("scene")) ? query.get("scene") : msg.default_scene;
   const sel = $("scene");
@@ -145,7 +154,7 @@ function onWelcome(msg) {
 
 function runtime(id) {
   let r = rt.get(id);
-  if (!r) { r = { gen: -1, spp: 0, frames: 0, history: [], stats: null, error: null, info: null }; rt.set(id, r); }
+  if (!r) { r = { gen: -1, spp: 0, frames: 0, history: [], stats: null, error: null, info: null, ahead: null }; rt.set(id, r); }
   return r;
 }
 
@@ -160,6 +169,7 @@ function onPaneAck(msg) {
     r.spp = 0;
     r.history = [];
     r.stats = null;
+    r.ahead = null;
     r.display?.clear();
     if (state.inspect && state.inspect.pane === msg.pane) clearInspect();
   }
@@ -191,12 +201,30 @@ function onFrame(buf) {
   const r = rt.get(f.pane);
   if (!r || f.gen !== r.gen || !r.display) return;       // a stale frame of a replaced render
   r.display.setLayer(f.buffer, f);
-  if (f.buffer !== "reference" && f.buffer !== "stderr") { r.spp = f.spp; r.frames += 1; r.lastBuffer = f.buffer; }
+  if (f.buffer !== "reference" && f.buffer !== "stderr") {
+    r.spp = f.spp; r.frames += 1; r.lastBuffer = f.buffer;
+    if (r.ahead !== null) { r.ahead = null; const pane = state.panes.find((p) => p.id === f.pane); if (pane) updatePaneHead(pane); }
+  }
   scheduleDraw(f.pane);
 }
 
+/** Before its first frame a render waits for a worker: the server says how many go first. */
+function onQueue(msg) {
+  const r = rt.get(msg.pane);
+  if (!r || msg.gen !== r.gen || r.frames) return;
+  r.ahead = msg.ahead;
+  const pane = state.panes.find((p) => p.id === msg.pane);
+  if (pane) updatePaneHead(pane);
+  scheduleStats();
+}
+
+const waitingText = (n) => (n === 0 ? "waiting: next in line" : `waiting: ${n} render${n === 1 ? "" : "s"} ahead`);
+
+// a refusal or a freed render shows on its pane; other refusals on the connection line
 function onError(msg) {
-  if (msg.pane !== undefined && (msg.code === "render_failed" || msg.request === "set_pane" || msg.request === "control")) {
+  if (msg.code === "connection_limit") { refusal = msg.message; setConnection(`refused: ${msg.message}`, "bad"); return; }
+  if (msg.pane !== undefined && (msg.code === "render_failed" || msg.code === "render_freed"
+      || msg.request === "set_pane" || msg.request === "control")) {
     const r = runtime(msg.pane);
     r.error = msg.message;
     const pane = state.panes.find((p) => p.id === msg.pane);
@@ -322,7 +350,8 @@ function updatePaneHead(pane) {
   r.dom.err.textContent = r.error || "";
   const d = state.display;
   let badge = "";
-  if (state.display.showReference && r.display?.layers.reference && d.component === "total") badge = "reference";
+  if (r.ahead !== null && !r.error) badge = waitingText(r.ahead);
+  else if (state.display.showReference && r.display?.layers.reference && d.component === "total") badge = "reference";
   else if (d.component !== "total") badge = componentLabel();
   r.dom.badge.textContent = badge;
 }
@@ -538,7 +567,7 @@ function drawStats() {
     tr.dataset.pane = String(pane.id);
     const cells = [PANE_NAMES[i], st ? `${st.spp}/${st.target_spp}` : "–", fmtRate(st?.samples_per_second),
       st?.rel_stderr != null ? `${(100 * st.rel_stderr).toPrecision(3)} %` : "–", fmt(st?.relmse),
-      r.error ? "error" : st?.state ?? "starting"];
+      r.error ? "error" : st?.state ?? (r.ahead !== null ? "waiting" : "starting")];
     const classes = ["name", "spp", "rate", "relstderr", "relmse", "state"];
     cells.forEach((c, k) => {
       const td = document.createElement("td");
@@ -763,6 +792,33 @@ function updateBounceHint() {
       : `bounce ${k}: light that arrives after ${k} reflections (paths of ${k + 1} segments)`;
 }
 
+// -- the instructor's panel (?instructor=1): the server's connected viewers and renders ---------
+const INSTRUCTOR_POLL_MS = 2000;
+
+function cellRow(cells, tag = "td") {
+  const tr = document.createElement("tr");
+  for (const c of cells) { const td = document.createElement(tag); td.textContent = String(c); tr.append(td); }
+  return tr;
+}
+
+async function pollStatus() {
+  try {
+    const st = await (await fetch("/api/status", { cache: "no-store" })).json();
+    $("instructor-summary").textContent = `${st.viewers.length} viewer${st.viewers.length === 1 ? "" : "s"}, `
+      + `${st.renders} of ${st.max_renders} renders (${st.memory_mib.toFixed(1)} of ${st.max_memory_mib} MiB), `
+      + `${st.render_threads} of ${st.workers} worker threads busy; freed ${st.freed}, connections refused ${st.refused_connections}`;
+    $("instructor-viewers").tBodies[0].replaceChildren(...st.viewers.map((v) => cellRow([v.id, v.address,
+      v.panes.map((p) => `${p.estimator}/${p.seed} ${p.spp}/${p.target_spp}`).join(", ") || "–", v.messages, v.refused])));
+    $("instructor-renders").tBodies[0].replaceChildren(...st.jobs.map((j) => cellRow([j.id, j.label,
+      `${j.width}×${j.height}`, `${j.spp}/${j.target_spp}`, j.viewers,
+      j.state === "waiting" && j.ahead !== null ? `waiting (${j.ahead} ahead)` : j.state, j.memory_mib.toFixed(2)])));
+  } catch (e) {
+    $("instructor-summary").textContent = `status unavailable: ${e}`;
+  }
+  setTimeout(pollStatus, INSTRUCTOR_POLL_MS);
+}
+
+if (query.get("instructor") === "1") { $("instructor").hidden = false; pollStatus(); }
 if (["2", "4"].includes(query.get("scale"))) { state.scale = Number(query.get("scale")); $("resolution").value = query.get("scale"); }
 wire();
 buildPanes();

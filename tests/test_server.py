@@ -568,14 +568,20 @@ def test_messages_over_the_rate_are_refused_with_a_message_and_pings_are_free():
     app = create_app(max_resolution=256, max_messages_per_second=5, render_threads=1)
     with TestClient(app) as c, c.websocket_connect("/ws") as ws:
         page = Page(ws)
+        t0 = time.monotonic()
         for _ in range(30):
             page.send({"type": "sync", "mode": "none"})
+        for _ in range(30):             # each is answered: "sync", or refused with an error
+            page.wait(lambda m: m[0] == "json" and m[1]["type"] in ("sync", "error"), 15, "an answer")
+        span = time.monotonic() - t0
         for _ in range(30):
             page.send({"type": "ping"})
         for _ in range(30):
             page.wait_json("pong")
         refused = [m[1] for m in page.messages if m[0] == "json" and m[1]["type"] == "error"]
-        assert 10 <= 30 - len(refused) <= 12, len(refused)          # the bucket holds 2 s worth
+        # the bucket holds 2 s worth, and refills at 5 a second while the burst is read (how
+        # long that takes depends on the machine: `span`, measured around it)
+        assert 10 <= 30 - len(refused) <= 12 + 5 * span, (len(refused), span)
         assert {e["code"] for e in refused} == {"rate_limit"}
         assert "5 a second" in refused[0]["message"] and refused[0]["request"] == "sync"
         assert c.get("/api/status").json()["viewers"][0]["refused"] == len(refused)

@@ -2,29 +2,36 @@
 default host) in a subprocess on a free loopback port, driven by `websockets` clients
 (tests/load/harness.py). Every loop is bounded in count and time; every address is 127.0.0.1.
 
-Default profile (about 30 s): 16 viewers for 10 s, 100 rapid connect/disconnect cycles,
-a burst of 100 set_pane messages a second for 3 s, hostile messages and scene names, path
-traversal over HTTP. Slow profile (-m slow): 16 viewers for 60 s, bursts at 256x256, 400
-churn cycles, and memory over repeated rounds. `python tests/load/run.py` prints the figures
-of docs/RELIABILITY.md.
+Default profile (about 45 s): 16 viewers for 10 s, a class of 30 viewers with 30 distinct
+settings to 16 spp, 100 rapid connect/disconnect cycles, a burst of 100 set_pane messages a
+second for 3 s, hostile messages and scene names, path traversal over HTTP, the cap on renders
+held. Slow profile (-m slow): 16 viewers for 60 s, a class of 60, bursts at 256x256, and
+memory over repeated rounds. `python tests/load/run.py` prints the figures of
+docs/RELIABILITY.md.
+
+The server runs with its default limits except the connections per address (every viewer
+here comes from 127.0.0.1).
 """
 from __future__ import annotations
 
 import asyncio
+import os
 
 import pytest
 
 from load import harness as H
 
-CAP = 4
+VARIANTS = 4                # distinct settings of viewers_scenario
+CORES = len(os.sched_getaffinity(0))
+CONNECTIONS = "128"
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
 
 @pytest.fixture(scope="module")
 def server():
     # no --host: the default must be the loopback address
-    with H.Server("--max-renders", str(CAP), "--max-resolution", "256", "--max-spp", "65536",
-                  host=None) as s:
+    with H.Server("--max-resolution", "256", "--max-spp", "65536",
+                  "--max-connections-per-client", CONNECTIONS, host=None) as s:
         s.baseline = H.warm_up(s)
         yield s
         log = s.log()
@@ -51,12 +58,30 @@ def test_sixteen_viewers(server):
     r = run(H.viewers_scenario(server, n=16, seconds=10), 120)
     assert not r["failures"], r["failures"][:5]
     assert not r["errors"], r["errors"][:5]
-    assert r["max_renders"] <= CAP and r["max_render_threads"] <= CAP, r
+    assert r["max_renders"] <= VARIANTS and r["max_render_threads"] <= CORES, r
     assert r["least_frames"] >= 1, r                     # every viewer saw its render
     assert r["ping"]["n"] == 16 * r["rounds"] and r["ping"]["p95_ms"] < 1000, r["ping"]
     assert r["set_pane_ack"]["p95_ms"] < 2000, r["set_pane_ack"]
     assert_idle(server, r)
     assert server.rss_mib() < server.baseline["rss_mib"] + 96, (server.rss_mib(), server.baseline)
+
+
+def assert_class(server, r, n):
+    """Every viewer of the class got frames and reached its target, none was refused, no
+    error; every render was its own; never more worker threads than cores."""
+    assert r["got_a_frame"] == r["reached_target"] == n, r
+    assert r["refused"] == 0 and not r["errors"] and not r["failures"], (r["errors"][:5], r["failures"][:5])
+    assert r["distinct_settings"] == n and r["max_renders"] == n, r
+    assert r["max_render_threads"] <= CORES and r["most_running"] <= CORES, r
+    assert r["ping"]["n"] > 0 and r["ping"]["p95_ms"] < 2000, r["ping"]
+    assert r["max_render_mib"] < 64, r                  # 32x32 films: 60 KiB each
+    assert_idle(server, r)
+
+
+def test_a_class_of_thirty_viewers_with_thirty_settings(server):
+    r = run(H.class_scenario(server, n=30, target_spp=16), 600)
+    assert_class(server, r, 30)
+    assert r["told_a_place"] >= 1, r                    # the later pages were told they wait
 
 
 def test_rapid_connect_and_disconnect(server):
@@ -69,8 +94,9 @@ def test_rapid_connect_and_disconnect(server):
 def test_burst_of_setting_changes(server):
     r = run(H.burst_scenario(server, rate=100, seconds=3), 120)
     assert r["sent"] == r["planned"] == 300, r
-    assert set(r["error_codes"]) <= {"render_limit"}, r["error_codes"]
-    assert r["max_renders"] <= CAP, r
+    # 110 messages a second, over the 20 a page may send: some are refused, no render is
+    assert set(r["error_codes"]) <= {"rate_limit"}, r["error_codes"]
+    assert r["max_renders"] <= 6 and r["max_render_threads"] <= CORES, r
     assert all(p is not None and p < 5000 for p in r["final_ping_ms"]), r
     assert_idle(server, r)
 
@@ -88,24 +114,45 @@ def test_hostile_messages_scene_names_and_paths(server):
     assert not r["http_leaks"], r["http_leaks"]
 
 
-def test_render_cap_holds_for_one_page(server):
-    async def go():
-        v = await H.Viewer(server.ws_url).open()
-        results = [await v.set_pane(pane=i, estimator="mis", seed=100 + i) for i in range(CAP + 1)]
-        st = await asyncio.to_thread(server.status)
+def test_render_limit_only_at_the_cap_on_renders_held():
+    """A server that holds at most 4 renders: a page's 5 renders of its own, all rendering,
+    get 4 acks and a render_limit that says why; the 4 all progress; once one is done and
+    idle, a new render takes its place and its viewer is told."""
+    cap = 4
+
+    async def go(s):
+        v = await H.Viewer(s.ws_url).open()
+        results = [await v.set_pane(pane=i, estimator="mis", seed=100 + i) for i in range(cap + 1)]
+        st = await asyncio.to_thread(s.status)
+        while v.frames < 4 * cap:                       # frames of all four (a count, no deadline)
+            await asyncio.sleep(0.05)
+        progressed = {j["id"]: j["spp"] for j in (await asyncio.to_thread(s.status))["jobs"]}
+        await v.set_pane(pane=0, target_spp=1, estimator="mis", seed=100)     # done: idle
+        while 0 not in v.done_panes:
+            await asyncio.sleep(0.05)
+        freed = await v.set_pane(pane=4, estimator="mis", seed=104)
+        while not any(code == "render_freed" for code, _ in v.errors):
+            await asyncio.sleep(0.05)
         await v.close()
-        return results, st
-    results, st = run(go(), 60)
-    assert [e for _, e in results] == [None] * CAP + ["render_limit"], results
-    assert st["renders"] == CAP
-    assert H.wait_idle(server) < 10
+        return results, st, progressed, freed, v.errors
+
+    with H.Server("--max-renders", str(cap), "--max-resolution", "256", host=None) as s:
+        results, st, progressed, freed, errors = run(go(s), 120)
+        assert [e for _, e in results] == [None] * cap + ["render_limit"], results
+        assert st["renders"] == cap
+        assert len(progressed) == cap and all(spp >= 1 for spp in progressed.values()), progressed
+        message = next(m for code, m in errors if code == "render_limit")
+        assert "at most 4 renders" in message and "every one is rendering" in message
+        assert freed[1] is None and [c for c, _ in errors] == ["render_limit", "render_freed"], errors
+        assert H.wait_idle(s) < 10
+        assert "Traceback" not in s.log()
 
 
 @pytest.mark.slow
 def test_sixteen_viewers_for_a_minute(server):
     r = run(H.viewers_scenario(server, n=16, seconds=60), 300)
     assert not r["failures"] and not r["errors"], (r["failures"][:5], r["errors"][:5])
-    assert r["max_renders"] <= CAP and r["max_render_threads"] <= CAP, r
+    assert r["max_renders"] <= VARIANTS and r["max_render_threads"] <= CORES, r
     assert r["ping"]["p95_ms"] < 1000, r["ping"]
     assert_idle(server, r)
     assert server.rss_mib() < server.baseline["rss_mib"] + 96
@@ -119,10 +166,16 @@ def test_bursts_at_full_resolution(server):
         r = run(H.burst_scenario(server, rate=100, seconds=10, pages=2), 300)
     finally:
         H.SMALL = old
-    assert set(r["error_codes"]) <= {"render_limit"}, r["error_codes"]
-    assert r["max_renders"] <= CAP, r
+    assert set(r["error_codes"]) <= {"rate_limit"}, r["error_codes"]
+    assert r["max_renders"] <= 12 and r["max_render_threads"] <= CORES, r
     assert all(p is not None and p < 10000 for p in r["final_ping_ms"]), r
     assert_idle(server, r)
+
+
+@pytest.mark.slow
+def test_a_class_of_sixty_viewers_with_sixty_settings(server):
+    r = run(H.class_scenario(server, n=60, target_spp=16), 900)
+    assert_class(server, r, 60)
 
 
 @pytest.mark.slow

@@ -187,6 +187,10 @@ class Viewer:
         self.frame_bytes = 0
         self.counts: dict[str, int] = {}
         self.done_panes: set[int] = set()       # panes whose render reached its target
+        self.sent_at = None                     # perf_counter of the last set_pane
+        self.first_frame_at = None              # ... of the first frame
+        self.done_at = None                     # ... of the first 'done' stats
+        self.places: list[int] = []             # 'queue' messages: renders ahead of this one
         self.errors: list[tuple[str, str]] = []
         self.closed_code = None
         self._pongs: list[asyncio.Future] = []
@@ -205,6 +209,8 @@ class Viewer:
         try:
             async for m in self.ws:
                 if isinstance(m, bytes):
+                    if self.first_frame_at is None:
+                        self.first_frame_at = time.perf_counter()
                     self.frames += 1
                     self.frame_bytes += len(m)
                     continue
@@ -213,6 +219,10 @@ class Viewer:
                 self.counts[t] = self.counts.get(t, 0) + 1
                 if t == "stats" and d.get("state") == "done":
                     self.done_panes.add(d.get("pane"))
+                    if self.done_at is None:
+                        self.done_at = time.perf_counter()
+                if t == "queue":
+                    self.places.append(d["ahead"])
                 if t == "pong" and self._pongs:
                     _resolve(self._pongs.pop(0), "pong")
                 elif t == "pane" and self._acks:
@@ -220,7 +230,9 @@ class Viewer:
                 elif t == "error":
                     self.errors.append((d.get("code"), d.get("message")))
                     # errors of a set_pane name it; a message that did not parse names nothing
-                    if d.get("request") in ("set_pane", None) and self._acks:
+                    # (a render's own errors, render_failed and render_freed, name its pane)
+                    unparsed = "request" not in d and "pane" not in d
+                    if (d.get("request") == "set_pane" or unparsed) and self._acks:
                         _resolve(self._acks.pop(0), d.get("code"))
         except ConnectionClosed as e:
             self.closed_code = e.rcvd.code if e.rcvd else None
@@ -250,7 +262,7 @@ class Viewer:
                "settings": {**SMALL, **settings}}
         f = asyncio.get_running_loop().create_future()
         self._acks.append(f)
-        t0 = time.perf_counter()
+        t0 = self.sent_at = time.perf_counter()
         await self.send(msg)
         if not wait:
             return None, None
@@ -282,6 +294,8 @@ async def _poll_status(server: Server, stop: asyncio.Event, out: dict, every: fl
             out["max_renders"] = max(out.get("max_renders", 0), st["renders"])
             out["max_render_threads"] = max(out.get("max_render_threads", 0), st.get("render_threads", 0))
             out["max_rss_mib"] = max(out.get("max_rss_mib", 0), server.rss_mib())
+            out["max_render_mib"] = max(out.get("max_render_mib", 0), st.get("memory_mib", 0))
+            out["most_running"] = max(out.get("most_running", 0), st.get("most_running", 0))
         except (OSError, ValueError) as e:
             out.setdefault("status_failures", []).append(repr(e))
         try:
@@ -333,8 +347,67 @@ ESTIMATORS = ("mis", "nee", "bsdf", "mis")
 
 
 def _variant(i: int) -> dict:
-    """Four distinct render settings: 16 viewers share 4 renders (the server's default cap)."""
+    """Four distinct render settings: 16 viewers share 4 renders."""
     return {"estimator": ESTIMATORS[i % 4], "seed": i % 4}
+
+
+REFUSALS = {"render_limit", "connection_limit", "rate_limit", "limit"}
+
+
+async def class_scenario(server: Server, n: int = 30, target_spp: int = 16, ping_every: float = 0.2,
+                         hang_guard: float = 600.0) -> dict:
+    """A class: n pages connect at once, each asks for a render of its own (estimator and
+    seed: n distinct settings) to target_spp, and pings about every `ping_every` s until every
+    page has reached its target. Figures: time from set_pane to the first frame and to the
+    target, per page; ping round trips meanwhile; refusals and errors; the waiting places
+    pages were told; the server's memory. `hang_guard` only turns a hang into a failure."""
+    stop = asyncio.Event()
+    polled: dict = {}
+    rss0 = server.rss_mib()
+    poller = asyncio.create_task(_poll_status(server, stop, polled, every=0.1))
+    pages = await asyncio.gather(*[Viewer(server.ws_url).open() for _ in range(n)])
+    seed0 = random.Random(n).randrange(1 << 20)         # settings no earlier scenario rendered
+    t0 = time.perf_counter()
+    await asyncio.gather(*[v.set_pane(target_spp=target_spp, wait=False, estimator=("mis", "nee", "bsdf")[i % 3],
+                                      seed=seed0 + i) for i, v in enumerate(pages)])
+    pings, failures = [], []
+    guard = time.monotonic() + hang_guard
+
+    def finished(v):
+        return v.done_at is not None or v.closed_code is not None or v.errors
+
+    async def page_loop(i, v):
+        rng = random.Random(i)
+        while not all(finished(p) for p in pages) and time.monotonic() < guard:
+            lat = await v.ping()
+            if lat is None:
+                failures.append("ping timeout")
+            else:
+                pings.append(lat)
+            await asyncio.sleep(ping_every * rng.uniform(0.5, 1.5))
+
+    await asyncio.gather(*[page_loop(i, v) for i, v in enumerate(pages)])
+    elapsed = time.perf_counter() - t0
+    st = await asyncio.to_thread(server.status)
+    errors = [e for v in pages for e in v.errors]
+    result = {
+        "viewers": n, "target_spp": target_spp, "seconds": elapsed,
+        "distinct_settings": len({j["id"] for j in st["jobs"]}),
+        "got_a_frame": sum(v.frames > 0 for v in pages),
+        "reached_target": sum(v.done_at is not None for v in pages),
+        "first_frame": summary_ms([v.first_frame_at - v.sent_at for v in pages if v.first_frame_at]),
+        "to_target": summary_ms([v.done_at - v.sent_at for v in pages if v.done_at]),
+        "ping": summary_ms(pings), "failures": failures, "errors": errors,
+        "refused": sum(1 for code, _ in errors if code in REFUSALS),
+        "most_ahead": max((max(v.places) for v in pages if v.places), default=0),
+        "told_a_place": sum(bool(v.places) for v in pages),
+        "workers": st["workers"], "rss_before_mib": rss0}
+    await asyncio.gather(*[v.close() for v in pages])
+    stop.set()
+    await poller
+    result["drain_seconds"] = await asyncio.to_thread(wait_idle, server)
+    result["rss_after_mib"] = server.rss_mib()
+    return {**result, **polled}
 
 
 async def viewers_scenario(server: Server, n: int = 16, seconds: float = 10.0,

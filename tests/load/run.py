@@ -1,9 +1,11 @@
 """Measure the server figures of docs/RELIABILITY.md on this machine (loopback only).
 
-    python tests/load/run.py [--viewers 16] [--seconds 60] [--json figures.json]
+    python tests/load/run.py [--viewers 16] [--seconds 60] [--classes 30 60] [--json figures.json]
 
-Starts `python -m server` on a free 127.0.0.1 port, warms it up, then runs the scenarios of
-tests/load/harness.py in turn and prints a Markdown summary (and the raw figures as JSON).
+Starts `python -m server` on a free 127.0.0.1 port (its default limits, but for the
+connections per address: every viewer here comes from 127.0.0.1), warms it up, then runs the
+scenarios of tests/load/harness.py in turn and prints a Markdown summary (and the raw
+figures as JSON).
 """
 from __future__ import annotations
 
@@ -45,15 +47,19 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--viewers", type=int, default=16)
     ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--classes", type=int, nargs="*", default=[30, 60],
+                    help="sizes of the class scenarios (viewers, each with its own settings)")
     ap.add_argument("--json", type=Path, default=None)
     a = ap.parse_args(argv)
     fig = {"machine": machine(), "load_before": os.getloadavg(),
            "command": "python tests/load/run.py " + " ".join(argv if argv is not None else sys.argv[1:])}
-    with H.Server("--max-renders", "4", "--max-resolution", "256", "--max-spp", "65536", host=None) as s:
+    with H.Server("--max-resolution", "256", "--max-spp", "65536", "--max-connections-per-client", "128",
+                  host=None) as s:
         fig["listening"] = s.listening()
         fig["baseline"] = H.warm_up(s)
         fig["viewers"] = H.run_async(H.viewers_scenario(s, n=a.viewers, seconds=a.seconds))
         fig["after_viewers"] = {"rss_mib": s.rss_mib(), "os_threads": s.os_threads(), **s.status()}
+        fig["classes"] = [H.run_async(H.class_scenario(s, n=n, target_spp=16)) for n in a.classes]
         fig["churn"] = H.run_async(H.churn_scenario(s, cycles=100))
         fig["burst"] = H.run_async(H.burst_scenario(s, rate=100, seconds=3))
         H.SMALL = {"width": 256, "height": 256}
@@ -88,6 +94,7 @@ def markdown(f) -> str:
         f"{v['set_pane_ack']['p95_ms']:.1f} ms; {v['frames_per_viewer_per_s']:.1f} frames/s per viewer; "
         f"errors {len(v['errors'])}, failures {len(v['failures'])}; renders ≤ {v['max_renders']}, render "
         f"threads ≤ {v['max_render_threads']}; server CPU {v['server_cpu_cores']:.2f} cores |",
+        *[class_row(k) for k in f["classes"]],
         f"| memory (RSS) | baseline {f['baseline']['rss_mib']:.0f} MiB, peak {v['max_rss_mib']:.0f} MiB, "
         f"after the viewers left {f['after_viewers']['rss_mib']:.0f} MiB, after all scenarios "
         f"{f['after_all']['rss_mib']:.0f} MiB |",
@@ -113,6 +120,19 @@ def markdown(f) -> str:
         f"| server log | {f['server_log_tracebacks']} tracebacks |",
     ]
     return "\n".join(lines)
+
+
+def class_row(k) -> str:
+    ff, tt, p = k["first_frame"], k["to_target"], k["ping"]
+    return (f"| class: {k['viewers']} viewers, {k['distinct_settings']} distinct settings, 32x32 to "
+            f"{k['target_spp']} spp | {k['got_a_frame']} got frames, {k['reached_target']} reached "
+            f"{k['target_spp']} spp, {k['refused']} refused, {len(k['errors'])} errors; first frame median "
+            f"{ff['median_ms'] / 1000:.2f} s, max {ff['max_ms'] / 1000:.2f} s; {k['target_spp']} spp median "
+            f"{tt['median_ms'] / 1000:.2f} s, max {tt['max_ms'] / 1000:.2f} s; ping median {p['median_ms']:.0f} ms, "
+            f"p95 {p['p95_ms']:.0f} ms ({p['n']} pings); {k['told_a_place']} told a place (at most "
+            f"{k['most_ahead']} ahead); renders held ≤ {k['max_renders']}, worker threads ≤ "
+            f"{k['max_render_threads']} of {k['workers']}; RSS {k['rss_before_mib']:.0f} → peak "
+            f"{k['max_rss_mib']:.0f} → {k['rss_after_mib']:.0f} MiB after, films ≤ {k['max_render_mib']:.1f} MiB |")
 
 
 if __name__ == "__main__":

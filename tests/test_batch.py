@@ -7,6 +7,7 @@ import _thread
 import functools
 import json
 import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -94,7 +95,11 @@ def test_render_returns_arrays_and_layers(tmp_path):
 
 
 def test_render_interrupted_keeps_finished_passes():
-    timer = threading.Timer(1.5, _thread.interrupt_main)
+    # Ctrl-C once a first pass has surely finished: after twice what a whole one-pass
+    # render (scene loading included) takes on this machine
+    t0 = time.perf_counter()
+    batch.render("cbox", spp=1, resolution="16x16", progress=False)
+    timer = threading.Timer(0.5 + 2 * (time.perf_counter() - t0), _thread.interrupt_main)
     timer.start()
     try:
         res = batch.render("cbox", time=60, resolution="16x16", progress=False)

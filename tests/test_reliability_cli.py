@@ -386,7 +386,14 @@ def test_sigint_during_startup_is_one_line(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "pathlab.cli", "render", "cbox", "--time", "120",
                           "--out", str(tmp_path / "x.png")], stdin=subprocess.DEVNULL,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
-    time.sleep(0.2)
+    # not a fixed delay (on a slow machine 0.2 s is still inside the interpreter's own start,
+    # where no Python code can catch a signal): once numpy's extension is mapped, the
+    # process is in the CLI's imports; the 60 s only turns a hang into a failure
+    maps = Path(f"/proc/{p.pid}/maps")
+    deadline = time.monotonic() + 60
+    while "_multiarray_umath" not in maps.read_text():
+        assert time.monotonic() < deadline and p.poll() is None, p.communicate()
+        time.sleep(0.005)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
     assert "Traceback" not in err, err

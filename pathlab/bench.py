@@ -20,7 +20,7 @@ from renderer.settings import Settings
 
 from . import mitsuba
 from .common import (BatchError, estimator_label, estimator_list, file_sha256, film_size,
-                     integrator_values, load_reference, make_output_dir, prepare, stamp)
+                     integrator_values, load_reference, make_output_dir, mistake, prepare, stamp)
 from .progress import Progress, Progressive, progress_text
 
 PEERS = ("mitsuba",)
@@ -155,7 +155,8 @@ def bench(scene, reference, estimators=("bsdf", "nee", "mis"), budget: float = 1
     summary = bench_summary(records)
     meta = {**stamp(), "operation": "bench", "scene": str(path),
             "scene_sha256": file_sha256(path), "defines": dict(defaults or {}),
-            "settings": st.to_dict(), "integrator": integrator_values(sc, st), "seed": st.seed,
+            "settings": st.to_dict(), "mistake": mistake(st),
+            "integrator": integrator_values(sc, st), "seed": st.seed,
             "width": size[0], "height": size[1], "budget": budget, "max_spp": max_spp,
             "reference": str(reference), "peer": peer_info, "interrupted": interrupted,
             "records": records, "summary": summary}

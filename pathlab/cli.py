@@ -20,7 +20,7 @@ try:
     from pathlab import batch
     from pathlab.common import column_label, estimator_list, positive_list
     from renderer.imageio import FORMATS
-    from renderer.settings import BUFFERS
+    from renderer.settings import BUFFERS, MISTAKES
 except KeyboardInterrupt:
     sys.stderr.write("pathlab: interrupted\n")
     sys.exit(130)
@@ -102,6 +102,8 @@ setting_options = [
     click.option("--hide-emitters/--show-emitters", default=None,
                  help="hide lights seen directly; default: the scene's"),
     click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True),
+    click.option("--bug", type=click.Choice(tuple(MISTAKES)), default=None,
+                 help="introduce a deliberate mistake into the estimator (the image is wrong)"),
     click.option("--threads", type=click.IntRange(1, 64), default=None, help="worker threads (default: all cores)"),
     click.option("--resolution", default=None, help="override the film size, WxH"),
     click.option("-D", "defines", multiple=True, help="scene parameter NAME=VALUE (for $NAME)"),
@@ -117,19 +119,19 @@ def with_options(options):
 
 def make_settings(estimator="mis", heuristic="balance", light_selection="power", hemisphere="cosine",
                   max_depth=None, rr_depth=None, no_rr=False, seed=0, threads=None, width=None,
-                  height=None, buffers=(), hide_emitters=None):
+                  height=None, buffers=(), hide_emitters=None, bug=None):
     return renderer.Settings(estimator=estimator, heuristic=heuristic,
                              light_selection=light_selection, hemisphere=hemisphere,
                              max_depth=max_depth, rr_depth=rr_depth, russian_roulette=not no_rr,
                              hide_emitters=hide_emitters, seed=seed, threads=threads,
-                             width=width, height=height, buffers=tuple(buffers))
+                             width=width, height=height, buffers=tuple(buffers), bug=bug)
 
 
 def _settings_from(opts, estimator="mis", buffers=()):
     """Settings and the film size from the shared options (consumes them from opts)."""
     width, height = parse_resolution(opts.pop("resolution"))
     keys = ("heuristic", "light_selection", "hemisphere", "max_depth", "rr_depth", "no_rr",
-            "seed", "threads", "hide_emitters")
+            "seed", "threads", "hide_emitters", "bug")
     return make_settings(estimator=estimator, width=width, height=height, buffers=buffers,
                          **{k: opts.pop(k) for k in keys})
 

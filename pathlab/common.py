@@ -16,7 +16,7 @@ import numpy as np
 from renderer import load_scene
 from renderer.errors import PathLabError
 from renderer.imageio import FORMATS, read_exr
-from renderer.settings import ESTIMATORS, Settings
+from renderer.settings import ESTIMATORS, MISTAKES, Settings
 
 from . import __version__, resources
 
@@ -228,10 +228,20 @@ ESTIMATOR_LABELS = {"bsdf": "BSDF sampling", "nee": "light sampling", "mis": "MI
 
 
 def estimator_label(estimator: str, settings: Settings | None = None) -> str:
+    """'MIS (balance)'; a deliberately wrong estimator says so: 'MIS (balance), WRONG: no-cosine'."""
     label = ESTIMATOR_LABELS.get(estimator, estimator)
     if estimator == "mis" and settings is not None:
         label += f" ({settings.heuristic})"
+    if settings is not None and settings.bug:
+        label += f", WRONG: {settings.bug}"
     return label
+
+
+def mistake(settings: Settings) -> dict | None:
+    """What the sidecar says of a deliberately wrong estimator (Settings.bug), else None."""
+    if not settings.bug:
+        return None
+    return {"name": settings.bug, "wrong": True, "rule": MISTAKES[settings.bug]}
 
 
 def column_label(mode: str, column) -> str:

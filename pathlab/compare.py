@@ -13,7 +13,8 @@ from renderer.render import Render
 from renderer.settings import Settings
 
 from .common import (check_output, column_label, estimator_label, estimator_list, file_sha256,
-                     film_size, integrator_values, load_reference, positive_list, prepare, stamp)
+                     film_size, integrator_values, load_reference, mistake, positive_list, prepare,
+                     stamp)
 from .progress import Progress, Progressive, progress_text
 
 
@@ -82,11 +83,13 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
     finally:
         bar.close()
     fig = grid_figure(rows, columns, mode, cells, ref, exposure,
-                      title=f"{path.name}  {size[0]}x{size[1]}  seed {st.seed}",
+                      title=f"{path.name}  {size[0]}x{size[1]}  seed {st.seed}"
+                            + (f"  WRONG ESTIMATOR: mistake {st.bug}" if st.bug else ""),
                       labels={e: estimator_label(e, st) for e in rows})
     meta = {**stamp(), "operation": "compare", "scene": str(path),
             "scene_sha256": file_sha256(path), "defines": dict(defaults or {}),
-            "settings": st.to_dict(), "integrator": integrator_values(sc, st), "seed": st.seed,
+            "settings": st.to_dict(), "mistake": mistake(st),
+            "integrator": integrator_values(sc, st), "seed": st.seed,
             "width": size[0], "height": size[1], "mode": mode, "rows": rows, "columns": columns,
             "exposure": exposure, "reference": str(reference) if reference is not None else None,
             "cells": [{k: v for k, v in c.items() if k != "image"} for c in cells]}

@@ -15,7 +15,7 @@ from renderer.render import Render
 from renderer.settings import Settings
 
 from .common import (BatchError, check_output, file_sha256, film_size, integrator_values,
-                     load_reference, prepare, stamp)
+                     load_reference, mistake, prepare, stamp)
 from .progress import Progress, Progressive
 
 
@@ -110,7 +110,7 @@ def render(scene, settings: Settings | None = None, *, spp: int | None = None,
     res.meta = {
         **stamp(), "operation": "render",
         "scene": str(path), "scene_sha256": file_sha256(path), "defines": dict(defaults or {}),
-        "settings": st.to_dict(), "integrator": integ, "seed": st.seed,
+        "settings": st.to_dict(), "mistake": mistake(st), "integrator": integ, "seed": st.seed,
         "width": r.width, "height": r.height, "spp": r.spp, "requested_spp": target,
         "time_budget": time, "seconds": prog.seconds, "wall_seconds": clock.perf_counter() - wall0,
         "interrupted": interrupted, "counters": r.stats,

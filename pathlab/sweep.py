@@ -27,7 +27,8 @@ from renderer.render import Render
 from renderer.settings import BUFFERS, Settings
 
 from .common import (BatchError, file_sha256, film_size, integrator_values, load_reference,
-                     make_output_dir, parse_resolution, positive_list, resolve_scene, stamp)
+                     make_output_dir, mistake, parse_resolution, positive_list, resolve_scene,
+                     stamp)
 from .progress import Progress, duration
 from .render import RenderResult, derived_layers, write_render
 
@@ -359,7 +360,7 @@ def _finish_job(plan, job, results, outdir: Path) -> dict:
     meta = {**stamp(), "operation": "sweep", "name": name, "scene": str(s["path"]),
             "scene_sha256": s["sha256"], "defines": plan["defines"],
             "settings": {k: v for k, v in st.to_dict().items() if k not in ("seed", "threads")},
-            "integrator": integ, "sweep_seed": plan["seed"], "spp": m["spp"],
+            "mistake": mistake(st), "integrator": integ, "sweep_seed": plan["seed"], "spp": m["spp"],
             "chunk": plan["chunk"],
             "chunks": [{"index": j, "passes": n, "seed": chunk_seed(plan["seed"], j)} for j, n in job["chunks"]],
             "width": job["size"][0], "height": job["size"][1], "seconds": seconds,

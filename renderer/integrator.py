@@ -17,6 +17,10 @@ max_depth counts segments (Mitsuba): 1 shows emitters only, 2 adds direct light,
 Russian roulette from rr_depth survives with q = clamp(max(β)·η², 0.05, 0.95) and divides
 the survivors' throughput by q: unbiased, and no path is certain to die or to survive.
 
+Settings.bug switches on one deliberate mistake (settings.MISTAKES): each is a few lines
+beside the correct ones, flagged by a MISTAKE comment that names it, and changes nothing
+when it is off.
+
 The methods below are the estimator's equations, one each (emitted, direct, indirect,
 russian_roulette); the machinery that makes them fast (compaction, material groups, shadow
 ray batching, the accumulator) is in wavefront.py. Random dimensions: rng.py's table.
@@ -35,6 +39,7 @@ from .settings import Settings
 from .wavefront import Accumulator, Counters, Materials, Paths, drop_misses, occluded
 
 RR_MIN, RR_MAX = 0.05, 0.95
+TWO_PI = 2 * np.pi
 
 
 class PathTracer:
@@ -63,6 +68,7 @@ class PathTracer:
         self.emitter_radiance = np.array(scene.emitter_radiance, np.float32).reshape(-1, 3).T.copy()
         self.has_emitters = len(scene.emitter_radiance) > 0
         self.buffers = set(settings.buffers)
+        self.bug = settings.bug
         self.rec = None
 
     # -- one chunk of samples -----------------------------------------------------------
@@ -161,6 +167,10 @@ class PathTracer:
         strategy's weight w_bsdf = h(pdf_bsdf, pdf_light), 1 after delta bounces."""
         if self.estimator == "bsdf":
             return np.ones(len(delta_prev))
+        if self.bug in ("double-count", "no-mis-weights"):
+            # MISTAKE (double-count, no-mis-weights): the emission counts in full, though the
+            # light sample already counted (nee) or weighted (mis) the same light
+            return np.ones(len(delta_prev))
         if self.estimator == "nee":
             return delta_prev.astype(np.float64, copy=False)
         if delta_prev.all():
@@ -186,18 +196,25 @@ class PathTracer:
         wi_world = np.asarray(ls.wi, np.float32)
         wi = vec.to_local(wi_world, s[:, at.sel], t[:, at.sel], surf.ns[:, at.sel])
         f, pdf_bsdf = self.materials.eval(at, wo, wi, surf.tint, with_pdf=self.mis)  # f·cosθ
+        pdf_light = ls.pdf
+        if self.bug == "no-selection-pdf":
+            pdf_light = ls.pdf / ls.select   # MISTAKE (no-selection-pdf): P(light) left out of p
+        if self.bug == "no-cosine":
+            f = self.without_cosine(f, wi)       # MISTAKE (no-cosine): f instead of f·cosθ
         w = None
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.mis:
-                w = np.where(ls.delta, 1.0, self.heuristic(ls.pdf, pdf_bsdf.astype(np.float64)))
-            scale = np.where(ls.valid, (1 if w is None else w) / ls.pdf, 0).astype(np.float32)
+                w = np.where(ls.delta, 1.0, self.heuristic(pdf_light, pdf_bsdf.astype(np.float64)))
+            if self.bug == "no-mis-weights":
+                w = np.ones(at.n)             # MISTAKE (no-mis-weights): w_light = 1 as well
+            scale = np.where(ls.valid, (1 if w is None else w) / pdf_light, 0).astype(np.float32)
         Ld = P.beta[:, at.sel] * f * ls.Le * scale      # β · Ld = β · f·cosθ · Le · w / p
         if self.rec:
             self.rec.light(P.sid[at.sel], ls, pdf_bsdf, w, Ld)
         live = np.flatnonzero(vec.max_component(Ld) > 0)   # shadow rays where light may arrive
         if len(live) == 0:
             return
-        blocked = occluded(self.scene, surf, at, ls, wi_world, live, counters)   # V = 0
+        blocked = occluded(self.scene, self.spawn, surf, at, ls, wi_world, live, counters)  # V = 0
         sids = P.sid[at.sel]
         if self.rec:
             self.rec.shadow(sids[live], blocked, Ld[:, live])
@@ -213,7 +230,13 @@ class PathTracer:
         u3 = (rng.uniform2(P.key, rng.bounce_dim(depth, rng.BSDF_LOBE_RR))[0]
               if self.materials.needs_third_random else u1)
         bs = self.materials.sample(groups, wo, u1, u2, u3, surf.tint)
-        P.beta *= bs.weight                          # weight = f·cosθ / p
+        weight = bs.weight                           # weight = f·cosθ / p
+        if self.bug == "no-cosine":
+            weight = np.where(bs.delta, weight, self.without_cosine(weight, bs.wi))
+        if self.bug == "wrong-pdf":
+            # MISTAKE (wrong-pdf): f·cosθ / (1/2π), as if the direction were uniform
+            weight = np.where(bs.delta, weight, weight * (bs.pdf * TWO_PI)).astype(np.float32)
+        P.beta *= weight
         P.pdf_prev, P.delta_prev = bs.pdf, bs.delta
         if bs.eta is not None:
             P.eta2 = P.eta2 * (bs.eta * bs.eta)
@@ -221,14 +244,29 @@ class PathTracer:
         P.d = vec.normalize(vec.to_world(bs.wi, s, t, surf.ns)).astype(np.float32, copy=False)
         if self.rec:
             self.rec.bsdf(P.sid, P.d, P.pdf_prev, P.delta_prev, bs.weight)
-        P.o = self.scene.spawn(surf.p, surf.ng, surf.mag, P.d, surf.inset)
+        P.o = self.spawn(surf.p, surf.ng, surf.mag, P.d, surf.inset)
+
+    def spawn(self, p, ng, mag, d, inset):
+        """Origins of rays leaving the surface at p along d: just off it (scene.spawn), so
+        that the ray cannot find the surface it starts on."""
+        if self.bug == "no-offset":
+            return p          # MISTAKE (no-offset): the ray starts on the surface it leaves
+        return self.scene.spawn(p, ng, mag, d, inset)
+
+    @staticmethod
+    def without_cosine(f_cos, wi):
+        """MISTAKE (no-cosine): f·cosθ / cosθ, the cosine of the rendering equation left out."""
+        cos = np.abs(wi[2])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(cos > 0, f_cos / cos, 0).astype(np.float32, copy=False)
 
     def russian_roulette(self, P, depth):
         """Survive with q = clamp(max(β)·η², 0.05, 0.95); survivors carry β/q (unbiased)."""
         _, u = rng.uniform2(P.key, rng.bounce_dim(depth, rng.BSDF_LOBE_RR))
         q = np.clip(vec.max_component(P.beta) * P.eta2, RR_MIN, RR_MAX).astype(np.float32, copy=False)
         survive = u < q
-        P.beta /= q
+        if self.bug != "rr-no-compensation":   # MISTAKE (rr-no-compensation): β left as it is
+            P.beta /= q
         if self.rec:
             self.rec.roulette(P.sid, q, survive)
         return survive

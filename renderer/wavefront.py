@@ -246,9 +246,10 @@ class Materials:
         return BSDFSample(wi, weight, pdf, delta, eta)
 
 
-def occluded(scene, surf, at: Smooth, ls, wi, live, counters):
+def occluded(scene, spawn, surf, at: Smooth, ls, wi, live, counters):
     """V = 0 where something lies between the shading points at.sel and their light
-    samples ls (wi: the float32 directions), for the samples `live` only."""
+    samples ls (wi: the float32 directions), for the samples `live` only; spawn(p, ng, mag,
+    wi, inset) gives the shadow rays' origins."""
     sel, n = at.sel, at.n
     inset = surf.inset
     if 2 * len(live) > n:
@@ -256,23 +257,23 @@ def occluded(scene, surf, at: Smooth, ls, wi, live, counters):
         # ray inactive in Embree, at no cost), which saves gathering every array
         off = np.ones(n, bool)
         off[live] = False
-        blocked = shadow_rays(scene, surf.p[:, sel], surf.ng[:, sel], surf.mag[sel], wi,
+        blocked = shadow_rays(scene, spawn, surf.p[:, sel], surf.ng[:, sel], surf.mag[sel], wi,
                               ls.target, ls.wi, ls.finite, n, counters, off,
                               None if inset is None else inset[sel])[live]
     else:
         on = sel[live] if not isinstance(sel, slice) else live
         finite = ls.finite if ls.finite is True else np.broadcast_to(ls.finite, (n,))[live]
-        blocked = shadow_rays(scene, surf.p[:, on], surf.ng[:, on], surf.mag[on], wi[:, live],
+        blocked = shadow_rays(scene, spawn, surf.p[:, on], surf.ng[:, on], surf.mag[on], wi[:, live],
                               ls.target[:, live], ls.wi[:, live], finite, len(live), counters,
                               None, None if inset is None else inset[on])
     counters.shadow_rays += len(live)
     return blocked
 
 
-def shadow_rays(scene, p, ng, mag, wi, target, wi64, finite, n, counters, off, inset):
-    """Occlusion of the segments from p (offset off the surface) to the light samples;
-    rays marked `off` are not traced (reported blocked)."""
-    origin = scene.spawn(p, ng, mag, wi, inset)
+def shadow_rays(scene, spawn, p, ng, mag, wi, target, wi64, finite, n, counters, off, inset):
+    """Occlusion of the segments from p (offset off the surface by spawn) to the light
+    samples; rays marked `off` are not traced (reported blocked)."""
+    origin = spawn(p, ng, mag, wi, inset)
     if finite is True:
         direction = np.asarray(target - origin, np.float32)
         tfar = np.ones(n, np.float32)

@@ -72,8 +72,9 @@ class LightSampler:
         for the selection and for the point on the light."""
         n = p.shape[1]
         pick = self.table.sample(*us)
+        select = np.take(self.table.pmf, pick)
         if len(self.kinds) == 1:      # one kind of light: pick is its index
-            return self.kinds[0].sample(p, pick, *ul)
+            return self.kinds[0].sample(p, pick, *ul)._replace(select=select)
         kind = np.take(self.kind_of, pick)
         index = np.take(self.index_in_kind, pick)
         out = LightSample(np.zeros((3, n)), np.zeros((3, n)), np.ones(n, bool),
@@ -84,9 +85,9 @@ class LightSampler:
             if len(sel) == 0:
                 continue
             r = light.sample(p[:, sel], index[sel], ul[0][sel], ul[1][sel])
-            for field, value in zip(LightSample._fields, r):
+            for field, value in zip(LightSample._fields, r[:-1]):
                 getattr(out, field)[..., sel] = value
-        return out
+        return out._replace(select=select)
 
     def pdf_light(self, prim, sphere, origin, dist, cos_l):
         """pdf_light of the points that rays from `origin` hit on emitters (triangle prim,

@@ -35,6 +35,7 @@ class LightSample(NamedTuple):
     pdf: np.ndarray       # (N,) float64 solid-angle pdf incl. selection (delta: selection only)
     delta: np.ndarray     # (N,) bool: a point light (no BSDF sample can reach it)
     valid: np.ndarray     # (N,) bool: the sample can contribute (front side, pdf > 0)
+    select: np.ndarray | None = None   # (N,) P(picking this light), the part of pdf it is
 
 
 def mean_rgb(rgb):

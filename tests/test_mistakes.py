@@ -1,0 +1,106 @@
+"""The mistakes you can switch on (Settings.bug): each is caught as biased by the same test
+that the correct estimator passes.
+
+The test: render the Cornell box at 64×64, 64 spp, seed 1, and z-score the masked image mean
+against the Mitsuba 3 reference box-filtered to 64×64 (`metrics.bias_z`, the reference's own
+standard error in quadrature). An unbiased estimator's |z| is of order 1; a biased one's grows
+like √N. Each image passes when max |z| over the channels stays below Z_MAX: the correct
+estimator must pass, every mistake must fail.
+"""
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from renderer import Render, Settings, metrics
+from renderer.errors import SettingsError
+from renderer.settings import MISTAKES
+
+from common import REFERENCES, ROOT, builtin_scene
+
+SIZE, SPP, SEED = 64, 64, 1
+Z_MAX = 5.0
+# the estimator each mistake is shown with: double counting is the rule of NEE
+ESTIMATOR = {"double-count": "nee"}
+
+
+def downsampled_reference():
+    """The 256² reference and its standard error box-filtered to SIZE² (exact for box pixels)."""
+    k = 256 // SIZE
+    ref = np.load(REFERENCES / "cbox.npy").reshape(SIZE, k, SIZE, k, 3)
+    se = np.load(REFERENCES / "cbox.stderr.npy").reshape(SIZE, k, SIZE, k, 3)
+    return ref.mean(axis=(1, 3)), np.sqrt((se * se).sum(axis=(1, 3))) / (k * k)
+
+
+def max_abs_z(bug, estimator=None):
+    ref, ref_se = downsampled_reference()
+    st = Settings(estimator=estimator or ESTIMATOR.get(bug, "mis"), bug=bug, seed=SEED,
+                  width=SIZE, height=SIZE)
+    with Render(builtin_scene("cbox"), st) as r:
+        r.step(SPP)
+        z = metrics.bias_z(r.mean(), r.stderr(), ref, ref_se)
+    return float(np.max(np.abs(z)))
+
+
+@pytest.mark.parametrize("estimator", sorted(set(ESTIMATOR.values()) | {"mis"}))
+def test_the_correct_estimator_passes_the_bias_test(estimator):
+    assert max_abs_z(None, estimator) < Z_MAX
+
+
+@pytest.mark.parametrize("bug", list(MISTAKES))
+def test_every_mistake_is_caught_as_biased(bug):
+    z = max_abs_z(bug)
+    assert z >= Z_MAX, f"{bug}: max |z| = {z:.2f}, not caught"
+
+
+def test_no_bug_is_the_default_and_changes_nothing():
+    sc = builtin_scene("cbox")
+    images = []
+    for st in (Settings(seed=3, width=16, height=16), Settings(seed=3, width=16, height=16, bug=None)):
+        with Render(sc, st) as r:
+            r.step(2)
+            images.append(r.mean())
+    assert np.array_equal(*images)
+
+
+@pytest.mark.parametrize("kw", [
+    {"bug": "double-count", "estimator": "bsdf"},
+    {"bug": "no-selection-pdf", "estimator": "bsdf"},
+    {"bug": "no-mis-weights", "estimator": "nee"},
+    {"bug": "wrong-pdf", "hemisphere": "uniform"},
+    {"bug": "rr-no-compensation", "russian_roulette": False},
+    {"bug": "no-such-mistake"},
+])
+def test_a_mistake_that_means_nothing_is_refused(kw):
+    with pytest.raises(SettingsError):
+        Settings(**kw)
+
+
+def test_every_mistake_sits_beside_the_correct_code_flagged():
+    source = (ROOT / "renderer" / "integrator.py").read_text()
+    flagged = set()
+    for names in re.findall(r"MISTAKE \(([a-z\-, ]+)\)", source):
+        flagged.update(n.strip() for n in names.split(","))
+    assert flagged == set(MISTAKES)
+    for text in MISTAKES.values():
+        assert text.count(".") >= 2 and "Look for" in text   # the rule, and what to look for
+
+
+def test_the_command_line_and_its_sidecar_say_the_image_is_wrong(tmp_path):
+    import json
+
+    from click.testing import CliRunner
+
+    from pathlab.cli import cli
+    out = tmp_path / "wrong.npy"
+    res = CliRunner().invoke(cli, ["render", "cbox", "--spp", "1", "--resolution", "8x8", "-q",
+                                   "--bug", "no-cosine", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    meta = json.loads(out.with_suffix(".json").read_text())
+    assert meta["settings"]["bug"] == "no-cosine"
+    assert meta["mistake"]["wrong"] and meta["mistake"]["rule"] == MISTAKES["no-cosine"]
+    res = CliRunner().invoke(cli, ["render", "cbox", "--estimator", "bsdf", "--bug",
+                                   "double-count", "--out", str(out)])
+    assert res.exit_code != 0 and "means nothing" in res.output + str(res.exception)

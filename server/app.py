@@ -30,6 +30,7 @@ from starlette.staticfiles import StaticFiles
 
 from pathlab import resources
 from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
+from renderer.settings import MISTAKES
 
 from . import protocol as P
 from .hub import THREAD_PREFIX, Hub, cpu_cores
@@ -89,6 +90,7 @@ class ServerContext:
                            "max_connections_per_client": c.max_connections_per_client},
                 "options": {"estimators": list(ESTIMATORS), "heuristics": list(HEURISTICS),
                             "light_selections": list(LIGHT_SELECTIONS), "hemispheres": list(HEMISPHERES),
+                            "mistakes": MISTAKES,
                             "components": list(P.COMPONENT_GROUPS), "heatmaps": list(P.HEATMAPS),
                             "sync_modes": list(P.SYNC_MODES)},
                 "inspector": self.inspector_available()}

@@ -34,6 +34,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
 from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
+from renderer.settings import MISTAKES
 
 PROTOCOL_VERSION = 1
 MAGIC = b"PLF1"
@@ -84,6 +85,7 @@ class RenderSettings(_Strict):
     seed: Annotated[int, Field(ge=0, le=2**31 - 1)] = 0
     width: Annotated[int, Field(ge=1, le=16384)] | None = None
     height: Annotated[int, Field(ge=1, le=16384)] | None = None
+    bug: Literal[tuple(MISTAKES)] | None = None      # a deliberate mistake (renderer MISTAKES)
 
 
 class View(_Strict):

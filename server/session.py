@@ -269,7 +269,7 @@ class Session:
             settings = Settings(estimator=s.estimator, heuristic=s.heuristic,
                                 light_selection=s.light_selection, hemisphere=s.hemisphere,
                                 max_depth=s.max_depth, rr_depth=s.rr_depth,
-                                russian_roulette=s.russian_roulette, seed=s.seed, width=width,
+                                russian_roulette=s.russian_roulette, seed=s.seed, bug=s.bug, width=width,
                                 height=height, buffers=buffers, threads=cfg.render_threads)
         except SettingsError as e:
             raise P.ProtocolError("invalid_settings", str(e)) from None

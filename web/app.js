@@ -18,7 +18,12 @@ const HEAT_DECADES = 3;
 const query = new URLSearchParams(location.search);
 
 const DEFAULT_SETTINGS = { estimator: "mis", heuristic: "balance", light_selection: "power", hemisphere: "cosine",
-  max_depth: null, russian_roulette: true, seed: 0 };
+  max_depth: null, russian_roulette: true, seed: 0, bug: null };
+// where a mistake means something (as renderer/settings.py refuses the rest)
+const MISTAKE_NEEDS = { "double-count": (s) => s.estimator !== "bsdf", "no-selection-pdf": (s) => s.estimator !== "bsdf",
+  "no-mis-weights": (s) => s.estimator === "mis", "wrong-pdf": (s) => s.hemisphere === "cosine",
+  "rr-no-compensation": (s) => s.russian_roulette };
+const mistakeAllowed = (bug, s) => !bug || !MISTAKE_NEEDS[bug] || MISTAKE_NEEDS[bug](s);
 
 const PRESETS = [
   { id: "fig16.1", label: "Direct illumination at 1 / 4 / 16 spp (fig. 16.1)", scene: "cbox", sync: "none",
@@ -34,6 +39,10 @@ const PRESETS = [
     panes: ["uniform", "cosine"].map((hemisphere) => ({ settings: { estimator: "bsdf", hemisphere }, target_spp: 64 })) },
   { id: "equal-time", label: "Direct illumination off vs on, equal time", scene: "cbox", sync: "time",
     panes: ["bsdf", "nee"].map((estimator) => ({ settings: { estimator }, target_spp: 65536 })) },
+  // pane B takes the mistake chosen in the page ("Introduce a mistake"), no-cosine if none is
+  { id: "mistake", label: "Spot the mistake: correct (A) vs the mistake chosen for B", scene: "cbox", sync: "spp",
+    mistakeFromPage: true,
+    panes: [{ settings: { estimator: "mis" }, target_spp: 256 }, { settings: { estimator: "mis", bug: "no-cosine" }, target_spp: 256 }] },
 ];
 
 // -- state --------------------------------------------------------------------------------
@@ -143,6 +152,8 @@ function onWelcome(msg) {
   sel.value = state.scene;
   sel.title = "◆ = a converged reference image exists";
   $("target-spp").max = msg.limits.max_spp;
+  const mistakes = msg.options.mistakes || {};
+  $("bug").replaceChildren(new Option("none: the correct estimator", ""), ...Object.keys(mistakes).map((m) => new Option(m, m)));
   const presetSel = $("preset");
   presetSel.replaceChildren(new Option("— choose a comparison —", ""),
     ...PRESETS.filter((p) => names.includes(p.scene)).map((p) => new Option(p.label, p.id)));
@@ -259,6 +270,7 @@ function describe(s) {
   if (s.estimator === "bsdf") parts.push("DI off: BSDF sampling");
   else if (s.estimator === "nee") parts.push("DI on: light sampling");
   else parts.push(`MIS (${s.heuristic})`);
+  if (s.bug) parts.unshift(`WRONG (mistake ${s.bug})`);
   if (s.estimator !== "bsdf" && s.light_selection === "uniform") parts.push("uniform lights");
   if (s.hemisphere === "uniform") parts.push("uniform hemisphere");
   if (s.max_depth !== null && s.max_depth !== undefined) parts.push(`depth ${s.max_depth}`);
@@ -345,6 +357,7 @@ function updatePaneHead(pane) {
   const r = rt.get(pane.id);
   if (!r || !r.dom) return;
   r.dom.desc.textContent = describe(pane.settings);
+  r.dom.desc.style.color = pane.settings.bug ? "#d55e00" : "";
   const st = r.stats;
   r.dom.spp.textContent = `${st ? st.spp : r.spp} / ${pane.target_spp} spp`;
   r.dom.err.textContent = r.error || "";
@@ -402,6 +415,12 @@ function applyPreset(id) {
   state.paused = false;
   state.panes = preset.panes.map((p, i) => newPane(i, p));
   state.selected = 0;
+  if (preset.mistakeFromPage) {
+    const s = state.panes[1].settings;
+    s.bug = $("bug").value || s.bug;
+    if (s.bug === "double-count") s.estimator = "nee";      // double counting is NEE's rule
+    state.selected = 1;
+  }
   clearInspect();
   $("pane-count").value = String(state.panes.length);
   buildPanes();
@@ -424,6 +443,9 @@ function loadForm(pane) {
   $("rr").checked = s.russian_roulette;
   $("target-spp").value = pane.target_spp;
   $("seed").value = s.seed;
+  $("bug").value = s.bug ?? "";
+  for (const opt of $("bug").options) opt.disabled = !mistakeAllowed(opt.value, s);
+  $("bug-hint").textContent = s.bug ? state.welcome?.options.mistakes?.[s.bug] ?? "" : "the correct estimator";
   const info = rt.get(pane.id)?.info;
   $("max-depth").placeholder = info ? `scene: ${info.scene_max_depth}` : "scene";
   $("direct-hint").textContent = s.estimator === "bsdf" ? "off: plain path tracing, light found only by BSDF-sampled rays that hit it"
@@ -454,6 +476,8 @@ function formChanged() {
   s.max_depth = md === "" ? null : (() => { const v = intOr(md, null, -1, 64); return v === 0 ? 1 : v; })();
   s.russian_roulette = $("rr").checked;
   s.seed = intOr($("seed").value, 0, 0, 2 ** 31 - 1);
+  s.bug = $("bug").value || null;
+  if (!mistakeAllowed(s.bug, s)) s.bug = null;           // e.g. no-mis-weights once MIS is off
   pane.target_spp = intOr($("target-spp").value, 64, 1, state.welcome?.limits.max_spp ?? 65536);
   state.paused = false;
   loadForm(pane);
@@ -726,7 +750,7 @@ window.addEventListener("blur", () => setShowReference(false));
 
 // -- wiring the controls ------------------------------------------------------------------
 function wire() {
-  for (const id of ["direct", "mis", "heuristic", "light-selection", "hemisphere", "max-depth", "rr", "target-spp", "seed"])
+  for (const id of ["direct", "mis", "heuristic", "light-selection", "hemisphere", "max-depth", "rr", "target-spp", "seed", "bug"])
     $(id).addEventListener("change", formChanged);
   $("scene").addEventListener("change", () => {
     state.scene = $("scene").value;

@@ -309,11 +309,15 @@ def sweep(spec, out, workers, scheduler, quiet):
               show_default=True, help="messages a page may send a second (pings aside)")
 @click.option("--max-connections-per-client", type=click.IntRange(1), default=16, show_default=True,
               help="connections from one address")
-def serve(host, port, scene, scene_dirs, **limits):
+@click.option("--lecture", type=click.Path(dir_okay=False),
+              help="a lecture file (JSON: the steps ← and → go through in presentation mode); "
+                   "default: the built-in lecture")
+def serve(host, port, scene, scene_dirs, lecture, **limits):
     """Start the web viewer (open http://HOST:PORT in a browser; add ?instructor=1 for the
     panel of connected viewers and renders)."""
     from server.run import serve as run_server
-    run_server(host=host, port=port, scene=scene, scene_dirs=list(scene_dirs) or None, **limits)
+    run_server(host=host, port=port, scene=scene, scene_dirs=list(scene_dirs) or None, lecture=lecture,
+               **limits)
 
 
 def _fail(message, code=2):

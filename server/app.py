@@ -6,7 +6,9 @@
 
 Routes: ``/`` the page, ``/static/...`` its files (from ``web/``), ``/api/scenes`` the scene
 listing, ``/api/status`` the connected viewers and the renders (the instructor's panel, ``/?instructor=1``,
-shows it), ``/ws`` the WebSocket (see server.protocol).
+shows it), ``/api/lecture`` the lecture (server.lecture), ``/api/class...`` and ``/ws/follow/ID``
+a class that follows the instructor's page (server.follow), ``/ws`` the WebSocket (see
+server.protocol).
 
 Limits for a server on a LAN (ServerConfig): renders held in total (max_renders, and
 max_memory_mib of their films), the largest image side and target spp, messages a second per
@@ -24,7 +26,7 @@ from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
 from urllib.parse import urlsplit
 
-from fastapi import FastAPI, WebSocket
+from fastapi import FastAPI, Request, WebSocket
 from fastapi.responses import FileResponse, JSONResponse
 from starlette.staticfiles import StaticFiles
 
@@ -33,7 +35,9 @@ from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
 from renderer.settings import MISTAKES
 
 from . import protocol as P
+from .follow import Classroom, FollowError
 from .hub import THREAD_PREFIX, Hub, cpu_cores
+from .lecture import load_lecture
 from .scenes import SceneCatalog
 from .session import Session
 
@@ -111,12 +115,13 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
                *, default_scene: str | None = None, render_threads: int | None = None,
                max_memory_mib: int = 1024, max_messages_per_second: float = 20.0,
                max_connections_per_client: int = 16, render_factory=None,
-               preload: bool = False) -> FastAPI:
+               preload: bool = False, lecture=None) -> FastAPI:
     """The viewer app. scene_dirs: folders of *.xml scenes (None: the built-in scenes); the
     caps bound the renders held (count and MiB), pixels per side, target spp, messages a
     second per connection and connections per client address. render_threads (default 1)
     is each render's Settings.threads; the renders share cores // render_threads worker
-    threads. render_factory replaces renderer.Render (for tests)."""
+    threads. render_factory replaces renderer.Render (for tests). lecture: the path of a
+    lecture file (None: the built-in one; server.lecture), checked now: a LectureError if bad."""
     threads = render_threads or 1
     config = ServerConfig(max_renders, max_resolution, max_spp, threads, default_scene,
                           max_memory_mib, max_messages_per_second, max_connections_per_client)
@@ -124,6 +129,8 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
     hub = Hub(max_renders, render_factory, workers=max(1, cpu_cores() // threads),
               max_memory=max_memory_mib << 20)
     ctx = ServerContext(config, catalog, hub)
+    lecture_steps = load_lecture(lecture, catalog.names(), max_spp=max_spp)
+    classroom = Classroom()
 
     @asynccontextmanager
     async def lifespan(app):
@@ -159,6 +166,31 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
     @app.get("/api/status")
     async def status():
         return ctx.status()
+
+    @app.get("/api/lecture")
+    async def lecture_listing():
+        return lecture_steps
+
+    @app.post("/api/class")
+    async def new_class():
+        c = classroom.create()
+        return {"id": c.ident, "key": c.key}
+
+    @app.put("/api/class/{ident}")
+    async def publish_class(ident: str, request: Request):
+        try:
+            classroom.publish(ident, await request.body())
+        except FollowError as e:
+            return JSONResponse({"detail": e.message}, status_code=e.status)
+        return {"ok": True}
+
+    @app.websocket("/ws/follow/{ident}")
+    async def follow_endpoint(ws: WebSocket, ident: str):
+        if not same_origin(ws.headers.get("origin"), ws.headers.get("host")):
+            await ws.close(code=1008)
+            return
+        await ws.accept()
+        await classroom.follow(ws, ident)
 
     @app.websocket("/ws")
     async def ws_endpoint(ws: WebSocket):

@@ -8,12 +8,14 @@ import sys
 from pathlib import Path
 
 from .app import ServerConfig, create_app
+from .lecture import LectureError
 
 
 def serve(host: str = "127.0.0.1", port: int = 8000, scene: str = "cbox", scene_dirs=None,
-          **app_options) -> None:
+          lecture=None, **app_options) -> None:
     """Serve the viewer until interrupted. scene: the scene the page opens with, a name from
-    the scene folders or the path of an XML file (its folder is then served too)."""
+    the scene folders or the path of an XML file (its folder is then served too). lecture:
+    a lecture file (server.lecture) instead of the built-in one."""
     import uvicorn
 
     dirs = list(scene_dirs) if scene_dirs is not None else None
@@ -22,7 +24,10 @@ def serve(host: str = "127.0.0.1", port: int = 8000, scene: str = "cbox", scene_
         from .scenes import BUILTIN_SCENES
         dirs = [path.resolve().parent] + (dirs if dirs is not None else [BUILTIN_SCENES])
         scene = path.stem
-    app = create_app(dirs, default_scene=scene, preload=True, **app_options)
+    try:
+        app = create_app(dirs, default_scene=scene, preload=True, lecture=lecture, **app_options)
+    except LectureError as e:
+        raise SystemExit(f"error: {e}") from None
     names = app.state.ctx.catalog.names()
     if scene and scene not in names:
         raise SystemExit(f"no scene named {scene!r}; the scene folders hold: {', '.join(names) or 'nothing'}")
@@ -81,6 +86,7 @@ def main(argv=None) -> None:
     ap.add_argument("--scene", default="cbox", help="scene to open: a built-in name or an XML path")
     ap.add_argument("--scene-dir", action="append", dest="scene_dirs",
                     help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
+    ap.add_argument("--lecture", help="a lecture file (JSON) instead of the built-in lecture")
     add_limit_options(ap)
     a = ap.parse_args(argv)
-    serve(a.host, a.port, a.scene, a.scene_dirs, **limit_options(a))
+    serve(a.host, a.port, a.scene, a.scene_dirs, lecture=a.lecture, **limit_options(a))

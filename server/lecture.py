@@ -62,7 +62,7 @@ def builtin_lecture() -> Path:
 def load_lecture(path: Path | str | None, scene_names, *, max_spp: int | None = None) -> dict:
     """The lecture at path (None: the built-in one) as the page reads it. Every step's scene
     must be in scene_names; the built-in lecture instead leaves out the steps of scenes this
-    server does not offer."""
+    server does not offer (all of them for a server of other scenes)."""
     builtin = path is None
     path = Path(builtin_lecture() if builtin else path)
     try:
@@ -98,6 +98,6 @@ def load_lecture(path: Path | str | None, scene_names, *, max_spp: int | None = 
             for p in shown["panes"]:
                 p["target_spp"] = min(p.get("target_spp", 64), max_spp)
         steps.append(shown)
-    if not steps:
+    if not steps and not builtin:
         raise LectureError(f"lecture {path}: none of its scenes is offered by this server")
     return {"title": lecture.title, "steps": steps}

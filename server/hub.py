@@ -285,14 +285,14 @@ class RenderJob:
                     return self._close()
             r = self.render
             with self.cond:
-                if self.cancelled:
-                    return self._close()
                 n = self._plan()
-                if not (n or self.refresh):
+                if not (n or self.refresh or self.cancelled):
                     return True
                 self.refresh = False
                 self.rendering_to = self.spp + n
                 layers = set().union(*(s.layers for s in self.subs)) if self.subs else {"mean"}
+            if self.cancelled:
+                return self._close()
             if n:
                 t0 = time.perf_counter()
                 done = r.step(n)
@@ -330,6 +330,7 @@ class RenderJob:
             return self.cancelled or self.refresh or self._plan() > 0
 
     def _close(self) -> bool:
+        """Close the Render and leave the hub (called holding no lock: it takes Hub.lock)."""
         if self.render is not None:
             try:
                 self.render.close()

@@ -3,8 +3,9 @@
 Page -> server: JSON text messages, one of the models below (``type`` picks the model;
 unknown fields, wrong types and out-of-range values are rejected).
 
-Server -> page: JSON text messages (``welcome``, ``pane``, ``stats``, ``inspect``, ``error``,
-``pong``) and binary frames. A binary frame is a 40-byte little-endian header followed by
+Server -> page: JSON text messages (``welcome``, ``pane``, ``stats``, ``queue`` (before a
+pane's first frame: ``ahead``, the renders queued before it), ``inspect``, ``error``, ``pong``)
+and binary frames. A binary frame is a 40-byte little-endian header followed by
 ``height * width * channels`` floats, row 0 at the top, channels interleaved:
 
     offset  type     field

@@ -391,7 +391,8 @@ async def class_scenario(server: Server, n: int = 30, target_spp: int = 16, ping
     st = await asyncio.to_thread(server.status)
     errors = [e for v in pages for e in v.errors]
     result = {
-        "viewers": n, "target_spp": target_spp, "seconds": elapsed,
+        "viewers": n, "width": SMALL["width"], "height": SMALL["height"], "target_spp": target_spp,
+        "seconds": elapsed,
         "distinct_settings": len({j["id"] for j in st["jobs"]}),
         "got_a_frame": sum(v.frames > 0 for v in pages),
         "reached_target": sum(v.done_at is not None for v in pages),

@@ -1,6 +1,6 @@
 """Measure the server figures of docs/RELIABILITY.md on this machine (loopback only).
 
-    python tests/load/run.py [--viewers 16] [--seconds 60] [--classes 30 60] [--json figures.json]
+    python tests/load/run.py [--viewers 16] [--seconds 60] [--classes 30 60] [--class-256 12] [--json figures.json]
 
 Starts `python -m server` on a free 127.0.0.1 port (its default limits, but for the
 connections per address: every viewer here comes from 127.0.0.1), warms it up, then runs the
@@ -49,6 +49,8 @@ def main(argv=None):
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--classes", type=int, nargs="*", default=[30, 60],
                     help="sizes of the class scenarios (viewers, each with its own settings)")
+    ap.add_argument("--class-256", type=int, default=12,
+                    help="viewers of the class at the Cornell box's full 256x256 (0: none)")
     ap.add_argument("--json", type=Path, default=None)
     a = ap.parse_args(argv)
     fig = {"machine": machine(), "load_before": os.getloadavg(),
@@ -60,6 +62,10 @@ def main(argv=None):
         fig["viewers"] = H.run_async(H.viewers_scenario(s, n=a.viewers, seconds=a.seconds))
         fig["after_viewers"] = {"rss_mib": s.rss_mib(), "os_threads": s.os_threads(), **s.status()}
         fig["classes"] = [H.run_async(H.class_scenario(s, n=n, target_spp=16)) for n in a.classes]
+        if a.class_256:
+            H.SMALL = {"width": 256, "height": 256}
+            fig["classes"].append(H.run_async(H.class_scenario(s, n=a.class_256, target_spp=16)))
+            H.SMALL = {"width": 32, "height": 32}
         fig["churn"] = H.run_async(H.churn_scenario(s, cycles=100))
         fig["burst"] = H.run_async(H.burst_scenario(s, rate=100, seconds=3))
         H.SMALL = {"width": 256, "height": 256}
@@ -124,7 +130,8 @@ def markdown(f) -> str:
 
 def class_row(k) -> str:
     ff, tt, p = k["first_frame"], k["to_target"], k["ping"]
-    return (f"| class: {k['viewers']} viewers, {k['distinct_settings']} distinct settings, 32x32 to "
+    size = f"{k['width']}x{k['height']}"
+    return (f"| class: {k['viewers']} viewers, {k['distinct_settings']} distinct settings, {size} to "
             f"{k['target_spp']} spp | {k['got_a_frame']} got frames, {k['reached_target']} reached "
             f"{k['target_spp']} spp, {k['refused']} refused, {len(k['errors'])} errors; first frame median "
             f"{ff['median_ms'] / 1000:.2f} s, max {ff['max_ms'] / 1000:.2f} s; {k['target_spp']} spp median "

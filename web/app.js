@@ -1,11 +1,12 @@
 // PathLab's viewer page: one WebSocket to the server, up to six panes rendering the same
 // scene with their own estimator settings, tonemapped in the browser.
 
-import { parseFrame } from "./frames.js";
+import { parseFrame, toFloat } from "./frames.js";
 import { createDisplay } from "./display.js";
 import { drawPlot, drawLegend } from "./plot.js";
 import { renderInspector, drawPaths } from "./inspector.js";
 import { COLORMAPS } from "./colormaps.js";
+import { openClass, classLink, publisher, follow, hasKeptClass } from "./follow.js";
 
 const $ = (id) => document.getElementById(id);
 const PANE_NAMES = "ABCDEF";
@@ -97,6 +98,8 @@ function connect() {
 
 function send(msg) {
   if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(msg));
+  // a page that leads a class tells it of every change of its renders
+  if (lead && (msg.type === "set_pane" || msg.type === "remove_pane" || msg.type === "sync")) publishClass();
 }
 
 function setConnection(text, cls) {
@@ -161,6 +164,7 @@ function onWelcome(msg) {
     : "The renderer has no path inspector yet.";
   sendSync();
   sendAll();
+  if (classPending) applyClassState(classPending);
 }
 
 function runtime(id) {
@@ -341,6 +345,8 @@ function buildPanes() {
 function layoutPanes() {
   const n = state.panes.length, host = $("panes");
   const [iw, ih] = imageSize() || [1, 1];
+  if (NARROW.matches) return layoutNarrow(host, n, iw, ih);
+  if (host.style.height) host.style.height = "";
   const W = host.clientWidth || 800, H = host.clientHeight || 600;
   let best = 1, bestZoom = -1;
   for (let cols = 1; cols <= n; cols++) {
@@ -624,20 +630,31 @@ function drawStats() {
     return li;
   }));
   drawPlot($("plot"), series, { xLabel: state.plotX === "spp" ? "samples per pixel" : "render time (s)",
-    yLabel: useRef ? "relMSE vs reference" : "relMSE implied by the variance" });
+    yLabel: useRef ? "relMSE vs reference" : "relMSE implied by the variance", font: presenting() ? 24 : 11 });
 }
 
 // -- pointer: pan, zoom, hover readout, click to inspect ------------------------------------
 function attachPointer(wrap, pane) {
   let drag = null;
+  const touches = new Map();         // pointer id -> [x, y] of the fingers down
+  let pinch = null;                  // two fingers: { d: their distance at the start, zoom }
+  const spread = () => { const [a, b] = [...touches.values()]; return Math.hypot(a[0] - b[0], a[1] - b[1]) || 1; };
+  const middle = () => { const [a, b] = [...touches.values()]; return { clientX: (a[0] + b[0]) / 2, clientY: (a[1] + b[1]) / 2 }; };
   wrap.addEventListener("pointerdown", (ev) => {
     if (ev.button !== 0) return;
-    wrap.setPointerCapture(ev.pointerId);
-    drag = { x: ev.clientX, y: ev.clientY, cx: state.view.cx, cy: state.view.cy, moved: false };
+    try { wrap.setPointerCapture(ev.pointerId); } catch (e) { /* a pointer already gone */ }
+    if (ev.pointerType === "touch") touches.set(ev.pointerId, [ev.clientX, ev.clientY]);
+    if (touches.size === 2) { drag = null; pinch = { d: spread(), zoom: state.view.zoom }; return; }
+    drag = { id: ev.pointerId, x: ev.clientX, y: ev.clientY, cx: state.view.cx, cy: state.view.cy, moved: false };
   });
   wrap.addEventListener("pointermove", (ev) => {
+    if (touches.has(ev.pointerId)) touches.set(ev.pointerId, [ev.clientX, ev.clientY]);
+    if (pinch && touches.size === 2) {
+      zoomBy(pinch.zoom * spread() / pinch.d / state.view.zoom, toImage(wrap, middle()));
+      return;
+    }
     hover(wrap, pane, ev);
-    if (!drag) return;
+    if (!drag || drag.id !== ev.pointerId) return;
     const dx = ev.clientX - drag.x, dy = ev.clientY - drag.y;
     if (Math.abs(dx) + Math.abs(dy) > 3) { drag.moved = true; wrap.classList.add("dragging"); }
     if (drag.moved) {
@@ -648,7 +665,9 @@ function attachPointer(wrap, pane) {
     }
   });
   const end = (ev) => {
-    if (!drag) return;
+    touches.delete(ev.pointerId);
+    if (touches.size < 2) pinch = null;
+    if (!drag || drag.id !== ev.pointerId) return;
     wrap.classList.remove("dragging");
     const clicked = !drag.moved;
     drag = null;
@@ -728,7 +747,7 @@ function typing(target) {
 document.addEventListener("keydown", (ev) => {
   if (ev.key === "Shift") { if (!typing(ev.target)) setShowReference(true); return; }
   if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
-  if (ev.key === "Escape") { toggleHelp(false); return; }
+  if (ev.key === "Escape") { toggleHelp(false); setPresenting(false); return; }
   if (typing(ev.target)) return;
   const k = ev.key;
   let handled = true;
@@ -738,6 +757,11 @@ document.addEventListener("keydown", (ev) => {
   else if (k === "+" || k === "=") zoomBy(1.25);
   else if (k === "-" || k === "_") zoomBy(1 / 1.25);
   else if (k === "?") toggleHelp();
+  else if (k === "r" || k === "R") { setExposure(0); fit(); }
+  else if (k === "n" || k === "N") normaliseExposure();
+  else if (k === "p" || k === "P") setPresenting(!presenting());
+  else if (k === "ArrowRight" && presenting()) goStep(lectureStep === null ? 0 : lectureStep + 1);
+  else if (k === "ArrowLeft" && presenting()) goStep(lectureStep === null ? 0 : lectureStep - 1);
   else if (k === " ") control(state.paused ? "resume" : "pause");
   else if (k === "s" || k === "S") control("step");
   else if (k === "h" || k === "H") setHeatmap(state.display.heatmap === "none" ? state.display.lastHeatmap : "none");
@@ -842,8 +866,242 @@ async function pollStatus() {
   setTimeout(pollStatus, INSTRUCTOR_POLL_MS);
 }
 
+// -- screens: presentation mode and the lecture, narrow screens, a class that follows -------
+const NARROW = matchMedia("(max-width: 700px)");
+// what a follower keeps its own: how it looks at the instructor's renders
+const OWN_CONTROLS = new Set(["exposure", "component", "bounce", "heatmap", "heat-max", "colormap", "inspect-on-click"]);
+let lecture = null;        // { title, steps } from /api/lecture
+let lectureStep = null;    // the index of the step shown, or null
+let lead = null;           // publish(state) while this page leads a class
+let following = null;      // { id, stop } while this page follows a class
+let followId = null;       // the class of the link this page was opened with
+let classPending = null;   // a class state received before the server's welcome
+
+const presenting = () => document.body.classList.contains("presenting");
+
+function setPresenting(on) {
+  if (on === presenting()) return;
+  document.body.classList.toggle("presenting", on);
+  $("present").setAttribute("aria-pressed", String(on));
+  updateLectureBar();
+  scheduleStats();         // the plot's type grows or shrinks with it
+}
+
+/** Narrow screens: the images at the page's full width (stacked; four in two columns, six in
+ * rows of three), the pane grid as tall as they need. */
+function layoutNarrow(host, n, iw, ih) {
+  const cols = n <= 3 ? 1 : n === 4 ? 2 : 3;
+  const rows = Math.ceil(n / cols);
+  const W = host.clientWidth || window.innerWidth;
+  const cell = (W - 8 - 4 * (cols - 1)) / cols;             // .panes: 4 px padding and gaps
+  const height = rows * (cell * ih / iw + 28) + 4 * (rows - 1) + 8;
+  const template = `repeat(${cols}, minmax(0, 1fr))`;
+  if (host.style.gridTemplateColumns !== template) host.style.gridTemplateColumns = template;
+  if (host.style.height !== `${Math.ceil(height)}px`) host.style.height = `${Math.ceil(height)}px`;
+}
+
+/** The sections of the controls and the statistics fold on narrow screens (statistics and
+ * the inspector open, the rest folded at first); on wider ones they are always open. */
+function setupFolding() {
+  const sections = [...document.querySelectorAll(".controls > fieldset, .sidebar > section")];
+  const head = (sec) => sec.querySelector(":scope > legend, :scope > h2");
+  const setFolded = (sec, folded) => {
+    sec.classList.toggle("folded", folded);
+    head(sec).setAttribute("aria-expanded", String(!folded));
+  };
+  for (const sec of sections) {
+    sec.classList.add("foldable");
+    const h = head(sec);
+    h.addEventListener("click", (ev) => {
+      if (NARROW.matches && !ev.target.closest("select, input, button")) setFolded(sec, !sec.classList.contains("folded"));
+    });
+    h.addEventListener("keydown", (ev) => {
+      if (!NARROW.matches || ev.target !== h || (ev.key !== "Enter" && ev.key !== " ")) return;
+      ev.preventDefault();
+      ev.stopPropagation();
+      setFolded(sec, !sec.classList.contains("folded"));
+    });
+  }
+  const apply = () => {
+    for (const sec of sections) {
+      const h = head(sec);
+      if (NARROW.matches) {
+        h.tabIndex = 0;
+        h.setAttribute("role", "button");
+        setFolded(sec, sec.id !== "stats-section" && sec.id !== "inspector");
+      } else {
+        for (const a of ["tabindex", "role", "aria-expanded"]) h.removeAttribute(a);
+        sec.classList.remove("folded");
+      }
+    }
+  };
+  NARROW.addEventListener("change", () => { apply(); layoutPanes(); });
+  apply();
+}
+
+/** N: the exposure that maps the 99th percentile of the selected pane's image to white (tev
+ * normalises to the maximum, which one firefly of a Monte Carlo image would darken). */
+function normaliseExposure() {
+  const r = rt.get(state.panes[state.selected]?.id);
+  const layer = r?.display?.layers[r.shown?.mode === "color" ? r.shown.a : "mean"];
+  if (!layer) return;
+  const f = toFloat(layer), c = layer.channels, n = f.length / c;
+  const peak = new Float32Array(n);
+  for (let i = 0; i < n; i++) {
+    let m = 0;
+    for (let k = 0; k < c; k++) m = Math.max(m, f[i * c + k]);
+    peak[i] = m;
+  }
+  peak.sort();             // NaNs last
+  const p = peak[Math.min(n - 1, Math.floor(0.99 * n))];
+  if (p > 0 && Number.isFinite(p)) setExposure(-Math.log2(p));
+}
+
+/** A comparison set up whole: a lecture step, or the state of the class followed. Panes of the
+ * same count keep their canvases; a new scene or resolution is fitted afresh. */
+function showSetup(setup) {
+  const names = state.welcome?.scenes.map((s) => s.name) || [];
+  if (!names.includes(setup.scene)) { notice(`this server has no scene ${setup.scene}`); return; }
+  const scale = setup.scale ?? state.scale;
+  const newImage = setup.scene !== state.scene || scale !== state.scale;
+  const maxSpp = state.welcome.limits.max_spp;
+  const panes = setup.panes.map((p, i) => newPane(i, { settings: p.settings, target_spp: Math.min(p.target_spp ?? 64, maxSpp) }));
+  for (const p of state.panes.slice(panes.length)) send({ type: "remove_pane", pane: p.id });
+  const rebuild = panes.length !== state.panes.length;
+  state.scene = setup.scene;
+  $("scene").value = setup.scene;
+  state.scale = scale;
+  $("resolution").value = String(scale);
+  state.sync = setup.sync || "none";
+  $("sync").value = state.sync;
+  if (setup.seconds) { state.timeBudget = setup.seconds; $("time-budget").value = String(setup.seconds); }
+  syncChanged();
+  state.paused = false;
+  state.panes = panes;
+  if (state.selected >= panes.length) state.selected = 0;
+  if (newImage) { clearInspect(); state.view.fitted = true; }
+  $("pane-count").value = String(panes.length);
+  if (rebuild) buildPanes();
+  else { panes.forEach(updatePaneHead); selectPane(state.selected); }
+  sendSync();
+  sendAll();
+}
+
+async function loadLecture() {
+  try {
+    const res = await fetch("/api/lecture", { cache: "no-store" });
+    lecture = res.ok ? await res.json() : null;
+  } catch (e) {
+    lecture = null;
+  }
+  updateLectureBar();
+}
+
+function goStep(i) {
+  if (!lecture?.steps.length || !state.welcome) return;
+  i = Math.max(0, Math.min(lecture.steps.length - 1, i));
+  if (following) stopFollowing("you stepped through the lecture");
+  lectureStep = i;
+  showSetup(lecture.steps[i]);
+  updateLectureBar();
+}
+
+function updateLectureBar() {
+  const n = lecture?.steps.length || 0;
+  $("lecture-step").textContent = !n ? "no lecture on this server"
+    : lectureStep === null ? `${lecture.title} — → starts (${n} steps)`
+      : `${lectureStep + 1} / ${n} · ${lecture.steps[lectureStep]?.title ?? ""}`;
+  $("lecture-prev").disabled = !n || lectureStep === null || lectureStep === 0;
+  $("lecture-next").disabled = !n || lectureStep === n - 1;
+}
+
+// the part of the page a class shares (server/follow.py ClassState)
+function classState() {
+  return { scene: state.scene, scale: state.scale, sync: state.sync,
+    seconds: state.sync === "time" ? state.timeBudget : undefined,
+    panes: state.panes.map((p) => ({ settings: Object.fromEntries(Object.entries(p.settings).filter(([, v]) => v !== null)),
+      target_spp: p.target_spp })),
+    step: lectureStep ?? undefined };
+}
+
+function publishClass() {
+  if (lead && state.scene) lead(classState());
+}
+
+async function startLeading() {
+  try {
+    const cls = await openClass();
+    lead = publisher(cls, (text, ended) => {
+      notice(text);
+      if (ended) { lead = null; $("class-box").hidden = true; $("class-link").hidden = false; }
+    });
+    const link = classLink(cls.id);
+    $("class-url").value = link;
+    $("class-box").hidden = false;
+    $("class-link").hidden = true;
+    navigator.clipboard?.writeText(link).catch(() => {});
+    publishClass();
+  } catch (e) {
+    notice(`no class link: ${e.message || e}`);
+  }
+}
+
+function applyClassState(msg) {
+  if (!following) return;
+  if (!state.welcome) { classPending = msg; return; }
+  classPending = null;
+  if (msg.step !== undefined) lectureStep = msg.step;
+  showSetup(msg);
+  updateLectureBar();
+}
+
+function setFollowStatus(text, ok) {
+  $("follow-status").textContent = text;
+  $("follow-bar").classList.toggle("off", !ok);
+}
+
+function startFollowing(id) {
+  following = { id, stop: follow(id, applyClassState, setFollowStatus) };
+  $("follow-bar").hidden = false;
+  $("follow-toggle").textContent = "Leave";
+  $("follow-toggle").title = "Leave follow mode and experiment on your own";
+  $("class-link").hidden = true;
+}
+
+function stopFollowing(reason) {
+  if (!following) return;
+  following.stop();
+  following = null;
+  setFollowStatus(reason ? `on your own: ${reason}` : "on your own", false);
+  $("follow-toggle").textContent = "Follow again";
+  $("follow-toggle").title = "Show the instructor's page again";
+}
+
+function wireScreens() {
+  $("present").addEventListener("click", () => setPresenting(!presenting()));
+  $("present-exit").addEventListener("click", () => setPresenting(false));
+  $("lecture-prev").addEventListener("click", () => goStep((lectureStep ?? 1) - 1));
+  $("lecture-next").addEventListener("click", () => goStep(lectureStep === null ? 0 : lectureStep + 1));
+  $("class-link").addEventListener("click", startLeading);
+  $("class-url").addEventListener("focus", () => $("class-url").select());
+  $("follow-toggle").addEventListener("click", () => (following ? stopFollowing() : startFollowing(followId)));
+  // a follower who changes what is rendered goes on alone (its own listeners ran first)
+  document.querySelector("aside.controls").addEventListener("change", (ev) => {
+    if (following && !OWN_CONTROLS.has(ev.target.id)) stopFollowing("you changed a setting");
+  });
+  setupFolding();
+  loadLecture();
+  followId = query.get("follow");
+  if (followId) startFollowing(followId);
+  else if (hasKeptClass()) startLeading();
+}
+
+window.pathlab.screens = { step: () => lectureStep, following: () => Boolean(following), lecture: () => lecture,
+  leading: () => Boolean(lead) };
+
 if (query.get("instructor") === "1") { $("instructor").hidden = false; pollStatus(); }
 if (["2", "4"].includes(query.get("scale"))) { state.scale = Number(query.get("scale")); $("resolution").value = query.get("scale"); }
 wire();
+wireScreens();
 buildPanes();
 connect();

@@ -16,9 +16,10 @@ function fmtPow(e) {
 }
 
 /**
- * series: [{label, color, points: [[x, y], ...]}]; xLabel, yLabel: axis titles.
+ * series: [{label, color, points: [[x, y], ...]}]; xLabel, yLabel: axis titles; font: the
+ * text's size in CSS pixels (larger in presentation mode; the margins grow with it).
  */
-export function drawPlot(canvas, series, { xLabel, yLabel }) {
+export function drawPlot(canvas, series, { xLabel, yLabel, font = 11 }) {
   const dpr = DPR();
   const W = Math.max(1, Math.round(canvas.clientWidth * dpr)), H = Math.max(1, Math.round(canvas.clientHeight * dpr));
   if (canvas.width !== W || canvas.height !== H) { canvas.width = W; canvas.height = H; }
@@ -26,9 +27,11 @@ export function drawPlot(canvas, series, { xLabel, yLabel }) {
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   const w = W / dpr, h = H / dpr;
   ctx.clearRect(0, 0, w, h);
-  const m = { l: 46, r: 10, t: 10, b: 34 };
+  const k = font / 11;
+  const m = { l: 46 * k, r: 10 * k, t: 10, b: 34 * k };
+  canvas.dataset.font = String(font);
   const pts = series.flatMap((s) => s.points).filter(([x, y]) => x > 0 && y > 0 && Number.isFinite(x) && Number.isFinite(y));
-  ctx.font = "11px system-ui, sans-serif";
+  ctx.font = `${font}px system-ui, sans-serif`;
   ctx.fillStyle = "#a1a8b3";
   if (!pts.length) {
     ctx.fillText("the error appears here once a few passes are done", m.l, h / 2);
@@ -51,21 +54,21 @@ export function drawPlot(canvas, series, { xLabel, yLabel }) {
     if (e < x0 || e > x1) continue;
     const x = X(10 ** e);
     ctx.beginPath(); ctx.moveTo(x, m.t); ctx.lineTo(x, h - m.b); ctx.stroke();
-    ctx.fillText(fmtPow(e), x, h - m.b + 13);
+    ctx.fillText(fmtPow(e), x, h - m.b + 13 * k);
   }
   ctx.textAlign = "right";
   for (const e of decades(y0, y1)) {
     if (e < y0 || e > y1) continue;
     const y = Y(10 ** e);
     ctx.beginPath(); ctx.moveTo(m.l, y); ctx.lineTo(w - m.r, y); ctx.stroke();
-    ctx.fillText(fmtPow(e), m.l - 4, y + 4);
+    ctx.fillText(fmtPow(e), m.l - 4, y + 4 * k);
   }
   ctx.strokeStyle = "#4a505a";
   ctx.strokeRect(m.l, m.t, w - m.l - m.r, h - m.t - m.b);
   ctx.textAlign = "center";
   ctx.fillText(xLabel, (m.l + w - m.r) / 2, h - 6);
   ctx.save();
-  ctx.translate(11, (m.t + h - m.b) / 2);
+  ctx.translate(11 * k, (m.t + h - m.b) / 2);
   ctx.rotate(-Math.PI / 2);
   ctx.fillText(yLabel, 0, 0);
   ctx.restore();
@@ -92,16 +95,16 @@ export function drawPlot(canvas, series, { xLabel, yLabel }) {
     if (!p.length) continue;
     ctx.strokeStyle = s.color;
     ctx.fillStyle = s.color;
-    ctx.lineWidth = 1.8;
+    ctx.lineWidth = 1.8 * Math.sqrt(k);
     ctx.beginPath();
     p.forEach(([x, y], i) => (i ? ctx.lineTo(X(x), Y(y)) : ctx.moveTo(X(x), Y(y))));
     ctx.stroke();
-    for (const [x, y] of p) { ctx.beginPath(); ctx.arc(X(x), Y(y), 2, 0, 2 * Math.PI); ctx.fill(); }
+    for (const [x, y] of p) { ctx.beginPath(); ctx.arc(X(x), Y(y), 2 * Math.sqrt(k), 0, 2 * Math.PI); ctx.fill(); }
   }
   ctx.restore();
   ctx.textAlign = "right";
   ctx.fillStyle = "#8a909a";
-  ctx.fillText("dashed: 1/N", w - m.r - 4, m.t + 12);
+  ctx.fillText("dashed: 1/N", w - m.r - 4, m.t + 12 * k);
 }
 
 /** The heatmap's colour scale: a bar with decade ticks from 10^lo to 10^hi. */

@@ -268,3 +268,28 @@ def test_a_lecture_file_is_served(tmp_path):
     with TestClient(create_app()) as client:         # the built-in lecture: the chapter's demos
         builtin = client.get("/api/lecture").json()
     assert len(builtin["steps"]) >= 6 and builtin["steps"][0]["scene"] == "cbox"
+
+
+def test_a_class_state_is_checked_and_only_its_key_publishes():
+    from fastapi.testclient import TestClient
+    from server.app import create_app
+    state = {"scene": "cbox", "scale": 4, "sync": "spp", "step": 2,
+             "panes": [{"settings": {"estimator": "nee", "seed": 3}, "target_spp": 16}]}
+    with TestClient(create_app()) as client:
+        cls = client.post("/api/class").json()
+        url = f"/api/class/{cls['id']}"
+        assert client.put(url, content=json.dumps({"key": "guess", "state": state})).status_code == 403
+        assert client.put("/api/class/nope", content=json.dumps({"key": cls["key"], "state": state})).status_code == 404
+        bad = {**state, "panes": [{"settings": {"estimator": "nope"}}]}
+        refused = client.put(url, content=json.dumps({"key": cls["key"], "state": bad}))
+        assert refused.status_code == 422 and "estimator" in refused.json()["detail"]
+        assert client.put(url, content=b"x" * 20000).status_code == 413
+        with client.websocket_connect(f"/ws/follow/{cls['id']}") as follower:
+            assert client.put(url, content=json.dumps({"key": cls["key"], "state": state})).status_code == 200
+            got = follower.receive_json()
+            assert got["type"] == "class_state" and got["panes"] == state["panes"] and got["step"] == 2
+            state["panes"][0]["target_spp"] = 32
+            client.put(url, content=json.dumps({"key": cls["key"], "state": state}))
+            assert follower.receive_json()["panes"][0]["target_spp"] == 32
+        with client.websocket_connect("/ws/follow/nope") as stranger:
+            assert stranger.receive_json()["code"] == "no_class"

@@ -60,14 +60,6 @@ _MASK24 = np.uint64((1 << 24) - 1)
 _2M24 = np.float32(2.0 ** -24)
 
 
-def uniform(keys: np.ndarray, dim: int) -> np.ndarray:
-    """Dimension `dim` of each sample's stream, as float32 uniforms in [0, 1)."""
-    with np.errstate(over="ignore"):
-        z = _mix(keys + np.uint64(2 * dim + 1) * _GOLD)
-    # the top 24 bits give every float32 in [0, 1) with spacing 2^-24: never 1.0
-    return (z >> _S40).astype(np.float32) * _2M24
-
-
 def uniform2(keys: np.ndarray, dim: int) -> tuple[np.ndarray, np.ndarray]:
     """Two independent uniforms from one hash (bits 40..63 and 0..23): dimensions 2·dim
     and 2·dim+1 of the stream, for 2-D sample points."""

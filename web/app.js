@@ -630,7 +630,8 @@ function drawStats() {
     return li;
   }));
   drawPlot($("plot"), series, { xLabel: state.plotX === "spp" ? "samples per pixel" : "render time (s)",
-    yLabel: useRef ? "relMSE vs reference" : "relMSE implied by the variance", font: presenting() ? 24 : 11 });
+    yLabel: useRef ? "relMSE vs reference" : "relMSE implied by the variance",
+    font: presenting() ? Math.round(Math.max(14, Math.min(24, innerWidth / 80))) : 11 });
 }
 
 // -- pointer: pan, zoom, hover readout, click to inspect ------------------------------------
@@ -972,8 +973,10 @@ function showSetup(setup) {
   $("scene").value = setup.scene;
   state.scale = scale;
   $("resolution").value = String(scale);
+  const wasTime = state.sync === "time";
   state.sync = setup.sync || "none";
   $("sync").value = state.sync;
+  if (wasTime && state.sync !== "time") { state.plotX = "spp"; $("plot-x").value = "spp"; }
   if (setup.seconds) { state.timeBudget = setup.seconds; $("time-budget").value = String(setup.seconds); }
   syncChanged();
   state.paused = false;

@@ -6,6 +6,7 @@ sideways scrolling, pinch, drag and tap), and a class that follows the instructo
 PATHLAB_SCREENSHOT=1 refreshes docs/screens-*.png."""
 from __future__ import annotations
 
+import io
 import json
 import os
 import subprocess
@@ -14,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+from PIL import Image
 
 from tests.e2e.test_page import keys_to_page, open_viewer, pane, wait_pane
 
@@ -49,6 +51,18 @@ def screen(browser, live_server):
     deadline = time.monotonic() + 15
     while live_server.hub.active() and time.monotonic() < deadline:
         time.sleep(0.05)
+
+
+def side_by_side(path, *pngs, height=720):
+    """The screenshots of several pages in a row, each scaled to the same height."""
+    images = [Image.open(io.BytesIO(png)).convert("RGB") for png in pngs]
+    images = [im.resize((round(im.width * height / im.height), height), Image.LANCZOS) for im in images]
+    out = Image.new("RGB", (sum(im.width for im in images) + 16 * (len(images) - 1), height), (60, 64, 72))
+    x = 0
+    for im in images:
+        out.paste(im, (x, 0))
+        x += im.width + 16
+    out.save(path)
 
 
 def font_px(page, selector):
@@ -223,7 +237,7 @@ def test_a_class_follows_the_instructor(screen, live_server, tmp_path):
     assert student.locator("#exposure-value").inner_text() == "0.5"
     assert teacher.locator("#exposure-value").inner_text() == "0.0"
     assert student.evaluate("window.pathlab.state.view.fitted")
-    student.screenshot(path=str(shot_path(tmp_path, "follow")))
+    side_by_side(shot_path(tmp_path, "follow"), teacher.screenshot(), student.screenshot())
     # a student who changes a setting goes on alone; "Follow again" rejoins
     student.locator("#pane-settings > legend").tap()
     student.locator(".pane-head").nth(0).tap()

@@ -7,7 +7,7 @@ from .errors import SettingsError
 
 ESTIMATORS = ("bsdf", "nee", "mis")
 HEURISTICS = ("balance", "power")
-LIGHT_SELECTIONS = ("uniform", "power")
+LIGHT_SELECTIONS = ("uniform", "power", "tree")
 HEMISPHERES = ("cosine", "uniform")
 BUFFERS = ("emitted", "direct", "indirect", "bounces", "strategies")
 MAX_BOUNCE_BUFFERS = 16

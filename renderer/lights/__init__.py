@@ -6,6 +6,13 @@ Direct light is estimated in the area formulation (chapter eq. for Ld):
 which we carry out in solid angle, p_ω = p_A · r² / cosθy, so that the same pdf_light serves
 the MIS weights of BSDF-sampled rays that hit a light. Every pdf_light includes the
 probability of picking that light.
+
+Three ways to pick the light: 'uniform' and 'power' draw from one alias table (selection.py),
+the same for every shading point; 'tree' walks a light BVH by the importance of its nodes at
+the shading point (tree.py). Under 'tree' the kinds are told P(select) = 1 and the sampler
+multiplies in the tree's probability of the light at p. The environment stays outside the
+tree: it is picked first, with its share of the power (as 'power' would pick it), and the
+tree gets the rest, so p_light(sky) = P(sky) / 4π wherever the shading point is.
 """
 from __future__ import annotations
 
@@ -19,6 +26,7 @@ from .environment import EnvironmentLight
 from .point import PointLights
 from .selection import AliasTable, selection_weights
 from .sphere import SphereLights
+from .tree import LightBounds, LightTree
 
 __all__ = ["AreaLights", "EnvironmentLight", "LightSample", "LightSampler", "PointLights",
            "SceneLights", "SphereLights"]
@@ -34,8 +42,8 @@ class SceneLights:
 
 
 class LightSampler:
-    """Picks a light (alias table over every light of every kind), then a point on it; and
-    pdf_light, selection included, of the lights that BSDF-sampled rays hit."""
+    """Picks a light (an alias table over every light of every kind, or the light tree), then
+    a point on it; and pdf_light, selection included, of the lights that BSDF-sampled rays hit."""
 
     def __init__(self, lights: SceneLights, policy: str = "power", delta_only: bool = False):
         # the order of the selection table: triangles, spheres, the sky, point lights
@@ -45,12 +53,15 @@ class LightSampler:
                     if k is not None and k.count and (k.delta or not delta_only)]
         counts = [kinds[name].count for name in in_table]
         self.count = sum(counts)
+        self.tree = None
         pmf = {}
-        if self.count:
+        if policy == "tree" and any(name != "environment" for name in in_table):
+            pmf = self.build_tree(kinds, in_table, counts)
+        elif self.count:
             weights = selection_weights(np.concatenate([kinds[name].power for name in in_table]),
                                         np.concatenate([kinds[name].emitter for name in in_table]),
                                         np.concatenate([kinds[name].share for name in in_table]),
-                                        policy)
+                                        "power" if policy == "tree" else policy)
             if weights.sum() <= 0:       # every light is black: keep the sampler harmless
                 weights = np.ones_like(weights)
             self.table = AliasTable(weights)
@@ -67,14 +78,65 @@ class LightSampler:
         self.environment, self.points = selected("environment"), selected("points")
         self.kinds = [getattr(self, name) for name in in_table]
 
+    def build_tree(self, kinds, in_table, counts):
+        """The light tree over every light of the table but the sky, which keeps its share of
+        the power; returns the kinds' P(select) (1: the tree's pmf is multiplied in)."""
+        start = np.cumsum([0] + counts)
+        self.kind_of = np.repeat(np.arange(len(in_table)), counts).astype(np.int8)
+        self.index_in_kind = (np.arange(self.count) - start[self.kind_of]).astype(np.int32)
+        self.start = dict(zip(in_table, start))
+        in_tree = [name for name in in_table if name != "environment"]
+        power = {name: kinds[name].power for name in in_table}
+        total = sum(float(v.sum()) for v in power.values())
+        self.p_sky = 0.0
+        if "environment" in in_table:
+            self.p_sky = float(power["environment"][0]) / total if total > 0 else 1 / self.count
+        parts = [kinds[name].bounds() for name in in_tree]
+        bounds = LightBounds(*(np.concatenate(f, axis=-1) for f in zip(*parts)))
+        if bounds.phi.sum() <= 0:        # every light is black: keep the sampler harmless
+            bounds = bounds._replace(phi=np.ones_like(bounds.phi))
+        self.tree = LightTree(bounds)
+        #: the table entry of each light of the tree, and the tree's light of each entry
+        self.tree_entry = np.concatenate([start[in_table.index(name)] + np.arange(kinds[name].count)
+                                          for name in in_tree])
+        self.tree_light = np.full(self.count, -1, np.int64)
+        self.tree_light[self.tree_entry] = np.arange(len(self.tree_entry))
+        return {name: np.ones(kinds[name].count) for name in in_table}
+
+    def select(self, p, us):
+        """The table entry picked for each shading point and its probability P(select | p)."""
+        if self.tree is None:
+            pick = self.table.sample(*us)
+            return pick, np.take(self.table.pmf, pick)
+        sky = us[0] < self.p_sky
+        pick = np.full(p.shape[1], self.start.get("environment", 0), np.int64)
+        select = np.full(p.shape[1], self.p_sky)
+        ground = np.flatnonzero(~sky)
+        if len(ground):
+            part = ground if len(ground) < p.shape[1] else slice(None)
+            t = self.tree.sample(p[:, part], us[1][ground])
+            pick[ground] = np.take(self.tree_entry, t.light)
+            select[ground] = (1 - self.p_sky) * t.pmf
+        return pick, select
+
+    def pdf_select(self, entry, origin):
+        """The tree's P(select | origin) of the table entries (N,) at the ray origins (3, N),
+        computed as select() computed it."""
+        return (1 - self.p_sky) * self.tree.pmf(np.take(self.tree_light, entry), origin)
+
     def sample(self, p, us, ul) -> LightSample:
         """One light sample for each shading point p (3, N) float64; us, ul: uniform pairs
         for the selection and for the point on the light."""
         n = p.shape[1]
-        pick = self.table.sample(*us)
-        select = np.take(self.table.pmf, pick)
+        pick, select = self.select(p, us)
+        if self.tree is not None:
+            return self.sample_picked(p, pick, ul, n, select)
         if len(self.kinds) == 1:      # one kind of light: pick is its index
             return self.kinds[0].sample(p, pick, *ul)._replace(select=select)
+        return self.sample_picked(p, pick, ul, n, select)
+
+    def sample_picked(self, p, pick, ul, n, select):
+        """A point on each picked light; under the tree, P(select | p) is multiplied in."""
         kind = np.take(self.kind_of, pick)
         index = np.take(self.index_in_kind, pick)
         out = LightSample(np.zeros((3, n)), np.zeros((3, n)), np.ones(n, bool),
@@ -87,6 +149,10 @@ class LightSampler:
             r = light.sample(p[:, sel], index[sel], ul[0][sel], ul[1][sel])
             for field, value in zip(LightSample._fields, r[:-1]):
                 getattr(out, field)[..., sel] = value
+        if self.tree is not None:
+            valid = out.valid & (select > 0)
+            out = out._replace(pdf=np.where(valid, out.pdf * select, 0), valid=valid,
+                               Le=out.Le * valid)
         return out._replace(select=select)
 
     def pdf_light(self, prim, sphere, origin, dist, cos_l):
@@ -94,17 +160,23 @@ class LightSampler:
         sphere or −1; None: no spheres in the scene), at distance dist, cosθy = cos_l."""
         p = np.zeros(len(prim))
         tri = np.take(self.area.of_triangle, prim)
-        on_tri = tri >= 0
-        if on_tri.any():
-            p[on_tri] = self.area.pdf_light(tri[on_tri], None, dist[on_tri], cos_l[on_tri])
+        on_tri = np.flatnonzero(tri >= 0)
+        if len(on_tri):
+            i = tri[on_tri]
+            p[on_tri] = self.area.pdf_light(i, None, dist[on_tri], cos_l[on_tri])
+            if self.tree is not None:
+                p[on_tri] *= self.pdf_select(self.start["area"] + i, origin[:, on_tri])
         on_sph = np.flatnonzero(sphere >= 0) if sphere is not None else ()
         if len(on_sph):
-            p[on_sph] = self.spheres.pdf_light(self.spheres.of_sphere[sphere[on_sph]],
-                                               origin[:, on_sph].astype(np.float64, copy=False),
+            i = self.spheres.of_sphere[sphere[on_sph]]
+            p[on_sph] = self.spheres.pdf_light(i, origin[:, on_sph].astype(np.float64, copy=False),
                                                dist[on_sph], cos_l[on_sph])
+            if self.tree is not None:
+                p[on_sph] *= self.pdf_select(self.start["spheres"] + i, origin[:, on_sph])
         return p
 
     def pdf_light_escaped(self, n):
         """pdf_light of n rays that leave the scene: the environment's."""
-        return self.environment.pdf_light(np.zeros(n, np.int32))
+        p = self.environment.pdf_light(np.zeros(n, np.int32))
+        return p * self.p_sky if self.tree is not None else p
 

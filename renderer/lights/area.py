@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import sampling, vec
 from .base import LightSample, mean_rgb
+from .tree import LightBounds
 
 
 class Gather32(NamedTuple):
@@ -70,6 +71,13 @@ class AreaLights:
 
     def selected(self, pmf):
         return replace(self, pmf=pmf)
+
+    def bounds(self) -> LightBounds:
+        """Each triangle's box; it emits into the hemisphere of its normal (θo = 0, θe = π/2)."""
+        corners = np.stack([self.v0, self.v0 + self.e1, self.v0 + self.e2])
+        n = self.count
+        return LightBounds(corners.min(axis=0), corners.max(axis=0), self.power, self.n,
+                           np.ones(n), np.zeros(n))
 
     def sample(self, p, i, u1, u2) -> LightSample:
         """q uniform on triangle i, p_ω = P(select) / area · r² / cosθy."""

@@ -8,6 +8,8 @@ arrays); light i of the kind is entry i of each array. Every kind provides
   power, emitter, share          Φ of each light, its scene emitter and its share of that
                                  emitter's area: what light selection weighs (selection.py)
   selected(pmf)                  the same lights, told the probability of picking each
+  bounds()                       a box, the power and the cone of emission directions of
+                                 each light: what the light tree (tree.py) weighs
   sample(p, i, u1, u2)           a point on light i for each shading point p: a LightSample
                                  whose pdf is in solid angle and includes P(select)
 

@@ -8,6 +8,7 @@ import numpy as np
 
 from .. import vec
 from .base import LightSample, mean_rgb
+from .tree import LightBounds
 
 
 @dataclass
@@ -36,6 +37,12 @@ class PointLights:
 
     def selected(self, pmf):
         return replace(self, pmf=pmf)
+
+    def bounds(self) -> LightBounds:
+        """A point; it emits into every direction (θo = π)."""
+        n = self.count
+        return LightBounds(self.position.copy(), self.position.copy(), self.power,
+                           np.tile([[0.0], [0.0], [1.0]], (1, n)), -np.ones(n), np.zeros(n))
 
     def sample(self, p, i, u1, u2) -> LightSample:
         pos = np.take(self.position, i, 1)

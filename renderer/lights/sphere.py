@@ -13,6 +13,7 @@ import numpy as np
 
 from .. import sampling, vec
 from .base import LightSample, mean_rgb
+from .tree import LightBounds
 
 
 @dataclass
@@ -44,6 +45,13 @@ class SphereLights:
 
     def selected(self, pmf):
         return replace(self, pmf=pmf)
+
+    def bounds(self) -> LightBounds:
+        """Each sphere's box; it emits into every direction (θo = π)."""
+        n = self.count
+        r = self.radius[None, :]
+        return LightBounds(self.center - r, self.center + r, self.power,
+                           np.tile([[0.0], [0.0], [1.0]], (1, n)), -np.ones(n), np.zeros(n))
 
     def sample(self, p, i, u1, u2) -> LightSample:
         c = np.take(self.center, i, 1)

@@ -1,0 +1,224 @@
+"""Light selection by importance at the shading point: a light BVH (Conty Estevez & Kulla
+2018, "Importance Sampling of Many Lights with Adaptive Tree Splitting"; pbrt-v4's
+BVHLightSampler).
+
+Power alone ignores where the shading point is: a large dim light far away gets as many
+samples as its power asks for, though it adds little here. The tree bounds groups of lights
+by their power Φ, a box around them and a cone of the directions they emit into, and walks
+from the root to one light; at each node it goes left or right in proportion to the
+importance of each child at the shading point p,
+
+    I(p) = Φ · cos θ' / d²,    θ' = max(0, θw − θo − θb),    I = 0 if θ' ≥ θe,
+
+d the distance from p to the box's centre (no less than half its diagonal), θw the angle
+between the cone's axis and the direction to p, θo the cone's spread, θb the half-angle the
+box subtends from p, θe how far past θo the lights still emit (π/2 for surfaces that emit
+by cosθ). The bounds are conservative: a light that can light p never has I = 0. The
+probability of a light is the product of the branch probabilities on its path, so
+pdf(light | p) is exact and is recomputed the same way for the lights that BSDF-sampled rays
+hit (the MIS weight). Orientation cones: an emitting triangle emits into the hemisphere of
+its normal (θo = 0, θe = π/2); spheres and point lights into every direction (θo = π).
+
+Both walks are vectorised over the wave: each level of the tree is one numpy step for every
+path at once. The tree is split at the median light along the widest axis of the lights'
+centres, so its depth is ⌈log₂ n⌉ and a sample costs O(log n).
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .. import vec
+
+TINY = np.float32(1e-30)
+
+
+class LightBounds(NamedTuple):
+    """What the tree knows of each light (n lights): a box, its power, its emission cone."""
+    lo: np.ndarray        # (3, n) box corners
+    hi: np.ndarray
+    phi: np.ndarray       # (n,) power Φ
+    w: np.ndarray         # (3, n) unit axis of the cone of emission directions
+    cos_o: np.ndarray     # (n,) cos θo, the cone's spread (−1: every direction)
+    cos_e: np.ndarray     # (n,) cos θe, how far beyond θo light still leaves (0: π/2)
+
+
+class TreeSample(NamedTuple):
+    light: np.ndarray     # (N,) int: the light picked (its index in the bounds given)
+    pmf: np.ndarray       # (N,) float64: the probability of having picked it at p (0: none)
+    levels: int           # how many levels the walk took (its numpy steps)
+
+
+def bounding_cone(w, cos_o, phi):
+    """A cone (axis, cos of its spread) holding the cones (w, θo) of a set of lights: the axis
+    is their power-weighted mean direction, the spread the widest angle from it plus θo."""
+    lit = phi > 0
+    if not lit.any():
+        lit = np.ones(len(phi), bool)
+    w, cos_o = w[:, lit], cos_o[lit]
+    axis = (w * np.where(phi[lit] > 0, phi[lit], 1)).sum(axis=1)
+    norm = np.linalg.norm(axis)
+    if norm < 1e-9 or (cos_o <= -1).any():
+        return np.array([0.0, 0.0, 1.0]), -1.0
+    axis = axis / norm
+    spread = np.arccos(np.clip(axis @ w, -1, 1)) + np.arccos(np.clip(cos_o, -1, 1))
+    return axis, float(np.cos(min(spread.max(), np.pi)))
+
+
+class LightTree:
+    """A binary tree over n lights; node 0 is the root, leaves hold one light each."""
+
+    def __init__(self, b: LightBounds):
+        n = len(b.phi)
+        if n == 0:
+            raise ValueError("a light tree needs at least one light")
+        size = 2 * n - 1
+        self.lo, self.hi = np.zeros((3, size)), np.zeros((3, size))
+        self.phi, self.w = np.zeros(size), np.zeros((3, size))
+        self.cos_o, self.cos_e = np.zeros(size), np.zeros(size)
+        self.left = np.full(size, -1, np.int64)
+        self.right = np.full(size, -1, np.int64)
+        self.light = np.full(size, -1, np.int64)       # the light of a leaf
+        centre = (b.lo + b.hi) / 2
+        self.next = 0
+        self.parent = np.full(size, -1, np.int64)
+        self.build(b, centre, np.arange(n))
+        # each light's path from the root: the interior nodes it passes and the side it takes
+        self.leaf_of = np.empty(n, np.int64)
+        self.leaf_of[self.light[self.light >= 0]] = np.flatnonzero(self.light >= 0)
+        depth_of = np.zeros(size, np.int64)
+        for node in range(1, size):               # parents are made before their children
+            depth_of[node] = depth_of[self.parent[node]] + 1
+        self.depth = int(depth_of.max())
+        self.trail = np.full((n, max(self.depth, 1)), -1, np.int64)
+        self.went_right = np.zeros((n, max(self.depth, 1)), bool)
+        for j in range(n):
+            node, d = self.leaf_of[j], depth_of[self.leaf_of[j]]
+            while node != 0:
+                up = self.parent[node]
+                d -= 1
+                self.trail[j, d], self.went_right[j, d] = up, self.right[up] == node
+                node = up
+        self.pack()
+
+    def build(self, b, centre, ids):
+        """Make the node of lights `ids` and, below it, their subtree; returns its index."""
+        node = self.next
+        self.next += 1
+        if len(ids) == 1:
+            i = ids[0]
+            self.lo[:, node], self.hi[:, node] = b.lo[:, i], b.hi[:, i]
+            self.phi[node], self.w[:, node] = b.phi[i], b.w[:, i]
+            self.cos_o[node], self.cos_e[node] = b.cos_o[i], b.cos_e[i]
+            self.light[node] = i
+            return node
+        order, half = self.split(centre, ids)
+        l = self.build(b, centre, order[:half])
+        r = self.build(b, centre, order[half:])
+        self.left[node], self.right[node] = l, r
+        self.parent[l] = self.parent[r] = node
+        self.lo[:, node], self.hi[:, node] = b.lo[:, ids].min(axis=1), b.hi[:, ids].max(axis=1)
+        self.phi[node] = self.phi[l] + self.phi[r]
+        self.w[:, node], self.cos_o[node] = bounding_cone(b.w[:, ids], b.cos_o[ids], b.phi[ids])
+        self.cos_e[node] = b.cos_e[ids].min()
+        return node
+
+    @staticmethod
+    def split(centre, ids):
+        """The lights sorted along the widest axis of their centres, and where the halves
+        part: the median, which keeps the depth at ⌈log₂ n⌉."""
+        c = centre[:, ids]
+        axis = int(np.argmax(c.max(axis=1) - c.min(axis=1)))
+        return ids[np.argsort(c[axis], kind="stable")], len(ids) // 2
+
+    # -- the importance of nodes at shading points ------------------------------------------
+    def pack(self):
+        """What importance() reads of each node, one column per node (a single gather):
+        box centre, cone axis, Φ, cos θo, sin θo, cos θe, the squared half diagonal."""
+        c = (self.lo + self.hi) / 2
+        r2 = vec.dot(self.hi - c, self.hi - c)
+        sin_o = np.sqrt(np.maximum(1 - self.cos_o ** 2, 0))
+        # float32, the precision of the shading points: the walk is twice as fast as in float64
+        phi = self.phi / max(self.phi[0], 1e-300)          # Φ relative to the root's
+        self.columns = np.concatenate([c, self.w, phi[None], self.cos_o[None], sin_o[None],
+                                       self.cos_e[None], r2[None]]).astype(np.float32)
+
+    def importance(self, node, p):
+        """I(p) = Φ cos θ' / d² of the nodes (N,) at the points p (3, N) float32.
+
+        cos θ' = cos max(0, θw − α), α = θo + θb, without the angles themselves: cos and sin
+        of α by the sum formulas, and cos(θw − α) = cos θw cos α + sin θw sin α when θw > α
+        (else θ' = 0). sin²θb = r² / d² for the sphere of radius r around the box."""
+        c, w, phi, cos_o, sin_o, cos_e, r2 = np.split(np.take(self.columns, node, axis=1),
+                                                      [3, 6, 7, 8, 9, 10])
+        phi, cos_o, sin_o, cos_e, r2 = phi[0], cos_o[0], sin_o[0], cos_e[0], r2[0]
+        to_p = p - c
+        d2 = vec.dot(to_p, to_p)
+        cos_w = np.clip(vec.dot(w, to_p) / np.sqrt(np.maximum(d2, TINY)), -1, 1)
+        sin_w = np.sqrt(1 - cos_w * cos_w)
+        inside = d2 <= r2                              # p in the sphere: θb = π
+        sin2_b = np.minimum(r2 / np.maximum(d2, TINY), 1)
+        sin_b, cos_b = np.sqrt(sin2_b), np.sqrt(1 - sin2_b)
+        cos_a = cos_o * cos_b - sin_o * sin_b
+        sin_a = sin_o * cos_b + cos_o * sin_b
+        within = inside | (sin_a < 0) | (cos_w >= cos_a)      # θw ≤ α (or α > π): θ' = 0
+        cos_t = np.where(within, np.float32(1), cos_w * cos_a + sin_w * sin_a)
+        return phi * cos_t / np.maximum(np.maximum(d2, r2), TINY) * (cos_t > cos_e)
+
+    def branch(self, node, p):
+        """The probabilities of going left and right at the interior nodes (N,) for p."""
+        il = self.importance(np.take(self.left, node), p)
+        ir = self.importance(np.take(self.right, node), p)
+        total = il + ir
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return (np.where(total > 0, il / total, 0).astype(np.float64),
+                    np.where(total > 0, ir / total, 0).astype(np.float64))
+
+    # -- the two walks ------------------------------------------------------------------------
+    def sample(self, p, u) -> TreeSample:
+        """Walk from the root to a light for each point p (3, N) with one uniform u:
+        left with probability P_left, and u rescaled to [0, 1) within the branch taken."""
+        count = p.shape[1]
+        p = np.asarray(p, np.float32)
+        node = np.zeros(count, np.int64)
+        pmf = np.ones(count)
+        u = np.asarray(u, np.float64).copy()
+        walking = np.flatnonzero(np.take(self.left, node) >= 0)
+        levels = 0
+        while len(walking):
+            levels += 1
+            nd = node[walking]
+            if len(walking) == count:
+                p_left, p_right = self.branch(nd, p)
+            else:
+                p_left, p_right = self.branch(nd, p[:, walking])
+            uw = u[walking]
+            go_left = uw < p_left
+            pmf[walking] *= np.where(go_left, p_left, p_right)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u[walking] = np.clip(np.where(go_left, uw / p_left, (uw - p_left) / p_right),
+                                     0, 1 - 2 ** -53)
+            node[walking] = np.where(go_left, np.take(self.left, nd), np.take(self.right, nd))
+            dead = (p_left + p_right) <= 0            # nothing below this node can light p
+            pmf[walking[dead]] = 0
+            walking = walking[~dead & (np.take(self.left, node[walking]) >= 0)]
+        light = np.take(self.light, node)
+        return TreeSample(np.where(pmf > 0, light, 0), pmf, levels)
+
+    def pmf(self, light, p):
+        """The probability that sample() picks `light` (N,) at the points p (3, N): the
+        product of the branch probabilities on the light's path, computed as sample()
+        computes them."""
+        light = np.asarray(light, np.int64)
+        p = np.asarray(p, np.float32)
+        pmf = np.ones(len(light))
+        for level in range(self.depth):
+            nodes = self.trail[light, level]
+            on = np.flatnonzero(nodes >= 0)
+            if len(on) == 0:
+                break
+            p_left, p_right = self.branch(nodes[on], p[:, on])
+            pmf[on] *= np.where(self.went_right[light[on], level], p_right, p_left)
+        return pmf

@@ -1,0 +1,191 @@
+"""The light tree (renderer/lights/tree.py): selection by importance at the shading point.
+
+- χ² of the lights the tree picks at random shading points against the pmf it reports, which
+  sums to one over the lights;
+- p_light of the lights that BSDF-sampled rays hit (what MIS weighs) equals the pdf of the
+  light sample that produced the same point;
+- the walk takes at most ⌈log₂ n⌉ levels (one numpy step each for every path) for 10,000 lights;
+- renders with it are unbiased (z-test of the image mean against the references), and the
+  environment stays outside the tree with its share of the power.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from renderer import Render, Settings, metrics, vec
+from renderer.lights import LightSampler
+from renderer.lights.tree import LightBounds, LightTree
+from renderer.scene import transform
+from renderer.scene.compile import Scene
+from renderer.scene.description import (EmitterDesc, IntegratorDesc, SceneDescription, SensorDesc,
+                                        ShapeDesc, Source)
+
+from common import REFERENCES, builtin_scene
+
+try:
+    from . import stats
+except ImportError:            # tests/ is not a package: pytest puts it on sys.path
+    import stats
+
+ALPHA = 0.01
+N_TESTS = 20                   # Bonferroni over the statistical tests of this module
+LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
+SRC = Source("test_light_tree.py", 0, "test")
+
+
+def random_bounds(n, seed):
+    """n lights in a 10-unit box: small triangles facing random ways, spheres, points; powers
+    over three decades."""
+    g = np.random.default_rng(seed)
+    lo = g.uniform(-5, 5, (3, n))
+    size = g.uniform(0.01, 0.5, (3, n)) * (g.random(n) < 0.8)       # a fifth are points
+    w = g.normal(size=(3, n))
+    w /= np.linalg.norm(w, axis=0)
+    omni = g.random(n) < 0.3                                           # spheres and points
+    return LightBounds(lo, lo + size, 10.0 ** g.uniform(0, 3, n), w,
+                       np.where(omni, -1.0, 1.0), np.zeros(n))
+
+
+@pytest.mark.parametrize("n_lights,seed", [(7, 1), (60, 2), (500, 3)])
+def test_tree_picks_lights_with_the_pmf_it_reports(n_lights, seed):
+    tree = LightTree(random_bounds(n_lights, seed))
+    g = np.random.default_rng(100 + seed)
+    for k in range(3):
+        p = g.uniform(-6, 6, 3)
+        n_draws = 200_000
+        pb = np.repeat(p.reshape(3, 1), n_draws, axis=1).astype(np.float32)
+        u = stats.uniforms(n_draws, 1, seed=1000 * seed + k)[0]
+        s = tree.sample(pb, u)
+        pmf_all = tree.pmf(np.arange(n_lights), pb[:, :n_lights])
+        assert s.levels <= tree.depth
+        # a walk may end at a node whose lights all turn out unable to light p: that mass is
+        # lost (no light sample), which wastes a sample but biases nothing
+        assert 0.5 < pmf_all.sum() <= 1 + 1e-6, pmf_all.sum()      # float32 branch probabilities
+        # every light whose own bound says it may light p can be picked
+        own = tree.importance(tree.leaf_of, pb[:, :n_lights])
+        assert np.all(pmf_all[own > 0] > 0)
+        picked = s.pmf > 0
+        # the pmf reported with each sample is the pmf of that light at p, exactly
+        assert np.array_equal(s.pmf[picked], tree.pmf(s.light[picked], pb[:, picked]))
+        counts = np.bincount(s.light[picked], minlength=n_lights)
+        lost = (n_draws - picked.sum(), n_draws * max(1 - pmf_all.sum(), 0))
+        stats.check(stats.chi2_counts(counts, n_draws * pmf_all, remainder=lost,
+                                      name=f"tree of {n_lights} lights at {np.round(p, 2)}", **LEVEL))
+
+
+def test_tree_pmf_follows_the_shading_point():
+    """Two equal lights: the nearer one is picked more often; a light facing away, never."""
+    lo = np.array([[-4.0, 4.0], [0.0, 0.0], [0.0, 0.0]])
+    w = np.array([[0.0, 0.0], [1.0, -1.0], [0.0, 0.0]])                # up, and down
+    tree = LightTree(LightBounds(lo, lo + 0.1, np.ones(2), w, np.ones(2), np.zeros(2)))
+    p = np.array([[-3.0], [2.0], [0.0]], np.float32)                     # above both
+    pmf = tree.pmf(np.arange(2), np.repeat(p, 2, axis=1))
+    assert pmf[0] == 1 and pmf[1] == 0
+
+
+def sensor():
+    return SensorDesc(fov=45.0, fov_axis="x", near_clip=1e-3, far_clip=1e3,
+                      to_world=transform.lookat([0, 0, 5], [0, 0, 0], [0, 1, 0]),
+                      width=8, height=8, spp=1, source=SRC)
+
+
+def rect_light(center, half, radiance):
+    m = transform.translate(center) @ transform.rotate([1, 0, 0], 180) @ transform.scale([half[0], half[1], 1])
+    return ShapeDesc("rectangle", m, SRC, emitter=EmitterDesc("area", SRC, radiance=np.full(3, radiance)))
+
+
+def sphere_light(center, radius, radiance):
+    return ShapeDesc("sphere", np.eye(4), SRC, emitter=EmitterDesc("area", SRC, radiance=np.full(3, radiance)),
+                     center=np.asarray(center, np.float64), radius=float(radius))
+
+
+def lights_scene(emitters=()):
+    shapes = [rect_light((x, 0.5 * x, 3.0 + 0.3 * x), (0.3, 0.2), 1.0 + x * x) for x in range(-3, 4)]
+    shapes += [sphere_light((1.5, -1.0, 2.5), 0.2, 4.0), sphere_light((-2.0, 1.5, 4.0), 0.4, 0.5)]
+    return Scene(SceneDescription("tree", sensor(), IntegratorDesc(), shapes, list(emitters)))
+
+
+@pytest.mark.parametrize("p", [[0.0, 0.0, 0.0], [2.5, -1.0, 1.0], [-1.0, 2.0, 1.5]])
+def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p):
+    """What MIS weighs a BSDF sample by: pdf_light of the point it hit on a light, at the
+    origin of the ray, equals the pdf with which light sampling produced that point."""
+    scene = lights_scene()
+    ls = LightSampler(scene.lights, "tree")
+    n = 20_000
+    us = stats.uniforms(n, 4, seed=77 + int(10 * p[0]))
+    pb = np.repeat(np.asarray(p, np.float64).reshape(3, 1), n, axis=1)
+    s = ls.sample(pb.astype(np.float32), (us[0], us[1]), (us[2], us[3]))
+    ok = np.flatnonzero(s.valid)
+    assert len(ok) > n // 4
+    # where the light sample's ray arrives: trace it and ask pdf_light of what it hits
+    origin = pb[:, ok].astype(np.float32)
+    wi = np.asarray(s.wi[:, ok], np.float32)
+    prim, _, _, t = scene.intersect(origin, wi)
+    dist = vec.length(s.target[:, ok] - pb[:, ok])
+    same = (prim >= 0) & (np.abs(t - dist) < 1e-3 * dist)     # not another light in front
+    assert same.mean() > 0.9
+    on, prim, dist = ok[same], prim[same], dist[same]
+    sphere = np.take(scene.tri_sphere, prim)
+    tri = np.take(ls.area.of_triangle, prim)
+    cos_l = np.where(tri >= 0, -vec.dot(s.wi[:, on], np.take(ls.area.n, np.maximum(tri, 0), axis=1)), 1.0)
+    pdf = ls.pdf_light(prim, sphere, origin[:, same], dist, cos_l)
+    np.testing.assert_allclose(pdf, s.pdf[on], rtol=2e-3)
+
+
+def test_select_and_pdf_select_agree_exactly():
+    scene = lights_scene()
+    ls = LightSampler(scene.lights, "tree")
+    g = np.random.default_rng(5)
+    p = g.uniform(-3, 3, (3, 50_000)).astype(np.float32)
+    us = stats.uniforms(50_000, 2, seed=6)
+    pick, select = ls.select(p, us)
+    assert np.array_equal(ls.pdf_select(pick, p)[select > 0], select[select > 0])
+
+
+def test_the_walk_is_logarithmic_for_10000_lights():
+    n = 10_000
+    tree = LightTree(random_bounds(n, 9))
+    assert tree.depth <= 2 * math.log2(n) + 2
+    assert tree.depth == math.ceil(math.log2(n))            # the median split balances it
+    g = np.random.default_rng(10)
+    p = g.uniform(-6, 6, (3, 65_536)).astype(np.float32)
+    s = tree.sample(p, g.random(65_536))
+    assert s.levels <= tree.depth                           # one numpy step per level
+    assert (s.pmf > 0).mean() > 0.9                        # little mass lost at dead nodes
+
+
+def test_the_sky_stays_outside_the_tree_with_its_power_share():
+    env = EmitterDesc("constant", SRC, radiance=np.array([0.2, 0.2, 0.2]))
+    scene = lights_scene([env])
+    ls = LightSampler(scene.lights, "tree")
+    power = LightSampler(scene.lights, "power")
+    assert math.isclose(ls.p_sky, float(power.environment.pmf[0]), rel_tol=1e-9)
+    assert math.isclose(float(ls.pdf_light_escaped(1)[0]), ls.p_sky / (4 * np.pi), rel_tol=1e-12)
+    n = 100_000
+    us = stats.uniforms(n, 4, seed=12)
+    s = ls.sample(np.zeros((3, n), np.float32), (us[0], us[1]), (us[2], us[3]))
+    sky = ~np.asarray(np.broadcast_to(s.finite, (n,)))
+    stats.check(stats.chi2_counts([sky.sum(), n - sky.sum()], [n * ls.p_sky, n * (1 - ls.p_sky)],
+                                  name="sky share", **LEVEL))
+
+
+def down(a, k, se=False):
+    h, w = a.shape[0] // k, a.shape[1] // k
+    a = a.reshape(h, k, w, k, 3)
+    return np.sqrt((a * a).sum(axis=(1, 3))) / (k * k) if se else a.mean(axis=(1, 3))
+
+
+@pytest.mark.parametrize("scene,estimator", [("veach_mis", "mis"), ("many_lights", "mis"),
+                                             ("many_lights", "nee")])
+def test_renders_with_the_tree_are_unbiased(scene, estimator):
+    ref, ref_se = np.load(REFERENCES / f"{scene}.npy"), np.load(REFERENCES / f"{scene}.stderr.npy")
+    k = 4
+    h, w = ref.shape[0] // k, ref.shape[1] // k
+    st = Settings(estimator=estimator, light_selection="tree", seed=3, width=w, height=h)
+    with Render(builtin_scene(scene), st) as r:
+        r.step(32)
+        z = metrics.bias_z(r.mean(), r.stderr(), down(ref, k), down(ref_se, k, se=True))
+    assert np.all(np.abs(z) < 4), z

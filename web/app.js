@@ -36,6 +36,10 @@ const PRESETS = [
     panes: ["balance", "power"].map((heuristic) => ({ settings: { estimator: "mis", heuristic }, target_spp: 64 })) },
   { id: "lights", label: "Uniform vs power light selection (many lights)", scene: "many_lights", sync: "spp",
     panes: ["uniform", "power"].map((light_selection) => ({ settings: { estimator: "nee", light_selection }, target_spp: 64 })) },
+  { id: "lights-tree", label: "Uniform / power / tree light selection (many lights)", scene: "many_lights", sync: "time",
+    panes: ["uniform", "power", "tree"].map((light_selection) => ({ settings: { estimator: "mis", light_selection }, target_spp: 65536 })) },
+  { id: "veach-tree", label: "Uniform / power / tree light selection (Veach plates)", scene: "veach_mis", sync: "time",
+    panes: ["uniform", "power", "tree"].map((light_selection) => ({ settings: { estimator: "mis", light_selection }, target_spp: 65536 })) },
   { id: "hemisphere", label: "Uniform vs cosine hemisphere, DI off", scene: "cbox", sync: "spp",
     panes: ["uniform", "cosine"].map((hemisphere) => ({ settings: { estimator: "bsdf", hemisphere }, target_spp: 64 })) },
   { id: "equal-time", label: "Direct illumination off vs on, equal time", scene: "cbox", sync: "time",
@@ -276,6 +280,7 @@ function describe(s) {
   else parts.push(`MIS (${s.heuristic})`);
   if (s.bug) parts.unshift(`WRONG (mistake ${s.bug})`);
   if (s.estimator !== "bsdf" && s.light_selection === "uniform") parts.push("uniform lights");
+  if (s.estimator !== "bsdf" && s.light_selection === "tree") parts.push("light tree");
   if (s.hemisphere === "uniform") parts.push("uniform hemisphere");
   if (s.max_depth !== null && s.max_depth !== undefined) parts.push(`depth ${s.max_depth}`);
   if (!s.russian_roulette) parts.push("no RR");

@@ -339,7 +339,7 @@ def test_roughconductor_fresnel_none_is_G1():
     s = bsdf.sample(wo, *stats.uniforms(n, 3, seed=22))
     valid = s.weight[0] > 0
     m = vec.normalize(wo[:, valid] + s.wi[:, valid])
-    g1 = bsdf.ggx.G1(s.wi[:, valid], m)
+    g1 = bsdf.dist.G1(s.wi[:, valid], m)
     np.testing.assert_allclose(s.weight[:, valid], np.broadcast_to(g1, (3, valid.sum())), rtol=1e-4)
 
 

@@ -6,4 +6,5 @@ Every BSDF works on batches of local directions (z = shading normal), SoA arrays
   pdf(wo, wi)            -> pdf_bsdf(wi | wo) in solid angle (zero for delta BSDFs)
 """
 from .base import BSDF, BSDFSample, make_bsdf, REGISTRY  # noqa: F401
-from . import diffuse, roughconductor, conductor, dielectric, twosided  # noqa: F401  (register)
+from . import (diffuse, roughconductor, conductor, dielectric, twosided,  # noqa: F401  (register)
+               thindielectric, plastic, roughplastic, roughdielectric)

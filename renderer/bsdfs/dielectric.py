@@ -12,12 +12,16 @@ from .base import BSDF, BSDFSample, register, rgb
 from .fresnel import fresnel_dielectric
 
 
+#: the parameters of the dielectric interfaces (smooth, thin, rough)
+DIELECTRIC_PARAMS = {"int_ior": P("ior", IOR_TABLE["bk7"], POSITIVE),
+                     "ext_ior": P("ior", IOR_TABLE["air"], POSITIVE),
+                     "specular_reflectance": P("color", gray(1), UNIT),
+                     "specular_transmittance": P("color", gray(1), UNIT)}
+
+
 @register("dielectric")
 class Dielectric(BSDF):
-    params = Spec({"int_ior": P("ior", IOR_TABLE["bk7"], POSITIVE),
-                   "ext_ior": P("ior", IOR_TABLE["air"], POSITIVE),
-                   "specular_reflectance": P("color", gray(1), UNIT),
-                   "specular_transmittance": P("color", gray(1), UNIT)})
+    params = Spec(dict(DIELECTRIC_PARAMS))
     is_delta = True
     needs_third_random = True           # u3 < F chooses reflection over refraction
     one_sided = False                   # the side is read from the sign of cosθo

@@ -6,6 +6,7 @@ import numpy as np
 
 from ..scene.specs import NONNEG, UNIT, P, Plugin, gray
 from ..scene.xml import fail
+from .conductors import CONDUCTORS
 
 
 def fresnel_conductor(cos_i, eta, k):
@@ -44,6 +45,16 @@ def fresnel_dielectric(cos_i, eta):
     return F, cos_t, eta_it, eta_ti
 
 
+def fresnel_diffuse_reflectance(eta: float) -> float:
+    """The Fresnel reflectance averaged over the cosine-weighted hemisphere, 2∫F(μ)μ dμ, of
+    an interface with relative IOR eta, by the fits Mitsuba 3 uses: Egan & Hilgeman (1973)
+    for eta < 1, d'Eon & Irving (2011) otherwise."""
+    if eta < 1:
+        return -1.4399 * eta * eta + 0.7099 * eta + 0.6681 + 0.0636 / eta
+    x = 1 / eta
+    return 0.919317 + x * (-3.4793 + x * (6.75335 + x * (-7.80989 + x * (4.98554 - x * 1.36881))))
+
+
 #: the Fresnel parameters of both conductors
 FRESNEL_PARAMS = {"material": P("string"), "eta": P("color", None, NONNEG),
                   "k": P("color", None, NONNEG),
@@ -53,7 +64,7 @@ FRESNEL_PARAMS = {"material": P("string"), "eta": P("color", None, NONNEG),
 def fresnel_params(p: Plugin) -> dict:
     """Mitsuba's conductor Fresnel parameters: with neither `eta`/`k` nor a material the
     material is "none" (eta 0, k 1: F = 1); given eta/k default to 0 / 1; a named
-    material would be read from spectral data files, which PathLab does not have."""
+    material (Au, Ag, Al, Cu, Cr, ...) takes its RGB η and k from CONDUCTORS."""
     v, given = p.values, p.given
     material = v["material"]
     has_ior = "eta" in given or "k" in given
@@ -61,9 +72,13 @@ def fresnel_params(p: Plugin) -> dict:
         if has_ior:
             fail(given["material"], "give either material or eta and k, not both (Mitsuba "
                                     "rejects this too)")
-        fail(given["material"], f"named conductor material '{material}' is not supported: "
-                                f"give eta and k as <rgb> values, or material=\"none\" for "
-                                f"a perfect mirror (F = 1)")
+        name = material.strip()
+        if name not in CONDUCTORS:
+            fail(given["material"], f"unknown conductor material '{material}' (known: "
+                                    f"{', '.join(CONDUCTORS)}, none)")
+        eta, k = CONDUCTORS[name]
+        return {"eta": np.array(eta, np.float64), "k": np.array(k, np.float64),
+                "specular_reflectance": v["specular_reflectance"], "fresnel_none": False}
     eta = v["eta"] if v["eta"] is not None else gray(0)
     k = v["k"] if v["k"] is not None else gray(1)
     return {"eta": eta, "k": k, "specular_reflectance": v["specular_reflectance"],

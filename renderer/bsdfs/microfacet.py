@@ -1,21 +1,44 @@
-"""The isotropic GGX (Trowbridge-Reitz) microfacet distribution with separable Smith masking.
+"""Isotropic microfacet distributions with separable Smith masking, G(wo, wi) = G1(wo) G1(wi).
 
+GGX (Trowbridge-Reitz):
 D(m) = α² / (π (sin²θm + α² cos²θm)²)            — written with sin² = mx² + my², exact
                                                      near the normal even for α = 0.01
 G1(v) = 2 / (1 + √(1 + α² tan²θv))                — zero where v·m and v·n disagree
 Visible normals (Heitz 2018): m ~ D_v(m) = G1(v) max(0, v·m) D(m) / cosθv.
+
+Beckmann:
+D(m) = exp(−tan²θm / α²) / (π α² cos⁴θm)
+G1(v) ≈ (3.535a + 2.181a²) / (1 + 2.276a + 2.577a²), a = 1 / (α tanθv), 1 for a ≥ 1.6
+                                                   — the rational fit Mitsuba 3 evaluates
+Sampled by its slopes (Walter et al. 2007): tan²θm = −α² ln(1 − u1), φ = 2π u2, which draws
+m ~ D(m) cosθm (all normals, not only the visible ones).
+
+As in Mitsuba 3, α is at least ALPHA_MIN: α = 0 is a near-perfect mirror, not a Dirac delta.
+Both classes offer, for v above the surface:
+  sample(v, u1, u2) -> m         pdf(v, m): the density of m in solid angle
+  weight(v, w, m)   -> D G1(v) G1(w) |v·m| / (pdf(v, m) cosθv), the factor both microfacet
+                       lobes (reflection, refraction) keep in f·cosθ / p
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .. import vec
+from ..scene.specs import P, Plugin, in_range
+from ..scene.xml import fail
 
 PI = np.float32(np.pi)
+#: the smallest roughness (Mitsuba 3 clamps α to it)
+ALPHA_MIN = 1e-4
 
 
 class GGX:
+    name = "ggx"
+    #: sample() draws visible normals, so that the reflected pdf is G1(wo) D / (4 cosθo)
+    visible = True
+
     def __init__(self, alpha: float):
+        alpha = max(alpha, ALPHA_MIN)
         self.alpha = np.float32(alpha)
         self.a2 = np.float32(alpha * alpha)
 
@@ -63,3 +86,92 @@ class GGX:
         with np.errstate(divide="ignore", invalid="ignore"):
             p = self.G1(v, m) * np.maximum(vec.dot(v, m), 0) * self.D(m) / v[2]
         return np.where(v[2] > 0, p, 0).astype(np.float32, copy=False)
+
+    def sample(self, v, u1, u2):
+        return self.sample_visible(v, u1, u2)
+
+    def pdf(self, v, m):
+        return self.pdf_visible(v, m)
+
+    def weight(self, v, w, m):
+        """D G1(v) G1(w) |v·m| / (D_v(m) cosθv) = G1(w)."""
+        return self.G1(w, m)
+
+
+class Beckmann:
+    name = "beckmann"
+    visible = False
+
+    def __init__(self, alpha: float):
+        alpha = max(alpha, ALPHA_MIN)
+        self.alpha = np.float32(alpha)
+        self.a2 = np.float32(alpha * alpha)
+
+    def D(self, m):
+        c2 = m[2] * m[2]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            tan2 = (m[0] * m[0] + m[1] * m[1]) / c2
+            d = np.exp(-tan2 / self.a2) / (PI * self.a2 * c2 * c2)
+        return np.where((m[2] > 0) & np.isfinite(d), d, 0).astype(np.float32, copy=False)
+
+    def G1(self, v, m):
+        s2 = v[0] * v[0] + v[1] * v[1]
+        c2 = v[2] * v[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a = np.sqrt(c2 / (self.a2 * s2))          # 1 / (α tanθv)
+            g = np.where(a >= 1.6, 1, (3.535 * a + 2.181 * a * a) / (1 + 2.276 * a + 2.577 * a * a))
+        g = np.where(s2 == 0, 1, g)                      # normal incidence: no masking
+        same_side = vec.dot(v, m) * v[2] > 0
+        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
+
+    def sample(self, v, u1, u2):
+        """m ~ D(m) cosθm: the slope (tanθ cos φ, tanθ sin φ) with tan²θ = −α² ln(1 − u1)."""
+        tan_t = self.alpha * np.sqrt(-np.log1p(-u1))
+        phi = np.float32(2 * np.pi) * u2
+        m = np.stack((tan_t * np.cos(phi), tan_t * np.sin(phi), np.ones_like(tan_t)))
+        return vec.normalize(m).astype(np.float32, copy=False)
+
+    def pdf(self, v, m):
+        return (self.D(m) * np.maximum(m[2], 0)).astype(np.float32, copy=False)
+
+    def weight(self, v, w, m):
+        """D G1(v) G1(w) |v·m| / (D cosθm cosθv)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            g = self.G1(v, m) * self.G1(w, m) * np.abs(vec.dot(v, m)) / (m[2] * v[2])
+        return np.where((m[2] > 0) & (v[2] > 0), g, 0).astype(np.float32, copy=False)
+
+
+DISTRIBUTIONS = {"ggx": GGX, "beckmann": Beckmann}
+
+
+def roughness(p: Plugin, anisotropic_ok: bool = True) -> dict:
+    """The distribution and α of a rough BSDF's element: `distribution` (Mitsuba's default
+    beckmann), `alpha` (default 0.1), or equal `alpha_u`/`alpha_v` (PathLab is isotropic)."""
+    v, given = p.values, p.given
+    if "alpha_u" in given or "alpha_v" in given:
+        if "alpha" in given:
+            fail(given["alpha"], "give either alpha or alpha_u/alpha_v, not both")
+        if "alpha_u" not in given or "alpha_v" not in given:
+            fail(p.node, "both alpha_u and alpha_v must be given (as in Mitsuba)")
+        if v["alpha_u"] != v["alpha_v"]:
+            fail(given["alpha_v"], f"anisotropic roughness (alpha_u {v['alpha_u']:g} != "
+                                   f"alpha_v {v['alpha_v']:g}) is not supported: it is "
+                                   f"oriented by the surface tangent dp/du, which PathLab's "
+                                   f"shading frames do not follow")
+        alpha = v["alpha_u"]
+    else:
+        alpha = 0.1 if v["alpha"] is None else v["alpha"]   # Mitsuba's default alpha
+    return {"distribution": v["distribution"] or "beckmann", "alpha": alpha}
+
+
+def _must_be_true(v: bool) -> str | None:
+    return None if v else "only true (Mitsuba's default: sample visible normals) is supported"
+
+
+#: the roughness parameters of roughconductor and roughdielectric (α = 0: ALPHA_MIN)
+ROUGH_PARAMS = {
+    "distribution": P("string", None, None, ("ggx", "beckmann")),
+    "alpha": P("float", None, in_range(0, 1)),
+    "alpha_u": P("float", None, in_range(0, 1)),
+    "alpha_v": P("float", None, in_range(0, 1)),
+    "sample_visible": P("boolean", True, _must_be_true)}

@@ -8,5 +8,5 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <bsdf type="plastic" id="p"/>
+    <bsdf type="principled" id="p"/>
 </scene>

@@ -8,7 +8,8 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <bsdf type="roughconductor" id="m">
-        <float name="alpha" value="0.2"/>
+    <bsdf type="roughdielectric" id="m">
+        <string name="distribution" value="ggx"/>
+        <float name="alpha" value="-0.1"/>
     </bsdf>
 </scene>

@@ -8,8 +8,7 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <bsdf type="roughconductor" id="m">
-        <string name="distribution" value="ggx"/>
-        <float name="alpha" value="0"/>
+    <bsdf type="roughplastic" id="m">
+        <string name="distribution" value="phong"/>
     </bsdf>
 </scene>

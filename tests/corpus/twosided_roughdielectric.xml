@@ -8,7 +8,7 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <bsdf type="conductor" id="gold">
-        <string name="material" value="Au"/>
+    <bsdf type="twosided" id="m">
+        <bsdf type="roughdielectric"/>
     </bsdf>
 </scene>

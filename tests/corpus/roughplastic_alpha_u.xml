@@ -8,8 +8,8 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <bsdf type="roughconductor" id="m">
-        <string name="distribution" value="beckmann"/>
-        <float name="alpha" value="0.2"/>
+    <bsdf type="roughplastic" id="m">
+        <float name="alpha_u" value="0.1"/>
+        <float name="alpha_v" value="0.3"/>
     </bsdf>
 </scene>

@@ -1,0 +1,98 @@
+"""Rough dielectric: microfacet reflection and refraction (Walter et al. 2007), two-sided.
+
+With η the relative IOR from wo's side to the other, the half vector of a pair is
+m = ±(wo + wi) (reflection) or ±(wo + η wi) (refraction), turned to the upper side, and
+  reflection  f·|cosθi| = F(wo·m) D(m) G(wo, wi) / (4 |cosθo|)
+  refraction  f·|cosθi| = (1 − F) D(m) G(wo, wi) |wo·m| |wi·m| / (|cosθo| (wo·m + η wi·m)²)
+(the second with the radiance scaling 1/η², which cancels Walter's η²). A normal m is drawn
+for wo turned to the upper side, then u3 < F(wo·m) reflects about it, else wo refracts
+through it:
+  p(wi) = p(m) F / (4 |wi·m|)   or   p(m) (1 − F) η² |wi·m| / (wo·m + η wi·m)²,
+so the weight f·|cosθi| / p is the distribution's weight (G1(wi) for GGX visible normals),
+times 1/η² on refraction. η_it is returned for Russian roulette, as by the smooth dielectric.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import vec
+from ..scene.specs import Spec
+from .base import BSDF, BSDFSample, register, rgb
+from .dielectric import DIELECTRIC_PARAMS
+from .fresnel import fresnel_dielectric
+from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness
+
+
+def up(w):
+    """w turned to the upper side of the surface (−w below it)."""
+    return np.where(w[2] < 0, -w, w).astype(np.float32, copy=False)
+
+
+@register("roughdielectric")
+class RoughDielectric(BSDF):
+    params = Spec({**ROUGH_PARAMS, **DIELECTRIC_PARAMS})
+    needs_third_random = True           # u3 < F(wo·m) chooses reflection over refraction
+    one_sided = False
+
+    @classmethod
+    def from_params(cls, plugin):
+        v = plugin.values
+        return {**roughness(plugin), **{k: v[k] for k in DIELECTRIC_PARAMS}}
+
+    def __init__(self, alpha, int_ior, ext_ior, specular_reflectance, specular_transmittance,
+                 distribution="beckmann"):
+        self.dist = DISTRIBUTIONS[distribution](alpha)
+        self.eta = np.float32(int_ior / ext_ior)
+        self.R = rgb(specular_reflectance)
+        self.T = rgb(specular_transmittance)
+
+    def sample(self, wo, u1, u2, u3):
+        wo_up = up(wo)
+        m = self.dist.sample(wo_up, u1, u2)
+        wo_m = vec.dot(wo, m)
+        F, cos_t, eta_it, eta_ti = fresnel_dielectric(wo_m, self.eta)
+        reflect = u3 < F
+        wr = 2 * wo_m * m - wo
+        wt = m * (wo_m * eta_ti + cos_t) - wo * eta_ti          # refract wo through m
+        wi = np.where(reflect, wr, wt).astype(np.float32, copy=False)
+        wi_m = vec.dot(wi, m)
+        ok = (wo[2] != 0) & np.where(reflect, wi[2] * wo[2] > 0, wi[2] * wo[2] < 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            denom = wo_m + eta_it * wi_m
+            dwm_dwi = np.where(reflect, 1 / (4 * np.abs(wi_m)),
+                               eta_it * eta_it * np.abs(wi_m) / (denom * denom))
+            pdf = self.dist.pdf(wo_up, m) * np.where(reflect, F, 1 - F) * dwm_dwi
+        g = self.dist.weight(wo_up, wi, m)
+        ok &= (g > 0) & (pdf > 0) & np.isfinite(pdf)
+        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti)) * np.where(ok, g, 0)
+        return BSDFSample(wi, weight.astype(np.float32, copy=False),
+                          np.where(ok, pdf, 0).astype(np.float32, copy=False),
+                          np.zeros(wo.shape[1], bool),
+                          np.where(reflect, 1, eta_it).astype(np.float32, copy=False))
+
+    def eval_pdf(self, wo, wi):
+        reflect = wo[2] * wi[2] > 0
+        eta = np.where(wo[2] > 0, self.eta, 1 / self.eta).astype(np.float32, copy=False)
+        m = vec.normalize(wo + wi * np.where(reflect, 1, eta))
+        m = up(m)
+        wo_m, wi_m = vec.dot(wo, m), vec.dot(wi, m)
+        ok = (wo[2] * wi[2] != 0) & (wo_m * wo[2] > 0) & (wi_m * wi[2] > 0)
+        D = self.dist.D(m)
+        G = self.dist.G1(wo, m) * self.dist.G1(wi, m)
+        F = fresnel_dielectric(wo_m, self.eta)[0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            denom = wo_m + eta * wi_m
+            f_r = F * D * G / (4 * np.abs(wo[2]))
+            f_t = np.abs((1 - F) * D * G * wo_m * wi_m / (wo[2] * denom * denom))
+            value = np.where(reflect, self.R * f_r, self.T * f_t)
+            dwm_dwi = np.where(reflect, 1 / (4 * np.abs(wi_m)), eta * eta * np.abs(wi_m) / (denom * denom))
+            pdf = self.dist.pdf(up(wo), m) * np.where(reflect, F, 1 - F) * dwm_dwi
+        value = np.where(ok & np.isfinite(value), value, 0).astype(np.float32, copy=False)
+        pdf = np.where(ok & np.isfinite(pdf), pdf, 0).astype(np.float32, copy=False)
+        return value, pdf
+
+    def eval(self, wo, wi):
+        return self.eval_pdf(wo, wi)[0]
+
+    def pdf(self, wo, wi):
+        return self.eval_pdf(wo, wi)[1]

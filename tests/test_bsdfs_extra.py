@@ -1,0 +1,290 @@
+"""The BSDFs of the published-scene plugins: plastic, roughplastic, roughdielectric,
+thindielectric, Beckmann roughconductor, named conductors, α = 0.
+
+* Against Mitsuba 3 itself (skipped without the `mitsuba` package): the same <bsdf> element
+  loaded by both, f·cosθ and the pdf compared on random direction pairs, and the sampled
+  delta lobes' weights.
+* χ² tests of every new sampling routine (tests/stats.py) against the BSDF's own pdf, the
+  delta lobes counted in the remainder cell (their probability is what the smooth pdf lacks).
+* Each sample's weight is f·cosθ / p of the same pair (eval / pdf), and E[weight] is the
+  albedo ∫ f cosθ dω (the integral of eval).
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from renderer import Render, Settings, load_scene, metrics, vec
+from renderer.bsdfs import make_bsdf
+from renderer.bsdfs.conductors import CONDUCTORS
+from renderer.bsdfs.microfacet import Beckmann
+from renderer.errors import SceneError
+from renderer.scene.loader import load_description
+
+try:
+    from . import stats
+except ImportError:
+    import stats
+
+ALPHA = 0.01
+N_TESTS = 120
+LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
+
+SCENE = """<?xml version="1.0"?>
+<scene version="3.0.0">
+    <sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>
+        <integer name="height" value="4"/><rfilter type="box"/></film></sensor>
+    {bsdf}
+    <shape type="sphere"><ref id="m"/></shape>
+</scene>"""
+
+#: <bsdf> elements (id "m") that both renderers load
+BSDFS = {
+    "plastic": """<bsdf type="plastic" id="m"><rgb name="diffuse_reflectance" value="0.7, 0.2, 0.1"/>
+                  <float name="int_ior" value="1.5"/></bsdf>""",
+    "plastic_nonlinear": """<bsdf type="plastic" id="m"><boolean name="nonlinear" value="true"/>
+                  <rgb name="specular_reflectance" value="0.8, 0.9, 1"/></bsdf>""",
+    "roughplastic_ggx": """<bsdf type="roughplastic" id="m"><string name="distribution" value="ggx"/>
+                  <float name="alpha" value="0.2"/><rgb name="diffuse_reflectance" value="0.1, 0.3, 0.8"/></bsdf>""",
+    "roughplastic_beckmann": """<bsdf type="roughplastic" id="m"><float name="alpha" value="0.4"/>
+                  <string name="int_ior" value="diamond"/></bsdf>""",
+    "roughdielectric_ggx": """<bsdf type="roughdielectric" id="m"><string name="distribution" value="ggx"/>
+                  <float name="alpha" value="0.2"/><float name="int_ior" value="1.5"/></bsdf>""",
+    "roughdielectric_beckmann": """<bsdf type="roughdielectric" id="m"><float name="alpha" value="0.35"/>
+                  <rgb name="specular_transmittance" value="0.9, 0.8, 0.7"/></bsdf>""",
+    "roughconductor_beckmann": """<bsdf type="roughconductor" id="m"><string name="distribution" value="beckmann"/>
+                  <float name="alpha" value="0.25"/><string name="material" value="Au"/></bsdf>""",
+    "roughconductor_default": """<bsdf type="roughconductor" id="m"><string name="material" value="Cu"/></bsdf>""",
+    "roughconductor_alpha0": """<bsdf type="roughconductor" id="m"><string name="distribution" value="ggx"/>
+                  <float name="alpha" value="0"/><string name="material" value="Al"/></bsdf>""",
+}
+DELTA = {
+    "thindielectric": """<bsdf type="thindielectric" id="m"><float name="int_ior" value="1.7"/></bsdf>""",
+    "conductor_Cr": """<bsdf type="conductor" id="m"><string name="material" value="Cr"/></bsdf>""",
+    "plastic": BSDFS["plastic"],
+}
+TWO_SIDED = {"roughdielectric_ggx", "roughdielectric_beckmann"}
+#: Beckmann normals are drawn from D(m) cosθm, Mitsuba draws the visible ones: the same f,
+#: another pdf (each checked against its own sampler by the χ² tests below)
+OWN_PDF = {"roughplastic_beckmann", "roughdielectric_beckmann", "roughconductor_beckmann",
+           "roughconductor_default"}
+#: Mitsuba tabulates roughplastic's coating transmittance under its exact Beckmann masking,
+#: PathLab under the rational fit of G1 that both evaluate elsewhere (< 0.35 % apart)
+RTOL = {"roughplastic_beckmann": 1e-2}
+
+
+def ours(xml, tmp_path):
+    path = tmp_path / "scene.xml"
+    path.write_text(SCENE.format(bsdf=xml))
+    return make_bsdf(load_description(path).shapes[0].bsdf)
+
+
+def random_dirs(n, seed, lower=False):
+    g = np.random.default_rng(seed)
+    w = g.normal(size=(3, n))
+    w /= np.linalg.norm(w, axis=0)
+    if not lower:
+        w[2] = np.abs(w[2])
+    return w.astype(np.float32)
+
+
+def theirs(xml):
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    return mi, mi.load_string(SCENE.format(bsdf=xml)).shapes()[0].bsdf()
+
+
+def mitsuba_eval_pdf(mi, bsdf, wo, wi):
+    ctx = mi.BSDFContext()
+    f, p = np.zeros((3, wo.shape[1])), np.zeros(wo.shape[1])
+    for j in range(wo.shape[1]):
+        si = mi.SurfaceInteraction3f()
+        si.wi = mi.Vector3f(*map(float, wo[:, j]))
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        w = mi.Vector3f(*map(float, wi[:, j]))
+        f[:, j] = np.array(bsdf.eval(ctx, si, w))
+        p[j] = bsdf.pdf(ctx, si, w)
+    return f, p
+
+
+# ============================================================= against Mitsuba 3 ==
+
+@pytest.mark.parametrize("name", sorted(BSDFS))
+def test_eval_and_pdf_match_mitsuba(name, tmp_path):
+    mi, theirs_ = theirs(BSDFS[name])
+    mine = ours(BSDFS[name], tmp_path)
+    n = 400
+    two = name in TWO_SIDED
+    wo, wi = random_dirs(n, 1, lower=two), random_dirs(n, 2, lower=two)
+    f_m, p_m = mitsuba_eval_pdf(mi, theirs_, wo, wi)
+    f, p = mine.eval_pdf(wo, wi)
+    # away from grazing angles and from the sharpest lobe peaks (float32 on both sides)
+    keep = (np.abs(wo[2]) > 0.05) & (np.abs(wi[2]) > 0.05) & (f_m.max(0) < 1e3)
+    assert keep.sum() > n // 2
+    np.testing.assert_allclose(f[:, keep], f_m[:, keep], rtol=RTOL.get(name, 2e-3), atol=1e-5)
+    if name not in OWN_PDF:
+        np.testing.assert_allclose(p[keep], p_m[keep], rtol=2e-3, atol=1e-5)
+
+
+@pytest.mark.parametrize("name", sorted(DELTA))
+def test_delta_lobes_match_mitsuba(name, tmp_path):
+    """The delta lobes' sampled weights (and, for the thin pane, the choice) as Mitsuba's."""
+    mi, theirs_ = theirs(DELTA[name])
+    mine = ours(DELTA[name], tmp_path)
+    n = 200
+    wo = random_dirs(n, 3, lower=name == "thindielectric")
+    g = np.random.default_rng(4)
+    u1, u2, u3 = (g.random(n, dtype=np.float32) for _ in range(3))
+    s = mine.sample(wo, u1, u2, u3)
+    ctx = mi.BSDFContext()
+    for j in np.flatnonzero(s.delta):
+        si = mi.SurfaceInteraction3f()
+        si.wi = mi.Vector3f(*map(float, wo[:, j]))
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        bs, w = theirs_.sample(ctx, si, float(u3[j]), mi.Point2f(float(u1[j]), float(u2[j])))
+        np.testing.assert_allclose(np.array(bs.wo), s.wi[:, j], atol=1e-5)
+        np.testing.assert_allclose(np.array(w), s.weight[:, j], rtol=1e-4, atol=1e-6)
+        np.testing.assert_allclose(bs.pdf, s.pdf[j], rtol=1e-4)
+    assert s.delta.sum() > 10
+
+
+@pytest.mark.parametrize("material", ["Au", "Ag", "Al", "Cu", "Cr", "W", "TiN", "a-C"])
+def test_named_conductors_are_mitsubas(material, tmp_path):
+    xml = f'<bsdf type="conductor" id="m"><string name="material" value="{material}"/></bsdf>'
+    mi, theirs_ = theirs(xml)
+    params = mi.traverse(theirs_)
+    eta, k = CONDUCTORS[material]
+    np.testing.assert_allclose(eta, [params["eta.value"][i] for i in range(3)], rtol=1e-6)
+    np.testing.assert_allclose(k, [params["k.value"][i] for i in range(3)], rtol=1e-6)
+    desc = load_description(_write(tmp_path, xml)).shapes[0].bsdf
+    np.testing.assert_allclose(desc.params["eta"], eta)
+
+
+def _write(tmp_path, xml):
+    path = tmp_path / "scene.xml"
+    path.write_text(SCENE.format(bsdf=xml))
+    return path
+
+
+def test_unknown_material_is_refused(tmp_path):
+    xml = '<bsdf type="conductor" id="m"><string name="material" value="Unobtainium"/></bsdf>'
+    with pytest.raises(SceneError, match="unknown conductor material 'Unobtainium'.*Au"):
+        load_description(_write(tmp_path, xml))
+
+
+def test_anisotropic_roughness_is_refused_clearly(tmp_path):
+    xml = """<bsdf type="roughdielectric" id="m"><float name="alpha_u" value="0.1"/>
+             <float name="alpha_v" value="0.3"/></bsdf>"""
+    with pytest.raises(SceneError, match="anisotropic.*dp/du"):
+        load_description(_write(tmp_path, xml))
+
+
+# ========================================================================= sampling ==
+
+def sampler(bsdf, wo, n):
+    wob = np.repeat(np.asarray(wo, np.float32).reshape(3, 1), n, axis=1)
+
+    def sample(u1, u2, u3):
+        s = bsdf.sample(wob, u1, u2, u3)
+        valid = (vec.max_component(s.weight) > 0) & ~s.delta
+        return s.wi, valid
+    return sample, (lambda wi: bsdf.pdf(np.repeat(np.asarray(wo, np.float64).reshape(3, 1),
+                                                  wi.shape[1], axis=1).astype(np.float32),
+                                        wi.astype(np.float32)))
+
+
+def local_dir(theta_deg, phi_deg=0.0):
+    t, p = np.radians(theta_deg), np.radians(phi_deg)
+    return np.array([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)])
+
+
+@pytest.mark.parametrize("name", ["plastic", "roughplastic_ggx", "roughplastic_beckmann",
+                                  "roughconductor_beckmann", "roughconductor_default"])
+@pytest.mark.parametrize("theta", [10.0, 60.0, 85.0])
+def test_reflection_sampling_chi2(name, theta, tmp_path):
+    bsdf = ours(BSDFS[name], tmp_path)
+    n = 300_000
+    wo = local_dir(theta, 30.0)
+    fn, pdf = sampler(bsdf, wo, n)
+    r = stats.chi2_test_2d(fn, pdf, stats.hemisphere_domain(), n=n, bins=(20, 40), dims=3,
+                           seed=700 + int(theta), name=f"{name} θo={theta}", **LEVEL)
+    stats.check(r)
+
+
+@pytest.mark.parametrize("alpha", [1e-4, 0.02, 0.25])
+@pytest.mark.parametrize("theta", [20.0, 70.0])
+def test_beckmann_normals_chi2(alpha, theta):
+    """m ~ D(m) cosθm, in the stretched coordinates that resolve every α."""
+    b = Beckmann(alpha)
+    n = 200_000
+    v = np.repeat(local_dir(theta).astype(np.float32).reshape(3, 1), n, axis=1)
+    r = stats.chi2_test_2d(lambda u1, u2: b.sample(v, u1, u2),
+                           lambda m: b.pdf(v[:, :1], m.astype(np.float32)),
+                           stats.ggx_domain(alpha), n=n, bins=(16, 24), seed=800 + int(theta),
+                           name=f"Beckmann α={alpha} θ={theta}", **LEVEL)
+    stats.check(r)
+
+
+def test_beckmann_negative_control():
+    b, wrong = Beckmann(0.3), Beckmann(0.33)
+    n = 200_000
+    v = np.repeat(local_dir(30).astype(np.float32).reshape(3, 1), n, axis=1)
+    r = stats.chi2_test_2d(lambda u1, u2: b.sample(v, u1, u2),
+                           lambda m: wrong.pdf(v[:, :1], m.astype(np.float32)),
+                           stats.ggx_domain(0.3), n=n, bins=(16, 24), seed=9, **LEVEL)
+    stats.check_rejects(r)
+
+
+@pytest.mark.parametrize("name", ["roughdielectric_ggx", "roughdielectric_beckmann"])
+@pytest.mark.parametrize("theta", [15.0, 60.0, 120.0, 170.0])
+def test_roughdielectric_sampling_chi2(name, theta, tmp_path):
+    """Reflection and refraction together, over the whole sphere, from either side."""
+    bsdf = ours(BSDFS[name], tmp_path)
+    n = 400_000
+    fn, pdf = sampler(bsdf, local_dir(theta, 40.0), n)
+    r = stats.chi2_test_2d(fn, pdf, stats.sphere_domain(), n=n, bins=(30, 40), dims=3,
+                           seed=900 + int(theta), name=f"{name} θo={theta}", **LEVEL)
+    stats.check(r)
+
+
+# ================================================================ weight and albedo ==
+
+@pytest.mark.parametrize("name", sorted(BSDFS))
+def test_weight_is_eval_over_pdf(name, tmp_path):
+    bsdf = ours(BSDFS[name], tmp_path)
+    n = 20_000
+    wo = random_dirs(n, 5, lower=name in TWO_SIDED)
+    s = bsdf.sample(wo, *stats.uniforms(n, 3, seed=11))
+    assert np.all(np.isfinite(s.weight)) and np.all(s.weight >= 0) and np.all(s.pdf >= 0)
+    smooth = (vec.max_component(s.weight) > 0) & ~s.delta & (np.abs(wo[2]) > 0.05)
+    f, p = bsdf.eval_pdf(wo[:, smooth], s.wi[:, smooth])
+    ok = p > 1e-3
+    assert ok.mean() > 0.9
+    # at α = 1e-4 the half vector rebuilt from float32 wo + wi moves D by a little
+    rtol = 1e-2 if name == "roughconductor_alpha0" else 2e-3
+    np.testing.assert_allclose(s.pdf[smooth][ok], p[ok], rtol=rtol)
+    np.testing.assert_allclose(s.weight[:, smooth][:, ok], f[:, ok] / p[ok], rtol=max(rtol, 5e-3),
+                               atol=1e-5)
+
+
+# ====================================================== the scene against Mitsuba 3 ==
+
+SCENE_DIR = Path(__file__).resolve().parent.parent / "scenes" / "tests"
+
+
+def test_materials_scene_passes_the_reference_check():
+    """scenes/tests/materials.xml (a ball of every new material) at 64 spp against Mitsuba 3's
+    converged render: image mean within 0.5 %, relMSE at most 1.5x Mitsuba's own at 64 spp.
+    Lights are picked uniformly, as Mitsuba does."""
+    meta = json.loads((SCENE_DIR / "references" / "materials.json").read_text())
+    ref = np.load(SCENE_DIR / "references" / "materials.npy")
+    with Render(load_scene(str(SCENE_DIR / "materials.xml")),
+                Settings(estimator="mis", light_selection="uniform", seed=7)) as r:
+        r.step(64)
+        image = r.mean()
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])
+    print(res.report())
+    assert res.passed, res.report()

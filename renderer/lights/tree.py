@@ -155,17 +155,17 @@ class LightTree:
                                                       [3, 6, 7, 8, 9, 10])
         phi, cos_o, sin_o, cos_e, r2 = phi[0], cos_o[0], sin_o[0], cos_e[0], r2[0]
         to_p = p - c
-        d2 = vec.dot(to_p, to_p)
-        cos_w = np.clip(vec.dot(w, to_p) / np.sqrt(np.maximum(d2, TINY)), -1, 1)
+        d2 = np.maximum(vec.dot(to_p, to_p), TINY)
+        cos_w = np.minimum(np.maximum(vec.dot(w, to_p) / np.sqrt(d2), -1), 1)
         sin_w = np.sqrt(1 - cos_w * cos_w)
-        inside = d2 <= r2                              # p in the sphere: θb = π
-        sin2_b = np.minimum(r2 / np.maximum(d2, TINY), 1)
+        sin2_b = np.minimum(r2 / d2, 1)
         sin_b, cos_b = np.sqrt(sin2_b), np.sqrt(1 - sin2_b)
         cos_a = cos_o * cos_b - sin_o * sin_b
         sin_a = sin_o * cos_b + cos_o * sin_b
-        within = inside | (sin_a < 0) | (cos_w >= cos_a)      # θw ≤ α (or α > π): θ' = 0
-        cos_t = np.where(within, np.float32(1), cos_w * cos_a + sin_w * sin_a)
-        return phi * cos_t / np.maximum(np.maximum(d2, r2), TINY) * (cos_t > cos_e)
+        # θw ≤ α, α > π, or p in the sphere (θb = π): θ' = 0, cos θ' = 1
+        within = (cos_w >= cos_a) | (sin_a < 0) | (d2 <= r2)
+        cos_t = np.maximum(cos_w * cos_a + sin_w * sin_a, within)     # cos θ'
+        return phi * cos_t / np.maximum(d2, r2) * (cos_t > cos_e)
 
     def branch(self, node, p):
         """The probabilities of going left and right at the interior nodes (N,) for p."""

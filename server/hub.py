@@ -381,7 +381,6 @@ class Scheduler:
         self.alive = 0
         self.closed = False
         self.most_running = 0                   # the most slices ever run at once
-        self._order = itertools.count()
         self._names = itertools.count(1)
 
     @staticmethod
@@ -449,6 +448,7 @@ class Scheduler:
                 job.longest_slice = max(job.longest_slice, dt)
                 if goes_on and (again or job in self.rewake):
                     self.ready.append(job)
+                    self.cond.notify()
                 self.rewake.discard(job)
 
     def close(self):

@@ -74,7 +74,9 @@ def load_lecture(path: Path | str | None, scene_names, *, max_spp: int | None = 
     except json.JSONDecodeError as e:
         raise LectureError(f"lecture {path}: not JSON (line {e.lineno}: {e.msg})") from None
     except ValidationError as e:
-        errors = e.errors(include_url=False, include_input=False)
+        # counted from 1, as the steps are in the other messages
+        errors = [{**err, "loc": tuple(k + 1 if isinstance(k, int) else k for k in err["loc"])}
+                  for err in e.errors(include_url=False, include_input=False)]
         raise LectureError(f"lecture {path}: {P.describe(errors)}") from None
     names = set(scene_names)
     steps = []

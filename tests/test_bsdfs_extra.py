@@ -201,9 +201,15 @@ def local_dir(theta_deg, phi_deg=0.0):
     return np.array([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)])
 
 
-@pytest.mark.parametrize("name", ["plastic", "roughplastic_ggx", "roughplastic_beckmann",
-                                  "roughconductor_beckmann", "roughconductor_default"])
-@pytest.mark.parametrize("theta", [10.0, 60.0, 85.0])
+SLOW = pytest.mark.slow
+REFLECTION_CASES = [(name, theta) for name in ["plastic", "roughplastic_ggx", "roughplastic_beckmann",
+                                               "roughconductor_beckmann", "roughconductor_default"]
+                    for theta in [10.0, 60.0, 85.0]]
+
+
+@pytest.mark.parametrize("name, theta", [
+    pytest.param(*c, marks=SLOW) if c == ("roughconductor_default", 10.0) else c
+    for c in REFLECTION_CASES])
 def test_reflection_sampling_chi2(name, theta, tmp_path):
     bsdf = ours(BSDFS[name], tmp_path)
     n = 300_000
@@ -238,10 +244,16 @@ def test_beckmann_negative_control():
     stats.check_rejects(r)
 
 
-@pytest.mark.parametrize("name", ["roughdielectric_ggx", "roughdielectric_beckmann"])
-@pytest.mark.parametrize("theta", [15.0, 60.0, 120.0, 170.0])
+@pytest.mark.parametrize("name, theta", [
+    ("roughdielectric_ggx", 15.0), ("roughdielectric_ggx", 60.0),
+    pytest.param("roughdielectric_ggx", 120.0, marks=SLOW),
+    pytest.param("roughdielectric_ggx", 170.0, marks=SLOW),
+    ("roughdielectric_beckmann", 15.0), ("roughdielectric_beckmann", 60.0),
+    ("roughdielectric_beckmann", 120.0),
+    pytest.param("roughdielectric_beckmann", 170.0, marks=SLOW)])
 def test_roughdielectric_sampling_chi2(name, theta, tmp_path):
-    """Reflection and refraction together, over the whole sphere, from either side."""
+    """Reflection and refraction together, over the whole sphere, from either side (θo > 90°:
+    from inside, where total internal reflection takes a part of the lobe)."""
     bsdf = ours(BSDFS[name], tmp_path)
     n = 400_000
     fn, pdf = sampler(bsdf, local_dir(theta, 40.0), n)

@@ -4,7 +4,10 @@ Each BSDF class owns what the scene file may say about it and how the renderer t
   params              its Spec: the XML parameters, their kinds, defaults and checks
   describe(plugin)    a checked <bsdf> element -> BSDFDesc (from_params: the arguments)
   build(...)          a BSDFDesc's parameters -> the BSDF object
-  is_delta            every lobe is a Dirac delta (eval and pdf are zero: no light sampling)
+  is_delta            every lobe is a Dirac delta (eval and pdf are zero: no light sampling);
+                      a BSDF with a smooth and a delta lobe (plastic) is not: its eval and
+                      pdf are those of the smooth lobe, and BSDFSample.delta tells which
+                      lobe each sample came from (the integrator's MIS reads it per path)
   needs_third_random  sample() reads u3 (besides the two numbers of the direction)
   tint_param          the colour parameter f is linear in, or None: materials differing
                       only by it share one kernel, tinted per path

@@ -26,15 +26,21 @@ class Source:
 
 @dataclass
 class BSDFDesc:
-    """type: 'diffuse' | 'roughconductor' | 'conductor' | 'dielectric' | 'twosided'.
+    """type: 'diffuse' | 'roughconductor' | 'conductor' | 'dielectric' | 'thindielectric' |
+    'roughdielectric' | 'plastic' | 'roughplastic' | 'twosided'.
 
     params by type (all present after loading, defaults filled in as Mitsuba 3 does):
       diffuse:        reflectance (3,)
-      roughconductor: alpha float (>0), eta (3,), k (3,), specular_reflectance (3,),
-                      fresnel_none bool (material="none": F = 1); distribution is always 'ggx'
+      roughconductor: distribution 'ggx' | 'beckmann', alpha float (≥0), eta (3,), k (3,),
+                      specular_reflectance (3,), fresnel_none bool (material="none": F = 1;
+                      a named material gives its eta and k)
       conductor:      eta (3,), k (3,), specular_reflectance (3,), fresnel_none bool
-      dielectric:     int_ior float, ext_ior float, specular_reflectance (3,),
+      dielectric, thindielectric: int_ior float, ext_ior float, specular_reflectance (3,),
                       specular_transmittance (3,)
+      roughdielectric: those of dielectric, distribution, alpha
+      plastic:        diffuse_reflectance (3,), specular_reflectance (3,) or None, int_ior,
+                      ext_ior, nonlinear bool
+      roughplastic:   those of plastic, distribution, alpha
       twosided:       no params; `nested` holds 1 or 2 BSDFDesc (front, optional back)
     """
     type: str

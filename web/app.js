@@ -103,7 +103,7 @@ function connect() {
 function send(msg) {
   if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(msg));
   // a page that leads a class tells it of every change of its renders
-  if (lead && (msg.type === "set_pane" || msg.type === "remove_pane" || msg.type === "sync")) publishClass();
+  if (lead && ["set_pane", "remove_pane", "sync", "control"].includes(msg.type)) publishClass();
 }
 
 function setConnection(text, cls) {
@@ -984,7 +984,7 @@ function showSetup(setup) {
   if (wasTime && state.sync !== "time") { state.plotX = "spp"; $("plot-x").value = "spp"; }
   if (setup.seconds) { state.timeBudget = setup.seconds; $("time-budget").value = String(setup.seconds); }
   syncChanged();
-  state.paused = false;
+  state.paused = Boolean(setup.paused);
   state.panes = panes;
   if (state.selected >= panes.length) state.selected = 0;
   if (newImage) { clearInspect(); state.view.fitted = true; }
@@ -1029,7 +1029,7 @@ function classState() {
     seconds: state.sync === "time" ? state.timeBudget : undefined,
     panes: state.panes.map((p) => ({ settings: Object.fromEntries(Object.entries(p.settings).filter(([, v]) => v !== null)),
       target_spp: p.target_spp })),
-    step: lectureStep ?? undefined };
+    step: lectureStep ?? undefined, paused: state.paused };
 }
 
 function publishClass() {

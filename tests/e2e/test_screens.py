@@ -237,6 +237,11 @@ def test_a_class_follows_the_instructor(screen, live_server, tmp_path):
     assert student.locator("#exposure-value").inner_text() == "0.5"
     assert teacher.locator("#exposure-value").inner_text() == "0.0"
     assert student.evaluate("window.pathlab.state.view.fitted")
+    # pausing pauses the class
+    teacher.keyboard.press(" ")
+    mirrors("() => window.pathlab.state.paused")
+    teacher.keyboard.press(" ")
+    mirrors("() => !window.pathlab.state.paused")
     side_by_side(shot_path(tmp_path, "follow"), teacher.screenshot(), student.screenshot())
     # a student who changes a setting goes on alone; "Follow again" rejoins
     student.locator("#pane-settings > legend").tap()

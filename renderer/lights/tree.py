@@ -172,9 +172,8 @@ class LightTree:
         il = self.importance(np.take(self.left, node), p)
         ir = self.importance(np.take(self.right, node), p)
         total = il + ir
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return (np.where(total > 0, il / total, 0).astype(np.float64),
-                    np.where(total > 0, ir / total, 0).astype(np.float64))
+        inv = np.divide(1, total, out=np.zeros_like(total), where=total > 0)
+        return (il * inv).astype(np.float64), (ir * inv).astype(np.float64)
 
     # -- the two walks ------------------------------------------------------------------------
     def sample(self, p, u) -> TreeSample:
@@ -189,21 +188,20 @@ class LightTree:
         levels = 0
         while len(walking):
             levels += 1
-            nd = node[walking]
-            if len(walking) == count:
-                p_left, p_right = self.branch(nd, p)
-            else:
-                p_left, p_right = self.branch(nd, p[:, walking])
-            uw = u[walking]
+            every = len(walking) == count          # most levels: no gathers of the paths
+            at = slice(None) if every else walking
+            nd, uw = node[at], u[at]
+            p_left, p_right = self.branch(nd, p if every else p[:, walking])
             go_left = uw < p_left
-            pmf[walking] *= np.where(go_left, p_left, p_right)
+            pmf[at] *= np.where(go_left, p_left, p_right)
             with np.errstate(divide="ignore", invalid="ignore"):
-                u[walking] = np.clip(np.where(go_left, uw / p_left, (uw - p_left) / p_right),
-                                     0, 1 - 2 ** -53)
-            node[walking] = np.where(go_left, np.take(self.left, nd), np.take(self.right, nd))
+                u[at] = np.clip(np.where(go_left, uw / p_left, (uw - p_left) / p_right),
+                                0, 1 - 2 ** -53)
+            node[at] = np.where(go_left, np.take(self.left, nd), np.take(self.right, nd))
             dead = (p_left + p_right) <= 0            # nothing below this node can light p
             pmf[walking[dead]] = 0
-            walking = walking[~dead & (np.take(self.left, node[walking]) >= 0)]
+            more = ~dead & (np.take(self.left, node[at]) >= 0)
+            walking = walking[more]
         light = np.take(self.light, node)
         return TreeSample(np.where(pmf > 0, light, 0), pmf, levels)
 
@@ -216,6 +214,10 @@ class LightTree:
         pmf = np.ones(len(light))
         for level in range(self.depth):
             nodes = self.trail[light, level]
+            if (nodes >= 0).all():                  # most levels: no gathers of the points
+                p_left, p_right = self.branch(nodes, p)
+                pmf *= np.where(self.went_right[light, level], p_right, p_left)
+                continue
             on = np.flatnonzero(nodes >= 0)
             if len(on) == 0:
                 break

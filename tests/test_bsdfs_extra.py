@@ -300,3 +300,31 @@ def test_materials_scene_passes_the_reference_check():
     res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])
     print(res.report())
     assert res.passed, res.report()
+
+
+EXTREME = {**BSDFS, **DELTA,
+           "roughdielectric_alpha1": """<bsdf type="roughdielectric" id="m"><float name="alpha" value="1"/></bsdf>""",
+           "roughplastic_alpha0": """<bsdf type="roughplastic" id="m"><string name="distribution" value="ggx"/>
+                  <float name="alpha" value="0"/></bsdf>""",
+           "plastic_black": """<bsdf type="plastic" id="m"><float name="diffuse_reflectance" value="0"/>
+                  <float name="specular_reflectance" value="0"/></bsdf>"""}
+
+
+@pytest.mark.parametrize("name", sorted(EXTREME))
+def test_extreme_directions_and_numbers_stay_finite(name, tmp_path):
+    """Normal and grazing (cosθ = 0) directions from both sides, u at 0 and just below 1:
+    weights, pdfs and f·cosθ finite and ≥ 0."""
+    bsdf = ours(EXTREME[name], tmp_path)
+    edge = np.array([[0, 0, 1], [0, 0, -1], [1, 0, 0], [0, -1, 0], [0.6, 0, 0.8], [0.6, 0, -0.8],
+                     [1, 0, 1e-7], [1, 0, -1e-7]], np.float32).T
+    edge /= np.linalg.norm(edge, axis=0)
+    us = np.array([0, 0.5, np.nextafter(np.float32(1), np.float32(0))], np.float32)
+    u1, u2, u3 = (a.ravel() for a in np.meshgrid(us, us, us, indexing="ij"))
+    k = len(u1)
+    wo = np.repeat(edge, k, axis=1)
+    u1, u2, u3 = (np.tile(a, edge.shape[1]) for a in (u1, u2, u3))
+    s = bsdf.sample(wo, u1, u2, u3)
+    f, p = bsdf.eval_pdf(wo, np.roll(wo, 5, axis=1)) if not bsdf.is_delta else (s.weight, s.pdf)
+    for a in (s.weight, s.pdf, f, p):
+        assert np.all(np.isfinite(a)) and np.all(a >= 0), name
+    assert np.all(np.isfinite(s.wi))

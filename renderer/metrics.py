@@ -11,6 +11,12 @@ benchmark scripts, the server's live statistics):
   bias z-score      (mean(x) − mean(r)) / √(se_x² + se_r²): a biased estimator's |z| grows
                     like √N, an unbiased one's stays of order 1
 
+  HDR-FLIP          NVIDIA's perceptual error (Andersson et al. 2021, "Visualizing Errors in
+                    Rendered High Dynamic Range Images"): the linear images are tone mapped
+                    (ACES) at exposures from c_start to c_stop, which FLIP derives from the
+                    reference, LDR-FLIP compares each pair as seen at 67 pixels per degree, and
+                    the per-pixel maximum over the exposures is the error, 0 (alike) .. 1
+
 `check` applies the acceptance rule of the references: every channel mean within 0.5 % of the
 reference's and, where Mitsuba 3's own relMSE at the same spp is known, relMSE ≤ 1.5× it.
 """
@@ -74,6 +80,27 @@ def bias_z(image, stderr, reference, reference_stderr=None) -> np.ndarray:
     if reference_stderr is not None:
         var = var + stderr_of_mean(reference_stderr, keep) ** 2
     return diff / np.maximum(np.sqrt(var), 1e-300)
+
+
+def flip_map(image, reference) -> np.ndarray:
+    """(H, W) HDR-FLIP error map of a linear image against a linear reference (both (H, W, 3),
+    non-negative; non-finite and negative values count as 0). Needs flip-evaluator."""
+    try:
+        import flip_evaluator
+    except ImportError:
+        raise ImportError("FLIP needs the flip-evaluator package: pip install flip-evaluator") from None
+    x, r = (np.clip(np.nan_to_num(np.asarray(a, np.float32), nan=0.0, posinf=0.0), 0.0, None)
+            for a in (image, reference))
+    if x.shape != r.shape:
+        raise ValueError(f"image shape {x.shape} != reference shape {r.shape}")
+    error, _, _ = flip_evaluator.evaluate(r, x, "HDR", inputsRGB=True, applyMagma=False,
+                                          computeMeanError=False)
+    return np.asarray(error, np.float32).reshape(r.shape[:2])
+
+
+def flip(image, reference) -> float:
+    """Mean HDR-FLIP error over the pixels, the mean of flip_map: 0 for identical images."""
+    return float(np.mean(flip_map(image, reference), dtype=np.float64))
 
 
 @dataclass

@@ -93,7 +93,8 @@ setting_options = [
     click.option("--heuristic", type=click.Choice(HEURISTICS), default="balance", show_default=True,
                  help="MIS weights"),
     click.option("--light-selection", type=click.Choice(LIGHT_SELECTIONS), default="power", show_default=True,
-                 help="how a light is picked for light sampling"),
+                 help="how a light is picked for light sampling: uniform, by power, or by "
+                      "importance at the shading point (tree, a light BVH)"),
     click.option("--hemisphere", type=click.Choice(HEMISPHERES), default="cosine", show_default=True,
                  help="how plain path tracing samples diffuse surfaces"),
     click.option("--max-depth", type=int, default=None, help="longest path in segments (-1: unlimited); default: the scene's"),
@@ -200,29 +201,35 @@ def render(scene, spp, time_budget, outs, exposure, buffers, reference, downsamp
 @click.option("--equal-time", default=None, callback=_list_of(float, "--equal-time"),
               help="the columns are time budgets instead of --spp: seconds, comma-separated")
 @click.option("--reference", type=click.Path(path_type=Path), default=None,
-              help="reference image (.npy / .exr): relMSE under each cell")
+              help="reference image (.npy / .exr): relMSE and HDR-FLIP under each cell")
 @click.option("--downsample-reference", is_flag=True,
               help="box-filter a larger reference (an integer multiple) down to the render size")
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True,
               help="the grid, a .png (and OUT.json with the figures)")
 @click.option("--exposure", type=float, default=0.0, show_default=True, help="exposure in stops (EV)")
+@click.option("--flip-maps", is_flag=True,
+              help="with --reference: each cell's FLIP error map as OUT_flip_<estimator>_<column>.png")
 @click.option("--quiet", "-q", is_flag=True, help="no progress bar")
 @with_options(setting_options)
 def compare(scene, estimators, spp_list, equal_time, reference, downsample_reference, out,
-            exposure, quiet, defines, **opts):
+            exposure, flip_maps, quiet, defines, **opts):
     """A labelled grid of SCENE: rows estimators, columns spp (or --equal-time seconds),
-    all with the same seed; relMSE under each cell with --reference."""
+    all with the same seed; relMSE and HDR-FLIP under each cell with --reference."""
+    if flip_maps and reference is None:
+        raise click.UsageError("--flip-maps needs --reference")
     path = resolve_scene(scene)
     check_output(out, (".png",))
     settings = _settings_from(opts)
     res = batch.compare(path, estimators, spp_list, equal_time=equal_time, reference=reference,
                         downsample_reference=downsample_reference, out=out, exposure=exposure,
-                        settings=settings, defaults=_defines(defines), progress=_progress(quiet))
-    click.echo(f"{'estimator':<16} {'column':>8} {'spp':>6} {'seconds':>8} {'relMSE':>10}")
+                        settings=settings, defaults=_defines(defines), progress=_progress(quiet),
+                        flip_maps=flip_maps)
+    click.echo(f"{'estimator':<16} {'column':>8} {'spp':>6} {'seconds':>8} {'relMSE':>10} {'FLIP':>8}")
     for c in res.cells:
         col = column_label(res.mode, c["column"])
         err = f"{c['relmse']:.4g}" if c["relmse"] is not None else "-"
-        click.echo(f"{c['label']:<16} {col:>8} {c['spp']:>6} {c['seconds']:>8.2f} {err:>10}")
+        fl = f"{c['flip']:.4f}" if c["flip"] is not None else "-"
+        click.echo(f"{c['label']:<16} {col:>8} {c['spp']:>6} {c['seconds']:>8.2f} {err:>10} {fl:>8}")
     click.echo(f"{out}: {len(res.rows)}x{len(res.columns)} grid", err=True)
 
 

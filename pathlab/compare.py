@@ -1,5 +1,7 @@
 """`pathlab compare`: a labelled grid of renders of one scene with one seed, rows estimators
-and columns spp (or equal time), with relMSE under each cell against a reference."""
+and columns spp (or equal time), with relMSE and HDR-FLIP under each cell against a reference
+(renderer.metrics: FLIP's exposures c_start .. c_stop come from the reference, ACES tone
+mapping, 67 pixels per degree), and optionally each cell's FLIP error map as a PNG."""
 from __future__ import annotations
 
 import math
@@ -8,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from renderer.imageio import atomic_path, save_json, tonemap
-from renderer.metrics import relmse
+from renderer.metrics import flip_map, relmse
 from renderer.render import Render
 from renderer.settings import Settings
 
@@ -24,7 +26,7 @@ class CompareResult:
     rows: list
     columns: list
     mode: str                       # "spp" or "time"
-    cells: list                     # dicts: estimator, column, spp, seconds, relmse, image
+    cells: list                     # dicts: estimator, column, spp, seconds, relmse, flip, image
     figure: object                  # PIL.Image.Image of the labelled grid
     meta: dict
     reference: np.ndarray | None = None
@@ -40,12 +42,14 @@ class CompareResult:
 def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
             equal_time=None, reference=None, downsample_reference: bool = False, out=None,
             exposure: float = 0.0, settings: Settings | None = None, defaults: dict | None = None,
-            resolution=None, progress: bool | None = None, **setting_values) -> CompareResult:
+            resolution=None, progress: bool | None = None, flip_maps: bool = False,
+            **setting_values) -> CompareResult:
     """Render `scene` once per estimator with the same seed, keeping the image at each spp of
     `spp` (or, with equal_time=[seconds, ...], after each time budget): a labelled grid,
-    rows estimators and columns spp or time, with relMSE under each cell when a reference
-    is given (and the reference as a last column). `out` (.png) gets the grid, and
-    out.json the figures."""
+    rows estimators and columns spp or time, with relMSE and mean HDR-FLIP under each cell
+    when a reference is given (and the reference as a last column). `out` (.png) gets the
+    grid, and out.json the figures; with flip_maps, each cell's FLIP error map (magma,
+    0 black .. 1 white) goes beside it as OUT_flip_<estimator>_<column>.png."""
     path, sc, st = prepare(scene, settings, defaults, resolution, setting_values)
     rows = estimator_list(estimators)
     if equal_time is not None:
@@ -56,6 +60,8 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
         mode = "spp"
     columns = sorted(set(columns))
     outp = check_output(out, (".png",)) if out is not None else None
+    if flip_maps and (outp is None or reference is None):
+        raise ValueError("flip_maps needs a reference and an out path")
     size = film_size(sc, st)
     ref = load_reference(reference, size, downsample_reference) if reference is not None else None
     cells = []
@@ -71,11 +77,13 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
                     else:
                         prog.advance(seconds=col)
                     img = r.mean()
+                    fmap = flip_map(img, ref) if ref is not None else None
                     cells.append({"estimator": est, "label": estimator_label(est, st),
                                   "column": col, "spp": r.spp, "seconds": prog.seconds,
                                   "samples_per_second": r.stats["samples_per_second"],
                                   "relmse": relmse(img, ref) if ref is not None else None,
-                                  "image": img})
+                                  "flip": float(fmap.mean(dtype=np.float64)) if fmap is not None else None,
+                                  "flip_map": fmap, "image": img})
                     bar.update((i + (k + 1) / len(columns)) / len(rows),
                                f"{est}: " + progress_text(r.spp, r.stats["samples_per_second"]))
             finally:
@@ -92,7 +100,7 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
             "integrator": integrator_values(sc, st), "seed": st.seed,
             "width": size[0], "height": size[1], "mode": mode, "rows": rows, "columns": columns,
             "exposure": exposure, "reference": str(reference) if reference is not None else None,
-            "cells": [{k: v for k, v in c.items() if k != "image"} for c in cells]}
+            "cells": [{k: v for k, v in c.items() if k not in ("image", "flip_map")} for c in cells]}
     res = CompareResult(rows=rows, columns=columns, mode=mode, cells=cells, figure=fig,
                         meta=meta, reference=ref)
     if outp is not None:
@@ -100,9 +108,24 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
             fig.save(tmp, format="PNG")
         js = outp.with_suffix(".json")
         meta["files"] = [str(outp), str(js)]
+        if flip_maps:
+            for c, cell in zip(cells, meta["cells"]):
+                mp = outp.with_name(f"{outp.stem}_flip_{c['estimator']}_{c['column']:g}.png")
+                with atomic_path(mp) as tmp:
+                    save_flip_map(tmp, c["flip_map"])
+                cell["flip_map"] = str(mp)
+                meta["files"].append(str(mp))
         save_json(js, meta)
         res.files = meta["files"]
     return res
+
+
+def save_flip_map(path, error):
+    """An (H, W) FLIP map in 0..1 as a PNG, magma colour map (as FLIP's own tool shows it)."""
+    from matplotlib import colormaps
+    from PIL import Image
+    rgb = colormaps["magma"](np.clip(error, 0.0, 1.0))[..., :3]
+    Image.fromarray((rgb * 255 + 0.5).astype(np.uint8), "RGB").save(path, format="PNG")
 
 
 def _font(size: int):
@@ -137,6 +160,8 @@ def grid_figure(rows, columns, mode, cells, reference=None, exposure=0.0, title=
         lines = []
         if c.get("relmse") is not None:
             lines.append(f"relMSE {c['relmse']:.4g}")
+        if c.get("flip") is not None:
+            lines.append(f"FLIP {c['flip']:.4f}")
         lines.append(f"{c['spp']} spp, {c['seconds']:.2f} s")
         return lines
 

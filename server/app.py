@@ -40,6 +40,7 @@ from .hub import THREAD_PREFIX, Hub, cpu_cores
 from .lecture import load_lecture
 from .scenes import SceneCatalog
 from .session import Session
+from .warptest import router as warptest_router
 
 log = logging.getLogger("pathlab.server")
 WEB_DIR = resources.web_dir()
@@ -219,6 +220,7 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
     async def not_found(request, exc):
         return JSONResponse({"detail": "not found"}, status_code=404)
 
+    app.include_router(warptest_router(catalog))
     app.mount("/static", StaticFiles(directory=WEB_DIR), name="static")
     return app
 

@@ -1,0 +1,107 @@
+"""The sampling lab's endpoints (renderer.warptest; the page is web/warptest.html).
+
+``GET /api/warptest/routines``  the routines, their wrong pdfs, the scenes and the limits
+``GET /api/warptest?routine=R&n=N&seed=S&mistake=0|1[&scene=NAME&policy=power|uniform]``
+    draws N samples of routine R (seed S), bins them, and tests them against the routine's
+    pdf (or its wrong pdf if mistake=1) with the χ² test of the suite; the light selection
+    takes a scene of the listing and a selection policy. A bad parameter is a 400 with a
+    sentence saying why. The computation runs in a worker thread, a few at a time.
+"""
+from __future__ import annotations
+
+import asyncio
+
+from fastapi import APIRouter, Request
+from fastapi.responses import JSONResponse
+
+from renderer import warptest as W
+from renderer.errors import SceneError
+
+POLICIES = ("power", "uniform")
+#: lab computations running at once (the rest wait their turn)
+MAX_RUNNING = 2
+
+
+class BadQuery(ValueError):
+    """A query parameter the lab cannot use (the message says why)."""
+
+
+def integer(params, name: str, default: int, lo: int, hi: int) -> int:
+    raw = params.get(name)
+    if raw is None or raw == "":
+        return default
+    try:
+        value = int(raw)
+    except ValueError:
+        raise BadQuery(f"{name} must be an integer, not {raw!r}") from None
+    if not lo <= value <= hi:
+        raise BadQuery(f"{name} must be between {lo} and {hi}, not {value}")
+    return value
+
+
+def flag(params, name: str) -> bool:
+    raw = (params.get(name) or "0").lower()
+    if raw not in ("0", "1", "true", "false"):
+        raise BadQuery(f"{name} must be 0 or 1, not {raw!r}")
+    return raw in ("1", "true")
+
+
+def router(catalog) -> APIRouter:
+    """The lab's routes; catalog: the server's SceneCatalog (for the light selection)."""
+    api = APIRouter()
+    running = asyncio.Semaphore(MAX_RUNNING)
+
+    @api.get("/api/warptest/routines")
+    async def routines():
+        listing = [{"name": r.name, "title": r.title, "mistake": r.mistake}
+                   for r in W.build_routines().values()]
+        listing.append({"name": W.LIGHT_SELECTION, "title": "Light selection of a scene",
+                        "mistake": "the other policy's pmf (power judged as uniform, or the reverse)"})
+        return {"routines": listing, "scenes": catalog.names(), "policies": list(POLICIES),
+                "default_n": W.DEFAULT_N, "max_n": W.MAX_N, "alpha": W.LAB_ALPHA}
+
+    @api.get("/api/warptest")
+    async def warptest(request: Request):
+        params = request.query_params
+        try:
+            job = parse(params, catalog)
+        except BadQuery as e:
+            return JSONResponse({"detail": str(e)}, status_code=400)
+        async with running:
+            try:
+                result = await asyncio.to_thread(job)
+            except ValueError as e:           # e.g. a scene without lights, a scene error
+                return JSONResponse({"detail": str(e)}, status_code=422)
+        return result.to_json()
+
+    return api
+
+
+def parse(params, catalog):
+    """The computation a query asks for, as a function of no arguments (BadQuery if the
+    query is wrong)."""
+    name = params.get("routine")
+    if not name:
+        raise BadQuery(f"routine is required, one of: {', '.join(W.ROUTINE_NAMES)}")
+    if name not in W.ROUTINE_NAMES:
+        raise BadQuery(f"unknown routine {name!r}; one of: {', '.join(W.ROUTINE_NAMES)}")
+    n = integer(params, "n", W.DEFAULT_N, 1, W.MAX_N)
+    seed = integer(params, "seed", 1, 0, 2**31 - 1)
+    mistake = flag(params, "mistake")
+    if name != W.LIGHT_SELECTION:
+        return lambda: W.run_routine(name, n, seed, mistake)
+    scene = params.get("scene") or ""
+    entry = catalog.get(scene)
+    if entry is None:
+        raise BadQuery(f"unknown scene {scene!r}; one of: {', '.join(catalog.names())}")
+    policy = params.get("policy") or "power"
+    if policy not in POLICIES:
+        raise BadQuery(f"policy must be one of {', '.join(POLICIES)}, not {policy!r}")
+
+    def job():
+        try:
+            lights = entry.scene().lights
+        except SceneError as e:
+            raise ValueError(f"scene {scene!r} does not load: {e}") from None
+        return W.run_light_selection(lights, n, seed, mistake, policy, scene)
+    return job

@@ -1,0 +1,106 @@
+"""The sampling lab (renderer/warptest.py, server/warptest.py): the χ² survival function
+against scipy's, every routine passing with its pdf and rejected with its wrong pdf at the
+lab's default sample count and seed, and the endpoint's answers and refusals."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fastapi.testclient import TestClient
+from scipy import stats as sps
+
+from renderer import warptest as W
+from server.app import create_app
+
+ROUTINES = [name for name in W.ROUTINE_NAMES if name != W.LIGHT_SELECTION]
+
+
+@pytest.mark.parametrize("dof", [1, 2, 3, 7, 20, 199, 400, 5000])
+def test_chi2_sf_matches_scipy(dof):
+    xs = np.concatenate((np.linspace(0.0, 4 * dof + 60, 300), [1e-8, 10.0 * dof + 500]))
+    for x in xs:
+        ours, ref = W.chi2_sf(float(x), dof), float(sps.chi2.sf(x, dof))
+        assert 0.0 <= ours <= 1.0
+        if ref > 1e-250:
+            assert abs(ours - ref) <= 1e-11 + 1e-9 * ref, (x, dof, ours, ref)
+    assert W.chi2_sf(0.0, dof) == 1.0 and W.chi2_sf(float("inf"), dof) == 0.0
+
+
+@pytest.mark.parametrize("name", ROUTINES)
+def test_routine_passes_with_its_pdf_and_fails_with_the_mistake(name):
+    right = W.run_routine(name)
+    assert right.result.p_value > W.LAB_ALPHA, right.result.summary()
+    wrong = W.run_routine(name, mistake=True)
+    assert wrong.result.p_value < W.LAB_ALPHA, wrong.result.summary()
+    assert right.n == W.DEFAULT_N and right.points.shape == (2, W.MAX_POINTS)
+    assert np.all(np.abs(right.points) <= 1 + 1e-6)
+    # the same seed gives the same samples and the same statistic
+    again = W.run_routine(name)
+    assert again.result.statistic == right.result.statistic
+
+
+def test_chi2_discrete_alias_table():
+    from renderer.lights.selection import AliasTable
+    t = AliasTable([1.0, 2.0, 3.0, 0.5])
+    us = W.uniforms(200_000, 2, seed=3)
+    assert W.chi2_discrete(t.sample(*us), t.pmf).p_value > W.LAB_ALPHA
+    assert W.chi2_discrete(t.sample(*us), np.full(4, 0.25)).p_value < W.LAB_ALPHA
+
+
+def test_light_selection_of_a_scene():
+    from pathlab import resources
+    from renderer import load_scene
+    lights = load_scene(str(resources.builtin_scene("veach_mis"))).lights
+    for policy in ("power", "uniform"):
+        right = W.run_light_selection(lights, policy=policy, scene_name="veach_mis")
+        wrong = W.run_light_selection(lights, policy=policy, mistake=True, scene_name="veach_mis")
+        assert right.result.p_value > W.LAB_ALPHA and wrong.result.p_value < W.LAB_ALPHA
+        assert right.result.observed.sum() == W.DEFAULT_N
+
+
+@pytest.fixture(scope="module")
+def client():
+    with TestClient(create_app()) as c:
+        yield c
+
+
+def test_endpoint_routines(client):
+    r = client.get("/api/warptest/routines")
+    assert r.status_code == 200
+    body = r.json()
+    assert [x["name"] for x in body["routines"]] == list(W.ROUTINE_NAMES)
+    assert "veach_mis" in body["scenes"] and body["max_n"] == W.MAX_N
+
+
+def test_endpoint_runs_a_routine(client):
+    r = client.get("/api/warptest", params={"routine": "cosine_hemisphere", "n": 20000})
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["passed"] and body["n"] == 20000 and not body["mistake"]
+    assert np.shape(body["observed"]) == np.shape(body["expected"]) == (10, 20)
+    assert len(body["points"]) == 2 and len(body["points"][0]) == W.MAX_POINTS
+    wrong = client.get("/api/warptest", params={"routine": "cosine_hemisphere", "n": 20000,
+                                                 "mistake": 1}).json()
+    assert not wrong["passed"] and wrong["p_value"] < W.LAB_ALPHA
+
+
+def test_endpoint_light_selection(client):
+    body = client.get("/api/warptest", params={"routine": "light_selection", "scene": "many_lights",
+                                               "policy": "uniform", "n": 50000}).json()
+    assert body["passed"] and len(body["observed"]) == len(body["expected"]) > 1
+
+
+@pytest.mark.parametrize("params,message", [
+    ({}, "routine is required"),
+    ({"routine": "nope"}, "unknown routine"),
+    ({"routine": "uniform_sphere", "n": "many"}, "n must be an integer"),
+    ({"routine": "uniform_sphere", "n": 0}, "n must be between"),
+    ({"routine": "uniform_sphere", "n": W.MAX_N + 1}, "n must be between"),
+    ({"routine": "uniform_sphere", "seed": -1}, "seed must be between"),
+    ({"routine": "uniform_sphere", "mistake": "maybe"}, "mistake must be 0 or 1"),
+    ({"routine": "light_selection", "scene": "../etc"}, "unknown scene"),
+    ({"routine": "light_selection", "scene": "cbox", "policy": "tree"}, "policy must be"),
+])
+def test_endpoint_refuses_bad_queries(client, params, message):
+    r = client.get("/api/warptest", params=params)
+    assert r.status_code == 400
+    assert message in r.json()["detail"]

@@ -21,6 +21,12 @@ extra buffer) and one snapshot (float16 layers): render_bytes(). The Hub holds a
 (every viewer has its spp, or is paused) is freed and its viewers are told (`evicted`); if
 every job is rendering for someone, a new one is refused (RenderLimit).
 
+FLIP: a pane that shows the FLIP heatmap gets a "flip" layer, the HDR-FLIP error map of the
+mean against the reference (renderer.metrics.flip_map, replicated into 3 channels). It costs
+about as much as a few passes (0.75 s for 256x256 on one core), so a job computes it at most
+every FLIP_INTERVAL seconds, and once more when its viewers stop asking for passes; between
+the two a snapshot carries the latest map, made at an spp a little lower.
+
 Threads: a job's Render is touched by one worker at a time (a job is either queued, running
 or neither); the event loop changes subscribers only through RenderJob methods, under the
 job's condition variable. Lock order: Hub.lock, then a job's condition, then the scheduler's
@@ -38,6 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import renderer
+from renderer.metrics import flip_map
 from renderer.wavefront import Accumulator
 
 from .protocol import COMPONENT_GROUPS, buffers_for, encode_layer
@@ -47,6 +54,7 @@ log = logging.getLogger("pathlab.server")
 SLICE_SECONDS = 0.15      # aim for a slice (and a snapshot) about this long once a pass is fast
 THREAD_PREFIX = "pathlab-render-"
 LINGER_SECONDS = 1.0      # an idle worker thread waits this long for work, then ends
+FLIP_INTERVAL = 1.0       # seconds between two FLIP maps of one render
 
 
 class RenderLimit(Exception):
@@ -151,6 +159,7 @@ class RenderJob:
         self.longest_slice = 0.0     # seconds
         self.last_active = time.monotonic()
         self.finished = threading.Event()
+        self.flip = None             # (spp, encoded map, time.monotonic() when made)
 
     # -- called from the event loop ---------------------------------------------------------
     def add(self, sub: Subscriber):
@@ -353,6 +362,8 @@ class RenderJob:
                 encoded[name] = encode_layer(images[name])
             elif name != "total" and name in COMPONENT_GROUPS and set(buffers_for(name)) <= self.buffers:
                 encoded[name] = encode_layer(r.buffer(name))
+        if "flip" in layers and self.reference is not None:
+            encoded["flip"] = self._flip(mean, spp)
         rel_stderr = relmse_est = relmse = None
         if spp >= 1:
             rel_stderr, relmse_est, relmse = mean_metrics(mean, stderr, self.reference)
@@ -365,6 +376,19 @@ class RenderJob:
         self.seq += 1
         h, w = mean.shape[:2]
         return Snapshot(self.seq, spp, seconds, w, h, encoded, stats, len(self.history))
+
+
+    def _flip(self, mean, spp: int) -> bytes:
+        """The FLIP layer: a new map when the last is FLIP_INTERVAL old, or stale and no
+        viewer wants more passes now; else the last one."""
+        with self.cond:
+            last_slice = not any(s.limit() > spp for s in self.subs)
+        now = time.monotonic()
+        if self.flip is None or (self.flip[0] != spp and (
+                last_slice or now - self.flip[2] >= FLIP_INTERVAL)):
+            error = flip_map(mean, self.reference)
+            self.flip = (spp, encode_layer(np.repeat(error[..., None], 3, axis=-1)), now)
+        return self.flip[1]
 
 
 class Scheduler:

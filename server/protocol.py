@@ -48,7 +48,8 @@ MAX_BOUNCES = 16
 
 # buffer name -> code in the frame header
 BUFFER_CODES = {"mean": 0, "stderr": 1, "reference": 2, "emitted": 3, "direct": 4, "indirect": 5,
-                "strategy_light": 6, "strategy_bsdf": 7, "weight_light": 8, "weight_bsdf": 9}
+                "strategy_light": 6, "strategy_bsdf": 7, "weight_light": 8, "weight_bsdf": 9,
+                "flip": 10}
 BUFFER_CODES.update({f"bounce{k}": 16 + k for k in range(MAX_BOUNCES)})
 
 # what a pane can show -> the Settings.buffers group the render must keep for it
@@ -58,7 +59,9 @@ COMPONENT_GROUPS = {"total": None, "emitted": "split", "direct": "split", "indir
 COMPONENT_GROUPS.update({f"bounce{k}": "bounces" for k in range(MAX_BOUNCES)})
 GROUP_BUFFERS = {"split": ("emitted", "direct", "indirect"), "bounces": ("bounces",),
                  "strategies": ("strategies",)}
-HEATMAPS = ("none", "stderr", "relstderr", "relerr")
+# every render keeps all of them, so that switching what a pane shows needs no new render
+ALL_BUFFERS = tuple(dict.fromkeys(b for group in GROUP_BUFFERS.values() for b in group))
+HEATMAPS = ("none", "stderr", "relstderr", "relerr", "flip")
 SYNC_MODES = ("none", "spp", "time")
 
 # A scene is chosen by name from the server's listing: letters, digits, '_' and '-' only,
@@ -183,6 +186,14 @@ def describe(errors) -> str:
 def buffers_for(component: str) -> tuple[str, ...]:
     group = COMPONENT_GROUPS[component]
     return GROUP_BUFFERS[group] if group else ()
+
+
+def view_note(component: str, estimator: str) -> str | None:
+    """Why a view does not apply to a render with `estimator` (None: it does)."""
+    if component.startswith("weight_") and estimator != "mis":
+        return (f"MIS weights exist only where two strategies are combined: this pane renders "
+                f"with {estimator}, which has no MIS")
+    return None
 
 
 def encode_layer(image: np.ndarray) -> bytes:

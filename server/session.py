@@ -34,7 +34,7 @@ log = logging.getLogger("pathlab.server")
 
 INBOX = 64                # messages read ahead of the one being handled
 TIME_SLACK = 0.1          # seconds a pane may run ahead of the slowest in equal-time sync
-HEATMAP_LAYERS = {"stderr": "stderr", "relstderr": "stderr"}
+HEATMAP_LAYERS = {"stderr": "stderr", "relstderr": "stderr", "flip": "flip"}
 SESSION_IDS = itertools.count(1)
 
 
@@ -264,7 +264,9 @@ class Session:
         s = msg.settings
         sw, sh = int(scene.sensor.width), int(scene.sensor.height)
         width, height = resolve_resolution(sw, sh, s.width, s.height, cfg.max_resolution)
-        buffers = P.buffers_for(msg.view.component)
+        # every render keeps every buffer a pane can show: a new view is a new choice of
+        # layers from the same render, never a new render
+        buffers = P.ALL_BUFFERS
         try:
             settings = Settings(estimator=s.estimator, heuristic=s.heuristic,
                                 light_selection=s.light_selection, hemisphere=s.hemisphere,
@@ -279,7 +281,6 @@ class Session:
 
         if (old is not None and restart is None and old.key == key and old.sub.job is not None
                 and old.sub.job.error is None and not old.sub.job.cancelled
-                and frozenset(buffers) <= old.sub.job.buffers
                 and (old.sub.latest is None or old.sub.latest.spp <= msg.target_spp)
                 and (msg.target_spp == old.spec.target_spp or old.sub.job.rendering_to <= msg.target_spp)):
             # same render: change the target, pause state and view in place
@@ -386,9 +387,18 @@ class Session:
         return {"type": "pane", "pane": pane.spec.pane, "gen": pane.gen, "scene": pane.key[0],
                 "width": pane.width, "height": pane.height, "target_spp": pane.spec.target_spp,
                 "paused": pane.spec.paused, "has_reference": pane.reference is not None,
-                "view": pane.spec.view.model_dump(), "viewers": pane.sub.job.viewers() if pane.sub.job else 0,
+                "view": pane.spec.view.model_dump(), "note": self._view_note(pane), "viewers": pane.sub.job.viewers() if pane.sub.job else 0,
                 "settings": {k: v for k, v in s.to_dict().items() if k not in ("threads", "wave_size", "hide_emitters")},
                 **pane.info}
+
+    def _view_note(self, pane: Pane) -> str | None:
+        """Why the pane cannot show what its view asks for (shown in the pane), or None."""
+        view = pane.spec.view
+        note = P.view_note(view.component, pane.settings.estimator)
+        if note is None and view.heatmap in ("flip", "relerr") and pane.reference is None:
+            note = ("this heatmap compares with the scene's reference image: there is none for "
+                    "this scene at these settings")
+        return note
 
     # -- sync --------------------------------------------------------------------------------
     def _update_gates(self):

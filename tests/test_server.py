@@ -873,3 +873,62 @@ def test_pathlab_serve_takes_the_servers_options_and_warns_beyond_the_loopback(m
     assert all(kw["host"] == "0.0.0.0" for _, kw in started[1:])
     assert run.is_loopback("127.0.0.1") and run.is_loopback("::1") and run.is_loopback("localhost")
     assert not run.is_loopback("0.0.0.0") and not run.is_loopback("192.168.1.10")
+
+
+# -- views: every view of a pane comes from the running render ------------------------------
+
+VIEWS = [{"component": "direct"}, {"component": "bounce2"}, {"component": "strategy_light"},
+         {"component": "weight_bsdf"}, {"component": "emitted"},
+         {"component": "total", "heatmap": "relstderr"}, {"component": "total"}]
+
+
+def test_switching_the_view_keeps_the_render_and_its_spp(client, app, page):
+    page.set_pane(target_spp=4096, estimator="mis")
+    gen = page.wait_json("pane")["gen"]
+    spp = page.wait_stats(timeout=30, gen=gen, state="rendering")["spp"]
+    page.wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["spp"] > spp, 30, "spp rising")
+    for view in VIEWS:
+        last = max(m[1]["spp"] for m in page.messages if m[0] == "json" and m[1]["type"] == "stats")
+        page.set_pane(target_spp=4096, estimator="mis", view=view)
+        ack = page.wait_json("pane", view={"heatmap": "none", **view})
+        assert ack["gen"] == gen and ack["note"] is None
+        name = "mean" if view["component"] == "total" else view["component"]
+        _, h, px = page.wait_frame(buffer=name, gen=gen)
+        assert h["spp"] >= last and px.shape == (64, 64, 3), (view, h["spp"], last)
+        if "heatmap" in view:
+            assert page.wait_frame(buffer="stderr", gen=gen)[1]["spp"] >= last
+    # a second page with the same settings shares the render, whatever it shows
+    with client.websocket_connect("/ws") as ws2:
+        other = Page(ws2)
+        other.set_pane(target_spp=4096, estimator="mis", view={"component": "indirect"})
+        other.wait_frame(buffer="indirect")
+        assert app.state.hub.active() == 1
+        assert other.wait_json("stats")["viewers"] == 2
+
+
+def test_a_view_that_does_not_apply_says_so(page):
+    page.set_pane(target_spp=2, estimator="nee", view={"component": "weight_light"})
+    ack = page.wait_json("pane")
+    assert "MIS weights" in ack["note"] and "nee" in ack["note"]
+    page.set_pane(target_spp=2, estimator="nee", view={"component": "strategy_light"})
+    assert page.wait_json("pane", gen=ack["gen"])["note"] is None
+    page.set_pane(target_spp=2, estimator="mis", view={"component": "weight_light"})
+    assert page.wait_json("pane")["note"] is None
+    # a heatmap against the reference, at settings that have none (a different depth)
+    page.set_pane(target_spp=2, estimator="mis", max_depth=2, view={"heatmap": "flip"})
+    assert "reference" in page.wait_json("pane")["note"]
+
+
+def test_flip_heatmap_layer_is_the_flip_map_of_the_mean(page):
+    from renderer.metrics import flip_map
+    page.set_pane(target_spp=4, view={"heatmap": "flip"})
+    gen = page.wait_json("pane")["gen"]
+    page.wait_stats(gen=gen, state="done")
+    frames = {m[1]["buffer"]: m for m in page.messages if m[0] == "frame" and m[1]["gen"] == gen}
+    _, h, flip_px = frames["flip"]
+    assert h["spp"] == 4 and flip_px.shape == (64, 64, 3)
+    assert np.array_equal(flip_px[..., 0], flip_px[..., 2]) and 0 <= flip_px.min() and flip_px.max() <= 1
+    mean, ref = frames["mean"][2], frames["reference"][2]
+    assert frames["mean"][1]["spp"] == 4
+    assert abs(flip_px[..., 0].mean() - flip_map(mean, ref).mean()) < 0.01
+    assert flip_px.mean() > 0

@@ -14,7 +14,8 @@ const PANE_COLORS = ["#e69f00", "#56b4e9", "#009e73", "#cc79a7", "#f0e442", "#d5
 const SCENE_TITLES = { cbox: "Cornell box", veach_mis: "Veach MIS plates", many_lights: "Many lights",
   cbox_spheres: "Cornell box with spheres" };
 const HEAT_TITLES = { stderr: "standard error", relstderr: "relative standard error σ / √(x² + 0.01)",
-  relerr: "relative error |x − ref| / √(ref² + 0.01)" };
+  relerr: "relative error |x − ref| / √(ref² + 0.01)",
+  flip: "HDR-FLIP against the reference: 0 alike … 1 (perceived difference)" };
 const HEAT_DECADES = 3;
 const query = new URLSearchParams(location.search);
 
@@ -220,7 +221,7 @@ function onFrame(buf) {
   const r = rt.get(f.pane);
   if (!r || f.gen !== r.gen || !r.display) return;       // a stale frame of a replaced render
   r.display.setLayer(f.buffer, f);
-  if (f.buffer !== "reference" && f.buffer !== "stderr") {
+  if (!["reference", "stderr", "flip"].includes(f.buffer)) {
     r.spp = f.spp; r.frames += 1; r.lastBuffer = f.buffer;
     if (r.ahead !== null) { r.ahead = null; const pane = state.panes.find((p) => p.id === f.pane); if (pane) updatePaneHead(pane); }
   }
@@ -331,13 +332,15 @@ function buildPanes() {
     const err = document.createElement("div");
     err.className = "pane-error";
     err.setAttribute("role", "alert");
-    wrap.append(canvas, svg, badge, err);
+    const note = document.createElement("div");
+    note.className = "pane-note";
+    wrap.append(canvas, svg, badge, note, err);
     div.append(head, wrap);
     host.append(div);
     const old = r.display;
     r.display = createDisplay(canvas, { allowWebGL: query.get("gl") !== "0" });
     if (old) for (const [k, layer] of Object.entries(old.layers)) r.display.setLayer(k, layer);
-    r.dom = { div, head, desc, spp, wrap, canvas, svg, badge, err };
+    r.dom = { div, head, desc, spp, wrap, canvas, svg, badge, note, err };
     attachPointer(wrap, pane);
     updatePaneHead(pane);
   });
@@ -372,6 +375,7 @@ function updatePaneHead(pane) {
   const st = r.stats;
   r.dom.spp.textContent = `${st ? st.spp : r.spp} / ${pane.target_spp} spp`;
   r.dom.err.textContent = r.error || "";
+  r.dom.note.textContent = r.info?.note || "";          // a view that does not apply to this pane
   const d = state.display;
   let badge = "";
   if (r.ahead !== null && !r.error) badge = waitingText(r.ahead);
@@ -518,7 +522,8 @@ function flushDraw() {
   for (const id of dirty) {
     const r = rt.get(id);
     if (!r?.display) continue;
-    r.shown = r.display.draw(p);
+    // a view that does not apply (its note says why) shows nothing rather than a black image
+    r.shown = r.display.draw(r.info?.note ? { ...p, component: "none", heatmap: "none", showReference: false } : p);
     const pane = state.panes.find((q) => q.id === id);
     if (pane) updatePaneHead(pane);
   }

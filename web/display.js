@@ -5,7 +5,7 @@
 
 import { toFloat } from "./frames.js";
 
-const MODES = { color: 0, stderr: 1, relstderr: 2, relerr: 3 };
+const MODES = { color: 0, stderr: 1, relstderr: 2, relerr: 3, flip: 4 };
 const BACKGROUND = [18, 20, 23];
 
 const VERT = `#version 300 es
@@ -15,7 +15,7 @@ void main() { gl_Position = vec4(p, 0.0, 1.0); }`;
 const FRAG = `#version 300 es
 precision highp float;
 uniform highp sampler2D u_a;      // the image shown, or the mean for the heatmaps
-uniform highp sampler2D u_b;      // the standard error or the reference
+uniform highp sampler2D u_b;      // the standard error or the reference (FLIP: its map, from the server)
 uniform sampler2D u_lut;
 uniform int u_mode;
 uniform float u_gain;             // 2^exposure
@@ -36,6 +36,7 @@ void main() {
   float v;
   if (u_mode == 1) v = (b.r + b.g + b.b) / 3.0;
   else if (u_mode == 2) v = dot(b / sqrt(a * a + 0.01), vec3(1.0 / 3.0));
+  else if (u_mode == 4) v = b.r;
   else { vec3 d = a - b; v = sqrt(dot(d * d / (b * b + 0.01), vec3(1.0 / 3.0))); }
   float t = clamp((log(max(v, 1e-30)) / log(10.0) - u_lo) / (u_hi - u_lo), 0.0, 1.0);
   if (isnan(v)) t = 1.0;
@@ -52,6 +53,8 @@ export function choose(layers, p) {
     return { mode: "relstderr", a: "mean", b: "stderr" };
   if (p.heatmap === "relerr" && layers.reference && layers.mean && p.component === "total")
     return { mode: "relerr", a: "mean", b: "reference" };
+  if (p.heatmap === "flip" && layers.flip && layers.mean && p.component === "total")
+    return { mode: "flip", a: "mean", b: "flip" };
   return layers[main] ? { mode: "color", a: main } : null;
 }
 
@@ -224,6 +227,7 @@ class CanvasDisplay extends BaseDisplay {
         let v;
         const j = 3 * i;
         if (c.mode === "stderr") v = (fb[j] + fb[j + 1] + fb[j + 2]) / 3;
+        else if (c.mode === "flip") v = fb[j];
         else if (c.mode === "relstderr") {
           v = 0;
           for (let k = 0; k < 3; k++) v += fb[j + k] / Math.sqrt(fa[j + k] * fa[j + k] + 0.01);

@@ -3,7 +3,7 @@
 
 export const HEADER_BYTES = 40;
 const BUFFER_NAMES = { 0: "mean", 1: "stderr", 2: "reference", 3: "emitted", 4: "direct", 5: "indirect",
-  6: "strategy_light", 7: "strategy_bsdf", 8: "weight_light", 9: "weight_bsdf" };
+  6: "strategy_light", 7: "strategy_bsdf", 8: "weight_light", 9: "weight_bsdf", 10: "flip" };
 for (let k = 0; k < 16; k++) BUFFER_NAMES[16 + k] = `bounce${k}`;
 
 /** Parse a frame; returns null when it is not one. pixels: Uint16Array (float16 bits) or Float32Array. */

@@ -174,7 +174,7 @@ def test_heatmap_and_step_through_buffers(page, live_server):
     # the direct-light part of the image, then one bounce at a time
     g = pane(page)["gen"]
     page.select_option("#component", "direct")
-    page.wait_for_function(f"() => window.pathlab.rt.get(0).gen > {g} && window.pathlab.rt.get(0).display.layers.direct")
+    page.wait_for_function(f"() => window.pathlab.rt.get(0).gen === {g} && window.pathlab.rt.get(0).display.layers.direct")
     assert page.locator(".pane-badge").first.inner_text().startswith("Ld")
     page.select_option("#component", "bounce")
     assert page.locator("#bounce").is_visible()

@@ -196,13 +196,13 @@ class PathTracer:
         wi_world = np.asarray(ls.wi, np.float32)
         wi = vec.to_local(wi_world, s[:, at.sel], t[:, at.sel], surf.ns[:, at.sel])
         f, pdf_bsdf = self.materials.eval(at, wo, wi, surf.tint, with_pdf=self.mis)  # f·cosθ
-        pdf_light = ls.pdf
-        if self.bug == "no-selection-pdf":
-            pdf_light = ls.pdf / ls.select   # MISTAKE (no-selection-pdf): P(light) left out of p
         if self.bug == "no-cosine":
             f = self.without_cosine(f, wi)       # MISTAKE (no-cosine): f instead of f·cosθ
         w = None
         with np.errstate(divide="ignore", invalid="ignore"):
+            pdf_light = ls.pdf
+            if self.bug == "no-selection-pdf":
+                pdf_light = ls.pdf / ls.select   # MISTAKE (no-selection-pdf): P(light) left out
             if self.mis:
                 w = np.where(ls.delta, 1.0, self.heuristic(pdf_light, pdf_bsdf.astype(np.float64)))
             if self.bug == "no-mis-weights":

@@ -12,7 +12,10 @@ the same for every shading point; 'tree' walks a light BVH by the importance of 
 the shading point (tree.py). Under 'tree' the kinds are told P(select) = 1 and the sampler
 multiplies in the tree's probability of the light at p. The environment stays outside the
 tree: it is picked first, with its share of the power (as 'power' would pick it), and the
-tree gets the rest, so p_light(sky) = P(sky) / 4π wherever the shading point is.
+tree gets the rest, so p_light(sky) = P(sky) / 4π wherever the shading point is. The tree's
+p_light of a BSDF-sampled hit is taken at the ray's origin, which lies within the spawn
+offset (2⁻¹⁹ of the scene's scale) of the shading point that light sampling used, as the
+sphere lights' cone pdf already is.
 """
 from __future__ import annotations
 

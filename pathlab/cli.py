@@ -306,7 +306,7 @@ def sweep(spec, out, workers, scheduler, quiet):
               help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
 @click.option("--max-renders", type=click.IntRange(1), default=64, show_default=True,
               help="renders held at once, shared ones counted once")
-@click.option("--max-memory", "max_memory_mib", type=click.IntRange(1), default=1024, show_default=True,
+@click.option("--max-memory", "max_memory_mib", type=click.IntRange(1), default=2048, show_default=True,
               help="MiB the held renders may take")
 @click.option("--max-resolution", type=click.IntRange(1), default=1024, show_default=True,
               help="pixels a side")

@@ -57,7 +57,7 @@ class ServerConfig:
     max_spp: int = 65536
     render_threads: int = 1
     default_scene: str | None = None
-    max_memory_mib: int = 1024
+    max_memory_mib: int = 2048
     max_messages_per_second: float = 20.0
     max_connections_per_client: int = 16
 
@@ -114,7 +114,7 @@ class ServerContext:
 
 def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 1024, max_spp: int = 65536,
                *, default_scene: str | None = None, render_threads: int | None = None,
-               max_memory_mib: int = 1024, max_messages_per_second: float = 20.0,
+               max_memory_mib: int = 2048, max_messages_per_second: float = 20.0,
                max_connections_per_client: int = 16, render_factory=None,
                preload: bool = False, lecture=None) -> FastAPI:
     """The viewer app. scene_dirs: folders of *.xml scenes (None: the built-in scenes); the

@@ -485,7 +485,7 @@ class Hub:
     """All render jobs of a server: at most max_renders of them and max_memory bytes held."""
 
     def __init__(self, max_renders: int = 64, render_factory=None, *, workers: int | None = None,
-                 max_memory: int = 1 << 30):
+                 max_memory: int = 2 << 30):
         self.max_renders = max_renders
         self.max_memory = max_memory
         self.render_factory = render_factory or renderer.Render

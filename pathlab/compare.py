@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from renderer.imageio import atomic_path, save_json, tonemap
-from renderer.metrics import flip_map, relmse
+from renderer.metrics import flip_evaluate, relmse
 from renderer.render import Render
 from renderer.settings import Settings
 
@@ -65,6 +65,7 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
     size = film_size(sc, st)
     ref = load_reference(reference, size, downsample_reference) if reference is not None else None
     cells = []
+    flip_parameters = None
     bar = Progress(f"{path.stem} grid", progress)
     try:
         for i, est in enumerate(rows):
@@ -77,7 +78,9 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
                     else:
                         prog.advance(seconds=col)
                     img = r.mean()
-                    fmap = flip_map(img, ref) if ref is not None else None
+                    fmap = None
+                    if ref is not None:
+                        fmap, flip_parameters = flip_evaluate(img, ref)
                     cells.append({"estimator": est, "label": estimator_label(est, st),
                                   "column": col, "spp": r.spp, "seconds": prog.seconds,
                                   "samples_per_second": r.stats["samples_per_second"],
@@ -100,6 +103,7 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
             "integrator": integrator_values(sc, st), "seed": st.seed,
             "width": size[0], "height": size[1], "mode": mode, "rows": rows, "columns": columns,
             "exposure": exposure, "reference": str(reference) if reference is not None else None,
+            "flip": ({"mode": "HDR", **flip_parameters} if flip_parameters is not None else None),
             "cells": [{k: v for k, v in c.items() if k not in ("image", "flip_map")} for c in cells]}
     res = CompareResult(rows=rows, columns=columns, mode=mode, cells=cells, figure=fig,
                         meta=meta, reference=ref)

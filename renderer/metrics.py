@@ -82,9 +82,10 @@ def bias_z(image, stderr, reference, reference_stderr=None) -> np.ndarray:
     return diff / np.maximum(np.sqrt(var), 1e-300)
 
 
-def flip_map(image, reference) -> np.ndarray:
+def flip_evaluate(image, reference) -> tuple[np.ndarray, dict]:
     """(H, W) HDR-FLIP error map of a linear image against a linear reference (both (H, W, 3),
-    non-negative; non-finite and negative values count as 0). Needs flip-evaluator."""
+    non-negative; non-finite and negative values count as 0), and the parameters FLIP used
+    (ppd, startExposure, stopExposure, numExposures, tonemapper). Needs flip-evaluator."""
     try:
         import flip_evaluator
     except ImportError:
@@ -93,9 +94,14 @@ def flip_map(image, reference) -> np.ndarray:
             for a in (image, reference))
     if x.shape != r.shape:
         raise ValueError(f"image shape {x.shape} != reference shape {r.shape}")
-    error, _, _ = flip_evaluator.evaluate(r, x, "HDR", inputsRGB=True, applyMagma=False,
-                                          computeMeanError=False)
-    return np.asarray(error, np.float32).reshape(r.shape[:2])
+    error, _, parameters = flip_evaluator.evaluate(r, x, "HDR", inputsRGB=True, applyMagma=False,
+                                                   computeMeanError=False)
+    return np.asarray(error, np.float32).reshape(r.shape[:2]), parameters
+
+
+def flip_map(image, reference) -> np.ndarray:
+    """(H, W) HDR-FLIP error map (see flip_evaluate)."""
+    return flip_evaluate(image, reference)[0]
 
 
 def flip(image, reference) -> float:

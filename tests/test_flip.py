@@ -64,6 +64,8 @@ def test_compare_writes_flip_numbers_and_maps(tmp_path, ref16_file):
     assert "FLIP" in run.output
     meta = json.loads(out.with_suffix(".json").read_text())
     cells = {(c["estimator"], c["column"]): c for c in meta["cells"]}
+    assert meta["flip"]["mode"] == "HDR" and meta["flip"]["tonemapper"].lower() == "aces"
+    assert meta["flip"]["startExposure"] <= meta["flip"]["stopExposure"]
     assert all(0 < c["flip"] < 1 for c in cells.values())
     assert cells[("mis", 8)]["flip"] < cells[("mis", 1)]["flip"]
     ref = np.load(ref16_file)

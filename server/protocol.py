@@ -193,6 +193,8 @@ def view_note(component: str, estimator: str) -> str | None:
     if component.startswith("weight_") and estimator != "mis":
         return (f"MIS weights exist only where two strategies are combined: this pane renders "
                 f"with {estimator}, which has no MIS")
+    if component == "strategy_light" and estimator == "bsdf":
+        return "this pane samples no lights (estimator bsdf): it has no light-sample part"
     return None
 
 

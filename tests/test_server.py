@@ -559,7 +559,7 @@ def test_memory_bound_refuses_a_render_larger_than_it():
         page.set_pane(target_spp=2, width=256, height=256)
         err = page.wait_json("error")
         assert err["code"] == "render_limit" and "MiB" in err["message"] and "lower resolution" in err["message"]
-        page.set_pane(target_spp=2, width=32, height=32)         # 32x32 is 60 KiB
+        page.set_pane(target_spp=2, width=32, height=32)         # 32x32 is 0.8 MiB
         page.wait_stats(spp=2)
         assert c.get("/api/status").json()["memory_mib"] < 1
 
@@ -914,6 +914,8 @@ def test_a_view_that_does_not_apply_says_so(page):
     assert page.wait_json("pane", gen=ack["gen"])["note"] is None
     page.set_pane(target_spp=2, estimator="mis", view={"component": "weight_light"})
     assert page.wait_json("pane")["note"] is None
+    page.set_pane(target_spp=2, estimator="bsdf", view={"component": "strategy_light"})
+    assert "samples no lights" in page.wait_json("pane")["note"]
     # a heatmap against the reference, at settings that have none (a different depth)
     page.set_pane(target_spp=2, estimator="mis", max_depth=2, view={"heatmap": "flip"})
     assert "reference" in page.wait_json("pane")["note"]

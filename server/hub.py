@@ -377,7 +377,6 @@ class RenderJob:
         h, w = mean.shape[:2]
         return Snapshot(self.seq, spp, seconds, w, h, encoded, stats, len(self.history))
 
-
     def _flip(self, mean, spp: int) -> bytes:
         """The FLIP layer: a new map when the last is FLIP_INTERVAL old, or stale and no
         viewer wants more passes now; else the last one."""

@@ -220,8 +220,8 @@ def test_reflection_sampling_chi2(name, theta, tmp_path):
     stats.check(r)
 
 
-@pytest.mark.parametrize("alpha", [1e-4, 0.02, 0.25])
-@pytest.mark.parametrize("theta", [20.0, 70.0])
+@pytest.mark.parametrize("alpha", [1e-4, 0.02, 0.25, 0.9])
+@pytest.mark.parametrize("theta", [0.0, 20.0, 70.0, 89.0])
 def test_beckmann_normals_chi2(alpha, theta):
     """m ~ D(m) cosθm, in the stretched coordinates that resolve every α."""
     b = Beckmann(alpha)

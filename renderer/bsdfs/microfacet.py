@@ -144,7 +144,7 @@ class Beckmann:
 DISTRIBUTIONS = {"ggx": GGX, "beckmann": Beckmann}
 
 
-def roughness(p: Plugin, anisotropic_ok: bool = True) -> dict:
+def roughness(p: Plugin) -> dict:
     """The distribution and α of a rough BSDF's element: `distribution` (Mitsuba's default
     beckmann), `alpha` (default 0.1), or equal `alpha_u`/`alpha_v` (PathLab is isotropic)."""
     v, given = p.values, p.given

@@ -74,7 +74,7 @@ def assert_class(server, r, n):
     assert r["distinct_settings"] == n and r["max_renders"] == n, r
     assert r["max_render_threads"] <= CORES and r["most_running"] <= CORES, r
     assert r["ping"]["n"] > 0 and r["ping"]["p95_ms"] < 2000, r["ping"]
-    assert r["max_render_mib"] < 64, r                  # 32x32 films: 60 KiB each
+    assert r["max_render_mib"] < n, r                   # 32x32 films: 0.8 MiB each
     assert_idle(server, r)
 
 

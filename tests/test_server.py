@@ -729,7 +729,9 @@ def test_a_render_crash_is_reported_and_the_server_stays_up(client, app):
         app.state.hub.render_factory = Render
         page.send({"type": "control", "action": "reset"})
         g = page.wait_json("pane")["gen"]
-        page.wait_stats(gen=g, spp=4, timeout=30)
+        # frames arrive: the newest snapshot is sent, so under load an exact spp may be skipped
+        page.wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1].get("gen") == g
+                  and m[1].get("spp", 0) >= 4, 30, f"stats gen {g} spp >= 4")
     assert client.get("/api/status").json()["renders"] == 0
     with client.websocket_connect("/ws") as ws:
         page = Page(ws)

@@ -104,3 +104,30 @@ def test_endpoint_refuses_bad_queries(client, params, message):
     r = client.get("/api/warptest", params=params)
     assert r.status_code == 400
     assert message in r.json()["detail"]
+
+
+def test_endpoint_does_not_block_the_event_loop():
+    """A long lab computation runs in a thread: the server answers other requests meanwhile."""
+    import asyncio
+    import time
+
+    import httpx
+
+    async def main():
+        transport = httpx.ASGITransport(app=create_app())
+        async with httpx.AsyncClient(transport=transport, base_url="http://lab") as c:
+            done = {}
+
+            async def long():
+                r = await c.get("/api/warptest", params={"routine": "ggx_visible", "n": W.MAX_N})
+                done["lab"] = time.monotonic()
+                return r
+
+            task = asyncio.create_task(long())
+            await asyncio.sleep(0.05)
+            status = await c.get("/api/status")
+            answered = time.monotonic()
+            r = await task
+            assert status.status_code == 200 and r.status_code == 200
+            assert answered < done["lab"]
+    asyncio.run(main())

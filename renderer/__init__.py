@@ -11,7 +11,7 @@ from __future__ import annotations
 import importlib.metadata
 
 from .errors import PathLabError, SceneError, SettingsError
-from .render import Render
+from .render import Render, buffer_names
 from .settings import Settings, ESTIMATORS, HEURISTICS, LIGHT_SELECTIONS, HEMISPHERES
 
 __version__ = importlib.metadata.version("pathlab")     # written once, in pathlab/__init__.py
@@ -23,5 +23,5 @@ def load_scene(path, defaults: dict | None = None):
     return Scene(load_description(path, defaults))
 
 
-__all__ = ["load_scene", "Render", "Settings", "SceneError", "SettingsError", "PathLabError",
+__all__ = ["load_scene", "Render", "buffer_names", "Settings", "SceneError", "SettingsError", "PathLabError",
            "ESTIMATORS", "HEURISTICS", "LIGHT_SELECTIONS", "HEMISPHERES", "__version__"]

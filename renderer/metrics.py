@@ -48,6 +48,19 @@ def relmse_map(image, reference) -> np.ndarray:
     return ((x - r) ** 2 / (r * r + RELMSE_EPSILON)).mean(axis=-1)
 
 
+def rel_stderr(mean, stderr) -> float:
+    """mean of se / √(x² + 0.01): the relative standard error a render reports of itself."""
+    m, se = _f64(mean), _f64(stderr)
+    return float(np.mean(se / np.sqrt(m * m + RELMSE_EPSILON)))
+
+
+def relmse_estimate(mean, stderr) -> float:
+    """mean of se² / (x² + 0.01): the relMSE that the render's own variance implies (no
+    reference needed; equal to the expected relMSE of an unbiased estimator)."""
+    m, se = _f64(mean), _f64(stderr)
+    return float(np.mean(se * se / (m * m + RELMSE_EPSILON)))
+
+
 def mean_mask(reference) -> np.ndarray:
     """(H, W) bool: the pixels that enter the masked mean (reference ≤ 1 in every channel)."""
     return _f64(reference).max(axis=-1) <= EMITTER_THRESHOLD

@@ -25,6 +25,12 @@ from .settings import Settings
 from .wavefront import Accumulator, Counters
 
 
+def buffer_names(buffers) -> list[str]:
+    """The film layers that Settings(buffers=...) records (e.g. 'strategies' → strategy_light,
+    ..., 'bounces' → bounce0, ...): each is one float64 sum per pixel and channel."""
+    return list(Accumulator(0, set(buffers)).buffers)
+
+
 def default_threads() -> int:
     return max(1, min(len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
                       else os.cpu_count() or 1, 8))
@@ -37,7 +43,7 @@ class Render:
         self.tracer = PathTracer(scene, self.settings)
         cam = self.tracer.camera
         self.width, self.height = cam.width, cam.height
-        self.film = Film(self.width, self.height, tuple(self._buffer_names()))
+        self.film = Film(self.width, self.height, tuple(buffer_names(self.settings.buffers)))
         self.counters = Counters()
         self.threads = self.settings.threads or default_threads()
         self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
@@ -45,8 +51,6 @@ class Render:
         #: held while passes are added to the film, so that a reader never sees half a round
         self._film_lock = threading.Lock()
 
-    def _buffer_names(self):
-        return list(Accumulator(0, set(self.settings.buffers)).buffers)
 
     # -- the public interface -------------------------------------------------------------
     @property

@@ -31,7 +31,6 @@ from fastapi.responses import FileResponse, JSONResponse
 from starlette.staticfiles import StaticFiles
 
 from pathlab import resources
-from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
 from renderer.settings import MISTAKES
 
 from . import protocol as P
@@ -73,13 +72,6 @@ class ServerContext:
     connections: dict = field(default_factory=dict)     # client address -> open connections
     refused_connections: int = 0
 
-    def inspector_available(self) -> bool:
-        try:
-            import renderer.inspect  # noqa: F401
-        except ImportError:
-            return False
-        return True
-
     def welcome(self) -> dict:
         c = self.config
         names = self.catalog.names()
@@ -93,12 +85,8 @@ class ServerContext:
                            "max_memory_mib": c.max_memory_mib,
                            "max_messages_per_second": c.max_messages_per_second,
                            "max_connections_per_client": c.max_connections_per_client},
-                "options": {"estimators": list(ESTIMATORS), "heuristics": list(HEURISTICS),
-                            "light_selections": list(LIGHT_SELECTIONS), "hemispheres": list(HEMISPHERES),
-                            "mistakes": MISTAKES,
-                            "components": list(P.COMPONENT_GROUPS), "heatmaps": list(P.HEATMAPS),
-                            "sync_modes": list(P.SYNC_MODES)},
-                "inspector": self.inspector_available()}
+                # the mistakes a pane may introduce, with the rule each breaks (the page's select)
+                "options": {"mistakes": MISTAKES}}
 
     def status(self) -> dict:
         """The instructor's view: every connected viewer and every render held."""

@@ -44,8 +44,8 @@ from dataclasses import dataclass
 import numpy as np
 
 import renderer
+from renderer import buffer_names, metrics
 from renderer.metrics import flip_map
-from renderer.wavefront import Accumulator
 
 from .protocol import COMPONENT_GROUPS, buffers_for, encode_layer
 
@@ -104,25 +104,16 @@ class Subscriber:
 
 
 def mean_metrics(mean, stderr, reference):
-    """rel_stderr: mean of stderr / sqrt(mean² + 0.01) (NaN below 2 spp); relmse_est: the
-    relMSE that this variance alone implies, mean(stderr² / (mean² + 0.01)); relmse: against
-    the reference, mean((x - r)² / (r² + 0.01)), or None without one."""
-    m = mean.astype(np.float64)
-    s = stderr.astype(np.float64)
-    denom = m * m + 0.01
-    rel_stderr = float(np.mean(s / np.sqrt(denom)))
-    relmse_est = float(np.mean(s * s / denom))
-    relmse = None
-    if reference is not None:
-        r = reference.astype(np.float64)
-        relmse = float(np.mean((m - r) ** 2 / (r * r + 0.01)))
-    return rel_stderr, relmse_est, relmse
+    """rel_stderr and relmse_est, the render's own noise (renderer.metrics.rel_stderr,
+    relmse_estimate; NaN below 2 spp); relmse against the reference, or None without one."""
+    relmse = None if reference is None else metrics.relmse(mean, reference)
+    return metrics.rel_stderr(mean, stderr), metrics.relmse_estimate(mean, stderr), relmse
 
 
 def render_bytes(width: int, height: int, buffers) -> int:
     """What a render holds: its film, 3 float64 sums per pixel for the mean, the squares and
     each extra buffer (24 bytes each), and a snapshot of float16 layers (6 bytes each)."""
-    sums = 2 + len(Accumulator(0, set(buffers)).buffers)
+    sums = 2 + len(buffer_names(buffers))
     return width * height * sums * (24 + 6)
 
 

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from renderer import SceneError, Settings, SettingsError
+from renderer.inspect import inspect_pixel
 
 from . import protocol as P
 from .hub import RenderLimit, Subscriber, next_milestone
@@ -360,10 +361,6 @@ class Session:
         if not (msg.x < pane.width and msg.y < pane.height):
             raise P.ProtocolError("invalid_message", f"pixel ({msg.x}, {msg.y}) is outside the "
                                   f"{pane.width}×{pane.height} image")
-        try:
-            from renderer.inspect import inspect_pixel
-        except ImportError:
-            raise P.ProtocolError("inspect_unavailable", "this renderer has no path inspector") from None
         scene = self.ctx.catalog.get(pane.key[0]).scene()
         settings = pane.settings.replace(buffers=())
         async with self.ctx.inspect_lock:

@@ -152,7 +152,8 @@ def test_welcome_lists_scenes_and_limits(page):
     assert "cbox" in names and "veach_mis" in names
     assert w["default_scene"] == "cbox"
     assert w["limits"]["max_resolution"] == 256 and w["limits"]["max_spp"] == 4096
-    assert set(w["options"]["estimators"]) == {"bsdf", "nee", "mis"}
+    assert set(w["options"]) == {"mistakes"}
+    assert "double-count" in w["options"]["mistakes"] and "no-offset" in w["options"]["mistakes"]
 
 
 def test_frames_have_valid_headers_and_spp_grows(page):
@@ -754,7 +755,6 @@ def test_a_broken_scene_is_reported(tmp_path):
 
 
 def test_path_inspector(page):
-    assert page.welcome["inspector"]
     page.set_pane(target_spp=1)
     page.wait_json("pane")
     page.send({"type": "inspect", "pane": 0, "x": 32, "y": 40, "n_paths": 3})

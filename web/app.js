@@ -165,8 +165,6 @@ function onWelcome(msg) {
   const presetSel = $("preset");
   presetSel.replaceChildren(new Option("— choose a comparison —", ""),
     ...PRESETS.filter((p) => names.includes(p.scene)).map((p) => new Option(p.label, p.id)));
-  $("inspector-hint").textContent = msg.inspector ? "Click a pixel to trace a few of its paths."
-    : "The renderer has no path inspector yet.";
   sendSync();
   sendAll();
   if (classPending) applyClassState(classPending);
@@ -708,7 +706,7 @@ function hover(wrap, pane, ev) {
 
 function inspectAt(wrap, pane, ev) {
   const r = rt.get(pane.id);
-  if (!r?.info || !state.welcome?.inspector) return;
+  if (!r?.info) return;
   const [ix, iy] = toImage(wrap, ev);
   const x = Math.floor(ix), y = Math.floor(iy);
   if (x < 0 || y < 0 || x >= r.info.width || y >= r.info.height) return;

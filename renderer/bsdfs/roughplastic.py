@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import sampling, vec
-from ..scene.specs import P, Spec
+from ..scene.specs import Spec
 from .base import BSDFSample, register
 from .fresnel import fresnel_dielectric
 from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness

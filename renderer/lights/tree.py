@@ -25,7 +25,6 @@ centres, so its depth is ⌈log₂ n⌉ and a sample costs O(log n).
 """
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np

@@ -219,8 +219,6 @@ def test_side_by_side_presets(page, live_server, tmp_path):
 
 def test_path_inspector_shows_paths(page, live_server):
     open_viewer(page, live_server)
-    if not page.evaluate("window.pathlab.state.welcome.inspector"):
-        pytest.fail("renderer.inspect.inspect_pixel is missing")
     box = page.locator(".pane .canvas-wrap").first.bounding_box()
     page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] * 0.7)
     page.wait_for_selector("#inspector-body details.path")

@@ -40,9 +40,7 @@ class PointLights:
 
     def bounds(self) -> LightBounds:
         """A point; it emits into every direction (θo = π)."""
-        n = self.count
-        return LightBounds(self.position.copy(), self.position.copy(), self.power,
-                           np.tile([[0.0], [0.0], [1.0]], (1, n)), -np.ones(n), np.zeros(n))
+        return LightBounds.omnidirectional(self.position.copy(), self.position.copy(), self.power)
 
     def sample(self, p, i, u1, u2) -> LightSample:
         pos = np.take(self.position, i, 1)

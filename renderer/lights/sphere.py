@@ -48,10 +48,8 @@ class SphereLights:
 
     def bounds(self) -> LightBounds:
         """Each sphere's box; it emits into every direction (θo = π)."""
-        n = self.count
         r = self.radius[None, :]
-        return LightBounds(self.center - r, self.center + r, self.power,
-                           np.tile([[0.0], [0.0], [1.0]], (1, n)), -np.ones(n), np.zeros(n))
+        return LightBounds.omnidirectional(self.center - r, self.center + r, self.power)
 
     def sample(self, p, i, u1, u2) -> LightSample:
         c = np.take(self.center, i, 1)

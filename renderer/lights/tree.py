@@ -43,6 +43,12 @@ class LightBounds(NamedTuple):
     cos_o: np.ndarray     # (n,) cos θo, the cone's spread (−1: every direction)
     cos_e: np.ndarray     # (n,) cos θe, how far beyond θo light still leaves (0: π/2)
 
+    @classmethod
+    def omnidirectional(cls, lo, hi, phi) -> "LightBounds":
+        """Lights that emit into every direction (θo = π): spheres and points."""
+        n = len(phi)
+        return cls(lo, hi, phi, np.tile([[0.0], [0.0], [1.0]], (1, n)), -np.ones(n), np.zeros(n))
+
 
 class TreeSample(NamedTuple):
     light: np.ndarray     # (N,) int: the light picked (its index in the bounds given)

@@ -173,16 +173,10 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
             return JSONResponse({"detail": e.message}, status_code=e.status)
         return {"ok": True}
 
-    @app.websocket("/ws/follow/{ident}")
-    async def follow_endpoint(ws: WebSocket, ident: str):
-        if not same_origin(ws.headers.get("origin"), ws.headers.get("host")):
-            await ws.close(code=1008)
-            return
-        await ws.accept()
-        await classroom.follow(ws, ident)
-
-    @app.websocket("/ws")
-    async def ws_endpoint(ws: WebSocket):
+    async def counted(ws: WebSocket, run):
+        """Accept a same-origin WebSocket and run it, counted against the connections one
+        client address may hold (pages and followers alike); past that, refuse it with a
+        sentence the page shows."""
         if not same_origin(ws.headers.get("origin"), ws.headers.get("host")):
             await ws.close(code=1008)
             return
@@ -198,11 +192,19 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
             return
         ctx.connections[address] = ctx.connections.get(address, 0) + 1
         try:
-            await Session(ws, ctx, address).run()
+            await run(address)
         finally:
             ctx.connections[address] -= 1
             if not ctx.connections[address]:
                 del ctx.connections[address]
+
+    @app.websocket("/ws/follow/{ident}")
+    async def follow_endpoint(ws: WebSocket, ident: str):
+        await counted(ws, lambda address: classroom.follow(ws, ident))
+
+    @app.websocket("/ws")
+    async def ws_endpoint(ws: WebSocket):
+        await counted(ws, lambda address: Session(ws, ctx, address).run())
 
     @app.exception_handler(404)
     async def not_found(request, exc):

@@ -603,6 +603,14 @@ def test_connections_per_address_are_capped_with_a_message():
     # a connection that left frees its place
     with TestClient(app) as c, c.websocket_connect("/ws") as a, c.websocket_connect("/ws") as b:
         Page(a), Page(b)
+    # followers of a class count against the same cap as pages
+    with TestClient(app) as c, c.websocket_connect("/ws") as a:
+        Page(a)
+        cls = c.post("/api/class").json()
+        with c.websocket_connect(f"/ws/follow/{cls['id']}"):
+            with c.websocket_connect(f"/ws/follow/{cls['id']}") as third:
+                err = json.loads(third.receive_text())
+                assert err["code"] == "connection_limit", err
 
 
 def test_status_lists_viewers_and_renders(client):

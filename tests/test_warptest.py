@@ -3,6 +3,8 @@ against scipy's, every routine passing with its pdf and rejected with its wrong 
 lab's default sample count and seed, and the endpoint's answers and refusals."""
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
@@ -130,4 +132,19 @@ def test_endpoint_does_not_block_the_event_loop():
             r = await task
             assert status.status_code == 200 and r.status_code == 200
             assert answered < done["lab"]
-    asyncio.run(main())
+    # in a thread of its own: the browser tests may leave an event loop running in this one
+    failure = []
+    t = threading.Thread(target=lambda: _run_catching(main, failure))
+    t.start()
+    t.join(120)
+    assert not t.is_alive(), "the lab computation did not finish"
+    if failure:
+        raise failure[0]
+
+
+def _run_catching(main, failure):
+    import asyncio
+    try:
+        asyncio.run(main())
+    except BaseException as e:  # noqa: BLE001 - re-raised in the test's thread
+        failure.append(e)

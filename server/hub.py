@@ -337,7 +337,7 @@ class RenderJob:
             except Exception:
                 log.exception("closing render %s", self.ident)
             self.render = None
-        self.hub._discard(self)
+        self.hub.discard(self)
         self.finished.set()
         return False
 
@@ -541,7 +541,7 @@ class Hub:
         if job is not None and job.remove(sub) and job in self.jobs:
             self.jobs.remove(job)
 
-    def _discard(self, job: RenderJob):
+    def discard(self, job: RenderJob):
         with self.lock:
             if job in self.jobs:
                 self.jobs.remove(job)

@@ -32,15 +32,21 @@ PI = np.float32(np.pi)
 ALPHA_MIN = 1e-4
 
 
-class GGX:
-    name = "ggx"
-    #: sample() draws visible normals, so that the reflected pdf is G1(wo) D / (4 cosθo)
-    visible = True
+class Distribution:
+    """A microfacet distribution of roughness α (clamped to ALPHA_MIN, as Mitsuba 3 does)."""
+    name = "?"
+    visible = False
 
     def __init__(self, alpha: float):
         alpha = max(alpha, ALPHA_MIN)
         self.alpha = np.float32(alpha)
         self.a2 = np.float32(alpha * alpha)
+
+
+class GGX(Distribution):
+    name = "ggx"
+    #: sample() draws visible normals, so that the reflected pdf is G1(wo) D / (4 cosθo)
+    visible = True
 
     def D(self, m):
         s2 = m[0] * m[0] + m[1] * m[1]
@@ -98,14 +104,9 @@ class GGX:
         return self.G1(w, m)
 
 
-class Beckmann:
+class Beckmann(Distribution):
     name = "beckmann"
     visible = False
-
-    def __init__(self, alpha: float):
-        alpha = max(alpha, ALPHA_MIN)
-        self.alpha = np.float32(alpha)
-        self.a2 = np.float32(alpha * alpha)
 
     def D(self, m):
         c2 = m[2] * m[2]

@@ -74,14 +74,20 @@ def live_server():
     srv.stop()
 
 
-@pytest.fixture
-def page(browser, live_server):
-    context = browser.new_context(viewport={"width": 1500, "height": 900})
+def watched_page(context):
+    """A new page of the context that records its script errors in `errors`."""
     pg = context.new_page()
     pg.errors = []
     pg.on("pageerror", lambda e: pg.errors.append(str(e)))
     pg.on("console", lambda m: m.type == "error" and pg.errors.append(m.text))
     pg.set_default_timeout(30_000)
+    return pg
+
+
+@pytest.fixture
+def page(browser, live_server):
+    context = browser.new_context(viewport={"width": 1500, "height": 900})
+    pg = watched_page(context)
     yield pg
     context.close()
     # every render of this page ends once it is gone

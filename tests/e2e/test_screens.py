@@ -17,6 +17,8 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
+from .conftest import watched_page
+
 from tests.e2e.test_page import keys_to_page, open_viewer, pane, wait_pane
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -38,12 +40,7 @@ def screen(browser, live_server):
             options.update(has_touch=True, is_mobile=True, device_scale_factor=2)
         ctx = browser.new_context(**options)
         contexts.append(ctx)
-        pg = ctx.new_page()
-        pg.errors = []
-        pg.on("pageerror", lambda e: pg.errors.append(str(e)))
-        pg.on("console", lambda m: m.type == "error" and pg.errors.append(m.text))
-        pg.set_default_timeout(30_000)
-        return pg
+        return watched_page(ctx)
 
     yield make
     for ctx in contexts:

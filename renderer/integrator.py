@@ -36,7 +36,7 @@ from .bsdfs import make_bsdf
 from .lights import LightSampler
 from .mis import HEURISTICS
 from .settings import Settings
-from .wavefront import Accumulator, Counters, Materials, Paths, drop_misses, occluded
+from .wavefront import Accumulator, Counters, Materials, Paths, cols, drop_misses, occluded
 
 RR_MIN, RR_MAX = 0.05, 0.95
 TWO_PI = 2 * np.pi
@@ -146,15 +146,15 @@ class PathTracer:
         if depth == 0 and self.hide_emitters:
             return
         on = np.flatnonzero(surf.emitter >= 0)
-        cos_on = -vec.dot(P.d[:, on], surf.ng[:, on])    # lights emit on the front side only
+        cos_on = -vec.dot(cols(P.d, on), cols(surf.ng, on))   # lights emit on the front side only
         lit = on[cos_on > 0]
         if len(lit) == 0:
             return
         sphere = None if surf.sphere is None else surf.sphere[lit]
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], lambda: self.lights.pdf_light(
-            surf.prim[lit], sphere, P.o[:, lit], surf.t[lit], cos_on[cos_on > 0]))
+            surf.prim[lit], sphere, cols(P.o, lit), surf.t[lit], cos_on[cos_on > 0]))
         Le = np.take(self.emitter_radiance, surf.emitter[lit], axis=1)
-        value = P.beta[:, lit] * Le * w.astype(np.float32, copy=False)
+        value = cols(P.beta, lit) * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[lit], value, depth + 1, "bsdf" if depth else None,
                     w if depth == 1 else None)
         if self.rec:
@@ -188,13 +188,13 @@ class PathTracer:
         at = self.materials.smooth(groups, P.n)        # the paths at non-delta BSDFs
         if at is None:
             return
-        keys = P.key[at.sel]
-        ls = self.lights.sample(surf.p[:, at.sel],
+        keys = at.of(P.key)
+        ls = self.lights.sample(at.of(surf.p),
                                 rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_SELECT)),
                                 rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_POINT)))
         s, t = frame
         wi_world = np.asarray(ls.wi, np.float32)
-        wi = vec.to_local(wi_world, s[:, at.sel], t[:, at.sel], surf.ns[:, at.sel])
+        wi = vec.to_local(wi_world, at.of(s), at.of(t), at.of(surf.ns))
         f, pdf_bsdf = self.materials.eval(at, wo, wi, surf.tint, with_pdf=self.mis)  # f·cosθ
         if self.bug == "no-cosine":
             f = self.without_cosine(f, wi)       # MISTAKE (no-cosine): f instead of f·cosθ
@@ -208,18 +208,18 @@ class PathTracer:
             if self.bug == "no-mis-weights":
                 w = np.ones(at.n)             # MISTAKE (no-mis-weights): w_light = 1 as well
             scale = np.where(ls.valid, (1 if w is None else w) / pdf_light, 0).astype(np.float32)
-        Ld = P.beta[:, at.sel] * f * ls.Le * scale      # β · Ld = β · f·cosθ · Le · w / p
+        Ld = at.of(P.beta) * f * ls.Le * scale          # β · Ld = β · f·cosθ · Le · w / p
         if self.rec:
             self.rec.light(P.sid[at.sel], ls, pdf_bsdf, w, Ld)
         live = np.flatnonzero(vec.max_component(Ld) > 0)   # shadow rays where light may arrive
         if len(live) == 0:
             return
         blocked = occluded(self.scene, self.spawn, surf, at, ls, wi_world, live, counters)  # V = 0
-        sids = P.sid[at.sel]
+        sids = at.of(P.sid)
         if self.rec:
             self.rec.shadow(sids[live], blocked, Ld[:, live])
         free = live[~blocked]
-        acc.deposit(sids[free], Ld[:, free], depth + 2, "light",
+        acc.deposit(sids[free], cols(Ld, free), depth + 2, "light",
                     w[free] if depth == 0 and w is not None else None)
 
     # -- Li: the indirect estimator continues the path by sampling the BSDF ----------------

@@ -30,6 +30,16 @@ def _mix(z):
     return z ^ (z >> _S31)
 
 
+def _mix_into(z, tmp):
+    """_mix of the uint64 array z, in place (tmp: scratch of z's shape): no temporaries."""
+    for shift, mul in ((_S30, _M1), (_S27, _M2), (_S31, None)):
+        np.right_shift(z, shift, out=tmp)
+        z ^= tmp
+        if mul is not None:
+            z *= mul
+    return z
+
+
 def seed_key(seed: int) -> np.uint64:
     return _mix(np.uint64((int(seed) * 0x632BE59BD9B4E019 + 0x1234567) % (1 << 64)))
 
@@ -37,7 +47,10 @@ def seed_key(seed: int) -> np.uint64:
 def sample_keys(seed: int, index: np.ndarray) -> np.ndarray:
     """One 64-bit key per sample: the start of its private stream."""
     with np.errstate(over="ignore"):
-        return _mix(index.astype(np.uint64) * _GOLD ^ seed_key(seed))
+        z = index.astype(np.uint64)
+        z *= _GOLD
+        z ^= seed_key(seed)
+        return _mix_into(z, np.empty_like(z))
 
 
 def pixel_sample_keys(seed: int, passes: np.ndarray, pixels: np.ndarray, n_pixels: int) -> np.ndarray:
@@ -64,6 +77,11 @@ def uniform2(keys: np.ndarray, dim: int) -> tuple[np.ndarray, np.ndarray]:
     """Two independent uniforms from one hash (bits 40..63 and 0..23): dimensions 2·dim
     and 2·dim+1 of the stream, for 2-D sample points."""
     with np.errstate(over="ignore"):
-        z = _mix(keys + np.uint64(2 * dim + 2) * _GOLD)
-    return ((z >> _S40).astype(np.float32) * _2M24,
-            (z & _MASK24).astype(np.float32) * _2M24)
+        z = np.add(keys, np.uint64(2 * dim + 2) * _GOLD)
+        tmp = np.empty_like(z)
+        _mix_into(z, tmp)
+    u1 = np.right_shift(z, _S40, out=tmp).astype(np.float32)
+    u1 *= _2M24
+    u2 = np.bitwise_and(z, _MASK24, out=tmp).astype(np.float32)
+    u2 *= _2M24
+    return u1, u2

@@ -30,7 +30,8 @@ def normalize(a):
 
 
 def max_component(a):
-    return np.maximum(np.maximum(a[0], a[1]), a[2])
+    m = np.maximum(a[0], a[1])
+    return np.maximum(m, a[2], out=m)
 
 
 def max_abs_component(a):

@@ -6,6 +6,9 @@ numpy steps per bounce, kept apart from their maths (integrator.py).
   Materials     BSDF kernels per material and the groups of paths that share one
   occluded      the shadow rays of a bounce, in one Embree call
   Counters      rays by kind, paths alive per bounce, time in Embree
+
+Columns of (3, N) arrays are gathered with np.take(a, idx, axis=1) (cols) and scattered
+row by row (put_cols): both several times faster than numpy's 2-D fancy index a[:, idx].
 """
 from __future__ import annotations
 
@@ -20,6 +23,20 @@ from .bsdfs import BSDFSample, make_bsdf
 from .settings import MAX_BOUNCE_BUFFERS
 
 SHADOW_FAR = np.float32(3.0e38)
+
+
+def cols(a, idx):
+    """a[..., idx]: a view for a slice, else one np.take along the last axis."""
+    return a[..., idx] if isinstance(idx, slice) else np.take(a, idx, axis=-1)
+
+
+def put_cols(a, idx, value):
+    """a[:, idx] = value for a (k, N) array, one row at a time."""
+    if np.ndim(value) < 2:
+        a[:, idx] = value
+        return
+    for row, v in zip(a, value):
+        row[idx] = v
 
 
 @dataclass
@@ -92,7 +109,7 @@ def drop_misses(P, hits, compact_always):
     if not compact_always and 8 * (P.n - len(keep)) < P.n:
         lost = np.flatnonzero(~hit)
         prim[lost] = 0
-        P.beta[:, lost] = 0
+        put_cols(P.beta, lost, 0)
         return P, hits, lost
     return P.take(keep), (prim[keep], u[keep], v[keep], t[keep]), None
 
@@ -116,22 +133,29 @@ class Accumulator:
 
     def deposit(self, sid, value, length, strategy=None, weight=None):
         """Add contributions of paths with `length` segments (sid unique within a call)."""
-        self.L[:, sid] += value
+        scatter_add(self.L, sid, value)
         if not self.buffers:
             return
         part = "emitted" if length == 1 else "direct" if length == 2 else "indirect"
         if part in self.buffers:
-            self.buffers[part][:, sid] += value
+            scatter_add(self.buffers[part], sid, value)
         key = f"bounce{length - 1}"
         if key in self.buffers:
-            self.buffers[key][:, sid] += value
+            scatter_add(self.buffers[key], sid, value)
         if strategy and f"strategy_{strategy}" in self.buffers:
-            self.buffers[f"strategy_{strategy}"][:, sid] += value
+            scatter_add(self.buffers[f"strategy_{strategy}"], sid, value)
             if weight is not None:
                 # first-vertex MIS weights and how many samples carried one: their ratio is
                 # the mean weight of the strategy in each pixel (Veach's figure)
                 self.buffers[f"weight_{strategy}"][:, sid] += np.asarray(weight, np.float64)
                 self.buffers[f"count_{strategy}"][:, sid] += 1.0
+
+
+def scatter_add(buf, sid, value):
+    """buf[:, sid] += value for unique sid, one row at a time: a 1-D gather, add and
+    scatter per channel is several times faster than the 2-D fancy index."""
+    for row, v in zip(buf, value):
+        row[sid] = row[sid] + v
 
 
 class Smooth(NamedTuple):
@@ -140,6 +164,10 @@ class Smooth(NamedTuple):
     n: int
     groups: list                # [(kernel, paths)] as in Materials.groups
     parts: list                 # where each group lies within sel
+
+    def of(self, a):
+        """The entries of a (last axis) at the paths sel."""
+        return cols(a, self.sel)
 
 
 class Materials:
@@ -215,11 +243,11 @@ class Materials:
         pdf = np.empty(at.n, np.float32) if with_pdf else None
         for (k, idx), part in zip(at.groups, at.parts):
             if with_pdf:
-                f[:, part], pdf[part] = self.kernels[k].eval_pdf(wo[:, idx], wi[:, part])
+                f[:, part], pdf[part] = self.kernels[k].eval_pdf(cols(wo, idx), wi[:, part])
             else:
-                f[:, part] = self.kernels[k].eval(wo[:, idx], wi[:, part])
+                f[:, part] = self.kernels[k].eval(cols(wo, idx), wi[:, part])
             if self.tinted[k]:
-                f[:, part] *= tint[:, idx]
+                f[:, part] *= cols(tint, idx)
         return f, pdf
 
     def sample(self, groups, wo, u1, u2, u3, tint) -> BSDFSample:
@@ -232,11 +260,9 @@ class Materials:
         wi, weight = np.empty_like(wo), np.empty((3, n), np.float32)
         pdf, delta, eta = np.empty(n, np.float32), np.empty(n, bool), None
         for k, idx in groups:
-            bs = self.kernels[k].sample(wo[:, idx], u1[idx], u2[idx], u3[idx])
-            wi[:, idx] = bs.wi
-            weight[:, idx] = bs.weight
-            if self.tinted[k]:
-                weight[:, idx] *= tint[:, idx]
+            bs = self.kernels[k].sample(cols(wo, idx), u1[idx], u2[idx], u3[idx])
+            put_cols(wi, idx, bs.wi)
+            put_cols(weight, idx, bs.weight * cols(tint, idx) if self.tinted[k] else bs.weight)
             pdf[idx] = bs.pdf
             delta[idx] = bs.delta
             if bs.eta is not None:
@@ -257,14 +283,15 @@ def occluded(scene, spawn, surf, at: Smooth, ls, wi, live, counters):
         # ray inactive in Embree, at no cost), which saves gathering every array
         off = np.ones(n, bool)
         off[live] = False
-        blocked = shadow_rays(scene, spawn, surf.p[:, sel], surf.ng[:, sel], surf.mag[sel], wi,
+        blocked = shadow_rays(scene, spawn, at.of(surf.p), at.of(surf.ng), at.of(surf.mag), wi,
                               ls.target, ls.wi, ls.finite, n, counters, off,
-                              None if inset is None else inset[sel])[live]
+                              None if inset is None else at.of(inset))[live]
     else:
         on = sel[live] if not isinstance(sel, slice) else live
         finite = ls.finite if ls.finite is True else np.broadcast_to(ls.finite, (n,))[live]
-        blocked = shadow_rays(scene, spawn, surf.p[:, on], surf.ng[:, on], surf.mag[on], wi[:, live],
-                              ls.target[:, live], ls.wi[:, live], finite, len(live), counters,
+        blocked = shadow_rays(scene, spawn, cols(surf.p, on), cols(surf.ng, on), surf.mag[on],
+                              cols(wi, live), cols(ls.target, live), cols(ls.wi, live), finite,
+                              len(live), counters,
                               None, None if inset is None else inset[on])
     counters.shadow_rays += len(live)
     return blocked

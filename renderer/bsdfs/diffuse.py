@@ -34,12 +34,25 @@ class Diffuse(BSDF):
             pdf = sampling.pdf_uniform_hemisphere(wi)
         ok = (wo[2] > 0) & (pdf > 0)
         # weight = f·cosθ / p: ρ for cosine sampling, 2ρcosθ for uniform sampling
-        scale = np.where(ok, 1.0 if self.cosine else 2 * wi[2], 0).astype(np.float32, copy=False)
+        if self.cosine:
+            scale = ok.astype(np.float32)
+        else:
+            scale = np.where(ok, 2 * wi[2], 0).astype(np.float32, copy=False)
         return BSDFSample(wi, self.rho * scale, pdf, np.zeros(wo.shape[1], bool))
 
     def eval(self, wo, wi):
         cos_i = np.where((wo[2] > 0) & (wi[2] > 0), wi[2], 0).astype(np.float32, copy=False)
         return self.rho * (cos_i * sampling.INV_PI)
+
+    def eval_pdf(self, wo, wi):
+        """f·cosθi and the pdf, sharing the front-side test (cosine sampling: pdf = cosθi/π,
+        the same number as f·cosθi / ρ)."""
+        if not self.cosine or wi.dtype != np.float32:
+            return self.eval(wo, wi), self.pdf(wo, wi)
+        front = (wo[2] > 0) & (wi[2] > 0)
+        cos_pdf = np.where(front, wi[2], 0).astype(np.float32, copy=False)
+        cos_pdf *= sampling.INV_PI
+        return self.rho * cos_pdf, cos_pdf
 
     def pdf(self, wo, wi):
         front = (wo[2] > 0) & (wi[2] > 0)

@@ -17,7 +17,8 @@ from .tree import LightBounds
 
 class Gather32(NamedTuple):
     """What sample() gathers per triangle, in float32 (the precision of shading points);
-    pdf_light of a ray that hits the triangle reads the float64 pmf_per_area."""
+    pdf_light of a ray that hits the triangle reads the float64 pmf_per_area. The fields
+    are rows of one table, so that a sample gathers them all in one np.take."""
     v0: np.ndarray                 # (3, n)
     e1: np.ndarray
     e2: np.ndarray
@@ -25,6 +26,12 @@ class Gather32(NamedTuple):
     radiance: np.ndarray
     pmf_per_area: np.ndarray       # (n,) P(select) / area
     offset: np.ndarray             # (n,) how far shadow rays stop short of the light
+
+    @classmethod
+    def of(cls, table):
+        """The fields as views of the rows of a (17, n) table."""
+        return cls(table[0:3], table[3:6], table[6:9], table[9:12], table[12:15], table[15],
+                   table[16])
 
 
 @dataclass
@@ -43,16 +50,14 @@ class AreaLights:
     pmf: np.ndarray | None = None  # (n,) P(select), once selected()
     delta = False
     pmf_per_area: np.ndarray | None = field(default=None, init=False, repr=False)
-    gather: Gather32 | None = field(default=None, init=False, repr=False)
+    table32: np.ndarray | None = field(default=None, init=False, repr=False)   # Gather32's rows
 
     def __post_init__(self):
         if self.pmf is None:
             return
         self.pmf_per_area = self.pmf / np.maximum(self.area, 1e-300)
-        f32 = lambda a: np.asarray(a, np.float32)          # noqa: E731
-        self.gather = Gather32(f32(self.v0), f32(self.e1), f32(self.e2), f32(self.n),
-                               f32(self.radiance), f32(self.pmf_per_area),
-                               f32(self.offset_scale * self.mag))
+        self.table32 = np.vstack((self.v0, self.e1, self.e2, self.n, self.radiance, self.pmf_per_area,
+                                  self.offset_scale * self.mag)).astype(np.float32)
 
     @property
     def count(self):
@@ -81,21 +86,20 @@ class AreaLights:
 
     def sample(self, p, i, u1, u2) -> LightSample:
         """q uniform on triangle i, p_ω = P(select) / area · r² / cosθy."""
-        g = self.gather
         b1, b2 = sampling.square_to_uniform_triangle(u1, u2)
-        v0, e1, e2, nl = (np.take(a, i, axis=1) for a in (g.v0, g.e1, g.e2, g.n))
-        q = v0 + b1 * e1 + b2 * e2
+        g = Gather32.of(np.take(self.table32, i, axis=1))     # every field of triangle i
+        q = g.v0 + b1 * g.e1 + b2 * g.e2
         to = q - p
         dist2 = vec.dot(to, to)
         dist = np.sqrt(dist2)
         wi = to / np.where(dist > 0, dist, 1)
-        cos_l = -vec.dot(wi, nl)                        # the light's cosθy: emits on its front
+        cos_l = -vec.dot(wi, g.n)                       # the light's cosθy: emits on its front
         valid = (cos_l > 0) & (dist2 > 0)
         with np.errstate(divide="ignore", invalid="ignore"):
-            pdf = np.where(valid, dist2.astype(np.float64, copy=False) * np.take(g.pmf_per_area, i)
+            pdf = np.where(valid, dist2.astype(np.float64, copy=False) * g.pmf_per_area
                            / cos_l, 0)
-        target = q + nl * np.take(g.offset, i)          # just off the light, toward p
-        Le = np.take(g.radiance, i, axis=1) * valid
+        target = q + g.n * g.offset                     # just off the light, toward p
+        Le = g.radiance * valid
         return LightSample(wi, target, True, Le, pdf, False, valid)
 
     def pdf_light(self, i, origin=None, dist=None, cos_l=None):

@@ -2,12 +2,14 @@
 
 Local frame: the camera looks along +z, the image's top is +y and its right is −x. `fov` is
 the full angle along fov_axis. A sample at film position (x, y) ∈ [0, W) × [0, H) (row 0 at
-the top) becomes the ray through the near plane; near_clip and far_clip bound it.
+the top) becomes the ray through the near plane; near_clip and far_clip bound it. The film's
+reconstruction filter (filters.py) places each sample of a pixel on the film.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from .filters import make_filter
 from .scene.description import SensorDesc
 
 
@@ -36,12 +38,15 @@ class Camera:
             self.tan_x, self.tan_y = t * aspect / diag, t / diag
         self.near = sensor.near_clip
         self.far = sensor.far_clip
+        self.filter = make_filter(sensor.rfilter, sensor.rfilter_stddev)
+        self.sample_border = sensor.sample_border
 
     def generate_rays(self, pixel, jx, jy):
-        """Rays for pixel indices (row-major, row 0 at the top) jittered by (jx, jy) ∈ [0,1)².
+        """Rays for pixel indices (row-major, row 0 at the top), placed on the film by the
+        filter from (jx, jy) ∈ [0,1)² (the box filter: the jitter inside the pixel).
         Returns origins (3, N) float32, unit directions (3, N) float32, tfar (N,) float32."""
-        px = (pixel % self.width).astype(np.float64) + jx
-        py = (pixel // self.width).astype(np.float64) + jy
+        px = self.filter.positions(pixel % self.width, jx, self.width, self.sample_border)
+        py = self.filter.positions(pixel // self.width, jy, self.height, self.sample_border)
         # local direction on the plane z = 1: right is −x, top is +y
         x = -(2 * px / self.width - 1) * self.tan_x
         y = -(2 * py / self.height - 1) * self.tan_y

@@ -448,11 +448,13 @@ def test_minimal_scene_defaults(tmp_path):
     assert len(d.warnings) == 1 and "gaussian" in d.warnings[0]
 
 
-def test_missing_rfilter_warns(tmp_path):
+def test_missing_rfilter_is_mitsubas_gaussian(tmp_path):
+    """No <rfilter>: Mitsuba's default, the gaussian of stddev 0.5 (renderer/filters.py),
+    which PathLab renders as Mitsuba does: nothing to warn about."""
     sensor = SENSOR.replace('<rfilter type="box"/>', "")
     d = load_body(tmp_path, "", sensor)
-    assert any("rfilter" in w and "gaussian" in w for w in d.warnings)
-    assert "scene.xml" in d.warnings[0]
+    assert (d.sensor.rfilter, d.sensor.rfilter_stddev) == ("gaussian", 0.5)
+    assert not any("rfilter" in w for w in d.warnings)
 
 
 def test_bsdf_variants(tmp_path):
@@ -641,7 +643,10 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "film_float_width.xml": ("'32.5' is not an integer", True),
     "negative_spp.xml": ("sample_count = -4 is invalid", True),
     "near_after_far.xml": ("greater than near_clip", True),
-    "rfilter_gaussian.xml": ("unsupported rfilter type 'gaussian'", True),
+    "rfilter_gaussian.xml": ("stddev = 0 is invalid", True),
+    "rfilter_lanczos.xml": ("unsupported rfilter type 'lanczos'", True),
+    "include_cycle.xml": ("include cycle: include_cycle.xml -> include_cycle.xml", True),
+    "include_missing.xml": ("included file 'parts/does_not_exist.xml' not found", True),
     "camera_scale.xml": ("rejects scale factors", True),
     "lookat_degenerate.xml": ("origin and target coincide", True),
     "lookat_up_parallel.xml": ("parallel to the view direction", True),

@@ -96,7 +96,11 @@ class ShapeDesc:
 @dataclass
 class SensorDesc:
     """A perspective camera. fov in degrees along fov_axis ('x','y','diagonal','smaller',
-    'larger'); to_world is rigid (no scale). Film width x height, box filter, spp default."""
+    'larger'); to_world is rigid (no scale). Film width x height, spp default; the film's
+    reconstruction filter `rfilter` 'box' | 'gaussian' (of standard deviation
+    `rfilter_stddev` pixels), and whether samples also cover a border around the film
+    (`sample_border`, Mitsuba's hdrfilm). A scene file without <rfilter> gets Mitsuba's
+    default gaussian; records built in code keep the box."""
     fov: float
     fov_axis: str
     near_clip: float
@@ -106,6 +110,9 @@ class SensorDesc:
     height: int
     spp: int
     source: Source
+    rfilter: str = "box"
+    rfilter_stddev: float = 0.5
+    sample_border: bool = False
 
 
 @dataclass

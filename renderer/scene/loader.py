@@ -6,8 +6,9 @@ scene is a SceneError naming the file, the line and the element, never a traceba
 
 Structure:
   1. xml.py: the file becomes a small tree of `Node`s that remember their line.
-  2. `$name` substitution from `<default>` elements and the caller's overrides, in
-     document order as Mitsuba does.
+  2. In document order, as Mitsuba's parser: `$name` substitution from `<default>`
+     elements and the caller's overrides, and `<include filename=...>` (the included
+     file's elements spliced in place, sharing the defaults; xml.read_include) (`expand`).
   3. Every plugin element is checked against its Spec (specs.py; a BSDF's Spec is the
      `params` of its class in renderer/bsdfs/) by `_Loader.read_plugin`, its property
      elements read by properties.py; one small builder per category turns the result into
@@ -34,7 +35,8 @@ from .obj import read_obj
 from .properties import property_value
 from .specs import (KIND_TAGS, OBJECT_TAGS, PLUGINS, PROPERTY_TAGS, REQUIRED, TYPE_HINTS,
                     UNSUPPORTED_TAGS, Plugin, Spec)
-from .xml import Node, check_attrs, fail, no_children, parse_float, parse_xml
+from .xml import (Includes, Node, check_attrs, fail, no_children, parse_float, parse_xml,
+                  read_include)
 
 
 def specs_of(category: str) -> dict[str, Spec]:
@@ -49,6 +51,8 @@ class _Film:
     width: int
     height: int
     source: Source
+    rfilter: tuple[str, float] = ("gaussian", 0.5)     # Mitsuba's default filter
+    sample_border: bool = False
 
 
 # ============================================================================ loader ==
@@ -56,13 +60,25 @@ class _Film:
 class _Loader:
     def __init__(self, path: str):
         self.file = path
-        self.base_dir = os.path.dirname(os.path.abspath(path))
         self.objects: dict[str, tuple[str, Node, Any]] = {}   # id -> (category, node, obj)
         self.declared: dict[str, Node] = {}                   # every id in the file
         self.warnings: list[str] = []
+        self.includes = Includes()
+        self.included_by: dict[str, str] = {}     # an included file -> the file including it
+        self.default_nodes: dict[str, Node] = {}  # the <default> that set each parameter
+        self.used: set[str] = set()               # the parameters substituted somewhere
 
     def source(self, node: Node) -> Source:
-        return Source(self.file, node.line, node.tag)
+        return Source(node.file, node.line, node.tag)
+
+    def resolve(self, node: Node, name: str) -> str:
+        """A file named in the scene: relative to the file that names it, else to the files
+        that include that one (Mitsuba's file resolver); absolute names stay absolute."""
+        candidates, file = [], node.file
+        while file is not None:
+            candidates.append(os.path.join(os.path.dirname(os.path.abspath(file)), name))
+            file = self.included_by.get(file)
+        return next((c for c in candidates if os.path.exists(c)), candidates[0])
 
     def warn(self, node: Node, message: str):
         self.warnings.append(f"{self.source(node)}: {message}")
@@ -71,17 +87,19 @@ class _Loader:
     def load(self, root: Node, overrides: dict[str, str]) -> SceneDescription:
         check_attrs(root, {"version"}, {"version"})
         self.check_version(root)
+        self.expand(root, dict(overrides), overrides, (self.file,), 1, top=True)
+        for name in sorted(set(overrides) - self.used):      # Mitsuba warns too
+            self.warn(root, f"the parameter {name}={overrides[name]} given with the scene "
+                            f"(-D) is never used: no attribute says ${name}")
         self.collect_ids(root)
-        params = dict(overrides)
         integrator: tuple[Node, IntegratorDesc] | None = None
         sensor: tuple[Node, SensorDesc] | None = None
         shapes: list[ShapeDesc] = []
         emitters: list[EmitterDesc] = []
         for child in root.children:
-            _substitute(child, params)
             tag = child.tag
             if tag == "default":
-                self.read_default(child, params, overrides)
+                continue                     # read by expand, in document order
             elif tag in ("integrator", "sensor"):
                 previous = integrator if tag == "integrator" else sensor
                 if previous is not None:
@@ -123,6 +141,46 @@ class _Loader:
             fail(root, f"scene version {text} is not supported: PathLab reads Mitsuba 3 "
                        f"(and 2) scenes; older files use camelCase parameter names")
 
+    def expand(self, parent: Node, params: dict[str, str], overrides: dict[str, str],
+               chain: tuple[str, ...], depth: int, top: bool):
+        """Walk `parent`'s subtree in document order: substitute `$name` in every attribute,
+        read the scene's <default>s (`top`: parent is the scene), and replace every
+        <include> by the included file's elements, expanded in turn (`chain`: the files
+        including it, the main one first; `depth`: parent's element depth)."""
+        children = parent.children
+        i = 0
+        while i < len(children):
+            child = children[i]
+            _substitute(child, params, self.used)
+            if child.tag == "include":
+                root = self.read_include(child, chain, depth + 1)
+                holder = root if root.tag == "scene" else Node("scene", {}, root.line,
+                                                               root.file, [root])
+                self.expand(holder, params, overrides, (*chain, root.file), depth, top)
+                children[i:i + 1] = holder.children
+                i += len(holder.children)
+                continue
+            if child.tag == "default" and top:
+                self.read_default(child, params, overrides)
+            self.expand(child, params, overrides, chain, depth + 1, top=False)
+            i += 1
+
+    def read_include(self, node: Node, chain: tuple[str, ...], depth: int) -> Node:
+        """The checked root of the file an <include filename=...> names."""
+        check_attrs(node, {"filename", "name"}, {"filename"})
+        no_children(node)
+        name = node.attrs["filename"]
+        if not name.strip():
+            fail(node, "filename is empty")
+        root = read_include(node, self.resolve(node, name), chain, depth, self.includes)
+        self.check_version(root)
+        if root.tag == "scene":
+            check_attrs(root, {"version"})
+        else:
+            del root.attrs["version"]        # a plugin element at the root (Mitsuba 3)
+        self.included_by.setdefault(root.file, node.file)
+        return root
+
     def collect_ids(self, root: Node):
         """Remember where every id is defined, to explain references made too early."""
         stack = list(root.children)
@@ -139,10 +197,14 @@ class _Loader:
         name = node.attrs["name"]
         if not name:
             fail(node, "<default> needs a non-empty name")
-        if name in params and name not in overrides:
-            fail(node, f"<default name=\"{name}\"> is given twice")
-        if name not in overrides:            # the caller's values win, like mitsuba -D
+        first = self.default_nodes.get(name)
+        if first is not None and first.file == node.file:
+            fail(node, f"<default name=\"{name}\"> is given twice (first at line {first.line})")
+        # the caller's values win, like mitsuba -D; so does the first <default> of a name,
+        # as in Mitsuba, when an included file declares it again
+        if first is None and name not in overrides:
             params[name] = node.attrs["value"]
+        self.default_nodes.setdefault(name, node)
 
     @staticmethod
     def check_single_constant(node: Node, emitters: list[EmitterDesc]):
@@ -176,8 +238,8 @@ class _Loader:
                 fail(node, f"invalid id '{ident}': ids must be non-empty and may not start "
                            f"with '_' (reserved by Mitsuba)")
             if ident in self.objects:
-                fail(node, f"duplicate id '{ident}' (first defined at line "
-                           f"{self.objects[ident][1].line})")
+                fail(node, f"duplicate id '{ident}' (first defined at "
+                           f"{_place(self.objects[ident][1], node)})")
         obj = BUILDERS[node.tag](self, node, parent)
         if ident is not None:
             if ident in self.objects:        # taken by an object nested inside this one
@@ -280,8 +342,8 @@ class _Loader:
         film = p.one("film")
         if film is None:
             film = _Film(768, 576, self.source(node))
-            self.warn(node, "no <film>: using hdrfilm 768x576 with a box filter (Mitsuba's "
-                            "default filter is gaussian)")
+            self.warn(node, "no <film>: using Mitsuba's default hdrfilm, 768x576 with the "
+                            "gaussian filter")
         spp = p.one("sampler") or 4
         fov, axis = self.field_of_view(p, film.width / film.height)
         if v["far_clip"] <= v["near_clip"]:
@@ -294,7 +356,9 @@ class _Loader:
                                       "transform")
         return SensorDesc(fov=fov, fov_axis=axis, near_clip=v["near_clip"],
                           far_clip=v["far_clip"], to_world=to_world, width=film.width,
-                          height=film.height, spp=spp, source=self.source(node))
+                          height=film.height, spp=spp, source=self.source(node),
+                          rfilter=film.rfilter[0], rfilter_stddev=film.rfilter[1],
+                          sample_border=film.sample_border)
 
     @staticmethod
     def field_of_view(p: Plugin, aspect: float) -> tuple[float, str]:
@@ -324,14 +388,13 @@ class _Loader:
 
     def build_film(self, node: Node, parent: str) -> _Film:
         p = self.read_plugin(node)
-        if p.one("rfilter") is None:
-            self.warn(node, "no <rfilter>: PathLab uses the box filter, but Mitsuba's default "
-                            "is gaussian, so a Mitsuba render would be slightly smoother")
-        return _Film(p.values["width"], p.values["height"], self.source(node))
+        rfilter = p.one("rfilter") or _Film.rfilter    # none given: Mitsuba's gaussian
+        return _Film(p.values["width"], p.values["height"], self.source(node), rfilter,
+                     p.values["sample_border"])
 
-    def build_rfilter(self, node: Node, parent: str) -> str:
-        self.read_plugin(node)
-        return node.attrs["type"]
+    def build_rfilter(self, node: Node, parent: str) -> tuple[str, float]:
+        p = self.read_plugin(node)
+        return p.type, p.values.get("stddev", 0.5)
 
     def build_sampler(self, node: Node, parent: str) -> int:
         return self.read_plugin(node).values["sample_count"]
@@ -375,10 +438,10 @@ class _Loader:
         name = v["filename"]
         if not name.strip():
             fail(p.where("filename"), "filename is empty")
-        path = os.path.join(self.base_dir, name)      # absolute names stay absolute
+        path = self.resolve(p.where("filename"), name)
         if not name.lower().endswith(".obj"):
             self.warn(p.where("filename"), f"'{name}' does not end in .obj; reading it as OBJ")
-        mesh = read_obj(path, Source(self.file, p.where("filename").line, "shape"))
+        mesh = read_obj(path, Source(p.where("filename").file, p.where("filename").line, "shape"))
         shape.face_normals = v["face_normals"]
         if shape.face_normals:
             mesh.normals = None                       # flat shading: drop the file's normals
@@ -429,33 +492,38 @@ def _horizontal_fov(fov: float, axis: str, aspect: float) -> float:
     return math.degrees(2 * math.atan(width / 2))
 
 
+def _place(first: Node, node: Node) -> str:
+    """Where `first` is, as seen from `node`: its line, and its file if another one."""
+    return f"line {first.line}" if first.file == node.file else f"{first.file}:{first.line}"
+
+
 def _shown(node: Node) -> str:
     if "value" in node.attrs:
         return node.attrs["value"]
     return ", ".join(f"{k}={node.attrs[k]}" for k in "xyz" if k in node.attrs) or "?"
 
 
-def _substitute(node: Node, params: dict[str, str]):
-    """Replace `$name` in every attribute of the subtree, longest names first, then reject
-    any `$` left over (Mitsuba: "undefined parameter(s) in string")."""
-    names = sorted(params, key=len, reverse=True)
-    stack = [node]
-    while stack:
-        n = stack.pop()
-        for key, value in n.attrs.items():
-            if "$" not in value:
-                continue
-            new = value
-            for name in names:
-                new = new.replace("$" + name, params[name])
-            if "$" in new:
-                m = re.search(r"\$(\w*)", new)
-                defined = ", ".join(sorted(params)) or "none"
-                fail(n, f"undefined parameter '${m.group(1)}' in {key}=\"{value}\" (defined: "
-                        f"{defined}); declare it with <default name=\"{m.group(1)}\" "
-                        f"value=\"...\"/> before its first use")
-            n.attrs[key] = new
-        stack.extend(n.children)
+def _substitute(node: Node, params: dict[str, str], used: set[str]):
+    """Replace `$name` in the element's attributes, longest names first, as Mitsuba's
+    parser; `\\$` stays a literal `$`. Any other `$` left over is an undefined parameter.
+    The names substituted are added to `used`."""
+    for key, value in node.attrs.items():
+        if "$" not in value:
+            continue
+        names = sorted(params, key=len, reverse=True)
+        new = value
+        for name in names:
+            new, count = re.subn(r"(?<!\\)" + re.escape("$" + name), lambda _: params[name],
+                                 new)
+            if count:
+                used.add(name)
+        m = re.search(r"(?<!\\)\$(\w*)", new)
+        if m:
+            defined = ", ".join(sorted(params)) or "none"
+            fail(node, f"undefined parameter '${m.group(1)}' in {key}=\"{value}\" (defined: "
+                       f"{defined}); declare it with <default name=\"{m.group(1)}\" "
+                       f"value=\"...\"/> before its first use, or give -D {m.group(1)}=...")
+        node.attrs[key] = new.replace("\\$", "$")
 
 
 def load_description(path: str | os.PathLike,

@@ -94,7 +94,7 @@ PROPERTY_TAGS = {"float", "integer", "boolean", "string", "rgb", "spectrum", "po
 OBJECT_TAGS = ("integrator", "sensor", "film", "rfilter", "sampler", "bsdf", "shape",
                "emitter")
 # Mitsuba tags PathLab does not implement (a clearer message than "unknown tag").
-UNSUPPORTED_TAGS = {"texture", "medium", "phase", "volume", "include", "alias", "path"}
+UNSUPPORTED_TAGS = {"texture", "medium", "phase", "volume", "alias", "path"}
 
 REQUIRED = object()                      # marks a parameter without a default
 
@@ -205,7 +205,9 @@ PLUGINS: dict[str, dict[str, Spec]] = {
             "sample_border": P("boolean", False),
         }, nested={"rfilter": 1}),
     },
-    "rfilter": {"box": Spec({})},
+    "rfilter": {"box": Spec({}),
+                # (0, 100]: a wider filter (radius 4·stddev) would blur the whole image
+                "gaussian": Spec({"stddev": P("float", 0.5, in_range(0, 100, lo_open=True))})},
     "sampler": {
         "independent": Spec({"sample_count": P("integer", 4, in_range(1, 2**31 - 1)),
                              "seed": P("integer", 0)}),
@@ -232,5 +234,4 @@ PLUGINS: dict[str, dict[str, Spec]] = {
 TYPE_HINTS = {
     ("shape", "ply"): "convert the mesh to OBJ",
     ("shape", "serialized"): "convert the mesh to OBJ",
-    ("rfilter", "gaussian"): "gaussian is Mitsuba's default, use <rfilter type=\"box\"/>",
 }

@@ -3,6 +3,10 @@
 The file is read size-capped and must be UTF-8; DOCTYPE and entity declarations are refused
 (Mitsuba scenes never need them, and that also rules out entity-expansion bombs). expat
 builds the tree. Every problem is a SceneError naming the file and the line (`fail`).
+`read_include` reads the file an <include> names (the loader splices it in place), under the
+same caps and a few more for the whole scene: at most MAX_INCLUDE_DEPTH files deep, no file
+including itself, MAX_INCLUDED_FILES files and MAX_FILE_BYTES in all, MAX_DEPTH levels of
+elements counted through the includes.
 The value parsers (`parse_float`, `parse_int`, `parse_bool`, `parse_floats`) and the
 attribute checks of one element (`check_attrs`, `no_children`) work on these nodes.
 """
@@ -20,6 +24,8 @@ from ..errors import SceneError
 MAX_FILE_BYTES = 64 * 1024 * 1024       # a scene file larger than this is not a scene
 MAX_DEPTH = 32                          # element nesting; real scenes use < 8
 MAX_INT = 2**63 - 1
+MAX_INCLUDE_DEPTH = 16                  # files including files (Mitsuba stops at about 16)
+MAX_INCLUDED_FILES = 1024               # in all, counting a file included twice twice
 
 
 @dataclass
@@ -68,8 +74,9 @@ class TreeBuilder:
     """expat callbacks -> Node tree. DOCTYPE and entity declarations are refused outright
     (Mitsuba scenes never need them, and entity expansion is a denial-of-service vector)."""
 
-    def __init__(self, file: str):
+    def __init__(self, file: str, any_root: bool = False):
         self.file = file
+        self.any_root = any_root            # an included file may hold one plugin element
         self.stack: list[Node] = []
         self.root: Node | None = None
         # the bytes were checked to be UTF-8; this also overrides any encoding="..." declared
@@ -90,7 +97,7 @@ class TreeBuilder:
         node = Node(tag, dict(attrs), self.parser.CurrentLineNumber, self.file)
         if self.stack:
             self.stack[-1].children.append(node)
-        elif tag != "scene":
+        elif tag != "scene" and not self.any_root:
             self.error(f"the root element is <{tag}>, expected <scene version=\"3.0.0\"> "
                        f"(is this a Mitsuba 3 scene file?)")
         else:
@@ -126,6 +133,55 @@ class TreeBuilder:
 def parse_xml(path: str) -> Node:
     """The element tree of the scene file at `path`."""
     return TreeBuilder(path).parse(read_scene_bytes(path))
+
+
+@dataclass
+class Includes:
+    """What the includes of one scene have read so far (their caps are for the scene)."""
+    files: int = 0
+    bytes: int = 0
+
+
+def tree_depth(node: Node) -> int:
+    """The levels of elements of a subtree (1 for an element without children)."""
+    depth, level = 0, [node]
+    while level:
+        depth += 1
+        level = [c for n in level for c in n.children]
+    return depth
+
+
+def read_include(node: Node, path: str, chain: tuple[str, ...], at_depth: int,
+                 seen: Includes) -> Node:
+    """The root of the file that <include> `node` names (its `path` resolved), read after
+    the files in `chain` (the main file first) included one another, `node` being at
+    element depth `at_depth`. The root is a <scene version=...> whose children the loader
+    splices in place of the include, or one plugin element with a version (as Mitsuba 3)."""
+    if not os.path.isfile(path):
+        what = "is a directory, not a scene file" if os.path.isdir(path) else "not found"
+        fail(node, f"included file '{node.attrs['filename']}' {what} (looked for {path})")
+    real = os.path.realpath(path)
+    if real in (os.path.realpath(f) for f in chain):
+        cycle = " -> ".join(os.path.basename(f) for f in (*chain, path))
+        fail(node, f"include cycle: {cycle} (a file may not include itself)")
+    if len(chain) > MAX_INCLUDE_DEPTH:
+        fail(node, f"includes are nested more than {MAX_INCLUDE_DEPTH} files deep")
+    seen.files += 1
+    if seen.files > MAX_INCLUDED_FILES:
+        fail(node, f"the scene includes more than {MAX_INCLUDED_FILES} files in all")
+    size = os.path.getsize(path)
+    seen.bytes += size
+    if seen.bytes > MAX_FILE_BYTES:
+        fail(node, f"the scene and its included files exceed {MAX_FILE_BYTES // 2**20} MiB in "
+                   f"all (put meshes in OBJ or PLY files)")
+    root = TreeBuilder(path, any_root=True).parse(read_scene_bytes(path))
+    if at_depth - 1 + tree_depth(root) - (root.tag == "scene") > MAX_DEPTH:
+        fail(node, f"elements are nested more than {MAX_DEPTH} levels deep through this "
+                   f"include")
+    if "version" not in root.attrs:
+        fail(root, f"the root element <{root.tag}> of an included file needs a version "
+                   f"attribute, e.g. version=\"3.0.0\"")
+    return root
 
 
 # ====================================================================== values ==

@@ -2,7 +2,9 @@
 <scene version="3.0.0">
     <sensor type="perspective">
         <film type="hdrfilm">
-            <rfilter type="gaussian"/>
+            <rfilter type="gaussian">
+                <float name="stddev" value="0"/>
+            </rfilter>
         </film>
     </sensor>
 </scene>

@@ -1,0 +1,5 @@
+<?xml version="1.0" encoding="utf-8"?>
+<scene version="3.0.0">
+    <sensor type="perspective"/>
+    <include filename="include_cycle.xml"/>
+</scene>

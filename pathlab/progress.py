@@ -122,7 +122,12 @@ class Progressive:
         always rendered). Raises KeyboardInterrupt after a clean cancel."""
         r = self.r
         while True:
-            n = max(1, int(STEP_SECONDS / self.pass_seconds)) if self.pass_seconds else 1
+            n = 1
+            if self.pass_seconds:
+                # whole rounds of the render's chunks: part of a round traces smaller waves,
+                # which costs more per pass (and would time the step size, not the renderer)
+                k = r.passes_per_round
+                n = k * max(1, round(STEP_SECONDS / self.pass_seconds / k))
             if spp is not None:
                 if r.spp >= spp:
                     return

@@ -115,14 +115,25 @@ class Render:
             self._cancel.clear()
             self.counters.seconds += time.perf_counter() - t0
 
-    def _step(self, spp):
+    @property
+    def passes_per_round(self) -> int:
+        """How many passes each chunk traces at once: a step of a multiple of it keeps every
+        chunk a full wave (a step of one pass at 256² on two threads traces half-waves)."""
+        return self._tiling()[1]
+
+    def _tiling(self):
+        """Tiles of pixels, at least one per thread; a small tile is traced for several
+        passes at once so that every chunk holds about a wave of paths."""
         P = self.width * self.height
-        # tiles of pixels, at least one per thread; a small tile is traced for several
-        # passes at once so that every chunk holds about a wave of paths
         wave = self.settings.wave_size
         tile = max(1, min(wave, -(-P // self.threads)))
+        return tile, max(1, wave // tile)
+
+    def _step(self, spp):
+        P = self.width * self.height
+        tile, per_round = self._tiling()
         tiles = [(a, min(a + tile, P)) for a in range(0, P, tile)]
-        passes_per_chunk = max(1, min(spp, wave // tile))
+        passes_per_chunk = min(spp, per_round)
         done = 0
         while done < spp and not self._cancel.is_set():
             n = min(passes_per_chunk, spp - done)

@@ -1,5 +1,6 @@
-"""Lights: emitting triangles, emitting spheres, point lights and the constant environment,
-one module per kind behind one contract (base.py), and the choice among them (selection.py).
+"""Lights: emitting triangles, emitting spheres, point and spot lights, directional lights
+and the constant environment, one module per kind behind one contract
+(base.py), and the choice among them (selection.py).
 
 Direct light is estimated in the area formulation (chapter eq. for Ld):
     Ld ≈ f · Le · G · V / p_A,   G = cosθx cosθy / r²,
@@ -12,7 +13,8 @@ the same for every shading point; 'tree' walks a light BVH by the importance of 
 the shading point (tree.py). Under 'tree' the kinds are told P(select) = 1 and the sampler
 multiplies in the tree's probability of the light at p. The environment stays outside the
 tree: it is picked first, with its share of the power (as 'power' would pick it), and the
-tree gets the rest, so p_light(sky) = P(sky) / 4π wherever the shading point is. The tree's
+tree gets the rest, so p_light(sky) = P(sky) / 4π wherever the shading point is;
+directional lights, infinitely far too, stay outside with the sky, picked by power. The tree's
 p_light of a BSDF-sampled hit is taken at the ray's origin, which lies within the spawn
 offset (2⁻¹⁹ of the scene's scale) of the shading point that light sampling used, as the
 sphere lights' cone pdf already is.
@@ -25,14 +27,19 @@ import numpy as np
 
 from .area import AreaLights
 from .base import LightSample
+from .directional import DirectionalLights
 from .environment import EnvironmentLight
 from .point import PointLights
 from .selection import AliasTable, selection_weights
 from .sphere import SphereLights
+from .spot import SpotLights
 from .tree import LightBounds, LightTree
 
-__all__ = ["AreaLights", "EnvironmentLight", "LightSample", "LightSampler", "PointLights",
-           "SceneLights", "SphereLights"]
+__all__ = ["AreaLights", "DirectionalLights", "EnvironmentLight", "LightSample", "LightSampler",
+           "PointLights", "SceneLights", "SphereLights", "SpotLights"]
+
+#: the kinds the light tree leaves out: infinitely far, they have no place in its boxes
+OUTSIDE_TREE = ("environment", "directionals")
 
 
 @dataclass
@@ -42,6 +49,8 @@ class SceneLights:
     spheres: SphereLights
     points: PointLights
     environment: EnvironmentLight | None
+    spots: SpotLights | None = None
+    directionals: DirectionalLights | None = None
 
 
 class LightSampler:
@@ -49,20 +58,24 @@ class LightSampler:
     a point on it; and pdf_light, selection included, of the lights that BSDF-sampled rays hit."""
 
     def __init__(self, lights: SceneLights, policy: str = "power", delta_only: bool = False):
-        # the order of the selection table: triangles, spheres, the sky, point lights
+        # the order of the selection table: triangles, spheres, the sky, point, spot and
+        # directional lights
         kinds = {"area": lights.area, "spheres": lights.spheres,
-                 "environment": lights.environment, "points": lights.points}
+                 "environment": lights.environment, "points": lights.points,
+                 "spots": lights.spots, "directionals": lights.directionals}
         in_table = [name for name, k in kinds.items()
                     if k is not None and k.count and (k.delta or not delta_only)]
         counts = [kinds[name].count for name in in_table]
         self.count = sum(counts)
         self.tree = None
         pmf = {}
-        if policy == "tree" and any(name != "environment" for name in in_table):
+        if policy == "tree" and any(name not in OUTSIDE_TREE for name in in_table):
             pmf = self.build_tree(kinds, in_table, counts)
         elif self.count:
+            # emitter ids are unique within a kind; (id, kind) pairs are unique across kinds
             weights = selection_weights(np.concatenate([kinds[name].power for name in in_table]),
-                                        np.concatenate([kinds[name].emitter for name in in_table]),
+                                        np.concatenate([kinds[name].emitter * len(in_table) + j
+                                                        for j, name in enumerate(in_table)]),
                                         np.concatenate([kinds[name].share for name in in_table]),
                                         "power" if policy == "tree" else policy)
             if weights.sum() <= 0:       # every light is black: keep the sampler harmless
@@ -79,21 +92,35 @@ class LightSampler:
             return None if k is None else k.selected(pmf.get(name, np.zeros(k.count)))
         self.area, self.spheres = selected("area"), selected("spheres")
         self.environment, self.points = selected("environment"), selected("points")
+        self.spots, self.directionals = selected("spots"), selected("directionals")
         self.kinds = [getattr(self, name) for name in in_table]
 
     def build_tree(self, kinds, in_table, counts):
-        """The light tree over every light of the table but the sky, which keeps its share of
-        the power; returns the kinds' P(select) (1: the tree's pmf is multiplied in)."""
+        """The light tree over every light of the table but the sky and the directional
+        lights, which keep their share of the power; returns the kinds' P(select) (1: the
+        tree's pmf is multiplied in)."""
         start = np.cumsum([0] + counts)
         self.kind_of = np.repeat(np.arange(len(in_table)), counts).astype(np.int8)
         self.index_in_kind = (np.arange(self.count) - start[self.kind_of]).astype(np.int32)
         self.start = dict(zip(in_table, start))
-        in_tree = [name for name in in_table if name != "environment"]
+        in_tree = [name for name in in_table if name not in OUTSIDE_TREE]
         power = {name: kinds[name].power for name in in_table}
         total = sum(float(v.sum()) for v in power.values())
         self.p_sky = 0.0
         if "environment" in in_table:
             self.p_sky = float(power["environment"][0]) / total if total > 0 else 1 / self.count
+        # the lights outside the tree: the table entry and P(select) of each, and P(outside)
+        outside = [name for name in in_table if name in OUTSIDE_TREE]
+        self.outside_entry = np.concatenate([start[in_table.index(name)] + np.arange(kinds[name].count)
+                                             for name in outside]).astype(np.int64) \
+            if outside else np.zeros(0, np.int64)
+        self.outside_pmf = np.concatenate([power[name] / total if total > 0 else
+                                           np.full(kinds[name].count, 1 / self.count)
+                                           for name in outside]) if outside else np.zeros(0)
+        self.p_out = self.p_sky if outside == ["environment"] else float(self.outside_pmf.sum())
+        if len(self.outside_entry) > 1:
+            self.outside_table = AliasTable(self.outside_pmf if self.p_out > 0
+                                            else np.ones(len(self.outside_pmf)))
         parts = [kinds[name].bounds() for name in in_tree]
         bounds = LightBounds(*(np.concatenate(f, axis=-1) for f in zip(*parts)))
         if bounds.phi.sum() <= 0:        # every light is black: keep the sampler harmless
@@ -111,21 +138,27 @@ class LightSampler:
         if self.tree is None:
             pick = self.table.sample(*us)
             return pick, np.take(self.table.pmf, pick)
-        sky = us[0] < self.p_sky
-        pick = np.full(p.shape[1], self.start.get("environment", 0), np.int64)
-        select = np.full(p.shape[1], self.p_sky)
-        ground = np.flatnonzero(~sky)
+        out = us[0] < self.p_out
+        first = len(self.outside_entry) > 0
+        pick = np.full(p.shape[1], self.outside_entry[0] if first else 0, np.int64)
+        select = np.full(p.shape[1], self.outside_pmf[0] if first else 0.0)
+        if len(self.outside_entry) > 1:      # several lights outside the tree: by power
+            far = np.flatnonzero(out)
+            k = self.outside_table.sample(us[0][far] / self.p_out, us[1][far])
+            pick[far] = np.take(self.outside_entry, k)
+            select[far] = np.take(self.outside_pmf, k)
+        ground = np.flatnonzero(~out)
         if len(ground):
             part = ground if len(ground) < p.shape[1] else slice(None)
             t = self.tree.sample(p[:, part], us[1][ground])
             pick[ground] = np.take(self.tree_entry, t.light)
-            select[ground] = (1 - self.p_sky) * t.pmf
+            select[ground] = (1 - self.p_out) * t.pmf
         return pick, select
 
     def pdf_select(self, entry, origin):
         """The tree's P(select | origin) of the table entries (N,) at the ray origins (3, N),
         computed as select() computed it."""
-        return (1 - self.p_sky) * self.tree.pmf(np.take(self.tree_light, entry), origin)
+        return (1 - self.p_out) * self.tree.pmf(np.take(self.tree_light, entry), origin)
 
     def sample(self, p, us, ul) -> LightSample:
         """One light sample for each shading point p (3, N) float64; us, ul: uniform pairs

@@ -22,7 +22,8 @@ from .. import vec
 from ..camera import Camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc
 from ..errors import SceneError
-from ..lights import AreaLights, EnvironmentLight, PointLights, SceneLights, SphereLights
+from ..lights import (AreaLights, DirectionalLights, EnvironmentLight, PointLights, SceneLights,
+                      SphereLights, SpotLights)
 
 OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5
@@ -239,8 +240,13 @@ class Scene:
                 position=np.array([e.position for e in points], np.float64).reshape(-1, 3).T,
                 intensity=np.array([e.intensity for e in points], np.float64).reshape(-1, 3).T),
             environment=EnvironmentLight(np.asarray(envs[0].radiance, np.float64),
-                                         float(np.linalg.norm(hi - lo) / 2)) if envs else None)
-        self.n_lights = len(em_tris) + len(sph_lit) + len(points) + len(envs)
+                                         float(np.linalg.norm(hi - lo) / 2)) if envs else None,
+            spots=SpotLights.from_descs([e for e in desc.emitters if e.type == "spot"]),
+            directionals=DirectionalLights.from_descs(
+                [e for e in desc.emitters if e.type == "directional"],
+                float(np.linalg.norm(hi - lo) / 2)))
+        self.n_lights = (len(em_tris) + len(sph_lit) + len(points) + len(envs)
+                         + self.lights.spots.count + self.lights.directionals.count)
 
     # -- Embree ------------------------------------------------------------------------
     def _build_bvh(self):

@@ -53,12 +53,18 @@ class BSDFDesc:
 @dataclass
 class EmitterDesc:
     """type: 'area' (inside a shape: radiance), 'point' (position, intensity),
-    'constant' (radiance)."""
+    'constant' (radiance), 'spot' (to_world, intensity, cutoff_angle, beam_width),
+    'directional' (direction, irradiance)."""
     type: str
     source: Source
     radiance: np.ndarray | None = None      # area, constant
-    intensity: np.ndarray | None = None     # point (W/sr)
+    intensity: np.ndarray | None = None     # point, spot (W/sr)
     position: np.ndarray | None = None      # point (world space)
+    to_world: np.ndarray | None = None      # spot: the light's frame (it shines along +z)
+    cutoff_angle: float | None = None       # spot, degrees
+    beam_width: float | None = None         # spot, degrees
+    direction: np.ndarray | None = None     # directional: unit, the way the light travels
+    irradiance: np.ndarray | None = None    # directional (W/m²)
 
 
 @dataclass
@@ -129,5 +135,5 @@ class SceneDescription:
     sensor: SensorDesc
     integrator: IntegratorDesc
     shapes: list[ShapeDesc]
-    emitters: list[EmitterDesc]             # point and constant emitters (not area ones)
+    emitters: list[EmitterDesc]             # the emitters outside shapes (not area ones)
     warnings: list[str] = field(default_factory=list)

@@ -459,6 +459,17 @@ class _Loader:
         source = self.source(node)
         if p.type in ("area", "constant"):
             return EmitterDesc(type=p.type, source=source, radiance=v["radiance"])
+        if p.type == "spot":
+            beam = v["beam_width"] if v["beam_width"] is not None else v["cutoff_angle"] * 0.75
+            if beam > v["cutoff_angle"]:
+                fail(p.where("beam_width"), f"beam_width = {beam:g} is invalid: must be <= "
+                                            f"cutoff_angle = {v['cutoff_angle']:g} (as in Mitsuba)")
+            return EmitterDesc(type="spot", source=source, intensity=v["intensity"],
+                               to_world=v["to_world"], cutoff_angle=v["cutoff_angle"],
+                               beam_width=beam)
+        if p.type == "directional":
+            return EmitterDesc(type="directional", source=source, irradiance=v["irradiance"],
+                               direction=self.emitter_direction(p))
         if v["position"] is not None and v["to_world"] is not None:
             fail(p.given["to_world"], "give either position or to_world, not both (as in "
                                       "Mitsuba)")
@@ -466,6 +477,23 @@ class _Loader:
             v["position"] if v["position"] is not None else np.zeros(3))
         return EmitterDesc(type="point", source=source, intensity=v["intensity"],
                            position=position)
+
+    @staticmethod
+    def emitter_direction(p: Plugin) -> np.ndarray:
+        """A directional light's unit direction: `direction`, or to_world applied to +z."""
+        v = p.values
+        if v["direction"] is not None and v["to_world"] is not None:
+            fail(p.given["to_world"], "give either direction or to_world, not both (as in "
+                                      "Mitsuba)")
+        if v["to_world"] is not None:
+            d, where = v["to_world"][:3, 2], p.given["to_world"]
+        else:
+            d = v["direction"] if v["direction"] is not None else np.array([0.0, 0.0, 1.0])
+            where = p.where("direction")
+        length = float(np.linalg.norm(d))
+        if not (length > 0 and np.isfinite(length)):
+            fail(where, "the direction of a directional emitter is zero (or not finite)")
+        return d / length
 
 
 BUILDERS: dict[str, Callable[[_Loader, Node, str], Any]] = {

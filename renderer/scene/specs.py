@@ -227,6 +227,12 @@ PLUGINS: dict[str, dict[str, Spec]] = {
         "point": Spec({"position": P("point"), "to_world": P("transform"),
                        "intensity": P("color", gray(1), NONNEG)}),
         "constant": Spec({"radiance": P("color", gray(1), NONNEG)}),
+        "spot": Spec({"intensity": P("color", gray(1), NONNEG),
+                      "cutoff_angle": P("float", 20.0, in_range(0, 180, lo_open=True)),
+                      "beam_width": P("float", None, in_range(0, 180)),
+                      "to_world": P("transform", np.eye(4))}),
+        "directional": Spec({"irradiance": P("color", gray(1), NONNEG),
+                             "direction": P("point"), "to_world": P("transform")}),
     },
 }
 

@@ -1,0 +1,105 @@
+"""Spot lights: a point light whose intensity falls off with the angle θ from its axis
+(Mitsuba 3's `spot`). A delta light, reached only by light sampling:
+
+    I(θ) = I · falloff(θ),   falloff = 1 for θ ≤ β (beam_width),
+                             (c − θ) / (c − β) for β < θ < c (cutoff_angle), 0 beyond,
+
+linear in the angle between the beam and the cutoff. As for a point light, Le stands for
+I(θ) / r² and the pdf is the selection probability alone. θ is measured in the light's own
+frame (to_world⁻¹ applied to the direction, then normalised), as Mitsuba does, so a scaled
+to_world bends the cone the same way."""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .. import vec
+from .base import LightSample, mean_rgb
+from .tree import LightBounds
+
+
+@dataclass
+class SpotLights:
+    position: np.ndarray           # (3, n) float64
+    intensity: np.ndarray          # (3, n) float64 I at the centre of the beam
+    to_local: np.ndarray           # (n, 3, 3) inverse of the linear part of to_world
+    cutoff: np.ndarray             # (n,) c, radians
+    beam: np.ndarray               # (n,) β, radians, β ≤ c
+    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
+    delta = True
+
+    @classmethod
+    def from_descs(cls, descs) -> "SpotLights":
+        """The spot emitters of a scene description (type 'spot')."""
+        m = np.array([d.to_world[:3, :3] for d in descs], np.float64).reshape(-1, 3, 3)
+        return cls(position=np.array([d.to_world[:3, 3] for d in descs], np.float64).reshape(-1, 3).T,
+                   intensity=np.array([d.intensity for d in descs], np.float64).reshape(-1, 3).T,
+                   to_local=np.linalg.inv(m) if len(descs) else m,
+                   cutoff=np.radians([d.cutoff_angle for d in descs]),
+                   beam=np.radians([d.beam_width for d in descs]))
+
+    @property
+    def count(self):
+        return self.position.shape[1]
+
+    @property
+    def axis(self):
+        """(3, n) the unit direction of each beam in the world: to_world applied to +z."""
+        return vec.normalize(np.linalg.inv(self.to_local)[:, :, 2].T) if self.count else \
+            np.zeros((3, 0))
+
+    @property
+    def power(self):
+        """Φ = ∫ I(θ) dω = 2π I [1 − (sin c − sin β) / (c − β)] (2π I (1 − cos c) if β = c)."""
+        c, b = self.cutoff, self.beam
+        width = np.maximum(c - b, 1e-12)
+        solid = np.where(c - b > 1e-6, 1 - (np.sin(c) - np.sin(b)) / width, 1 - np.cos(c))
+        return mean_rgb(self.intensity) * 2 * np.pi * solid
+
+    @property
+    def emitter(self):
+        return -2 - np.arange(self.count)        # each its own emitter, apart from the shapes
+
+    @property
+    def share(self):
+        return np.ones(self.count)
+
+    def selected(self, pmf):
+        return replace(self, pmf=pmf)
+
+    def bounds(self) -> LightBounds:
+        """A point emitting into the cone of the beam (θo = β) and past it up to the cutoff
+        (θe = c − β, at least a milliradian so that the beam itself is never cut). A to_world
+        that is not a rotation with a uniform scale bends the cone: such a spot is bounded
+        as emitting every way (θo = π)."""
+        p = self.position
+        m = np.linalg.inv(self.to_local)
+        gram = np.einsum("nji,njk->nik", m, m)           # MᵀM = s² I for a similarity
+        s2 = np.trace(gram, axis1=1, axis2=2) / 3
+        similar = np.all(np.abs(gram - s2[:, None, None] * np.eye(3)) <= 1e-9 * s2[:, None, None],
+                         axis=(1, 2))
+        cos_o = np.where(similar, np.cos(self.beam), -1.0)
+        cos_e = np.where(similar, np.cos(np.maximum(self.cutoff - self.beam, 1e-3)), 0.0)
+        return LightBounds(p.copy(), p.copy(), self.power, self.axis, cos_o, cos_e)
+
+    def falloff(self, i, local):
+        """falloff(θ) of lights i for directions `local` (3, N) in their own frames."""
+        cos = local[2] / np.maximum(np.sqrt(vec.dot(local, local)), 1e-300)
+        c, b = np.take(self.cutoff, i), np.take(self.beam, i)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ramp = (c - np.arccos(np.clip(cos, -1, 1))) / (c - b)
+        return np.where(cos > np.cos(c), np.where(cos >= np.cos(b), 1.0, ramp), 0.0)
+
+    def sample(self, p, i, u1, u2) -> LightSample:
+        pos = np.take(self.position, i, 1)
+        to = pos - p
+        dist2 = vec.dot(to, to)
+        valid = dist2 > 0
+        wi = to / np.sqrt(np.where(valid, dist2, 1))
+        local = np.einsum("nij,jn->in", np.take(self.to_local, i, 0), -wi)
+        fall = self.falloff(i, local)
+        valid &= fall > 0
+        I = np.take(self.intensity, i, 1) * fall
+        Le = (I / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
+        return LightSample(wi, pos, True, Le, np.take(self.pmf, i), True, valid)

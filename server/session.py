@@ -302,7 +302,8 @@ class Session:
                          notify=self.notify_threadsafe, layers=layers, paused=msg.paused)
         try:
             job = self.ctx.hub.swap(old.sub if old else None, sub, key, scene, settings, reference,
-                                    candidates=restart, label=f"{entry.name}/{settings.estimator}")
+                                    candidates=restart, label=f"{entry.name}/{settings.estimator}"
+                                    + (f" WRONG: {settings.bug}" if settings.bug else ""))
         except RenderLimit as e:
             raise P.ProtocolError("render_limit", str(e)) from None
         pane = Pane(spec=msg, key=key, settings=settings, gen=sub.gen, sub=sub, width=width,

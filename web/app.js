@@ -161,7 +161,11 @@ function onWelcome(msg) {
   sel.title = "◆ = a converged reference image exists";
   $("target-spp").max = msg.limits.max_spp;
   const mistakes = msg.options.mistakes || {};
-  $("bug").replaceChildren(new Option("none: the correct estimator", ""), ...Object.keys(mistakes).map((m) => new Option(m, m)));
+  $("bug").replaceChildren(new Option("none: the correct estimator", ""), ...Object.entries(mistakes).map(([m, rule]) => {
+    const opt = new Option(m, m);
+    opt.title = rule;           // the rule it breaks and what to look for
+    return opt;
+  }));
   const presetSel = $("preset");
   presetSel.replaceChildren(new Option("— choose a comparison —", ""),
     ...PRESETS.filter((p) => names.includes(p.scene)).map((p) => new Option(p.label, p.id)));

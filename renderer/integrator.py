@@ -36,7 +36,7 @@ from .bsdfs import make_bsdf
 from .lights import LightSampler
 from .mis import HEURISTICS
 from .settings import Settings
-from .wavefront import Accumulator, Counters, Materials, Paths, cols, drop_misses, occluded
+from .wavefront import Accumulator, Counters, Materials, Paths, drop_misses, occluded
 
 RR_MIN, RR_MAX = 0.05, 0.95
 TWO_PI = 2 * np.pi
@@ -146,15 +146,15 @@ class PathTracer:
         if depth == 0 and self.hide_emitters:
             return
         on = np.flatnonzero(surf.emitter >= 0)
-        cos_on = -vec.dot(cols(P.d, on), cols(surf.ng, on))   # lights emit on the front side only
+        cos_on = -vec.dot(vec.cols(P.d, on), vec.cols(surf.ng, on))   # emitting on the front only
         lit = on[cos_on > 0]
         if len(lit) == 0:
             return
         sphere = None if surf.sphere is None else surf.sphere[lit]
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], lambda: self.lights.pdf_light(
-            surf.prim[lit], sphere, cols(P.o, lit), surf.t[lit], cos_on[cos_on > 0]))
+            surf.prim[lit], sphere, vec.cols(P.o, lit), surf.t[lit], cos_on[cos_on > 0]))
         Le = np.take(self.emitter_radiance, surf.emitter[lit], axis=1)
-        value = cols(P.beta, lit) * Le * w.astype(np.float32, copy=False)
+        value = vec.cols(P.beta, lit) * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[lit], value, depth + 1, "bsdf" if depth else None,
                     w if depth == 1 else None)
         if self.rec:
@@ -219,7 +219,7 @@ class PathTracer:
         if self.rec:
             self.rec.shadow(sids[live], blocked, Ld[:, live])
         free = live[~blocked]
-        acc.deposit(sids[free], cols(Ld, free), depth + 2, "light",
+        acc.deposit(sids[free], vec.cols(Ld, free), depth + 2, "light",
                     w[free] if depth == 0 and w is not None else None)
 
     # -- Li: the indirect estimator continues the path by sampling the BSDF ----------------

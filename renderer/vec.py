@@ -9,6 +9,21 @@ from __future__ import annotations
 import numpy as np
 
 
+def cols(a, idx):
+    """a[..., idx]: a view for a slice, else np.take along the last axis, which is several
+    times faster than the fancy index a[:, idx] of a (3, N) array."""
+    return a[..., idx] if isinstance(idx, slice) else np.take(a, idx, axis=-1)
+
+
+def put_cols(a, idx, value):
+    """a[..., idx] = value; a (3, N) array row by row (several times faster than a[:, idx])."""
+    if a.ndim == 1 or np.ndim(value) < 2:
+        a[..., idx] = value
+        return
+    for row, v in zip(a, value):
+        row[idx] = v
+
+
 def dot(a, b):
     """a · b for every column."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]

@@ -7,8 +7,7 @@ numpy steps per bounce, kept apart from their maths (integrator.py).
   occluded      the shadow rays of a bounce, in one Embree call
   Counters      rays by kind, paths alive per bounce, time in Embree
 
-Columns of (3, N) arrays are gathered with np.take(a, idx, axis=1) (cols) and scattered
-row by row (put_cols): both several times faster than numpy's 2-D fancy index a[:, idx].
+Columns of (3, N) arrays are gathered and scattered with vec.cols and vec.put_cols.
 """
 from __future__ import annotations
 
@@ -21,22 +20,9 @@ import numpy as np
 
 from .bsdfs import BSDFSample, make_bsdf
 from .settings import MAX_BOUNCE_BUFFERS
+from .vec import cols, put_cols
 
 SHADOW_FAR = np.float32(3.0e38)
-
-
-def cols(a, idx):
-    """a[..., idx]: a view for a slice, else one np.take along the last axis."""
-    return a[..., idx] if isinstance(idx, slice) else np.take(a, idx, axis=-1)
-
-
-def put_cols(a, idx, value):
-    """a[:, idx] = value for a (k, N) array, one row at a time."""
-    if np.ndim(value) < 2:
-        a[:, idx] = value
-        return
-    for row, v in zip(a, value):
-        row[idx] = v
 
 
 @dataclass

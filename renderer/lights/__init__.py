@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import vec
 from .area import AreaLights
 from .base import LightSample
 from .directional import DirectionalLights
@@ -182,9 +183,9 @@ class LightSampler:
             sel = np.flatnonzero(kind == k)
             if len(sel) == 0:
                 continue
-            r = light.sample(p[:, sel], index[sel], ul[0][sel], ul[1][sel])
+            r = light.sample(vec.cols(p, sel), index[sel], ul[0][sel], ul[1][sel])
             for field, value in zip(LightSample._fields, r[:-1]):
-                getattr(out, field)[..., sel] = value
+                vec.put_cols(getattr(out, field), sel, value)
         if self.tree is not None:
             valid = out.valid & (select > 0)
             out = out._replace(pdf=np.where(valid, out.pdf * select, 0), valid=valid,

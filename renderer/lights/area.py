@@ -56,8 +56,8 @@ class AreaLights:
         if self.pmf is None:
             return
         self.pmf_per_area = self.pmf / np.maximum(self.area, 1e-300)
-        self.table32 = np.vstack((self.v0, self.e1, self.e2, self.n, self.radiance, self.pmf_per_area,
-                                  self.offset_scale * self.mag)).astype(np.float32)
+        self.table32 = np.vstack((self.v0, self.e1, self.e2, self.n, self.radiance,
+                                  self.pmf_per_area, self.offset_scale * self.mag)).astype(np.float32)
 
     @property
     def count(self):

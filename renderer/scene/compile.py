@@ -301,19 +301,20 @@ class Scene:
                 w1, w2 = b1[sm].astype(np.float32, copy=False), b2[sm].astype(np.float32, copy=False)
                 n_s = vec.normalize(w0 * sn[0:3] + w1 * sn[3:6] + w2 * sn[6:9])
                 ns = ng.copy()
-                ns[:, sm] = n_s
+                vec.put_cols(ns, sm, n_s)
         hs = np.flatnonzero(sphere >= 0) if sphere is not None else ()
         if len(hs):
             t = t.astype(np.float64, copy=False)
-            self._refine_spheres(hs, sphere[hs], o[:, hs].astype(np.float64, copy=False),
-                                 d[:, hs].astype(np.float64, copy=False), p, t)
+            self._refine_spheres(hs, sphere[hs], vec.cols(o, hs).astype(np.float64, copy=False),
+                                 vec.cols(d, hs).astype(np.float64, copy=False), p, t)
             sign = self.sph_sign[sphere[hs]]
-            nsph = ((p[:, hs] - self.sph_center[:, sphere[hs]])
+            nsph = ((vec.cols(p, hs) - vec.cols(self.sph_center, sphere[hs]))
                     * (sign / self.sph_radius[sphere[hs]])).astype(np.float32, copy=False)
-            ng[:, hs] = nsph
+            vec.put_cols(ng, hs, nsph)
             if ns is not ng:
-                ns[:, hs] = nsph
-            mag[hs] = (vec.max_abs_component(self.sph_center[:, sphere[hs]]) + self.sph_radius[sphere[hs]])
+                vec.put_cols(ns, hs, nsph)
+            mag[hs] = (vec.max_abs_component(vec.cols(self.sph_center, sphere[hs]))
+                       + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
             inset = np.zeros(len(prim), np.float32)
             # signed like the normal: the side "into the sphere" is −ng, or +ng when flipped
@@ -326,7 +327,7 @@ class Scene:
     def _refine_spheres(self, hs, sph, o, d, p, t):
         """Replace icosphere hits by the exact ray-sphere intersection: the near root from
         outside the sphere, the far root from inside it."""
-        c = self.sph_center[:, sph]
+        c = vec.cols(self.sph_center, sph)
         r = self.sph_radius[sph]
         oc = o - c
         b = vec.dot(oc, d)
@@ -338,7 +339,7 @@ class Scene:
         q = o + tt * d
         # project onto the sphere to remove the remaining rounding
         dq = q - c
-        p[:, hs] = c + dq * (r / np.maximum(vec.length(dq), 1e-300))
+        vec.put_cols(p, hs, c + dq * (r / np.maximum(vec.length(dq), 1e-300)))
 
     def spawn(self, surf_p, ng, mag, direction, inset=None):
         """Ray origins just off the surface, on the side `direction` leaves by (float32):

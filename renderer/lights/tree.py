@@ -20,8 +20,10 @@ hit (the MIS weight). Orientation cones: an emitting triangle emits into the hem
 its normal (θo = 0, θe = π/2); spheres and point lights into every direction (θo = π).
 
 Both walks are vectorised over the wave: each level of the tree is one numpy step for every
-path at once. The tree is split at the median light along the widest axis of the lights'
-centres, so its depth is ⌈log₂ n⌉ and a sample costs O(log n).
+path at once, both children's importance in one batch, the cone's term only where a node has
+one (spheres and points have none: I = Φ / d²), and a path leaves the walk's arrays once it
+reaches its light. The tree is split at the median light along the widest axis of the
+lights' centres, so its depth is ⌈log₂ n⌉ and a sample costs O(log n).
 """
 from __future__ import annotations
 
@@ -140,28 +142,51 @@ class LightTree:
 
     # -- the importance of nodes at shading points ------------------------------------------
     def pack(self):
-        """What importance() reads of each node, one column per node (a single gather):
-        box centre, cone axis, Φ, cos θo, sin θo, cos θe, the squared half diagonal."""
+        """What importance() reads of each node, one column per node, in two tables (one
+        gather each): `near`, for every node, box centre, Φ, the squared half diagonal and
+        cos θo; `cone`, read for the nodes whose lights do not all emit every way, the cone
+        axis, cos θo, sin θo and cos θe. `kids`: the two children of each node."""
         c = (self.lo + self.hi) / 2
         r2 = vec.dot(self.hi - c, self.hi - c)
         sin_o = np.sqrt(np.maximum(1 - self.cos_o ** 2, 0))
         # float32, the precision of the shading points: the walk is twice as fast as in float64
         phi = self.phi / max(self.phi[0], 1e-300)          # Φ relative to the root's
-        self.columns = np.concatenate([c, self.w, phi[None], self.cos_o[None], sin_o[None],
-                                       self.cos_e[None], r2[None]]).astype(np.float32)
+        self.near = np.concatenate([c, phi[None], r2[None], self.cos_o[None]]).astype(np.float32)
+        self.cone = np.concatenate([self.w, self.cos_o[None], sin_o[None],
+                                    self.cos_e[None]]).astype(np.float32)
+        self.kids = np.stack((self.left, self.right))
 
     def importance(self, node, p):
-        """I(p) = Φ cos θ' / d² of the nodes (N,) at the points p (3, N) float32.
+        """I(p) = Φ cos θ' / d² of the nodes (N,) or (2, N) at the points p (3, N) float32.
+
+        A node whose lights emit every way (θo = π: spheres, points) has cos θ' = 1, so
+        I = Φ / d²; the cone's term is computed for the others (cone_term), on their own
+        when they are few."""
+        shape = np.shape(node)
+        cx, cy, cz, phi, r2, cos_o = np.take(self.near, np.ravel(node), axis=1).reshape((6,) + shape)
+        to_p = (p[0] - cx, p[1] - cy, p[2] - cz)
+        d2 = np.maximum(to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2], TINY)
+        far = np.maximum(d2, r2)
+        aimed = np.flatnonzero(cos_o > -1)
+        if 2 * len(aimed) > cos_o.size:        # most nodes aimed: the cone's term for all
+            return phi * self.cone_term(node, to_p, d2, r2) / far
+        imp = phi / far
+        if len(aimed):
+            flat = imp.reshape(-1)
+            on = [a.reshape(-1)[aimed] for a in (*to_p, d2, r2, phi, far)]
+            flat[aimed] = on[5] * self.cone_term(np.ravel(node)[aimed], on[:3], on[3], on[4]) / on[6]
+        return imp
+
+    def cone_term(self, node, to_p, d2, r2):
+        """cos θ' (0 where θ' ≥ θe) of the nodes at the offsets to_p from their box centres
+        (1 for the nodes that emit every way).
 
         cos θ' = cos max(0, θw − α), α = θo + θb, without the angles themselves: cos and sin
         of α by the sum formulas, and cos(θw − α) = cos θw cos α + sin θw sin α when θw > α
         (else θ' = 0). sin²θb = r² / d² for the sphere of radius r around the box."""
-        c, w, phi, cos_o, sin_o, cos_e, r2 = np.split(np.take(self.columns, node, axis=1),
-                                                      [3, 6, 7, 8, 9, 10])
-        phi, cos_o, sin_o, cos_e, r2 = phi[0], cos_o[0], sin_o[0], cos_e[0], r2[0]
-        to_p = p - c
-        d2 = np.maximum(vec.dot(to_p, to_p), TINY)
-        cos_w = np.minimum(np.maximum(vec.dot(w, to_p) / np.sqrt(d2), -1), 1)
+        shape = np.shape(node)
+        wx, wy, wz, cos_o, sin_o, cos_e = np.take(self.cone, np.ravel(node), axis=1).reshape((6,) + shape)
+        cos_w = np.minimum(np.maximum((wx * to_p[0] + wy * to_p[1] + wz * to_p[2]) / np.sqrt(d2), -1), 1)
         sin_w = np.sqrt(1 - cos_w * cos_w)
         sin2_b = np.minimum(r2 / d2, 1)
         sin_b, cos_b = np.sqrt(sin2_b), np.sqrt(1 - sin2_b)
@@ -170,45 +195,56 @@ class LightTree:
         # θw ≤ α, α > π, or p in the sphere (θb = π): θ' = 0, cos θ' = 1
         within = (cos_w >= cos_a) | (sin_a < 0) | (d2 <= r2)
         cos_t = np.maximum(cos_w * cos_a + sin_w * sin_a, within)     # cos θ'
-        return phi * cos_t / np.maximum(d2, r2) * (cos_t > cos_e)
+        return cos_t * (cos_t > cos_e)
 
     def branch(self, node, p):
-        """The probabilities of going left and right at the interior nodes (N,) for p."""
-        il = self.importance(np.take(self.left, node), p)
-        ir = self.importance(np.take(self.right, node), p)
+        """The children (2, N) of the interior nodes (N,), and the probabilities of going
+        left and right for p (float32): both children's importance in one batch."""
+        kids = np.take(self.kids, node, axis=1)
+        il, ir = self.importance(kids, p)
         total = il + ir
         inv = np.divide(1, total, out=np.zeros_like(total), where=total > 0)
-        return (il * inv).astype(np.float64), (ir * inv).astype(np.float64)
+        return kids, il * inv, ir * inv
 
     # -- the two walks ------------------------------------------------------------------------
     def sample(self, p, u) -> TreeSample:
         """Walk from the root to a light for each point p (3, N) with one uniform u:
-        left with probability P_left, and u rescaled to [0, 1) within the branch taken."""
+        left with probability P_left, and u rescaled to [0, 1) within the branch taken.
+        The walk carries only the paths still walking: a path that reaches its leaf (or a
+        node no light below which can light p) leaves the arrays, once."""
         count = p.shape[1]
         p = np.asarray(p, np.float32)
-        node = np.zeros(count, np.int64)
+        u = np.array(u, np.float64)
+        light = np.full(count, self.light[0] if self.left[0] < 0 else 0, np.int64)
         pmf = np.ones(count)
-        u = np.asarray(u, np.float64).copy()
-        walking = np.flatnonzero(np.take(self.left, node) >= 0)
+        if self.left[0] < 0:
+            return TreeSample(light, pmf, 0)
+        walking = None                  # None: every path of the wave, in its own arrays
+        node = np.zeros(count, np.int64)
+        path_pmf = pmf
         levels = 0
-        while len(walking):
+        while True:
             levels += 1
-            every = len(walking) == count          # most levels: no gathers of the paths
-            at = slice(None) if every else walking
-            nd, uw = node[at], u[at]
-            p_left, p_right = self.branch(nd, p if every else p[:, walking])
-            go_left = uw < p_left
-            pmf[at] *= np.where(go_left, p_left, p_right)
+            kids, p_left, p_right = self.branch(node, p)
+            go_left = u < p_left
+            p_taken = np.where(go_left, p_left, p_right)
+            path_pmf = path_pmf * p_taken
             with np.errstate(divide="ignore", invalid="ignore"):
-                u[at] = np.clip(np.where(go_left, uw / p_left, (uw - p_left) / p_right),
-                                0, 1 - 2 ** -53)
-            node[at] = np.where(go_left, np.take(self.left, nd), np.take(self.right, nd))
+                u = np.minimum(np.where(go_left, u, u - p_left) / p_taken, 1 - 2 ** -53)
+            node = np.where(go_left, kids[0], kids[1])
             dead = (p_left + p_right) <= 0            # nothing below this node can light p
-            pmf[walking[dead]] = 0
-            more = ~dead & (np.take(self.left, node[at]) >= 0)
-            walking = walking[more]
-        light = np.take(self.light, node)
-        return TreeSample(np.where(pmf > 0, light, 0), pmf, levels)
+            done = dead | (np.take(self.left, node) < 0)
+            if not done.any():
+                continue
+            end = np.flatnonzero(done)
+            at = end if walking is None else walking[end]
+            pmf[at] = np.where(dead[end], 0, path_pmf[end])
+            light[at] = np.where(dead[end], 0, np.take(self.light, node[end]))
+            go_on = np.flatnonzero(~done)
+            if len(go_on) == 0:
+                return TreeSample(light, pmf, levels)
+            walking = go_on if walking is None else walking[go_on]
+            node, u, p, path_pmf = node[go_on], u[go_on], p[:, go_on], path_pmf[go_on]
 
     def pmf(self, light, p):
         """The probability that sample() picks `light` (N,) at the points p (3, N): the
@@ -220,12 +256,12 @@ class LightTree:
         for level in range(self.depth):
             nodes = self.trail[light, level]
             if (nodes >= 0).all():                  # most levels: no gathers of the points
-                p_left, p_right = self.branch(nodes, p)
+                _, p_left, p_right = self.branch(nodes, p)
                 pmf *= np.where(self.went_right[light, level], p_right, p_left)
                 continue
             on = np.flatnonzero(nodes >= 0)
             if len(on) == 0:
                 break
-            p_left, p_right = self.branch(nodes[on], p[:, on])
+            _, p_left, p_right = self.branch(nodes[on], p[:, on])
             pmf[on] *= np.where(self.went_right[light[on], level], p_right, p_left)
         return pmf

@@ -55,18 +55,42 @@ def max_abs_component(a):
 
 def onb(n):
     """An orthonormal basis (s, t) around unit normals n (Duff et al. 2017, with copysign so
-    that n.z = 0 gives no infinity)."""
-    sign = np.copysign(np.ones_like(n[2]), n[2])
-    a = -1.0 / (sign + n[2])
-    b = n[0] * n[1] * a
-    s = np.stack((1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]))
-    t = np.stack((b, sign + n[1] * n[1] * a, -n[1]))
+    that n.z = 0 gives no infinity):
+        s = (1 + sign·x²·a, sign·b, −sign·x),  t = (b, sign + y²·a, −y),
+        a = −1 / (sign + z),  b = x·y·a.
+    Each row is computed in place in its output (the same roundings as the expressions)."""
+    x, y, z = n
+    sign = np.copysign(np.ones_like(z), z)
+    a = -1.0 / (sign + z)
+    b = x * y * a
+    s = np.empty((3,) + z.shape, b.dtype)
+    t = np.empty_like(s)
+    np.multiply(sign, x, out=s[0])
+    s[0] *= x
+    s[0] *= a
+    s[0] += 1.0
+    np.multiply(sign, b, out=s[1])
+    np.negative(sign, out=s[2])
+    s[2] *= x
+    t[0] = b
+    np.multiply(y, y, out=t[1])
+    t[1] *= a
+    t[1] += sign
+    np.negative(y, out=t[2])
     return s, t
 
 
 def to_local(v, s, t, n):
-    """World vectors v expressed in the frame (s, t, n): (v·s, v·t, v·n)."""
-    return np.stack((dot(v, s), dot(v, t), dot(v, n)))
+    """World vectors v expressed in the frame (s, t, n): (v·s, v·t, v·n), each row summed in
+    place in the output when all four share one dtype (the same roundings as dot)."""
+    if len({a.dtype for a in (v, s, t, n)}) > 1:
+        return np.stack((dot(v, s), dot(v, t), dot(v, n)))
+    out = np.empty(np.broadcast_shapes(v.shape, s.shape, t.shape, n.shape), v.dtype)
+    for row, axis in zip(out, (s, t, n)):
+        np.multiply(v[0], axis[0], out=row)
+        row += v[1] * axis[1]
+        row += v[2] * axis[2]
+    return out
 
 
 def to_world(v, s, t, n):

@@ -115,7 +115,7 @@ class PathTracer:
             wo = vec.to_local(-P.d, *frame, surf.ns)
             groups = self.materials.groups(surf.material)
             if self.materials.any_tinted:
-                surf.tint = np.take(self.materials.tint, surf.material, axis=1)
+                surf.tint = self.materials.tint_at(surf.material, surf.uv)
             if self.lights.count:
                 self.direct(P, surf, frame, wo, groups, depth, acc, counters)
             self.indirect(P, surf, frame, wo, groups, depth)

@@ -159,15 +159,20 @@ class Smooth(NamedTuple):
 class Materials:
     """The BSDF kernels that the paths' materials use. Materials that differ only by their
     tint parameter (a colour that f is linear in, e.g. a diffuse reflectance) share one
-    kernel, tinted per path: a Cornell box is one group of paths, not three."""
+    kernel, tinted per path: a Cornell box is one group of paths, not three. A textured
+    tint parameter is such a colour too, looked up per path at the hit's uv (tint_at)."""
 
     def __init__(self, materials, bsdfs, used_materials, hemisphere):
         kernels, tints, of_material, shared = {}, [], [], set()
+        #: material -> the texture of its tint parameter
+        self.textures = {}
         for m, desc in enumerate(materials):
             param = None if desc is None else bsdfs[m].tint_param
             if param is not None:
                 key = (desc.type, param)
                 tint = np.asarray(desc.params[param], np.float32)
+                if param in desc.textures:
+                    self.textures[m] = desc.textures[param]
                 if key not in kernels:
                     white = replace(desc, params={**desc.params, param: np.ones(3)})
                     kernels[key] = make_bsdf(white, hemisphere)
@@ -187,7 +192,7 @@ class Materials:
         for k, key in enumerate(kernels):
             ms = np.flatnonzero(self.kernel_of_material == k)
             t = self.tint[:, ms]
-            same = np.allclose(t, t[:, :1])
+            same = np.allclose(t, t[:, :1]) and not any(int(m) in self.textures for m in ms)
             if same and key in shared:
                 self.kernels[k] = bsdfs[ms[0]]                  # one colour: no gather
             self.tinted.append(not same)
@@ -195,6 +200,15 @@ class Materials:
         self.used = [int(k) for k in used]
         self.any_tinted = any(self.tinted[k] for k in self.used)
         self.needs_third_random = any(self.kernels[k].needs_third_random for k in self.used)
+
+    def tint_at(self, material, uv):
+        """(3, n) the tint of each path: its material's colour, or its texture at uv."""
+        tint = np.take(self.tint, material, axis=1)
+        for m, texture in self.textures.items():
+            on = np.flatnonzero(material == m)
+            if len(on):
+                tint[:, on] = texture.eval(uv[:, on])
+        return tint
 
     def groups(self, material):
         """[(kernel, paths)] for the kernels present: a slice when one kernel serves every

@@ -47,6 +47,15 @@ class Surface:
     inset: np.ndarray | None = None
     #: (3, N) float32 colour of each path's material, for BSDF kernels shared by colours
     tint: np.ndarray | None = None
+    #: (2, N) float32 texture coordinates and (3, N) float32 tangent dp/du, Mitsuba's
+    #: parametrisations (None: the scene needs neither, Scene.needs_uv False)
+    uv: np.ndarray | None = None
+    dpdu: np.ndarray | None = None
+
+
+def _textured(desc: BSDFDesc | None) -> bool:
+    """A BSDF (or one nested in it) has a colour given by a texture."""
+    return desc is not None and bool(desc.textures or any(_textured(d) for d in desc.nested))
 
 
 class Scene:
@@ -93,6 +102,9 @@ class Scene:
     def _compile_shapes(self, shape_descs: list[ShapeDesc]):
         tris, mats, emitters, spheres_of_tri, vnormals = [], [], [], [], []
         sph_c, sph_r, sph_mat, sph_em, sph_flip = [], [], [], [], []
+        #: texture coordinates are computed only for scenes with a textured material
+        self.needs_uv = any(_textured(s.bsdf) for s in shape_descs)
+        corner_uvs, uv_map_of_tri, uv_maps = [], [], []
         self.emitter_radiance = []        # per emitter id: radiance (3,)
         self.emitter_source = []
         for shape in shape_descs:
@@ -102,7 +114,14 @@ class Scene:
                 em = len(self.emitter_radiance)
                 self.emitter_radiance.append(np.asarray(shape.emitter.radiance, np.float64))
                 self.emitter_source.append(shape.emitter.source)
-            v, f, vn, sph = self._shape_triangles(shape)
+            v, f, vn, sph, cuv = self._shape_triangles(shape, self.needs_uv)
+            if self.needs_uv:
+                corner_uvs.append(cuv if cuv is not None else np.zeros((len(f), 3, 2)))
+                if cuv is None:            # sphere, disk: (u, v) from the object-space point
+                    uv_maps.append((shape.type, np.linalg.inv(shape.to_world)[:3],
+                                    np.asarray(shape.to_world, np.float64)[:3, :3]))
+                uv_map_of_tri.append(np.full(len(f), len(uv_maps) - 1 if cuv is None else -1,
+                                             np.int32))
             if sph is not None:
                 sph_c.append(shape.center); sph_r.append(shape.radius)
                 sph_mat.append(mat); sph_em.append(em); sph_flip.append(shape.flip_normals)
@@ -159,10 +178,33 @@ class Scene:
         self.bbox = (lo, hi)
         used = np.unique(self.tri_material) if T else np.zeros(0, int)
         self.used_materials = [int(m) for m in used]
+        if self.needs_uv:
+            self._compile_uv(corner_uvs, uv_map_of_tri, uv_maps)
+
+    def _compile_uv(self, corner_uvs, uv_map_of_tri, uv_maps):
+        """Per triangle: (6, T) uv0, uv1 − uv0, uv2 − uv0 for the interpolation
+        uv = uv0 + b1·(uv1 − uv0) + b2·(uv2 − uv0), and (3, T) dp/du, the solution of
+        [dp1 dp2] = [dp/du dp/dv] · [duv1 duv2] (Mitsuba's mesh: dp/du = p1 − p0 where
+        the uv triangle is degenerate); the analytic maps of spheres and disks."""
+        T = self.n_triangles
+        C = np.concatenate(corner_uvs) if T else np.zeros((0, 3, 2))
+        uv0, d1, d2 = C[:, 0].T, (C[:, 1] - C[:, 0]).T, (C[:, 2] - C[:, 0]).T
+        self.tri_uv = np.vstack((uv0, d1, d2)).astype(np.float32)
+        dp1, dp2 = self.tri_f[3:6], self.tri_f[6:9]
+        det = d1[0] * d2[1] - d1[1] * d2[0]
+        ok = det != 0
+        inv = np.divide(1.0, det, out=np.zeros_like(det), where=ok)
+        self.tri_dpdu = np.where(ok, (d2[1] * dp1 - d1[1] * dp2) * inv, dp1).astype(np.float32)
+        self.tri_uvmap = np.concatenate(uv_map_of_tri) if T else np.zeros(0, np.int32)
+        self.uv_kind = np.array([kind == "sphere" for kind, _, _ in uv_maps], bool)
+        self.uv_to_object = np.array([m for _, m, _ in uv_maps]).reshape(-1, 3, 4)
+        self.uv_to_world = np.array([m for _, _, m in uv_maps]).reshape(-1, 3, 3)
 
     @staticmethod
-    def _shape_triangles(shape: ShapeDesc):
-        """World-space vertices, faces, optional vertex normals; sphere flag."""
+    def _shape_triangles(shape: ShapeDesc, needs_uv: bool = False):
+        """World-space vertices, faces, optional vertex normals; sphere flag; with needs_uv
+        the (F, 3, 2) uv of every face corner (None for spheres and disks, whose uv is
+        computed from the hit point)."""
         sphere = None
         if shape.type == "sphere":
             v, f = shapes.icosphere(SPHERE_LEVEL)
@@ -176,7 +218,7 @@ class Scene:
                 v, f = shapes.disk()
             elif shape.type == "cube":
                 v, f = shapes.cube()
-            elif shape.type == "obj":
+            elif shape.type in ("obj", "ply"):
                 v, f = shape.mesh.vertices, shape.mesh.faces
             else:
                 raise SceneError(f"unsupported shape type {shape.type!r}", shape.source.file,
@@ -184,25 +226,29 @@ class Scene:
             m = np.asarray(shape.to_world, np.float64)
             v = v @ m[:3, :3].T + m[:3, 3]
         vn = None
-        if shape.type == "obj":
+        mesh = shape.type in ("obj", "ply")
+        if mesh:
             if shape.mesh.normals is not None and not shape.face_normals:
                 inv_t = np.linalg.inv(m[:3, :3]).T
                 vn = shape.mesh.normals @ inv_t.T
             elif shape.smooth_normals:
                 vn = None  # computed below, in world space
         f = np.asarray(f, np.int64)
+        cuv = shapes.corner_uv(shape.type, f, shape.mesh.uv if mesh else None) if needs_uv else None
         if sphere is None and np.linalg.det(m[:3, :3]) < 0:
             f = f[:, ::-1]                 # a mirroring transform keeps normals outward
+            cuv = None if cuv is None else cuv[:, ::-1]
         if shape.flip_normals:
             f = f[:, ::-1]
+            cuv = None if cuv is None else cuv[:, ::-1]
             if vn is not None:
                 vn = -vn
-        if shape.type == "obj" and shape.smooth_normals and not shape.face_normals:
+        if mesh and shape.smooth_normals and not shape.face_normals:
             vn = shapes.vertex_normals(v, f)
         if vn is not None:
             ln = np.linalg.norm(vn, axis=1, keepdims=True)
             vn = np.divide(vn, ln, out=np.zeros_like(vn), where=ln > 0)
-        return v, f, vn, sphere
+        return v, f, vn, sphere, cuv
 
     # -- lights ------------------------------------------------------------------------
     def _compile_lights(self, desc: SceneDescription):
@@ -321,8 +367,32 @@ class Scene:
             inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]] * sign
         else:
             inset = None
+        uv, dpdu = self._surface_uv(prim, b1, b2, p) if self.needs_uv else (None, None)
         return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, prim,
-                       sphere, emitter, inset)
+                       sphere, emitter, inset, uv=uv, dpdu=dpdu)
+
+    def _surface_uv(self, prim, b1, b2, p):
+        """(u, v) and dp/du at the hits: interpolated from the triangle's corners, or for
+        spheres and disks from the object-space hit point x = M⁻¹ p (shapes.sphere_uv,
+        shapes.disk_uv), dp/du then mapped to world space by M's linear part."""
+        g = np.take(self.tri_uv, prim, axis=1)
+        w1, w2 = b1.astype(np.float32), b2.astype(np.float32)
+        uv = g[0:2] + w1 * g[2:4] + w2 * g[4:6]
+        dpdu = np.take(self.tri_dpdu, prim, axis=1)
+        if len(self.uv_kind):
+            k = np.take(self.tri_uvmap, prim)
+            on = np.flatnonzero(k >= 0)
+            if len(on):
+                k = k[on]
+                a = self.uv_to_object[k]                               # (n, 3, 4)
+                x = np.einsum("nij,jn->in", a[:, :, :3], p[:, on]) + a[:, :, 3].T
+                sphere = self.uv_kind[k]
+                uv_s, du_s = shapes.sphere_uv(x)
+                uv_d, du_d = shapes.disk_uv(x)
+                uv[:, on] = np.where(sphere, uv_s, uv_d)
+                du = np.where(sphere, du_s, du_d)
+                dpdu[:, on] = np.einsum("nij,jn->in", self.uv_to_world[k], du)
+        return uv.astype(np.float32, copy=False), dpdu
 
     def _refine_spheres(self, hs, sph, o, d, p, t):
         """Replace icosphere hits by the exact ray-sphere intersection: the near root from

@@ -42,12 +42,16 @@ class BSDFDesc:
                       ext_ior, nonlinear bool
       roughplastic:   those of plastic, distribution, alpha
       twosided:       no params; `nested` holds 1 or 2 BSDFDesc (front, optional back)
+
+    textures: parameter name -> renderer.textures.Texture, for colour parameters given by a
+    <texture> (params then holds the texture's mean colour).
     """
     type: str
     params: dict
     source: Source
     id: str | None = None
     nested: list["BSDFDesc"] = field(default_factory=list)
+    textures: dict = field(default_factory=dict)
 
 
 @dataclass
@@ -69,19 +73,20 @@ class EmitterDesc:
 
 @dataclass
 class MeshData:
-    """An indexed triangle mesh in object space (from an OBJ file)."""
+    """An indexed triangle mesh in object space (from an OBJ or PLY file)."""
     vertices: np.ndarray                    # (V, 3) float64, all finite
     faces: np.ndarray                       # (F, 3) int64, every index in [0, V)
     normals: np.ndarray | None = None       # (V, 3) per-vertex shading normals, or None
+    uv: np.ndarray | None = None            # (V, 2) float64 texture coordinates, or None
 
 
 @dataclass
 class ShapeDesc:
-    """type: 'rectangle' | 'disk' | 'cube' | 'sphere' | 'obj'.
+    """type: 'rectangle' | 'disk' | 'cube' | 'sphere' | 'obj' | 'ply'.
 
     sphere: `center` (3,) and `radius` in world space (to_world already folded in; a sphere
     to_world must be a uniform scale + rotation + translation).
-    obj: `mesh` holds the file's triangles; `face_normals` True keeps flat shading (then
+    obj, ply: `mesh` holds the file's triangles; `face_normals` True keeps flat shading (then
     mesh.normals is None); without vn data and face_normals False the loader leaves normals
     None and `smooth_normals` True, and the compiler computes vertex normals as Mitsuba does.
     """

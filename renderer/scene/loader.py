@@ -27,11 +27,12 @@ import numpy as np
 from . import transform as tf
 # the module, not its names: renderer.bsdfs imports scene.specs, so either package may be
 # imported first; the registry is only read once a scene is loaded
-from .. import bsdfs
+from .. import bsdfs, textures
 from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescription,
                           SensorDesc, ShapeDesc, Source)
 from ..errors import SceneError
 from .obj import read_obj
+from .ply import read_ply
 from .properties import property_value
 from .specs import (KIND_TAGS, OBJECT_TAGS, PLUGINS, PROPERTY_TAGS, REQUIRED, TYPE_HINTS,
                     UNSUPPORTED_TAGS, Plugin, Spec)
@@ -110,6 +111,10 @@ class _Loader:
                     integrator = built
                 else:
                     sensor = built
+            elif tag == "texture":
+                if "id" not in child.attrs:
+                    self.warn(child, "a top-level <texture> without an id can never be used")
+                self.build(child, "scene")
             elif tag == "bsdf":
                 if "id" not in child.attrs:
                     self.warn(child, "a top-level <bsdf> without an id can never be used")
@@ -260,6 +265,8 @@ class _Loader:
         for child in node.children:
             if child.tag in PROPERTY_TAGS:
                 self.read_param(child, plugin, spec)
+            elif child.tag == "texture" or self.names_texture(child):
+                self.read_texture(child, plugin, spec)
             elif child.tag in OBJECT_TAGS or child.tag == "ref":
                 self.read_nested(child, plugin, spec)
             else:
@@ -292,6 +299,37 @@ class _Loader:
         if problem:
             fail(node, f"{name} = {_shown(node)} is invalid: {problem}")
         plugin.values[name] = value
+        plugin.given[name] = node
+
+    def names_texture(self, node: Node) -> bool:
+        """A <ref> to a texture defined earlier."""
+        return node.tag == "ref" and self.objects.get(node.attrs.get("id"), ("",))[0] == "texture"
+
+    def read_texture(self, node: Node, plugin: Plugin, spec: Spec):
+        """A colour parameter given by a <texture> (or a <ref> to one), e.g. <texture
+        type="bitmap" name="reflectance">: the texture object becomes the value."""
+        name = node.attrs.get("name")
+        what = f"{plugin.category} '{plugin.type}'"
+        if not name:
+            fail(node, f"a <{node.tag}> to a texture inside {what} needs a 'name' attribute: "
+                       f"the parameter it gives (e.g. name=\"reflectance\")")
+        if name not in spec.params:
+            accepted = ", ".join(spec.params) or "none"
+            fail(node, f"unknown parameter '{name}' for {what} (accepted: {accepted})")
+        if name in plugin.given:
+            fail(node, f"parameter '{name}' is given twice (first at line "
+                       f"{plugin.given[name].line})")
+        texturable = sorted(f"{kind}'s {cls.tint_param}" for kind, cls in bsdfs.REGISTRY.items()
+                            if cls.tint_param)
+        if plugin.category != "bsdf" or bsdfs.REGISTRY[plugin.type].tint_param != name:
+            fail(node, f"PathLab cannot texture {name} of {what}: a texture may give only a "
+                       f"colour that the BSDF is linear in ({', '.join(texturable)}); give a "
+                       f"constant value instead")
+        if node.tag == "ref":
+            _, obj = self.resolve_ref(node)
+        else:
+            obj = self.build(node, plugin.category)
+        plugin.values[name] = obj
         plugin.given[name] = node
 
     def read_nested(self, node: Node, plugin: Plugin, spec: Spec):
@@ -401,7 +439,31 @@ class _Loader:
 
     def build_bsdf(self, node: Node, parent: str) -> BSDFDesc:
         p = self.read_plugin(node)
-        return bsdfs.REGISTRY[p.type].describe(p)
+        desc = bsdfs.REGISTRY[p.type].describe(p)
+        for name, value in desc.params.items():     # textured colours: see read_texture
+            if isinstance(value, textures.Texture):
+                desc.textures[name] = value
+        for name, texture in desc.textures.items():
+            desc.params[name] = texture.mean
+        for inner in desc.nested:
+            if inner.textures:
+                fail(node, f"PathLab cannot texture a BSDF nested in {p.type} (the "
+                           f"{', '.join(inner.textures)} of the {inner.type} at line "
+                           f"{inner.source.line}); texture the {inner.type} BSDF itself")
+        return desc
+
+    def build_texture(self, node: Node, parent: str) -> textures.Texture:
+        p = self.read_plugin(node)
+        v = p.values
+        if p.type == "checkerboard":
+            return textures.Checkerboard(v["color0"], v["color1"], v["to_uv"])
+        name = v["filename"]
+        if not name.strip():
+            fail(p.where("filename"), "filename is empty")
+        where = self.source(p.where("filename"))
+        return textures.load_bitmap(self.resolve(p.where("filename"), name), v["raw"],
+                                    v["filter_type"], v["wrap_mode"], v["to_uv"],
+                                    dict(file=where.file, line=where.line, element="texture"))
 
     def build_shape(self, node: Node, parent: str) -> ShapeDesc:
         p = self.read_plugin(node)
@@ -411,7 +473,7 @@ class _Loader:
                           id=node.attrs.get("id"), flip_normals=v["flip_normals"])
         if p.type == "sphere":
             self.fold_sphere(p, shape)
-        elif p.type == "obj":
+        elif p.type in ("obj", "ply"):
             self.attach_mesh(p, shape)
         return shape
 
@@ -439,9 +501,17 @@ class _Loader:
         if not name.strip():
             fail(p.where("filename"), "filename is empty")
         path = self.resolve(p.where("filename"), name)
-        if not name.lower().endswith(".obj"):
-            self.warn(p.where("filename"), f"'{name}' does not end in .obj; reading it as OBJ")
-        mesh = read_obj(path, Source(p.where("filename").file, p.where("filename").line, "shape"))
+        kind = p.type
+        if not name.lower().endswith("." + kind):
+            self.warn(p.where("filename"), f"'{name}' does not end in .{kind}; reading it as "
+                                           f"{kind.upper()}")
+        where = Source(p.where("filename").file, p.where("filename").line, "shape")
+        if kind == "obj":
+            mesh = read_obj(path, where)
+            if mesh.uv is not None and v["flip_tex_coords"]:
+                mesh.uv[:, 1] = 1 - mesh.uv[:, 1]       # Mitsuba's default: v' = 1 − v
+        else:
+            mesh = read_ply(path, where)
         shape.face_normals = v["face_normals"]
         if shape.face_normals:
             mesh.normals = None                       # flat shading: drop the file's normals
@@ -501,6 +571,7 @@ BUILDERS: dict[str, Callable[[_Loader, Node, str], Any]] = {
     "film": _Loader.build_film, "rfilter": _Loader.build_rfilter,
     "sampler": _Loader.build_sampler, "bsdf": _Loader.build_bsdf,
     "shape": _Loader.build_shape, "emitter": _Loader.build_emitter,
+    "texture": _Loader.build_texture,
 }
 
 

@@ -1,15 +1,17 @@
-"""Wavefront OBJ reader: positions, normals and (fan-triangulated) faces.
+"""Wavefront OBJ reader: positions, normals, texture coordinates and (fan-triangulated) faces.
 
-Supported statements: `v x y z [w | r g b]`, `vn x y z`, `f` with corners `i`, `i/j`, `i//k`
-or `i/j/k` (1-based; negative indices count back from the last element defined so far).
-Texture coordinates (`vt`), groups, objects, smoothing groups, materials, lines and points
-are read over and ignored. Anything else is an error, as are out-of-range or zero indices,
-non-finite coordinates, malformed numbers and a file without faces.
+Supported statements: `v x y z [w | r g b]`, `vt u v [w]`, `vn x y z`, `f` with corners `i`,
+`i/j`, `i//k` or `i/j/k` (1-based; negative indices count back from the last element defined
+so far). Groups, objects, smoothing groups, materials, lines and points are read over and
+ignored. Anything else is an error, as are out-of-range or zero indices, non-finite
+coordinates, malformed numbers and a file without faces.
 
-Like Mitsuba's OBJ loader, a mesh vertex is created per distinct (position, normal) index
-pair, in order of first use, and polygons become the triangle fan (c0, ci, ci+1). Vertex
-normals are kept only if every face corner names one; otherwise `normals` is None and the
-compiler computes smooth normals (or uses face normals), as Mitsuba does.
+Like Mitsuba's OBJ loader, a mesh vertex is created per distinct (position, texture
+coordinate, normal) index triple, in order of first use, and polygons become the triangle fan
+(c0, ci, ci+1). Vertex normals (texture coordinates) are kept only if every face corner names
+one; otherwise `normals` (`uv`) is None and the compiler computes smooth normals (or uses face
+normals), as Mitsuba does. The (u, v) are as written: the loader applies Mitsuba's
+flip_tex_coords (v' = 1 − v) when the scene asks for it, which it does by default.
 
 Speed: the file is tokenized once (bytes.split) and every line is classified with numpy
 from its first bytes, so no Python code runs per line except for rare statements (`o`, `g`,
@@ -28,7 +30,7 @@ from .description import MeshData, Source
 from ..errors import SceneError
 
 # Statements we read over (texture coordinates, grouping, materials, free-form geometry).
-_IGNORED = frozenset("""vt vp o g s usemtl mtllib l p cstype deg bmat step curv curv2 surf
+_IGNORED = frozenset("""vp o g s usemtl mtllib l p cstype deg bmat step curv curv2 surf
     parm trim hole scrv sp end con mg bevel c_interp d_interp lod maplib usemap shadow_obj
     trace_obj ctech stech""".split())
 
@@ -100,12 +102,13 @@ class _Reader:
         for i in np.flatnonzero(~known):                 # o, g, s, usemtl, ... or junk
             kw = self.line_text(i).split(None, 1)[0]
             name = _show(kw)
-            if name in ("v", "vn", "f"):
+            if name in ("v", "vt", "vn", "f"):
                 self.fail(f"'{name}' statement without any numbers", i)
             if name not in _IGNORED:
-                self.fail(f"unknown OBJ statement '{name}' (supported: v, vn, f; ignored: vt, "
+                self.fail(f"unknown OBJ statement '{name}' (supported: v, vt, vn, f; ignored: "
                           f"o, g, s, usemtl, mtllib, l, comments)", i)
-        return np.flatnonzero(is_v), np.flatnonzero(is_vn), np.flatnonzero(is_f)
+        return (np.flatnonzero(is_v), np.flatnonzero(is_vt), np.flatnonzero(is_vn),
+                np.flatnonzero(is_f))
 
     def arguments(self, lines: np.ndarray, take: np.ndarray | int) -> np.ndarray:
         """Token indices of the first `take` arguments (after the keyword) of each line,
@@ -116,32 +119,32 @@ class _Reader:
         return np.repeat(self.first[lines] + 1, take) + within
 
     # -- numbers ------------------------------------------------------------------------
-    def floats(self, lines: np.ndarray, what: str) -> np.ndarray:
-        """(N, 3) float64 from the first three numbers of each line (like Mitsuba, extra
+    def floats(self, lines: np.ndarray, what: str, k: int = 3) -> np.ndarray:
+        """(N, k) float64 from the first k numbers of each line (like Mitsuba, extra
         numbers such as a w coordinate or a vertex colour are ignored); all finite."""
         nargs = self.count[lines] - 1
-        bad = np.flatnonzero(nargs < 3)
+        bad = np.flatnonzero(nargs < k)
         if bad.size:
-            self.fail(f"'{what}' needs 3 numbers, got {nargs[bad[0]]}", lines[bad[0]])
-        idx = self.arguments(lines, 3)
+            self.fail(f"'{what}' needs {k} numbers, got {nargs[bad[0]]}", lines[bad[0]])
+        idx = self.arguments(lines, k)
         toks = self.tokens[idx]
         try:
             if self.underscore[idx].any():
                 raise ValueError
             arr = np.fromiter(map(float, toks), dtype=np.float64, count=toks.size)
         except ValueError:
-            for k, tok in enumerate(toks):
+            for j, tok in enumerate(toks):
                 if not _is_float(tok):
                     self.fail(f"malformed number '{_show(tok)}' in '{what}' statement",
-                              lines[k // 3])
+                              lines[j // k])
             raise
-        arr = arr.reshape(-1, 3)
+        arr = arr.reshape(-1, k)
         finite = np.isfinite(arr).all(axis=1)
         if not finite.all():
-            k = int(np.flatnonzero(~finite)[0])
+            j = int(np.flatnonzero(~finite)[0])
             self.fail(f"'{what}' has a non-finite coordinate "
-                      f"({' '.join(map(_show, toks[3 * k:3 * k + 3]))}); NaN and infinity are "
-                      f"not allowed", lines[k])
+                      f"({' '.join(map(_show, toks[k * j:k * j + k]))}); NaN and infinity are "
+                      f"not allowed", lines[j])
         return arr
 
     def ints(self, fields, corner_line, what: str, suspect: bool) -> np.ndarray:
@@ -160,8 +163,9 @@ class _Reader:
 
     # -- faces --------------------------------------------------------------------------
     def corners(self, f_lines: np.ndarray):
-        """Per face corner the position index, the normal index (-1: none) and whether
-        every corner has one; plus the number of corners of each face."""
+        """Per face corner the position index, the texture coordinate and normal indices
+        (-1: none) and whether every corner has one of each; plus the number of corners of
+        each face."""
         counts = self.count[f_lines] - 1
         if counts.min() < 3:
             k = int(np.argmin(counts))
@@ -191,10 +195,17 @@ class _Reader:
         nv_before = np.repeat(np.cumsum(self.is_kind("v"))[f_lines], counts)
         v_idx = self.resolve(self.ints(v_col, corner_line, "vertex", suspect), nv_before,
                              corner_line, "vertex")
-        if t_col is not None:                         # texture indices: syntax check only
-            given = np.flatnonzero(np.fromiter(map(len, t_col), np.int64, len(t_col)))
-            self.ints([t_col[k] for k in given], lambda k: corner_line(given[k]), "texture",
-                      suspect)
+        t_idx = np.full(tok_idx.size, -1, dtype=np.int64)
+        has_t = np.zeros(tok_idx.size, dtype=bool)
+        if t_col is not None:
+            has_t = np.fromiter(map(len, t_col), np.int64, len(t_col)) > 0
+            given = np.flatnonzero(has_t)
+            if given.size:
+                raw = self.ints([t_col[k] for k in given], lambda k: corner_line(given[k]),
+                                "texture", suspect)
+                nt_before = np.repeat(np.cumsum(self.is_kind("vt"))[f_lines], counts)[given]
+                t_idx[given] = self.resolve(raw, nt_before, lambda k: corner_line(given[k]),
+                                            "texture coordinate")
         n_idx = np.full(tok_idx.size, -1, dtype=np.int64)
         has_n = np.zeros(tok_idx.size, dtype=bool)
         if n_col is not None:
@@ -207,7 +218,7 @@ class _Reader:
                 raw = self.ints(fields, given_line, "normal", suspect)
                 nn_before = np.repeat(np.cumsum(self.is_kind("vn"))[f_lines], counts)[given]
                 n_idx[given] = self.resolve(raw, nn_before, given_line, "normal")
-        return v_idx, n_idx, bool(has_n.all()), counts
+        return v_idx, t_idx, n_idx, bool(has_t.all()), bool(has_n.all()), counts
 
     def is_kind(self, kind: str) -> np.ndarray:
         mask = np.zeros(self.starts.size, dtype=bool)
@@ -232,17 +243,19 @@ class _Reader:
 
     # -- assembly -----------------------------------------------------------------------
     def build(self) -> MeshData:
-        v_lines, n_lines, f_lines = self.classify()
-        self.kinds = {"v": v_lines, "vn": n_lines}
+        v_lines, t_lines, n_lines, f_lines = self.classify()
+        self.kinds = {"v": v_lines, "vt": t_lines, "vn": n_lines}
         if f_lines.size == 0:
             self.fail("OBJ file contains no faces ('f' statements)")
         positions = self.floats(v_lines, "v")
+        texcoords = self.floats(t_lines, "vt", 2) if t_lines.size else None
         normals = self.floats(n_lines, "vn") if n_lines.size else None
-        v_idx, n_idx, all_normals, counts = self.corners(f_lines)
+        v_idx, t_idx, n_idx, all_uv, all_normals, counts = self.corners(f_lines)
+        key = v_idx
         if all_normals:
-            key = v_idx * (len(normals) + 1) + n_idx
-        else:
-            key = v_idx
+            key = key * (len(normals) + 1) + n_idx
+        if all_uv:      # renumber the pairs densely first, so that the key cannot overflow
+            key = np.unique(key, return_inverse=True)[1].reshape(-1) * (len(texcoords) + 1) + t_idx
         # One mesh vertex per distinct key, numbered in order of first use (like Mitsuba).
         _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
         order = np.argsort(first, kind="stable")
@@ -263,7 +276,8 @@ class _Reader:
         starts = np.cumsum(counts) - counts
         faces = corner_vertex[_fan(counts, starts)]
         return MeshData(vertices=vertices, faces=faces.astype(np.int64, copy=False),
-                        normals=vertex_normals)
+                        normals=vertex_normals,
+                        uv=texcoords[t_idx[first_corner]] if all_uv else None)
 
 
 def _is_float(tok: bytes) -> bool:

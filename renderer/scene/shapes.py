@@ -2,6 +2,11 @@
 
 Each function returns (vertices (V, 3) float64, faces (F, 3) int64) with counter-clockwise
 winding seen from the side the normal points to, so cross(v1 − v0, v2 − v0) is the normal.
+
+Their (u, v) parametrisations are Mitsuba 3's: the rectangle's and the cube's are affine on
+every face, so per-vertex values (`rectangle_uv`, `cube_uv`) interpolate exactly; the disk's
+polar (r, φ/2π) and the sphere's (φ/2π, θ/π) are not, and are computed from the object-space
+hit point (`disk_uv`, `sphere_uv`), with the tangent dp/du in object space.
 """
 from __future__ import annotations
 
@@ -12,6 +17,70 @@ def rectangle():
     """The square [−1, 1]² in the xy plane, normal +z."""
     v = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float64)
     return v, np.array([[0, 1, 2], [0, 2, 3]])
+
+
+def rectangle_uv():
+    """(u, v) = ((x + 1)/2, (y + 1)/2) at rectangle()'s vertices."""
+    v, _ = rectangle()
+    return (v[:, :2] + 1) / 2
+
+
+#: Mitsuba's cube: on the face (axis, sign), u and v are (s·x_a + 1)/2 for these
+#: (a, s) pairs (read off the texture coordinates of its 24 vertices)
+CUBE_UV_AXES = {(0, -1): ((1, 1), (2, 1)), (0, 1): ((1, 1), (2, -1)),
+                (1, -1): ((2, 1), (0, 1)), (1, 1): ((0, -1), (2, -1)),
+                (2, -1): ((1, -1), (0, 1)), (2, 1): ((1, 1), (0, 1))}
+
+
+def cube_uv():
+    """(u, v) at cube()'s vertices: four per face, in the order cube() makes them."""
+    v, _ = cube()
+    uv = np.zeros((len(v), 2))
+    k = 0
+    for axis in range(3):
+        for sign in (-1, 1):
+            for c, (a, s) in enumerate(CUBE_UV_AXES[(axis, sign)]):
+                uv[k:k + 4, c] = (s * v[k:k + 4, a] + 1) / 2
+            k += 4
+    return uv
+
+
+def corner_uv(kind: str, faces, mesh_uv):
+    """(F, 3, 2) (u, v) at the corners of the faces of a shape, or None for the sphere and
+    the disk (their uv comes from the hit point). A mesh without texture coordinates gets
+    Mitsuba's: (u, v) = the barycentric coordinates (b1, b2) of the hit in its triangle."""
+    if kind in ("sphere", "disk"):
+        return None
+    if kind == "rectangle":
+        return rectangle_uv()[faces]
+    if kind == "cube":
+        return cube_uv()[faces]
+    if mesh_uv is not None:
+        return mesh_uv[faces]
+    return np.broadcast_to(np.array([[0.0, 0], [1, 0], [0, 1]]), (len(faces), 3, 2)).copy()
+
+
+def disk_uv(local):
+    """(u, v) = (r, φ/2π) of object-space points (3, n) of the disk, φ in [0, 2π), and
+    dp/du = (cos φ, sin φ, 0) (along +x at the centre)."""
+    x, y = local[0], local[1]
+    r = np.hypot(x, y)
+    phi = np.arctan2(y, x)
+    phi = np.where(phi < 0, phi + 2 * np.pi, phi)
+    safe = np.where(r > 0, r, 1)
+    cos, sin = np.where(r > 0, x / safe, 1), np.where(r > 0, y / safe, 0)
+    return np.stack((np.minimum(r, 1), phi / (2 * np.pi))), np.stack((cos, sin, 0 * r))
+
+
+def sphere_uv(local):
+    """(u, v) = (φ/2π, θ/π) of object-space points (3, n) on the unit sphere, φ in
+    [0, 2π), θ from +z, and dp/du = 2π (−y, x, 0)."""
+    x, y, z = local
+    phi = np.arctan2(y, x)
+    phi = np.where(phi < 0, phi + 2 * np.pi, phi)
+    theta = np.arccos(np.clip(z, -1, 1))
+    return (np.stack((phi / (2 * np.pi), theta / np.pi)),
+            2 * np.pi * np.stack((-y, x, 0 * z)))
 
 
 def cube():

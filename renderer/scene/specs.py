@@ -92,9 +92,9 @@ KIND_TAGS = {
 PROPERTY_TAGS = {"float", "integer", "boolean", "string", "rgb", "spectrum", "point", "vector",
                  "transform"}
 OBJECT_TAGS = ("integrator", "sensor", "film", "rfilter", "sampler", "bsdf", "shape",
-               "emitter")
+               "emitter", "texture")
 # Mitsuba tags PathLab does not implement (a clearer message than "unknown tag").
-UNSUPPORTED_TAGS = {"texture", "medium", "phase", "volume", "alias", "path"}
+UNSUPPORTED_TAGS = {"medium", "phase", "volume", "alias", "path"}
 
 REQUIRED = object()                      # marks a parameter without a default
 
@@ -221,6 +221,18 @@ PLUGINS: dict[str, dict[str, Spec]] = {
         "obj": Spec({**SHAPE_COMMON, "filename": P("string", REQUIRED),
                      "face_normals": P("boolean", False),
                      "flip_tex_coords": P("boolean", True)}, SHAPE_NESTED),
+        "ply": Spec({**SHAPE_COMMON, "filename": P("string", REQUIRED),
+                     "face_normals": P("boolean", False)}, SHAPE_NESTED),
+    },
+    # a texture gives a colour parameter of a BSDF (renderer/textures.py)
+    "texture": {
+        "bitmap": Spec({"filename": P("string", REQUIRED),
+                        "filter_type": P("string", "bilinear", None, ("bilinear", "nearest")),
+                        "wrap_mode": P("string", "repeat", None, ("repeat", "mirror", "clamp")),
+                        "raw": P("boolean", False),
+                        "to_uv": P("transform", np.eye(4))}),
+        "checkerboard": Spec({"color0": P("color", gray(0.4)), "color1": P("color", gray(0.2)),
+                              "to_uv": P("transform", np.eye(4))}),
     },
     "emitter": {
         "area": Spec({"radiance": P("color", gray(1), NONNEG)}),
@@ -238,6 +250,5 @@ PLUGINS: dict[str, dict[str, Spec]] = {
 
 # Hints for plugin types Mitsuba has and PathLab lacks.
 TYPE_HINTS = {
-    ("shape", "ply"): "convert the mesh to OBJ",
     ("shape", "serialized"): "convert the mesh to OBJ",
 }

@@ -8,7 +8,7 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <bsdf type="diffuse" id="checker">
-        <texture type="checkerboard" name="reflectance"/>
+    <bsdf type="diffuse" id="noisy">
+        <texture type="noise" name="reflectance"/>
     </bsdf>
 </scene>

@@ -8,7 +8,7 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <shape type="ply">
-        <string name="filename" value="bunny.ply"/>
+    <shape type="serialized">
+        <string name="filename" value="bunny.serialized"/>
     </shape>
 </scene>

@@ -1,0 +1,19 @@
+<?xml version="1.0" encoding="utf-8"?>
+<scene version="3.0.0">
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <film type="hdrfilm">
+            <integer name="width" value="32"/>
+            <integer name="height" value="24"/>
+            <rfilter type="box"/>
+        </film>
+    </sensor>
+    <shape type="rectangle">
+        <bsdf type="diffuse">
+            <texture type="bitmap" name="reflectance">
+                <string name="filename" value="images/not_an_image.png"/>
+                <string name="wrap_mode" value="wrap"/>
+            </texture>
+        </bsdf>
+    </shape>
+</scene>

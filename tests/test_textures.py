@@ -1,0 +1,257 @@
+"""Textures and surface UVs: the lookups against hand-computed values, the (u, v) and dp/du
+of every shape and the texture lookups against Mitsuba 3 itself, the loader's textures,
+and a textured scene against its converged Mitsuba 3 reference."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from renderer import Render, Settings, load_scene, metrics, textures
+from renderer.errors import SceneError
+from renderer.scene.compile import Scene
+from renderer.scene.loader import load_description
+
+SCENE_DIR = Path(__file__).resolve().parent.parent / "scenes" / "tests"
+
+
+def lookup(texels, uv, **kw):
+    return textures.Bitmap(np.asarray(texels, np.float32), **kw).eval(
+        np.asarray(uv, np.float32).reshape(2, -1))
+
+
+# ===================================================================== hand-computed ==
+
+def test_srgb_decoding():
+    assert textures.srgb_to_linear(0.0) == 0.0 and textures.srgb_to_linear(1.0) == 1.0
+    assert textures.srgb_to_linear(0.04) == pytest.approx(0.04 / 12.92)
+    assert textures.srgb_to_linear(0.5) == pytest.approx(((0.5 + 0.055) / 1.055) ** 2.4)
+    assert textures.SRGB_LUT[10] == pytest.approx(10 / 255 / 12.92)
+    assert textures.SRGB_LUT[128] == pytest.approx(0.2158605, rel=1e-5)
+
+
+def test_bilinear_between_texel_centres():
+    # a 2x2 image: row 0 (top) a b, row 1 c d; v = 0 is the top row, as in Mitsuba
+    a, b, c, d = 0.1, 0.3, 0.5, 0.9
+    img = np.array([[[a], [b]], [[c], [d]]])
+    np.testing.assert_allclose(lookup(img, [0.25, 0.25])[0], a, rtol=1e-6)   # texel centres
+    np.testing.assert_allclose(lookup(img, [0.75, 0.25])[0], b, rtol=1e-6)
+    np.testing.assert_allclose(lookup(img, [0.25, 0.75])[0], c, rtol=1e-6)
+    np.testing.assert_allclose(lookup(img, [0.5, 0.25])[0], (a + b) / 2, rtol=1e-6)
+    np.testing.assert_allclose(lookup(img, [0.5, 0.5])[0], (a + b + c + d) / 4, rtol=1e-6)
+    # x = 0.4·2 − 0.5 = 0.3, y = 0.6·2 − 0.5 = 0.7
+    want = 0.3 * (0.7 * a + 0.3 * b) + 0.7 * (0.7 * c + 0.3 * d)
+    np.testing.assert_allclose(lookup(img, [0.4, 0.6]), [[want]] * 3, rtol=1e-6)  # gray -> 3
+
+
+def test_wrap_modes_and_nearest():
+    row = np.array([[[1.0], [2.0], [3.0], [4.0]]] * 2)       # 4 texels wide, 2 high
+    # nearest at u = −0.1: x = −0.4, texel −1 -> repeat 3, mirror 0, clamp 0
+    for mode, want in (("repeat", 4.0), ("mirror", 1.0), ("clamp", 1.0)):
+        assert lookup(row, [-0.1, 0.5], filter_type="nearest", wrap_mode=mode)[0, 0] == want
+    # u = 1.3: texel 5 -> repeat 1, mirror 2 (…, 3 | 3, 2, …), clamp 3
+    for mode, want in (("repeat", 2.0), ("mirror", 3.0), ("clamp", 4.0)):
+        assert lookup(row, [1.3, 0.5], filter_type="nearest", wrap_mode=mode)[0, 0] == want
+    # bilinear at u = 0: halfway between texel −1 and texel 0
+    for mode, want in (("repeat", 2.5), ("mirror", 1.0), ("clamp", 1.0)):
+        assert lookup(row, [0.0, 0.5], wrap_mode=mode)[0, 0] == pytest.approx(want)
+    assert lookup(row, [0.3, 0.5], filter_type="nearest")[0, 0] == 2.0      # ⌊1.2⌋ = 1
+    assert np.isfinite(lookup(row, [1e30, -1e30])).all()
+
+
+def test_to_uv_and_checkerboard():
+    row = np.array([[[1.0], [2.0], [3.0], [4.0]]] * 2)
+    m = np.eye(4)
+    m[0, 0], m[0, 3] = 2.0, 0.25                               # u' = 2u + 0.25
+    assert lookup(row, [0.2, 0.5], filter_type="nearest", to_uv=m)[0, 0] == 3.0   # u' = 0.65
+    c = textures.Checkerboard([1, 0, 0], [0, 0, 1], np.diag([4.0, 4, 1, 1]))
+    uv = np.array([[0.05, 0.2, 0.05, 0.2, -0.05], [0.05, 0.05, 0.2, 0.2, 0.05]], np.float32)
+    np.testing.assert_array_equal(c.eval(uv)[0], [1, 0, 0, 1, 0])
+    np.testing.assert_allclose(c.mean, [0.5, 0, 0.5])
+
+
+def test_image_files(tmp_path):
+    rgba = np.array([[[255, 0, 10, 7], [128, 64, 0, 255]]], np.uint8)
+    Image.fromarray(rgba, "RGBA").save(tmp_path / "a.png")
+    Image.fromarray(rgba[..., :3]).save(tmp_path / "a.jpg", quality=100)
+    Image.fromarray(rgba[..., 0]).save(tmp_path / "g.png")
+    srgb = textures.read_image(str(tmp_path / "a.png"), False, {})
+    assert srgb.shape == (1, 2, 3)                             # alpha dropped
+    np.testing.assert_allclose(srgb[0, 1], textures.SRGB_LUT[[128, 64, 0]])
+    raw = textures.read_image(str(tmp_path / "a.png"), True, {})
+    np.testing.assert_allclose(raw[0, 1], [128 / 255, 64 / 255, 0], rtol=1e-6)
+    assert textures.read_image(str(tmp_path / "g.png"), False, {}).shape == (1, 2, 1)
+    assert textures.read_image(str(tmp_path / "a.jpg"), False, {}).shape == (1, 2, 3)
+    import OpenEXR
+    hdr = np.array([[[2.5, 0.25, 0.0], [1.0, 7.0, 0.5]]], np.float32)
+    with OpenEXR.File({"type": OpenEXR.scanlineimage}, {"RGB": hdr}) as f:
+        f.write(str(tmp_path / "h.exr"))
+    np.testing.assert_array_equal(textures.read_image(str(tmp_path / "h.exr"), False, {}), hdr)
+    # a 1-texel-high image is widened to 2 rows (Mitsuba resamples to at least 2x2)
+    assert textures.Bitmap(srgb).height == 2
+
+
+# ============================================================ against Mitsuba 3 itself ==
+
+def test_bitmap_lookups_match_mitsuba(tmp_path):
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    rng = np.random.default_rng(3)
+    Image.fromarray((rng.random((5, 7, 3)) * 255).astype(np.uint8)).save(tmp_path / "r.png")
+    m = np.eye(4)
+    m[:2, :2], m[:2, 3] = [[1.7, 0.4], [-0.3, 1.2]], [0.25, -0.6]
+    uv = (rng.random((2, 60)) * 3 - 1).astype(np.float32)
+    for wrap in textures.WRAP_MODES:
+        for filt in textures.FILTER_TYPES:
+            for raw in (False, True):
+                ours = textures.load_bitmap(str(tmp_path / "r.png"), raw, filt, wrap, m, {})
+                theirs = mi.load_dict({"type": "bitmap", "filename": str(tmp_path / "r.png"),
+                                       "wrap_mode": wrap, "filter_type": filt, "raw": raw,
+                                       "to_uv": mi.ScalarTransform4f(m)})
+                si = mi.SurfaceInteraction3f()
+                want = []
+                for k in range(uv.shape[1]):
+                    si.uv = mi.Point2f(uv[:, k])
+                    want.append(np.array(theirs.eval(si)))
+                # Mitsuba keeps 8-bit images as float16: 1e-3 relative
+                np.testing.assert_allclose(ours.eval(uv), np.array(want).T, rtol=2e-3,
+                                           atol=2e-4, err_msg=f"{wrap} {filt} raw={raw}")
+
+
+HEADER = """<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm">
+<integer name="width" value="4"/><integer name="height" value="4"/><rfilter type="box"/></film>
+</sensor><bsdf type="diffuse" id="d"><texture type="checkerboard" name="reflectance"/></bsdf>"""
+TO_WORLD = """<transform name="to_world"><scale x="2" y="0.7" z="1.3"/>
+<rotate x="0.6" y="0.8" angle="37"/><translate x="0.3" y="-0.2" z="0.1"/></transform>"""
+SHAPES = {
+    "rectangle": f'<shape type="rectangle"><ref id="d"/>{TO_WORLD}</shape>',
+    "disk": f'<shape type="disk"><ref id="d"/>{TO_WORLD}</shape>',
+    "cube": f'<shape type="cube"><ref id="d"/>{TO_WORLD}</shape>',
+    "sphere": """<shape type="sphere"><ref id="d"/><point name="center" x="0.3" y="0.1" z="-0.2"/>
+        <float name="radius" value="1.7"/><transform name="to_world"><rotate x="0.6" y="0.8"
+        angle="37"/><translate x="1"/></transform></shape>""",
+    "obj": f'<shape type="obj"><string name="filename" value="box.obj"/><ref id="d"/>{TO_WORLD}</shape>',
+    "obj_no_flip": f"""<shape type="obj"><string name="filename" value="box.obj"/><ref id="d"/>
+        <boolean name="flip_tex_coords" value="false"/>{TO_WORLD}</shape>""",
+    "obj_without_uv": f'<shape type="obj"><string name="filename" value="plain.obj"/><ref id="d"/>{TO_WORLD}</shape>',
+    "obj_mirrored_flipped": """<shape type="obj"><string name="filename" value="plain.obj"/><ref id="d"/>
+        <boolean name="flip_normals" value="true"/><transform name="to_world"><scale x="-1"/>
+        </transform></shape>""",
+    "ply_binary": f'<shape type="ply"><string name="filename" value="pyramid.ply"/><ref id="d"/>{TO_WORLD}</shape>',
+    "ply_ascii_st": f'<shape type="ply"><string name="filename" value="wedge.ply"/><ref id="d"/>{TO_WORLD}</shape>',
+}
+
+
+@pytest.mark.parametrize("shape", sorted(SHAPES))
+def test_surface_uv_and_dpdu_match_mitsuba(shape, tmp_path):
+    """(u, v) and dp/du of the hits of 150 random rays equal Mitsuba 3's si.uv, si.dp_du."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    for name in ("box.obj", "pyramid.ply", "wedge.ply"):
+        (tmp_path / name).write_bytes((SCENE_DIR / "meshes" / name).read_bytes())
+    (tmp_path / "plain.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.3\nf 1 2 3\nf 2 4 3\n")
+    path = tmp_path / "scene.xml"
+    path.write_text(HEADER + SHAPES[shape] + "</scene>")
+    ours, theirs = Scene(load_description(path)), mi.load_file(str(path))
+    rng = np.random.default_rng(1)
+    lo, hi = ours.bbox
+    d = rng.normal(size=(3, 150))
+    d /= np.linalg.norm(d, axis=0)
+    o = (lo + hi)[:, None] / 2 + (rng.random((3, 150)) - 0.5) * (hi - lo)[:, None] * 0.9 \
+        - 2 * np.linalg.norm(hi - lo) * d
+    prim, u, v, t = ours.intersect(o.astype(np.float32), d.astype(np.float32))
+    hit = np.flatnonzero(prim >= 0)
+    surf = ours.surface(prim[hit], u[hit], v[hit], t[hit], o[:, hit].astype(np.float32),
+                        d[:, hit].astype(np.float32))
+    compared = 0
+    for j, k in enumerate(hit):
+        si = theirs.ray_intersect(mi.Ray3f(mi.Point3f(o[:, k]), mi.Vector3f(d[:, k])))
+        if not si.is_valid():
+            continue
+        duv = np.abs(np.array(si.uv) - surf.uv[:, j])
+        if shape in ("disk", "sphere"):
+            duv = np.minimum(duv, 1 - duv)          # the seam at φ = 0
+        # the disk is a 512-gon inside PathLab: its hit points differ by ~1e-5
+        assert duv.max() < (3e-4 if shape == "disk" else 1e-5), (shape, k, si.uv, surf.uv[:, j])
+        want = np.array(si.dp_du)
+        np.testing.assert_allclose(surf.dpdu[:, j], want, rtol=1e-3,
+                                   atol=1e-3 * np.linalg.norm(want) + 1e-6)
+        compared += 1
+    assert compared > 40
+
+
+# ======================================================================== the loader ==
+
+def scene_file(tmp_path, body):
+    (tmp_path / "t.png").write_bytes((SCENE_DIR / "textures" / "grid.png").read_bytes())
+    path = tmp_path / "scene.xml"
+    path.write_text(HEADER.replace('<bsdf type="diffuse" id="d"><texture type="checkerboard" '
+                                   'name="reflectance"/></bsdf>', "") + body + "</scene>")
+    return path
+
+
+def test_textures_by_reference_and_inline(tmp_path):
+    d = load_description(scene_file(tmp_path, """
+        <texture type="bitmap" id="wood"><string name="filename" value="t.png"/></texture>
+        <shape type="rectangle"><bsdf type="diffuse"><ref id="wood" name="reflectance"/></bsdf></shape>
+        <shape type="cube"><bsdf type="diffuse"><texture type="checkerboard" name="reflectance">
+            <rgb name="color0" value="1, 0, 0"/></texture></bsdf></shape>"""))
+    a, b = (s.bsdf for s in d.shapes)
+    assert isinstance(a.textures["reflectance"], textures.Bitmap)
+    np.testing.assert_allclose(a.params["reflectance"], a.textures["reflectance"].mean)
+    assert isinstance(b.textures["reflectance"], textures.Checkerboard)
+    np.testing.assert_allclose(b.params["reflectance"], [0.6, 0.1, 0.1])
+    assert not d.warnings
+
+
+@pytest.mark.parametrize("body, message", [
+    ('<bsdf type="diffuse" id="x"><texture type="checkerboard"/></bsdf>', "needs a 'name'"),
+    ('<bsdf type="diffuse" id="x"><texture type="checkerboard" name="reflectance"/>'
+     '<rgb name="reflectance" value="0.5"/></bsdf>', "given twice"),
+    ('<bsdf type="conductor" id="x"><texture type="checkerboard" name="specular_reflectance"/>'
+     '</bsdf>', "cannot texture specular_reflectance"),
+    ('<bsdf type="plastic" id="x"><texture type="checkerboard" name="diffuse_reflectance"/>'
+     '</bsdf>', "cannot texture diffuse_reflectance"),
+    ('<shape type="rectangle"><texture type="checkerboard" name="reflectance"/></shape>',
+     "unknown parameter 'reflectance'"),
+    ('<texture type="checkerboard" id="c"/><emitter type="constant"><ref id="c" '
+     'name="radiance"/></emitter>', "cannot texture radiance"),
+    ('<texture type="checkerboard" id="c"><texture type="checkerboard" name="color0"/>'
+     '</texture>', "cannot texture color0"),
+    ('<texture type="bitmap" id="c"><string name="filename" value="t.png"/><string '
+     'name="filter_type" value="trilinear"/></texture>', "filter_type = 'trilinear' is invalid"),
+    ('<texture type="bitmap" id="c"><string name="filename" value=" "/></texture>', "empty"),
+    ('<texture type="bitmap" id="c"/>', "needs a 'filename'"),
+])
+def test_texture_errors_name_the_place(tmp_path, body, message):
+    with pytest.raises(SceneError, match=message) as e:
+        load_description(scene_file(tmp_path, body))
+    assert e.value.line is not None and "scene.xml" in str(e.value)
+
+
+def test_untextured_scenes_skip_the_uv_work():
+    scene = load_scene(str(SCENE_DIR.parent / "cbox.xml"))
+    assert not scene.needs_uv and not hasattr(scene, "tri_uv")
+    textured = load_scene(str(SCENE_DIR / "textured.xml"))
+    assert textured.needs_uv and textured.tri_uv.shape == (6, textured.n_triangles)
+
+
+# ============================================================ the scene against Mitsuba ==
+
+def test_textured_scene_passes_the_reference_check():
+    """scenes/tests/textured.xml (a checkerboard floor; a PNG on PLY and OBJ meshes with UVs,
+    a sphere and a disk) at 64 spp against Mitsuba 3's converged render: image mean within
+    0.5 %, relMSE at most 1.5x Mitsuba's own at 64 spp."""
+    meta = json.loads((SCENE_DIR / "references" / "textured.json").read_text())
+    ref = np.load(SCENE_DIR / "references" / "textured.npy")
+    with Render(load_scene(str(SCENE_DIR / "textured.xml")),
+                Settings(estimator="mis", seed=7)) as r:
+        r.step(64)
+        image = r.mean()
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])
+    print(res.report())
+    assert res.passed, res.report()
+

@@ -15,6 +15,8 @@ from renderer.errors import SceneError
 from renderer.scene.compile import Scene
 from renderer.scene.loader import load_description
 
+from common import REFERENCES, builtin_scene
+
 SCENE_DIR = Path(__file__).resolve().parent.parent / "scenes" / "tests"
 
 
@@ -255,3 +257,18 @@ def test_textured_scene_passes_the_reference_check():
     print(res.report())
     assert res.passed, res.report()
 
+
+def test_textured_room_matches_its_reference():
+    """The built-in textured room (spot light, sun, sky; a bitmap floor, a checkerboard wall,
+    a textured PLY torus) at 64x64 and 64 spp against its 256x256 Mitsuba 3 reference box-
+    filtered to 64x64 (exact for the box pixel filter), by the same rule: mean within 0.5 %,
+    relMSE at most 1.5x Mitsuba's own at that size and spp (recorded in the JSON)."""
+    meta = json.loads((REFERENCES / "textured_room.json").read_text())
+    ref = np.load(REFERENCES / "textured_room.npy").reshape(64, 4, 64, 4, 3).mean(axis=(1, 3))
+    with Render(builtin_scene("textured_room"),
+                Settings(estimator="mis", seed=7, width=64, height=64)) as r:
+        r.step(64)
+        image = r.mean()
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse_64x64"]["64"])
+    print(res.report())
+    assert res.passed, res.report()

@@ -20,6 +20,8 @@ def put_cols(a, idx, value):
     if a.ndim == 1 or np.ndim(value) < 2:
         a[..., idx] = value
         return
+    if not isinstance(idx, slice):
+        idx = np.asarray(idx, np.intp)
     for row, v in zip(a, value):
         row[idx] = v
 

@@ -140,6 +140,7 @@ class Accumulator:
 def scatter_add(buf, sid, value):
     """buf[:, sid] += value for unique sid, one row at a time: a 1-D gather, add and
     scatter per channel is several times faster than the 2-D fancy index."""
+    sid = np.asarray(sid, np.intp)             # converted once, not at every index
     for row, v in zip(buf, value):
         row[sid] = row[sid] + v
 

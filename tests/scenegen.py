@@ -8,6 +8,7 @@ import copy
 import numpy as np
 from hypothesis import strategies as st
 
+from renderer import textures
 from renderer.scene import transform as T
 from renderer.scene.description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData,
                                   SceneDescription, SensorDesc, ShapeDesc, Source)
@@ -58,7 +59,17 @@ def bsdfs():
                        "specular_transmittance": np.ones(3)}, SRC))
     simple = st.one_of(diffuse, rough, mirror)
     twosided = simple.map(lambda b: BSDFDesc("twosided", {}, SRC, nested=[b]))
-    return st.one_of(diffuse, rough, mirror, glass, twosided)
+    # textured diffuse reflectances: a checkerboard, or a tiny image with any lookup
+    scale = st.sampled_from([1e-3, 1.0, 7.0, 1e4])
+    checker = st.tuples(_rgb(0, 1), _rgb(0, 1), scale).map(
+        lambda a: textures.Checkerboard(a[0], a[1], T.scale([a[2], a[2], 1])))
+    bitmap = st.tuples(st.integers(1, 3), st.integers(1, 3), st.sampled_from(textures.WRAP_MODES),
+                       st.sampled_from(textures.FILTER_TYPES), scale).map(
+        lambda a: textures.Bitmap(np.random.default_rng(a[0] * 3 + a[1]).random((a[0], a[1], 3)),
+                                  a[3], a[2], T.scale([a[4], a[4], 1])))
+    textured = st.one_of(checker, bitmap).map(lambda t: BSDFDesc(
+        "diffuse", {"reflectance": t.mean}, SRC, textures={"reflectance": t}))
+    return st.one_of(diffuse, rough, mirror, glass, twosided, textured)
 
 
 def transforms(max_scale=1e4, max_offset=1e4):

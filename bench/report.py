@@ -99,6 +99,21 @@ def evaluate(data):
         T.append(("≥ 50 % of render time inside Embree calls (Render.stats['embree_share'], Cornell box mis, 2 threads)",
                   f"{100 * res['embree_share']:.0f} % (of wall × threads: {100 * res['embree_thread_share']:.0f} %; "
                   f"Embree run() alone: {100 * res.get('embree_run_share', 0):.0f} %)", res["embree_share"] >= 0.5))
+    for label, what in (("PathLab mis", "power"), ("PathLab mis, uniform selection", "uniform")):
+        e_v, run = eff_of("veach_mis", label)
+        if run is None:
+            continue
+        res = run["result"]
+        T.append((f"Veach plates mis ({what} selection): ≥ 40 % of render time inside Embree calls",
+                  f"{100 * res['embree_share']:.0f} %", res["embree_share"] >= 0.4))
+        for v, need in (("scalar_rgb", 0.8), ("llvm_ad_rgb", 0.25)):
+            e_p, _ = eff_of("veach_mis", f"Mitsuba 3 {v}")
+            name = f"Veach plates mis ({what} selection) efficiency ≥ {need}× Mitsuba 3 {v}"
+            if e_v and e_p:
+                T.append((name, f"{e_v / e_p:.2f}×", e_v / e_p >= need))
+            else:
+                status = data.get("peers", {}).get(v, "?")
+                T.append((name, status if status != "ok" else "–", None))
     th = data.get("threads")
     if th:
         best = {}
@@ -107,7 +122,7 @@ def evaluate(data):
                 best[r["threads"]] = min(best.get(r["threads"], 1e9), r["result"]["seconds"])
         if 1 in best and 2 in best:
             x = best[1] / best[2]
-            T.append(("≥ 1.7× from one thread to two", f"{x:.2f}×", x >= 1.7))
+            T.append(("≥ 1.8× from one thread to two", f"{x:.2f}×", x >= 1.8))
             one = [r["result"] for r in th if r["threads"] == 1 and "error" not in r["result"]]
             if one:
                 T.append(("≥ 50 % of wall time inside Embree, one thread (where the share is of wall time)",
@@ -142,8 +157,8 @@ def evaluate(data):
                   + (" (judged on CPU time: the machine was busy)" if busy(data) else ""), judged <= 1.25))
     it = data.get("interactive")
     if it and "error" not in it:
-        T.append(("interactive: 256² one-spp pass of the Cornell box ≤ 150 ms (median)",
-                  f"{1000 * it['median']:.0f} ms (min {1000 * it['min']:.0f} ms)", it["median"] <= 0.150))
+        T.append(("interactive: 256² one-spp pass of the Cornell box ≤ 80 ms (median)",
+                  f"{1000 * it['median']:.0f} ms (min {1000 * it['min']:.0f} ms)", it["median"] <= 0.080))
     mem = data.get("memory")
     if mem and "error" not in mem:
         T.append((f"memory: a {mem['width']}² render under 2 GB peak RSS",
@@ -344,13 +359,17 @@ def report(data, plots):
         L.append(f"Cornell box {mm['width']}×{mm['height']}, mis, {mm['spp']} spp, {mm['threads']} threads, in a "
                  f"subprocess: peak RSS (VmHWM) {mm['peak_rss_mb']:.0f} MiB; {mm['rss_before_render_mb']:.0f} MiB "
                  f"after loading the scene, before the render; render {mm['render_seconds']:.1f} s.\n")
-    pf = data.get("profile")
-    if pf:
+    profiles = data.get("profile") or {}
+    if "samples" in profiles or "error" in profiles:        # one profile (the Cornell box)
+        profiles = {"cbox": profiles}
+    if profiles:
         L.append("## Profile\n")
+    for scene, pf in profiles.items():
+        L.append(f"### {scene}\n")
         if "error" in pf:
             L.append(f"not measured: {pf['error']}\n")
         else:
-            L.append(f"py-spy at 200 Hz of `python -m bench.pathlab_job` (Cornell box mis 256², "
+            L.append(f"py-spy at 200 Hz of `python -m bench.pathlab_job` ({scene} mis at its own resolution, "
                      f"{pf['job']['spp']} spp, one thread), {pf['samples']} samples inside Render.step "
                      f"(load {pf['load_after'][0]:.1f}). Self time is where the samples' innermost Python frame "
                      f"was: a line that calls into numpy or Embree counts that call.\n")

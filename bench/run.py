@@ -264,13 +264,15 @@ class Bench:
         if not _profile.available():
             self.data["profile"] = {"error": "py-spy not installed (pip install py-spy)"}
             return
-        self.quiet()
-        l0 = loadavg()
-        t0 = time.perf_counter()
-        r = _profile.record(spp=self.cfg["profile_spp"], threads=1)
-        r["load_before"], r["load_after"] = l0, loadavg()
-        self.log(f"  [{time.perf_counter() - t0:6.1f} s] py-spy of cbox mis: {r.get('samples', r.get('error'))}")
-        self.data["profile"] = r
+        self.data["profile"] = {}
+        for scene in ("cbox", "veach_mis"):
+            self.quiet()
+            l0 = loadavg()
+            t0 = time.perf_counter()
+            r = _profile.record(spp=self.cfg["profile_spp"], threads=1, scene=scene)
+            r["load_before"], r["load_after"] = l0, loadavg()
+            self.log(f"  [{time.perf_counter() - t0:6.1f} s] py-spy of {scene} mis: {r.get('samples', r.get('error'))}")
+            self.data["profile"][scene] = r
 
 
 def main(argv=None):

@@ -56,8 +56,9 @@ def uv_matrix(to_uv: np.ndarray) -> np.ndarray:
 def apply_uv(m: np.ndarray, uv: np.ndarray):
     """(u', v') = the first two rows of m · (u, v, 1), float32."""
     m = m.astype(np.float32)
-    u = m[0, 0] * uv[0] + m[0, 1] * uv[1] + m[0, 2]
-    v = m[1, 0] * uv[0] + m[1, 1] * uv[1] + m[1, 2]
+    with np.errstate(over="ignore", invalid="ignore"):   # a huge to_uv: ±inf (see Bitmap)
+        u = m[0, 0] * uv[0] + m[0, 1] * uv[1] + m[0, 2]
+        v = m[1, 0] * uv[0] + m[1, 1] * uv[1] + m[1, 2]
     return u, v
 
 
@@ -121,9 +122,13 @@ class Bitmap(Texture):
     def eval(self, uv):
         u, v = apply_uv(self.m, uv)
         W, H, mode = self.width, self.height, self.wrap_mode
-        # bound the coordinates before the integer conversion (wrapping repeats anyway)
-        x = np.clip(u * np.float32(W), -2.0**30, 2.0**30)
-        y = np.clip(v * np.float32(H), -2.0**30, 2.0**30)
+        # bound the coordinates before the integer conversion (wrapping repeats anyway);
+        # an overflowing to_uv gives ±inf or NaN, looked up at the bound or at 0
+        big = 2.0 ** 30
+        with np.errstate(over="ignore"):
+            x, y = u * np.float32(W), v * np.float32(H)
+        x = np.clip(np.nan_to_num(x, nan=0, posinf=big, neginf=-big), -big, big)
+        y = np.clip(np.nan_to_num(y, nan=0, posinf=big, neginf=-big), -big, big)
         if self.filter_type == "nearest":
             i = wrap(np.floor(x).astype(np.int64), W, mode)
             j = wrap(np.floor(y).astype(np.int64), H, mode)

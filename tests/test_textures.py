@@ -69,6 +69,8 @@ def test_to_uv_and_checkerboard():
     m = np.eye(4)
     m[0, 0], m[0, 3] = 2.0, 0.25                               # u' = 2u + 0.25
     assert lookup(row, [0.2, 0.5], filter_type="nearest", to_uv=m)[0, 0] == 3.0   # u' = 0.65
+    huge = np.diag([1e38, 1e38, 1, 1])                       # u' overflows to ±inf (or NaN)
+    assert np.isfinite(lookup(row, [[1e3, -1e3], [1e3, 1e3]], to_uv=huge)).all()
     c = textures.Checkerboard([1, 0, 0], [0, 0, 1], np.diag([4.0, 4, 1, 1]))
     uv = np.array([[0.05, 0.2, 0.05, 0.2, -0.05], [0.05, 0.05, 0.2, 0.2, 0.05]], np.float32)
     np.testing.assert_array_equal(c.eval(uv)[0], [1, 0, 0, 1, 0])

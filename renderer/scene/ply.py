@@ -32,7 +32,7 @@ from ..errors import SceneError
 MAX_HEADER_BYTES = 1 << 16
 MAX_VERTICES = 1 << 26
 MAX_FACES = 1 << 26
-MAX_FILE_BYTES = 4 << 30
+MAX_FILE_BYTES = 512 << 20
 #: polygons of more corners than this are not meshes
 MAX_CORNERS = 255
 
@@ -393,8 +393,8 @@ def read_ply(path: str | os.PathLike, source: Source | None = None) -> MeshData:
         raise SceneError(f"PLY file '{path}' is a directory, not a file", **where)
     size = os.path.getsize(path)
     if size > MAX_FILE_BYTES:
-        raise SceneError(f"PLY file '{path}' is {size / 2**30:.1f} GiB; meshes are limited to "
-                         f"{MAX_FILE_BYTES // 2**30} GiB", **where)
+        raise SceneError(f"PLY file '{path}' is {size / 2**20:.0f} MiB; meshes are limited to "
+                         f"{MAX_FILE_BYTES // 2**20} MiB", **where)
     try:
         with open(path, "rb") as fh:
             data = fh.read()

@@ -26,6 +26,15 @@ def put_cols(a, idx, value):
         row[idx] = v
 
 
+def aos(a):
+    """The (N, 3) float32 C-contiguous copy of a (3, N) array that Embree reads, filled column
+    by column: several times faster than np.ascontiguousarray(a.T)."""
+    out = np.empty((a.shape[1], 3), np.float32)
+    for k in range(3):
+        out[:, k] = a[k]
+    return out
+
+
 def dot(a, b):
     """a · b for every column."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]

@@ -314,8 +314,7 @@ class Scene:
             z = np.zeros(n, np.float32)
             return np.full(n, -1, np.int32), z, z, z
         dists = None if tfar is None else np.ascontiguousarray(tfar, np.float32)
-        r = self.embree.run(np.ascontiguousarray(o.T), np.ascontiguousarray(d.T), dists=dists,
-                            output=1)
+        r = self.embree.run(vec.aos(o), vec.aos(d), dists=dists, output=1)
         return r["primID"], r["u"], r["v"], r["tfar"]
 
     def occluded(self, o, d, tfar):
@@ -323,8 +322,8 @@ class Scene:
         n = o.shape[1]
         if self.embree is None or n == 0:
             return np.zeros(n, bool)
-        r = self.embree.run(np.ascontiguousarray(o.T, np.float32), np.ascontiguousarray(d.T, np.float32),
-                            dists=np.ascontiguousarray(tfar, np.float32), query="OCCLUDED")
+        r = self.embree.run(vec.aos(o), vec.aos(d), dists=np.ascontiguousarray(tfar, np.float32),
+                            query="OCCLUDED")
         return r == 0   # embreex: 0 = occluded, −1 = free
 
     def surface(self, prim, u, v, t, o, d) -> Surface:

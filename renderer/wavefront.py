@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .bsdfs import BSDFSample, make_bsdf
+from .bsdfs import REGISTRY, BSDFSample, make_bsdf
 from .settings import MAX_BOUNCE_BUFFERS
 from .vec import cols, put_cols
 
@@ -182,6 +182,13 @@ class Materials:
                 key = m
                 tint = np.ones(3, np.float32)
                 kernels[key] = bsdfs[m]
+                inner = desc.nested[0] if desc is not None and len(desc.nested) == 1 else None
+                if inner is not None and inner.textures:
+                    # twosided around one textured BSDF: f is linear in the texture as well
+                    p = REGISTRY[inner.type].tint_param
+                    self.textures[m] = inner.textures[p]
+                    white = replace(inner, params={**inner.params, p: np.ones(3)})
+                    kernels[key] = make_bsdf(replace(desc, nested=[white]), hemisphere)
             of_material.append(list(kernels).index(key))
             tints.append(tint)
         self.kernels = list(kernels.values())

@@ -624,7 +624,7 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "texture_truncated.xml": ("cannot decode", True, "truncated.png"),
     "texture_wrap_mode.xml": ("wrap_mode = 'wrap' is invalid", True),
     "texture_on_alpha.xml": ("cannot texture alpha", True),
-    "texture_in_twosided.xml": ("cannot texture a BSDF nested in twosided", True),
+    "texture_in_twosided.xml": ("only when it is the only one", True),
     "unknown_plugin.xml": ("unsupported bsdf type 'principled'", True),
     "unsupported_shape.xml": ("unsupported shape type 'serialized'", True),
     "unsupported_integrator.xml": ("supported: path", True),

@@ -236,6 +236,34 @@ def test_texture_errors_name_the_place(tmp_path, body, message):
     assert e.value.line is not None and "scene.xml" in str(e.value)
 
 
+def test_a_textured_bsdf_in_twosided_is_textured_on_both_sides(tmp_path):
+    """A plane under a white sky with plain path tracing: every path sees the sky after one
+    cosine-sampled bounce, so each sample is exactly the texture at its hit. Twosided around
+    the textured diffuse gives the same image from the front, and from the back (flipped
+    normals); the one-sided diffuse is black from the back."""
+    def render(bsdf, flip):
+        path = scene_file(tmp_path, f"""
+            <texture type="bitmap" id="t"><string name="filename" value="t.png"/></texture>
+            <shape type="rectangle"><boolean name="flip_normals" value="{flip}"/>{bsdf}</shape>
+            <emitter type="constant"/>""")
+        text = path.read_text().replace('<sensor type="perspective">', '<sensor type="perspective">'
+                                        '<transform name="to_world"><lookat origin="0, 0, 3" '
+                                        'target="0, 0, 0" up="0, 1, 0"/></transform>')
+        path.write_text(text)
+        with Render(load_scene(str(path)), Settings(estimator="bsdf", seed=3, width=16,
+                                                    height=16)) as r:
+            r.step(2)
+            return r.mean()
+    diffuse = '<bsdf type="diffuse"><ref id="t" name="reflectance"/></bsdf>'
+    twosided = f'<bsdf type="twosided">{diffuse}</bsdf>'
+    front = render(diffuse, "false")
+    assert front.min() > 0
+    np.testing.assert_allclose(render(twosided, "false"), front, rtol=1e-6)
+    # the flipped winding rounds the barycentrics (and so the uv) differently in float32
+    np.testing.assert_allclose(render(twosided, "true"), front, rtol=1e-4)
+    assert render(diffuse, "true").max() == 0
+
+
 def test_untextured_scenes_skip_the_uv_work():
     scene = load_scene(str(SCENE_DIR.parent / "cbox.xml"))
     assert not scene.needs_uv and not hasattr(scene, "tri_uv")

@@ -445,11 +445,11 @@ class _Loader:
                 desc.textures[name] = value
         for name, texture in desc.textures.items():
             desc.params[name] = texture.mean
-        for inner in desc.nested:
-            if inner.textures:
-                fail(node, f"PathLab cannot texture a BSDF nested in {p.type} (the "
-                           f"{', '.join(inner.textures)} of the {inner.type} at line "
-                           f"{inner.source.line}); texture the {inner.type} BSDF itself")
+        if len(desc.nested) > 1 and any(inner.textures for inner in desc.nested):
+            inner = next(inner for inner in desc.nested if inner.textures)
+            fail(node, f"PathLab can texture a BSDF nested in {p.type} only when it is the "
+                       f"only one (the same on both sides): the {inner.type} at line "
+                       f"{inner.source.line} has a textured {', '.join(inner.textures)}")
         return desc
 
     def build_texture(self, node: Node, parent: str) -> textures.Texture:

@@ -12,5 +12,8 @@
         <bsdf type="diffuse">
             <texture type="checkerboard" name="reflectance"/>
         </bsdf>
+        <bsdf type="diffuse">
+            <rgb name="reflectance" value="0.2"/>
+        </bsdf>
     </bsdf>
 </scene>

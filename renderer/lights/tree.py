@@ -13,17 +13,22 @@ importance of each child at the shading point p,
 d the distance from p to the box's centre (no less than half its diagonal), θw the angle
 between the cone's axis and the direction to p, θo the cone's spread, θb the half-angle the
 box subtends from p, θe how far past θo the lights still emit (π/2 for surfaces that emit
-by cosθ). The bounds are conservative: a light that can light p never has I = 0. The
-probability of a light is the product of the branch probabilities on its path, so
-pdf(light | p) is exact and is recomputed the same way for the lights that BSDF-sampled rays
-hit (the MIS weight). Orientation cones: an emitting triangle emits into the hemisphere of
-its normal (θo = 0, θe = π/2); spheres and point lights into every direction (θo = π).
+by cosθ). The bounds are conservative: a light that can light p never has I = 0. The walk
+starts with one choice among the nodes of a cut three levels down (up to 8 nodes, the same
+for every shading point), in proportion to their importance: the top of the tree, where the
+boxes are largest and the bounds loosest, is one choice, not three. The probability of a
+light is its cut node's share of the cut's importance times the branch probabilities on its
+path below, so pdf(light | p) is exact and is recomputed the same way for the lights that
+BSDF-sampled rays hit (the MIS weight). Orientation cones: an emitting triangle emits into
+the hemisphere of its normal (θo = 0, θe = π/2); spheres and point lights into every
+direction (θo = π).
 
 Both walks are vectorised over the wave: each level of the tree is one numpy step for every
 path at once, both children's importance in one batch, the cone's term only where a node has
 one (spheres and points have none: I = Φ / d²), and a path leaves the walk's arrays once it
-reaches its light. The tree is split at the median light along the widest axis of the
-lights' centres, so its depth is ⌈log₂ n⌉ and a sample costs O(log n).
+reaches its light; the cut's importance needs no gathers at all. The tree is split at the
+median light along the widest axis of the lights' centres, so its depth is ⌈log₂ n⌉ and a
+sample costs O(log n).
 """
 from __future__ import annotations
 
@@ -34,6 +39,7 @@ import numpy as np
 from .. import vec
 
 TINY = np.float32(1e-30)
+CUT_DEPTH = 3          # the walk starts with one choice among the (up to 8) nodes this deep
 
 
 class LightBounds(NamedTuple):
@@ -108,6 +114,12 @@ class LightTree:
                 d -= 1
                 self.trail[j, d], self.went_right[j, d] = up, self.right[up] == node
                 node = up
+        # the cut: every node at depth k (no leaf is shallower), and each light's node in it
+        self.cut_depth = int(min(CUT_DEPTH, depth_of[self.leaf_of].min()))
+        self.cut = np.flatnonzero(depth_of == self.cut_depth)
+        on_path = np.where(depth_of[self.leaf_of] == self.cut_depth, self.leaf_of,
+                           self.trail[:, min(self.cut_depth, self.trail.shape[1] - 1)])
+        self.cut_of = np.searchsorted(self.cut, on_path)
         self.pack()
 
     def build(self, b, centre, ids):
@@ -194,7 +206,7 @@ class LightTree:
         sin_a = sin_o * cos_b + cos_o * sin_b
         # θw ≤ α, α > π, or p in the sphere (θb = π): θ' = 0, cos θ' = 1
         within = (cos_w >= cos_a) | (sin_a < 0) | (d2 <= r2)
-        cos_t = np.maximum(cos_w * cos_a + sin_w * sin_a, within)     # cos θ'
+        cos_t = np.minimum(np.maximum(cos_w * cos_a + sin_w * sin_a, within), 1)     # cos θ'
         return cos_t * (cos_t > cos_e)
 
     def branch(self, node, p):
@@ -206,12 +218,29 @@ class LightTree:
         inv = np.divide(1, total, out=np.zeros_like(total), where=total > 0)
         return kids, il * inv, ir * inv
 
+    def choose_in_cut(self, p):
+        """The importance of the cut's nodes at every point p (K, N), no gathers (the same
+        K nodes for every path; the cone's term only in the rows of the nodes that have
+        one), and its running sum over the cut (K, N)."""
+        cx, cy, cz, phi, r2, cos_o = self.near[:, self.cut, None]
+        to_p = (p[0] - cx, p[1] - cy, p[2] - cz)
+        d2 = np.maximum(to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2], TINY)
+        far = np.maximum(d2, r2)
+        imp = phi / far
+        aimed = np.flatnonzero(cos_o[:, 0] > -1)
+        if len(aimed):
+            rows = [a[aimed] for a in (*to_p, d2, far)]
+            imp[aimed] = phi[aimed] * self.cone_term(self.cut[aimed, None], rows[:3], rows[3],
+                                                     r2[aimed]) / rows[4]
+        return imp, np.cumsum(imp, axis=0)
+
     # -- the two walks ------------------------------------------------------------------------
     def sample(self, p, u) -> TreeSample:
-        """Walk from the root to a light for each point p (3, N) with one uniform u:
-        left with probability P_left, and u rescaled to [0, 1) within the branch taken.
-        The walk carries only the paths still walking: a path that reaches its leaf (or a
-        node no light below which can light p) leaves the arrays, once."""
+        """Walk from the root to a light for each point p (3, N) with one uniform u: first one
+        of the cut's nodes in proportion to its importance, then down the tree, left with
+        probability P_left; u is rescaled to [0, 1) within each choice. The walk carries only
+        the paths still walking: a path that reaches its leaf (or a node no light below which
+        can light p) leaves the arrays, once."""
         count = p.shape[1]
         p = np.asarray(p, np.float32)
         u = np.array(u, np.float64)
@@ -219,11 +248,31 @@ class LightTree:
         pmf = np.ones(count)
         if self.left[0] < 0:
             return TreeSample(light, pmf, 0)
+        imp, cdf = self.choose_in_cut(p)
+        total = cdf[-1]
+        ut = u * total
+        j = (cdf[:-1] <= ut).sum(axis=0)
+        ij = np.take_along_axis(imp, j[None], 0)[0]
+        below = np.where(j > 0, np.take_along_axis(cdf, np.maximum(j - 1, 0)[None], 0)[0], 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            path_pmf = pmf * np.where(total > 0, ij / total, 0)
+            u = np.minimum((ut - below) / ij, 1 - 2 ** -53)
+        node = np.take(self.cut, j)
+        dead = total <= 0                             # no light can light p
         walking = None                  # None: every path of the wave, in its own arrays
-        node = np.zeros(count, np.int64)
-        path_pmf = pmf
-        levels = 0
+        levels = 1
         while True:
+            done = dead | (np.take(self.left, node) < 0)
+            if done.any():
+                end = np.flatnonzero(done)
+                at = end if walking is None else walking[end]
+                pmf[at] = np.where(dead[end], 0, path_pmf[end])
+                light[at] = np.where(dead[end], 0, np.take(self.light, node[end]))
+                go_on = np.flatnonzero(~done)
+                if len(go_on) == 0:
+                    return TreeSample(light, pmf, levels)
+                walking = go_on if walking is None else walking[go_on]
+                node, u, p, path_pmf = node[go_on], u[go_on], p[:, go_on], path_pmf[go_on]
             levels += 1
             kids, p_left, p_right = self.branch(node, p)
             go_left = u < p_left
@@ -233,27 +282,21 @@ class LightTree:
                 u = np.minimum(np.where(go_left, u, u - p_left) / p_taken, 1 - 2 ** -53)
             node = np.where(go_left, kids[0], kids[1])
             dead = (p_left + p_right) <= 0            # nothing below this node can light p
-            done = dead | (np.take(self.left, node) < 0)
-            if not done.any():
-                continue
-            end = np.flatnonzero(done)
-            at = end if walking is None else walking[end]
-            pmf[at] = np.where(dead[end], 0, path_pmf[end])
-            light[at] = np.where(dead[end], 0, np.take(self.light, node[end]))
-            go_on = np.flatnonzero(~done)
-            if len(go_on) == 0:
-                return TreeSample(light, pmf, levels)
-            walking = go_on if walking is None else walking[go_on]
-            node, u, p, path_pmf = node[go_on], u[go_on], p[:, go_on], path_pmf[go_on]
 
     def pmf(self, light, p):
-        """The probability that sample() picks `light` (N,) at the points p (3, N): the
-        product of the branch probabilities on the light's path, computed as sample()
-        computes them."""
+        """The probability that sample() picks `light` (N,) at the points p (3, N): its
+        node's share of the cut's importance times the branch probabilities below, computed
+        as sample() computes them."""
         light = np.asarray(light, np.int64)
         p = np.asarray(p, np.float32)
-        pmf = np.ones(len(light))
-        for level in range(self.depth):
+        if self.left[0] < 0:
+            return np.ones(len(light))
+        imp, cdf = self.choose_in_cut(p)
+        total = cdf[-1]
+        ij = np.take_along_axis(imp, np.take(self.cut_of, light)[None], 0)[0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pmf = np.ones(len(light)) * np.where(total > 0, ij / total, 0)
+        for level in range(self.cut_depth, self.depth):
             nodes = self.trail[light, level]
             if (nodes >= 0).all():                  # most levels: no gathers of the points
                 _, p_left, p_right = self.branch(nodes, p)

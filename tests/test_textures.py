@@ -189,6 +189,26 @@ def test_surface_uv_and_dpdu_match_mitsuba(shape, tmp_path):
 
 # ======================================================================== the loader ==
 
+def test_obj_texture_coordinates(tmp_path):
+    from renderer.scene.obj import read_obj
+    obj = tmp_path / "q.obj"
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0 0.5\nvt 1 1\nvt 0 1\n"
+                   "vt 0.5 0.5\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\nf 1/5 3/3 4/4\n")
+    m = read_obj(obj)
+    # one mesh vertex per distinct (position, texture coordinate) pair, as Mitsuba
+    np.testing.assert_allclose(m.uv, [[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5]])
+    np.testing.assert_allclose(m.vertices[4], [0, 0, 0])
+    np.testing.assert_array_equal(m.faces, [[0, 1, 2], [0, 2, 3], [4, 2, 3]])
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3/1\n")
+    assert read_obj(obj).uv is None and len(read_obj(obj).vertices) == 3   # not every corner
+    for text, message in [("vt 0.5\n", "'vt' needs 2 numbers"),
+                          ("vt 0 nan\n", "non-finite"),
+                          ("vt 0 0\nf 1/2 2/1 3/1\n", "texture coordinate index 2 is out of range")]:
+        obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n" + text + "f 1 2 3\n")
+        with pytest.raises(SceneError, match=message):
+            read_obj(obj)
+
+
 def scene_file(tmp_path, body):
     (tmp_path / "t.png").write_bytes((SCENE_DIR / "textures" / "grid.png").read_bytes())
     path = tmp_path / "scene.xml"

@@ -54,6 +54,7 @@ class PathTracer:
         self.hide_emitters = (settings.hide_emitters if settings.hide_emitters is not None
                               else integ.hide_emitters)
         self.camera = scene.camera(settings.width, settings.height)
+        self.tangent_frames = scene.tangent_frames     # anisotropic BSDFs: s along dp/du
         self.bsdfs = [make_bsdf(d, settings.hemisphere) for d in scene.materials]
         self.materials = Materials(scene.materials, self.bsdfs, scene.used_materials,
                                    settings.hemisphere)
@@ -111,7 +112,8 @@ class PathTracer:
                 self.emitted(P, surf, depth, acc)
             if self.max_depth != -1 and depth + 1 >= self.max_depth:
                 break
-            frame = vec.onb(surf.ns)
+            frame = (vec.tangent_frame(surf.ns, surf.dpdu) if self.tangent_frames
+                     else vec.onb(surf.ns))
             wo = vec.to_local(-P.d, *frame, surf.ns)
             groups = self.materials.groups(surf.material)
             if self.materials.any_tinted:

@@ -91,6 +91,16 @@ def onb(n):
     return s, t
 
 
+def tangent_frame(n, dpdu):
+    """Mitsuba's shading frame (s, t) around unit normals n: s = dp/du made orthogonal to
+    n (Gram-Schmidt), t = n × s; where dp/du vanishes or is parallel to n, onb(n)'s."""
+    s = dpdu - n * dot(n, dpdu)
+    ln = length(s)
+    ok = ln > 0
+    s = np.where(ok, s / np.where(ok, ln, 1), onb(n)[0])
+    return s, cross(n, s)
+
+
 def to_local(v, s, t, n):
     """World vectors v expressed in the frame (s, t, n): (v·s, v·t, v·n), each row summed in
     place in the output when all four share one dtype (the same roundings as dot)."""

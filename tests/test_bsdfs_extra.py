@@ -175,10 +175,11 @@ def test_unknown_material_is_refused(tmp_path):
         load_description(_write(tmp_path, xml))
 
 
-def test_anisotropic_roughness_is_refused_clearly(tmp_path):
-    xml = """<bsdf type="roughdielectric" id="m"><float name="alpha_u" value="0.1"/>
-             <float name="alpha_v" value="0.3"/></bsdf>"""
-    with pytest.raises(SceneError, match="anisotropic.*dp/du"):
+def test_half_anisotropic_roughness_is_refused_clearly(tmp_path):
+    """alpha_u without alpha_v (anisotropic roughness itself is supported:
+    tests/test_anisotropic.py)."""
+    xml = """<bsdf type="roughdielectric" id="m"><float name="alpha_u" value="0.1"/></bsdf>"""
+    with pytest.raises(SceneError, match="both alpha_u and alpha_v must be given"):
         load_description(_write(tmp_path, xml))
 
 

@@ -677,7 +677,7 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "inf_intensity.xml": ("too large", True),
     "negative_radiance.xml": ("must be >= 0", True),
     "spectrum_pairs.xml": ("only a constant <spectrum>", True),
-    "anisotropic.xml": ("anisotropic", True),
+    "anisotropic.xml": ("both alpha_u and alpha_v must be given", True),
     "material_unknown.xml": ("unknown conductor material 'Gold'", True),
     "material_and_eta.xml": ("either material or eta and k", True),
     "alpha_negative.xml": ("alpha = -0.1 is invalid", True),

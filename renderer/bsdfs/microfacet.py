@@ -13,8 +13,21 @@ G1(v) ≈ (3.535a + 2.181a²) / (1 + 2.276a + 2.577a²), a = 1 / (α tanθv), 1 
 Sampled by its slopes (Walter et al. 2007): tan²θm = −α² ln(1 − u1), φ = 2π u2, which draws
 m ~ D(m) cosθm (all normals, not only the visible ones).
 
+Anisotropic roughness (Mitsuba's alpha_u, alpha_v): α_u along the tangent s (local x, from
+dp/du), α_v along t (local y). The distributions are the isotropic ones of unit roughness
+stretched by (α_u, α_v) in the slope plane:
+GGX       D(m) = 1 / (π α_u α_v (mx²/α_u² + my²/α_v² + mz²)²),
+          G1(v) = 2 / (1 + √(1 + (α_u² vx² + α_v² vy²) / vz²)),
+          visible normals: v stretched to (α_u vx, α_v vy, vz), sampled as for α = 1,
+          the normal unstretched (Heitz 2018);
+Beckmann  D(m) = exp(−(mx²/α_u² + my²/α_v²) / mz²) / (π α_u α_v mz⁴), G1 with
+          a = vz / √(α_u² vx² + α_v² vy²), m ~ D cosθm from the slopes (α_u r cos φ,
+          α_v r sin φ), r² = −ln(1 − u1).
+With α_u = α_v these are the formulas above; `make_distribution(name, α_u, α_v)` gives the
+isotropic classes then, so isotropic materials keep their exact arithmetic.
+
 As in Mitsuba 3, α is at least ALPHA_MIN: α = 0 is a near-perfect mirror, not a Dirac delta.
-Both classes offer, for v above the surface:
+All classes offer, for v above the surface:
   sample(v, u1, u2) -> m         pdf(v, m): the density of m in solid angle
   weight(v, w, m)   -> D G1(v) G1(w) |v·m| / (pdf(v, m) cosθv), the factor both microfacet
                        lobes (reflection, refraction) keep in f·cosθ / p
@@ -142,26 +155,96 @@ class Beckmann(Distribution):
         return np.where((m[2] > 0) & (v[2] > 0), g, 0).astype(np.float32, copy=False)
 
 
+class AnisotropicGGX(GGX):
+    """GGX of roughness α_u along local x and α_v along local y."""
+
+    def __init__(self, alpha_u: float, alpha_v: float):
+        self.au = np.float32(max(alpha_u, ALPHA_MIN))
+        self.av = np.float32(max(alpha_v, ALPHA_MIN))
+
+    def D(self, m):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q = (m[0] / self.au) ** 2 + (m[1] / self.av) ** 2 + m[2] * m[2]
+            d = 1 / (PI * self.au * self.av * q * q)
+        return np.where((m[2] > 0) & (q > 0), d, 0).astype(np.float32, copy=False)
+
+    def G1(self, v, m):
+        c2 = v[2] * v[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tan2 = ((self.au * v[0]) ** 2 + (self.av * v[1]) ** 2) / c2
+            g = 2 / (1 + np.sqrt(1 + tan2))
+        same_side = vec.dot(v, m) * v[2] > 0
+        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
+
+    def sample_visible(self, v, u1, u2):
+        """Stretch v by (α_u, α_v), draw a visible normal of GGX with α = 1, unstretch."""
+        vh = vec.normalize(np.stack((self.au * v[0], self.av * v[1], v[2])))
+        nh = GGX.sample_visible(UNIT_GGX, vh, u1, u2)
+        m = np.stack((self.au * nh[0], self.av * nh[1], np.maximum(nh[2], 0)))
+        return vec.normalize(m).astype(np.float32, copy=False)
+
+
+class AnisotropicBeckmann(Beckmann):
+    """Beckmann of roughness α_u along local x and α_v along local y."""
+
+    def __init__(self, alpha_u: float, alpha_v: float):
+        self.au = np.float32(max(alpha_u, ALPHA_MIN))
+        self.av = np.float32(max(alpha_v, ALPHA_MIN))
+
+    def D(self, m):
+        c2 = m[2] * m[2]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            tan2 = ((m[0] / self.au) ** 2 + (m[1] / self.av) ** 2) / c2
+            d = np.exp(-tan2) / (PI * self.au * self.av * c2 * c2)
+        return np.where((m[2] > 0) & np.isfinite(d), d, 0).astype(np.float32, copy=False)
+
+    def G1(self, v, m):
+        s2 = (self.au * v[0]) ** 2 + (self.av * v[1]) ** 2     # α(φ)² sin²θv
+        c2 = v[2] * v[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a = np.sqrt(c2 / s2)                                 # 1 / (α(φ) tanθv)
+            g = np.where(a >= 1.6, 1, (3.535 * a + 2.181 * a * a) / (1 + 2.276 * a + 2.577 * a * a))
+        g = np.where(s2 == 0, 1, g)
+        same_side = vec.dot(v, m) * v[2] > 0
+        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
+
+    def sample(self, v, u1, u2):
+        """m ~ D(m) cosθm: the slopes (α_u r cos φ, α_v r sin φ), r² = −ln(1 − u1)."""
+        r = np.sqrt(-np.log1p(-u1))
+        phi = np.float32(2 * np.pi) * u2
+        m = np.stack((self.au * r * np.cos(phi), self.av * r * np.sin(phi), np.ones_like(r)))
+        return vec.normalize(m).astype(np.float32, copy=False)
+
+
+#: GGX of unit roughness: the stretched configuration of the anisotropic visible normals
+UNIT_GGX = GGX(1.0)
+
 DISTRIBUTIONS = {"ggx": GGX, "beckmann": Beckmann}
+ANISOTROPIC = {"ggx": AnisotropicGGX, "beckmann": AnisotropicBeckmann}
+
+
+def make_distribution(name: str, alpha: float, alpha_v: float | None = None) -> Distribution:
+    """The distribution `name` of roughness α, or α_u = α and α_v when alpha_v is given."""
+    if alpha_v is None:
+        return DISTRIBUTIONS[name](alpha)
+    return ANISOTROPIC[name](alpha, alpha_v)
 
 
 def roughness(p: Plugin) -> dict:
     """The distribution and α of a rough BSDF's element: `distribution` (Mitsuba's default
-    beckmann), `alpha` (default 0.1), or equal `alpha_u`/`alpha_v` (PathLab is isotropic)."""
+    beckmann), `alpha` (default 0.1), or `alpha_u` and `alpha_v` (anisotropic unless
+    equal: then `alpha_v` joins the arguments, and the BSDF needs the tangent frame)."""
     v, given = p.values, p.given
     if "alpha_u" in given or "alpha_v" in given:
         if "alpha" in given:
             fail(given["alpha"], "give either alpha or alpha_u/alpha_v, not both")
         if "alpha_u" not in given or "alpha_v" not in given:
             fail(p.node, "both alpha_u and alpha_v must be given (as in Mitsuba)")
+        rough = {"distribution": v["distribution"] or "beckmann", "alpha": v["alpha_u"]}
         if v["alpha_u"] != v["alpha_v"]:
-            fail(given["alpha_v"], f"anisotropic roughness (alpha_u {v['alpha_u']:g} != "
-                                   f"alpha_v {v['alpha_v']:g}) is not supported: it is "
-                                   f"oriented by the surface tangent dp/du, which PathLab's "
-                                   f"shading frames do not follow")
-        alpha = v["alpha_u"]
-    else:
-        alpha = 0.1 if v["alpha"] is None else v["alpha"]   # Mitsuba's default alpha
+            rough["alpha_v"] = v["alpha_v"]
+        return rough
+    alpha = 0.1 if v["alpha"] is None else v["alpha"]   # Mitsuba's default alpha
     return {"distribution": v["distribution"] or "beckmann", "alpha": alpha}
 
 

@@ -1,4 +1,5 @@
-"""Rough conductor: GGX or Beckmann microfacet reflection (Walter et al. 2007), one-sided.
+"""Rough conductor: GGX or Beckmann microfacet reflection (Walter et al. 2007), one-sided,
+isotropic or anisotropic (alpha_u along dp/du, alpha_v across it: microfacet.py).
 
 f(wo, wi) = F(wo·m) D(m) G1(wo) G1(wi) / (4 cosθo cosθi),   m = (wo + wi)/|wo + wi|
 p(wi) = p(m) / (4 wo·m), the Jacobian of the mirror map. Sampling the GGX visible normals:
@@ -13,7 +14,7 @@ from .. import vec
 from ..scene.specs import Spec
 from .base import BSDF, BSDFSample, register, rgb
 from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
-from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness
+from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 
 
 @register("roughconductor")
@@ -25,8 +26,8 @@ class RoughConductor(BSDF):
         return {**roughness(plugin), **fresnel_params(plugin)}
 
     def __init__(self, alpha, eta, k, specular_reflectance, fresnel_none=False,
-                 distribution="ggx"):
-        self.dist = DISTRIBUTIONS[distribution](alpha)
+                 distribution="ggx", alpha_v=None):
+        self.dist = make_distribution(distribution, alpha, alpha_v)
         self.eta, self.k = rgb(eta), rgb(k)
         self.spec = rgb(specular_reflectance)
         self.fresnel_none = fresnel_none

@@ -1,4 +1,5 @@
-"""Rough dielectric: microfacet reflection and refraction (Walter et al. 2007), two-sided.
+"""Rough dielectric: microfacet reflection and refraction (Walter et al. 2007), two-sided,
+isotropic or anisotropic (alpha_u along dp/du, alpha_v across it: microfacet.py).
 
 With η the relative IOR from wo's side to the other, the half vector of a pair is
 m = ±(wo + wi) (reflection) or ±(wo + η wi) (refraction), turned to the upper side, and
@@ -20,7 +21,7 @@ from ..scene.specs import Spec
 from .base import BSDF, BSDFSample, register, rgb
 from .dielectric import DIELECTRIC_PARAMS
 from .fresnel import fresnel_dielectric
-from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness
+from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 
 
 def up(w):
@@ -40,8 +41,8 @@ class RoughDielectric(BSDF):
         return {**roughness(plugin), **{k: v[k] for k in DIELECTRIC_PARAMS}}
 
     def __init__(self, alpha, int_ior, ext_ior, specular_reflectance, specular_transmittance,
-                 distribution="beckmann"):
-        self.dist = DISTRIBUTIONS[distribution](alpha)
+                 distribution="beckmann", alpha_v=None):
+        self.dist = make_distribution(distribution, alpha, alpha_v)
         self.eta = np.float32(int_ior / ext_ior)
         self.R = rgb(specular_reflectance)
         self.T = rgb(specular_transmittance)

@@ -58,6 +58,12 @@ def _textured(desc: BSDFDesc | None) -> bool:
     return desc is not None and bool(desc.textures or any(_textured(d) for d in desc.nested))
 
 
+def _anisotropic(desc: BSDFDesc | None) -> bool:
+    """A BSDF (or one nested in it) with anisotropic roughness (alpha_u != alpha_v)."""
+    return desc is not None and ("alpha_v" in desc.params or
+                                 any(_anisotropic(d) for d in desc.nested))
+
+
 class Scene:
     def __init__(self, desc: SceneDescription):
         t0 = time.perf_counter()
@@ -102,8 +108,12 @@ class Scene:
     def _compile_shapes(self, shape_descs: list[ShapeDesc]):
         tris, mats, emitters, spheres_of_tri, vnormals = [], [], [], [], []
         sph_c, sph_r, sph_mat, sph_em, sph_flip = [], [], [], [], []
-        #: texture coordinates are computed only for scenes with a textured material
-        self.needs_uv = any(_textured(s.bsdf) for s in shape_descs)
+        #: anisotropic roughness is oriented by dp/du: such scenes shade in Mitsuba's frame
+        #: (vec.tangent_frame), the others keep vec.onb's
+        self.tangent_frames = any(_anisotropic(s.bsdf) for s in shape_descs)
+        #: texture coordinates are computed only for scenes with a textured material (or
+        #: tangent frames)
+        self.needs_uv = self.tangent_frames or any(_textured(s.bsdf) for s in shape_descs)
         corner_uvs, uv_map_of_tri, uv_maps = [], [], []
         self.emitter_radiance = []        # per emitter id: radiance (3,)
         self.emitter_source = []

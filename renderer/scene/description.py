@@ -31,13 +31,14 @@ class BSDFDesc:
 
     params by type (all present after loading, defaults filled in as Mitsuba 3 does):
       diffuse:        reflectance (3,)
-      roughconductor: distribution 'ggx' | 'beckmann', alpha float (≥0), eta (3,), k (3,),
+      roughconductor: distribution 'ggx' | 'beckmann', alpha float (≥0), alpha_v float
+                      (only if anisotropic: alpha is then alpha_u), eta (3,), k (3,),
                       specular_reflectance (3,), fresnel_none bool (material="none": F = 1;
                       a named material gives its eta and k)
       conductor:      eta (3,), k (3,), specular_reflectance (3,), fresnel_none bool
       dielectric, thindielectric: int_ior float, ext_ior float, specular_reflectance (3,),
                       specular_transmittance (3,)
-      roughdielectric: those of dielectric, distribution, alpha
+      roughdielectric: those of dielectric, distribution, alpha (and alpha_v)
       plastic:        diffuse_reflectance (3,), specular_reflectance (3,) or None, int_ior,
                       ext_ior, nonlinear bool
       roughplastic:   those of plastic, distribution, alpha

@@ -11,6 +11,5 @@
     <bsdf type="roughconductor" id="m">
         <string name="distribution" value="ggx"/>
         <float name="alpha_u" value="0.1"/>
-        <float name="alpha_v" value="0.3"/>
     </bsdf>
 </scene>

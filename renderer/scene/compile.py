@@ -338,11 +338,15 @@ class Scene:
 
     def surface(self, prim, u, v, t, o, d) -> Surface:
         """The hit point and frame of each ray (prim ≥ 0 everywhere)."""
-        g = np.take(self.tri_geom, prim, axis=1)
         b1 = u.astype(np.float64, copy=False)
         b2 = v.astype(np.float64, copy=False)
-        # hit point rebuilt from the barycentrics in float64 (not o + t·d), then rounded once
-        p = g[0:3] + b1 * g[3:6] + b2 * g[6:9]
+        # hit point rebuilt from the barycentrics in float64 (not o + t·d), then rounded once:
+        # p = v0 + b1·e1 + b2·e2, one coordinate at a time (no (9, N) float64 gather)
+        p = np.empty((3, len(prim)))
+        idx = prim.astype(np.intp)
+        for k in range(3):
+            p[k] = (np.take(self.tri_geom[k], idx) + b1 * np.take(self.tri_geom[3 + k], idx)
+                    + b2 * np.take(self.tri_geom[6 + k], idx))
         nm = np.take(self.tri_nmag, prim, axis=1)
         ng, mag = nm[0:3], nm[3]
         material, emitter = np.take(self.tri_i, prim, axis=1)

@@ -47,6 +47,12 @@ def find_reference(name):
     return np.load(p), (np.load(se) if se.exists() else None), p
 
 
+def repo_path(path) -> str:
+    """A path as the results record it: relative to the repository when inside it."""
+    p = Path(path).resolve()
+    return str(p.relative_to(ROOT.resolve())) if p.is_relative_to(ROOT.resolve()) else p.name
+
+
 def loadavg() -> tuple[float, float, float]:
     return os.getloadavg()
 

@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from bench.common import cpu_seconds, find_reference, peak_rss_mb, reference_floor, worker_main
+from bench.common import cpu_seconds, find_reference, peak_rss_mb, reference_floor, repo_path, worker_main
 
 
 class TimedEmbree:
@@ -112,7 +112,7 @@ def converge(job):
                n_lights=int(scene.n_lights), mean_rgb=img.reshape(-1, 3).mean(0).tolist(),
                width=r.width, height=r.height)
     if ref is not None:
-        out["reference"] = str(ref[2])
+        out["reference"] = repo_path(ref[2])
         out["reference_floor"] = reference_floor(ref[0], ref[1])
         if job.get("save_image"):
             np.save(job["save_image"], img)

@@ -43,7 +43,7 @@ def record(spp=16, threads=1, rate=200, scene="cbox"):
         if not os.path.exists(raw):
             return {"error": (p.stderr or p.stdout)[-1000:]}
         lines = open(raw).read().splitlines()
-    return summarise(lines, job)
+    return summarise(lines, {**job, "scene": scene})
 
 
 def _name(frame):

@@ -224,7 +224,7 @@ def report(data, plots):
             floor = next((r["result"].get("reference_floor") for r in runs if "reference_floor" in r["result"]), None)
             first = next((r["result"] for r in runs if "width" in r["result"]), {})
             L.append(f"### {name} ({first.get('width', '?')}×{first.get('height', '?')}, reference "
-                     f"`{os.path.relpath(ref, ROOT) if ref else 'none'}`, floor {g(floor)})\n")
+                     f"`{(os.path.relpath(ref, ROOT) if os.path.isabs(ref) else ref) if ref else 'none'}`, floor {g(floor)})\n")
             if ref:
                 rimg = find_reference(name)[0]
                 L.append("Reference image mean RGB: " + ", ".join(f"{c:.4f}" for c in rimg.reshape(-1, 3).mean(0)) + "\n")

@@ -25,7 +25,7 @@ if __package__ in (None, ""):
 from bench import profile as _profile                                   # noqa: E402
 from bench.common import (PEER_VARIANTS, ROOT, SCENE_FILES, THREADS,  # noqa: E402
                           children_cpu_seconds, find_reference, loadavg, machine,
-                          machine_busy_seconds, reference_floor, run_worker)
+                          machine_busy_seconds, reference_floor, repo_path, run_worker)
 from bench.report import evaluate, last, plot, report                   # noqa: E402
 from pathlab import mitsuba                                             # noqa: E402
 from pathlab.bench import doubling                                      # noqa: E402
@@ -145,7 +145,7 @@ class Bench:
                 return {"error": str(e)}
             r["mitsuba"] = r.pop("version")
             if ref is not None:
-                r["reference"] = str(ref[2])
+                r["reference"] = repo_path(ref[2])
                 r["reference_floor"] = reference_floor(ref[0], ref[1])
             return r
         return self.job(label, run)
@@ -204,7 +204,7 @@ class Bench:
                 if self.repeat > 1:
                     run["result"]["repeat_seconds"] = times
                 runs.append(run)
-            out[name] = {"runs": runs, "reference": str(ref[2]) if ref else None, "spp": sc["spp"]}
+            out[name] = {"runs": runs, "reference": repo_path(ref[2]) if ref else None, "spp": sc["spp"]}
         self.data["scenes"] = out
 
     def scaling(self):

@@ -146,6 +146,8 @@ class _Reader:
                 lengths.append(None)
             else:
                 n = int(np.frombuffer(data, endian + t, 1, pos)[0])
+                if not 0 <= n <= MAX_CORNERS:
+                    return self.binary_records(el, offset, endian)     # which says why
                 pos += np.dtype(t).itemsize + n * np.dtype(item).itemsize
                 lengths.append(n)
         fields = []
@@ -215,6 +217,8 @@ class _Reader:
         try:
             for _, _, item in el.props:
                 n = None if item is None else int(tokens[at])
+                if n is not None and not 0 <= n <= MAX_CORNERS:
+                    return self.ascii_lists(el, tokens, pos)           # which says why
                 lengths.append(n)
                 width += 1 if n is None else 1 + n
                 at += 1 if n is None else 1 + n
@@ -345,7 +349,7 @@ class _Reader:
             self.fail(f"face {k} has {int(counts[k]) if len(counts) else 0} corners; a face "
                       f"needs at least 3", el.line)
         if idx.dtype.kind == "f":
-            whole = idx == np.floor(idx)
+            whole = np.isfinite(idx) & (idx == np.floor(idx)) & (np.abs(idx) < 2.0**62)
             if not whole.all():
                 k = int(np.flatnonzero(~whole.all(axis=1))[0])
                 self.fail(f"face {k} has a vertex index that is not an integer", el.line)

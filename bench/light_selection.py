@@ -70,16 +70,14 @@ def selection_cost(n=10_000, count=65_536, seed=1):
     tree, table = LightTree(bounds), AliasTable(bounds.phi)
     p = g.uniform(-6, 6, (3, count)).astype(np.float32)
     u = g.random((2, count))
-    best = {}
-    for label, run in (("alias table", lambda: table.sample(u[0], u[1])),
-                       ("light tree", lambda: tree.sample(p, u[0]))):
-        times = []
-        for _ in range(5):
-            t0 = time.perf_counter()
+    runs = {"alias table": lambda: table.sample(u[0], u[1]), "light tree": lambda: tree.sample(p, u[0])}
+    times = {label: [] for label in runs}
+    for _ in range(7):                 # interleaved, CPU seconds: what a shared machine disturbs least
+        for label, run in runs.items():
+            t0 = time.process_time()
             run()
-            times.append(time.perf_counter() - t0)
-        best[label] = min(times) / count
-    return best, tree.depth
+            times[label].append(time.process_time() - t0)
+    return {label: min(t) / count for label, t in times.items()}, tree.depth
 
 
 def figure(results, path):
@@ -118,7 +116,7 @@ def report(results, cost, depth, rounds):
         lines.append("")
     lines += ["## The cost of one selection among 10,000 lights", "",
               f"Random lights in a box, 65,536 shading points; the tree is {depth} levels deep "
-              "(⌈log₂ 10,000⌉ = 14).", "",
+              "(⌈log₂ 10,000⌉ = 14). CPU time, the best of 7 interleaved runs.", "",
               "| sampler | µs per sample |", "|---|---:|"]
     lines += [f"| {k} | {v * 1e6:.3f} |" for k, v in cost.items()]
     lines += ["", "![efficiency ratios](light_selection.png)", ""]

@@ -49,7 +49,9 @@ def random_bounds(n, seed):
                        np.where(omni, -1.0, 1.0), np.zeros(n))
 
 
-@pytest.mark.parametrize("n_lights,seed", [(7, 1), (60, 2), (500, 3)])
+# the first choice is among the cut's nodes: the lights themselves for 7, lights and a node
+# of two for 9, nodes of lights for 60 and 500
+@pytest.mark.parametrize("n_lights,seed", [(7, 1), (9, 4), (60, 2), (500, 3)])
 def test_tree_picks_lights_with_the_pmf_it_reports(n_lights, seed):
     tree = LightTree(random_bounds(n_lights, seed))
     g = np.random.default_rng(100 + seed)

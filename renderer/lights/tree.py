@@ -15,8 +15,9 @@ between the cone's axis and the direction to p, θo the cone's spread, θb the h
 box subtends from p, θe how far past θo the lights still emit (π/2 for surfaces that emit
 by cosθ). The bounds are conservative: a light that can light p never has I = 0. The walk
 starts with one choice among the nodes of a cut three levels down (up to 8 nodes, the same
-for every shading point), in proportion to their importance: the top of the tree, where the
-boxes are largest and the bounds loosest, is one choice, not three. The probability of a
+for every shading point; the lights themselves in a tree of up to 8), in proportion to their
+importance: the top of the tree, where the boxes are largest and the bounds loosest, is one
+choice, not three. The probability of a
 light is its cut node's share of the cut's importance times the branch probabilities on its
 path below, so pdf(light | p) is exact and is recomputed the same way for the lights that
 BSDF-sampled rays hit (the MIS weight). Orientation cones: an emitting triangle emits into
@@ -114,11 +115,12 @@ class LightTree:
                 d -= 1
                 self.trail[j, d], self.went_right[j, d] = up, self.right[up] == node
                 node = up
-        # the cut: every node at depth k (no leaf is shallower), and each light's node in it
-        self.cut_depth = int(min(CUT_DEPTH, depth_of[self.leaf_of].min()))
-        self.cut = np.flatnonzero(depth_of == self.cut_depth)
-        on_path = np.where(depth_of[self.leaf_of] == self.cut_depth, self.leaf_of,
-                           self.trail[:, min(self.cut_depth, self.trail.shape[1] - 1)])
+        # the cut: every node at depth k and every leaf above it (at most 2^k nodes, all the
+        # lights of a small tree), and each light's node in it
+        k = self.cut_depth = min(CUT_DEPTH, self.depth)
+        leaf_depth = depth_of[self.leaf_of]
+        self.cut = np.flatnonzero((depth_of == k) | ((depth_of < k) & (self.light >= 0)))
+        on_path = np.where(leaf_depth <= k, self.leaf_of, self.trail[:, min(k, self.trail.shape[1] - 1)])
         self.cut_of = np.searchsorted(self.cut, on_path)
         self.pack()
 

@@ -13,7 +13,8 @@ from renderer.scene.compile import Scene
 from renderer.scene.loader import load_description
 from renderer.scene.ply import read_ply
 
-CODES = {"float": "f", "uchar": "B", "int": "i", "double": "d", "short": "h", "uint": "I"}
+CODES = {"float": "f", "uchar": "B", "int": "i", "double": "d", "short": "h", "uint": "I",
+         "char": "b"}
 
 
 def write_ply(path, fmt, vprops, verts, faces, face_extra=(), elements_before=()):
@@ -135,6 +136,12 @@ def test_bad_meshes(tmp_path, fmt, verts, faces, message):
     ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
      "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
      "3 0 1.5 2\n", "not an integer"),
+    ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+     "-3 0 1 2\n", "list of -3 entries"),
+    ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+     "3 0 1 1e40\n", "not an integer"),
 ])
 def test_bad_files(tmp_path, text, message):
     path = tmp_path / "bad.ply"
@@ -199,3 +206,16 @@ def test_ply_shapes_shade_as_mitsuba(tmp_path, options):
         np.testing.assert_allclose(sign * surf.ns[:, j], ns, atol=2e-5)
         compared += 1
     assert compared > 40
+
+
+def test_binary_list_lengths_out_of_range(tmp_path):
+    head = ("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+            "property float y\nproperty float z\nelement face 1\n"
+            "property list {t} int vertex_indices\nend_header\n")
+    body = b"".join(struct.pack("<3f", *v) for v in TRI)
+    for t, count in (("char", -2), ("int", 1 << 30), ("uchar", 0)):
+        path = tmp_path / "l.ply"
+        path.write_bytes(head.format(t=t).encode() + body
+                         + struct.pack("<" + CODES[t], count) + struct.pack("<3i", 0, 1, 2))
+        with pytest.raises(SceneError, match="entries|at least 3|truncated"):
+            read_ply(path)

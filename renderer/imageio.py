@@ -1,4 +1,5 @@
-"""Writing images: .npy (float32), .exr (OpenEXR, one layer per buffer), .png (tonemapped).
+"""Writing images: .npy (float32), .exr (OpenEXR, one layer per buffer), .png (tonemapped);
+reading Radiance .hdr (RGBE) images, for environment maps.
 
 Every file is written atomically: to a temporary file in the same folder, then renamed over
 the target, so an interrupted or failed write never leaves a truncated file and never
@@ -117,3 +118,95 @@ def _jsonable(x):
     if isinstance(x, Path):
         return str(x)
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+# ============================================================ Radiance .hdr (RGBE) ==
+
+#: the first bytes of a Radiance picture
+RGBE_MAGIC = (b"#?RADIANCE", b"#?RGBE")
+#: at most this many pixels in an .hdr file (16 M) and per side, and bytes in the file
+RGBE_MAX_PIXELS, RGBE_MAX_SIDE, RGBE_MAX_BYTES = 1 << 24, 16384, 256 * 1024 * 1024
+
+
+def is_rgbe(head: bytes) -> bool:
+    """Whether a file's first bytes are a Radiance picture's."""
+    return head.startswith(RGBE_MAGIC)
+
+
+def read_rgbe(path) -> np.ndarray:
+    """A Radiance .hdr file -> (H, W, 3) float32 linear RGB, row 0 at the top.
+
+    Each pixel is a shared exponent e and three mantissas m: value = m · 2^(e − 136)
+    (0 where e = 0), as Mitsuba's reader decodes it. Scanlines are flat or in the
+    adaptive run-length encoding (2, 2, width, then each channel in runs: a count byte
+    c > 128 repeats the next byte c − 128 times, else c literal bytes follow). Only the
+    standard orientation '-Y H +X W' is read. Raises ValueError for a malformed file."""
+    size = os.path.getsize(path)
+    if size > RGBE_MAX_BYTES:
+        raise ValueError(f"the file is {size >> 20} MiB (at most {RGBE_MAX_BYTES >> 20} MiB)")
+    with open(path, "rb") as f:
+        data = f.read()
+    if not is_rgbe(data):
+        raise ValueError("not a Radiance picture (no #?RADIANCE line)")
+    pos = 0
+    while True:                                       # the header ends at an empty line
+        end = data.find(b"\n", pos)
+        if end < 0:
+            raise ValueError("the header does not end")
+        line = data[pos:end].strip()
+        pos = end + 1
+        if not line:
+            break
+        if line.startswith(b"FORMAT=") and line != b"FORMAT=32-bit_rle_rgbe":
+            raise ValueError(f"pixel format {line[7:].decode('latin-1')!r} is not read "
+                             f"(only 32-bit_rle_rgbe)")
+    end = data.find(b"\n", pos)
+    parts = data[pos:end if end >= 0 else len(data)].split()
+    if len(parts) != 4 or parts[0] != b"-Y" or parts[2] != b"+X" or \
+            not parts[1].isdigit() or not parts[3].isdigit():
+        raise ValueError("the resolution line is not '-Y height +X width'")
+    h, w = int(parts[1]), int(parts[3])
+    if not (0 < h <= RGBE_MAX_SIDE and 0 < w <= RGBE_MAX_SIDE and h * w <= RGBE_MAX_PIXELS):
+        raise ValueError(f"the image is {w}x{h} pixels (at most {RGBE_MAX_SIDE} a side and "
+                         f"{RGBE_MAX_PIXELS >> 20} M pixels)")
+    body = np.frombuffer(data, np.uint8, offset=end + 1 if end >= 0 else len(data))
+    rgbe = np.empty((h, w, 4), np.uint8)
+    at = 0
+    for y in range(h):
+        head = body[at:at + 4]
+        if len(head) < 4:
+            raise ValueError(f"the file ends at scanline {y} of {h}")
+        if 8 <= w < 0x8000 and head[0] == 2 and head[1] == 2 and not head[2] & 0x80:
+            if (int(head[2]) << 8 | int(head[3])) != w:
+                raise ValueError(f"scanline {y} has the wrong width")
+            at += 4
+            for c in range(4):
+                x = 0
+                while x < w:
+                    if at >= len(body):
+                        raise ValueError(f"the file ends at scanline {y} of {h}")
+                    count = int(body[at])
+                    run = count > 128
+                    count -= 128 * run
+                    if at + 1 + (1 if run else count) > len(body):
+                        raise ValueError(f"the file ends at scanline {y} of {h}")
+                    if count == 0 or x + count > w:
+                        raise ValueError(f"a run overflows scanline {y}")
+                    if run:
+                        rgbe[y, x:x + count, c] = body[at + 1]
+                        at += 2
+                    else:
+                        rgbe[y, x:x + count, c] = body[at + 1:at + 1 + count]
+                        at += 1 + count
+                    x += count
+        else:                                         # a flat scanline
+            row = body[at:at + 4 * w]
+            if len(row) < 4 * w:
+                raise ValueError(f"the file ends at scanline {y} of {h}")
+            if np.any((row[0::4] == 1) & (row[1::4] == 1) & (row[2::4] == 1)):
+                raise ValueError("old-style run-length encoding is not read")
+            rgbe[y] = row.reshape(w, 4)
+            at += 4 * w
+    e = rgbe[..., 3].astype(np.int32)
+    scale = np.where(e > 0, np.ldexp(1.0, e - 136), 0.0)
+    return (rgbe[..., :3] * scale[..., None]).astype(np.float32)

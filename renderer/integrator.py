@@ -132,12 +132,13 @@ class PathTracer:
 
     # -- Le: emission where a ray arrives --------------------------------------------------
     def escaped(self, P, miss, depth, acc):
-        """Rays that leave the scene see the constant environment: β · Le · w."""
+        """Rays that leave the scene see the environment: β · Le(d) · w."""
         if len(miss) == 0 or (depth == 0 and self.hide_emitters):
             return
+        d = P.d[:, miss]
         w = self.emission_weight(P.delta_prev[miss], P.pdf_prev[miss],
-                                 lambda: self.lights.pdf_light_escaped(len(miss)))
-        Le = self.lights.environment.radiance.astype(np.float32, copy=False).reshape(3, 1)
+                                 lambda: self.lights.pdf_light_escaped(len(miss), d))
+        Le = self.lights.environment.Le(d)
         value = P.beta[:, miss] * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[miss], value, depth + 1, "bsdf" if depth else None)
         if self.rec:

@@ -541,6 +541,41 @@ def ggx_routine() -> Routine:
         ggx_domain(GGX_ALPHA), (16, 24), direction_view)
 
 
+def latlong_domain(env) -> Domain:
+    """Directions in the coordinates of an environment map's distribution (lights/envmap.py):
+    (x, y) = (u − ½ texel, v) ∈ [0, 1)², so that bins of the map's cells hold a constant pdf.
+    dω = 2π² sinθ dx dy, θ = πy."""
+    def to(w):
+        w = np.asarray(w, np.float64)
+        ln = np.sqrt(w[0] ** 2 + w[1] ** 2 + w[2] ** 2)
+        u, v, _ = env.to_uv(w / np.where(ln > 0, ln, 1))
+        x, y = env.cell_uv(u, v)
+        return x, y, np.isfinite(ln) & (ln > 0)
+
+    def frm(x, y):
+        u = x + 0.5 / env.width
+        d, sin_t = env.from_uv(u - np.floor(u), y)
+        return d, 2 * np.pi * np.pi * sin_t
+    return Domain("lat-long map", ((0.0, 1.0), (0.0, 1.0)), to, frm, ("u", "v"))
+
+
+def envmap_routine() -> Routine:
+    """The environment map's 2-D distribution (lights/envmap.py) on a small procedural sky,
+    32x16 texels: a gradient from the horizon to the zenith and a sun."""
+    from .lights.envmap import EnvMapLight
+    h, w = 16, 32
+    theta = np.pi * np.arange(h)[:, None] / (h - 1)
+    phi = 2 * np.pi * (np.arange(w)[None, :] + 0.5) / w
+    sun = np.exp(-((theta - 0.9) ** 2 + (phi - 2.0) ** 2) / 0.05)
+    sky = np.where(theta < np.pi / 2, 1.0 - 0.5 * np.cos(theta), 0.2) + 20 * sun
+    env = EnvMapLight.from_image(np.repeat(sky[..., None], 3, axis=2), 1.0, np.eye(4), 1.0)
+    return Routine(
+        "envmap", "Environment map (a 32×16 sky with a sun)", 2,
+        lambda u1, u2: env.sample_direction(u1, u2)[0], env.pdf_direction,
+        constant(1 / (4 * np.pi)), "the uniform sphere's pdf 1/(4π) (the map's light ignored)",
+        latlong_domain(env), (w, h - 1), direction_view)
+
+
 def build_routines() -> dict:
     from . import sampling as S
     omc = CONE_OMC
@@ -568,6 +603,7 @@ def build_routines() -> dict:
                 "1, the unit square's pdf (the fold forgotten)", triangle_domain(), (20, 20),
                 triangle_view),
         ggx_routine(),
+        envmap_routine(),
     ]
     return {r.name: r for r in routines}
 
@@ -575,7 +611,7 @@ def build_routines() -> dict:
 #: the routine names of the lab, plus the light selection of a scene (run_light_selection)
 LIGHT_SELECTION = "light_selection"
 ROUTINE_NAMES = ("uniform_hemisphere", "cosine_hemisphere", "uniform_sphere", "uniform_cone",
-                 "uniform_triangle", "ggx_visible", LIGHT_SELECTION)
+                 "uniform_triangle", "ggx_visible", "envmap", LIGHT_SELECTION)
 DEFAULT_N = 100_000
 MAX_N = 1_000_000
 #: the lab's level: the right pdf should pass it, the mistake fail it

@@ -19,6 +19,7 @@ from renderer import Render, Settings, load_scene, metrics
 from renderer.lights import LightSampler
 from renderer.scene import transform
 from renderer.scene.compile import Scene
+from renderer.warptest import latlong_domain
 from renderer.scene.description import (EmitterDesc, IntegratorDesc, SceneDescription,
                                         SensorDesc, ShapeDesc, Source)
 
@@ -174,3 +175,150 @@ def test_lights_outside_the_tree_keep_their_power_share():
     far = tree.outside_entry
     np.testing.assert_allclose(pmf[far], power.table.pmf[far], rtol=1e-12)
     stats.check(stats.chi2_counts(counts, n * pmf, name="outside the tree and in it", **LEVEL))
+
+
+# ================================================================ the environment map ==
+
+ENVMAP_SCENE = """<?xml version="1.0"?>
+<scene version="3.0.0">
+    <sensor type="perspective">
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/>
+            <rfilter type="box"/></film>
+    </sensor>
+    <shape type="sphere"><float name="radius" value="0.5"/></shape>
+    <emitter type="envmap">
+        <string name="filename" value="{file}"/>
+        <float name="scale" value="{scale}"/>
+        <transform name="to_world"><rotate y="1" angle="70"/><rotate x="1" angle="25"/></transform>
+    </emitter>{extra}
+</scene>
+"""
+SKY = TEST_SCENES / "sky_small.exr"
+
+
+def envmap_scene(tmp_path, file=SKY, scale=1.3, extra=""):
+    path = tmp_path / "envmap.xml"
+    path.write_text(ENVMAP_SCENE.format(file=file, scale=scale, extra=extra))
+    return load_scene(str(path))
+
+
+def directions(n, seed):
+    g = np.random.default_rng(seed)
+    d = g.normal(size=(3, n))
+    return d / np.linalg.norm(d, axis=0)
+
+
+def test_envmap_radiance_is_mitsubas(tmp_path):
+    """Le(ω) of the lat-long map against Mitsuba 3's own envmap eval (its bilinear lookup,
+    lat-long convention, to_world and scale) at random directions and at the poles."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    env = envmap_scene(tmp_path).lights.environment
+    emitter = [e for e in mi.load_file(str(tmp_path / "envmap.xml")).emitters()
+               if e.is_environment()][0]
+    d = np.concatenate([directions(300, 1), env.to_world @ np.array([[0, 0], [1, -1], [0, 0.0]])],
+                       axis=1)
+    ours = env.Le(d)
+    theirs = np.zeros_like(ours)
+    for k in range(d.shape[1]):
+        si = mi.SurfaceInteraction3f()
+        si.wi = mi.Vector3f(-d[:, k])
+        theirs[:, k] = np.array(emitter.eval(si))
+    np.testing.assert_allclose(ours, theirs, rtol=2e-4, atol=1e-5)
+
+
+def test_envmap_sampling_chi2(tmp_path):
+    """The directions the map's 2-D distribution draws against p_ω = p(u, v) / (2π² sinθ),
+    integrated over the map's own cells (χ²), where p(u, v) is constant; the map turned by
+    its to_world."""
+    env = envmap_scene(tmp_path).lights.environment
+    res = stats.chi2_test_2d(lambda u1, u2: env.sample_direction(u1, u2)[0],
+                             env.pdf_direction, latlong_domain(env), n=300_000, bins=(64, 31),
+                             seed=3, name="envmap directions", **LEVEL)
+    stats.check(res)
+
+
+def test_envmap_sampling_rejects_a_wrong_pdf(tmp_path):
+    """The negative control: the same samples judged by the uniform sphere's pdf fail."""
+    env = envmap_scene(tmp_path).lights.environment
+    res = stats.chi2_test_2d(lambda u1, u2: env.sample_direction(u1, u2)[0],
+                             lambda d: np.full(d.shape[1], 1 / (4 * np.pi)), latlong_domain(env),
+                             n=100_000, bins=(64, 31), seed=4, **LEVEL)
+    assert not res.passed
+
+
+@pytest.mark.parametrize("selection", ["uniform", "power", "tree"])
+def test_pdf_of_escaped_rays_is_the_light_sample_pdf(tmp_path, selection):
+    """What MIS weighs an escaped BSDF ray by, pdf_light_escaped(ω), equals the pdf with
+    which light sampling drew ω (selection included), with a sphere light beside the sky."""
+    extra = """<shape type="sphere"><point name="center" value="0, 3, 0"/><float name="radius" value="0.3"/>
+        <emitter type="area"><rgb name="radiance" value="20, 20, 20"/></emitter></shape>"""
+    scene = envmap_scene(tmp_path, extra=extra)
+    ls = LightSampler(scene.lights, selection)
+    n = 20_000
+    us = stats.uniforms(n, 4, seed=8)
+    p = np.zeros((3, n)) + np.array([[0.0], [0.0], [2.0]])
+    s = ls.sample(p, (us[0], us[1]), (us[2], us[3]))
+    sky = np.flatnonzero(~np.broadcast_to(s.finite, (n,)) & np.broadcast_to(s.valid, (n,)))
+    assert len(sky) > n // 20
+    np.testing.assert_allclose(ls.pdf_light_escaped(len(sky), s.wi[:, sky].astype(np.float32)),
+                               s.pdf[sky], rtol=1e-4)
+    # and the radiance a light sample carries is Le of its direction
+    np.testing.assert_allclose(s.Le[:, sky], ls.environment.Le(s.wi[:, sky]), rtol=1e-6)
+
+
+def test_envmap_power_is_its_mean_radiance_through_the_bounding_disc(tmp_path):
+    """Φ = π · πR² · (1/4π) ∫ Le dω (mean of RGB), the integral by quadrature over the sphere."""
+    scene = envmap_scene(tmp_path)
+    env = scene.lights.environment
+    d = directions(400_000, 5)
+    mean = float(np.asarray(env.Le(d), np.float64).mean())
+    lo, hi = scene.bbox
+    r = np.linalg.norm(hi - lo) / 2
+    assert math.isclose(float(env.power[0]), mean * np.pi ** 2 * r * r, rel_tol=0.02)
+
+
+def test_rgbe_reader_decodes_as_mitsuba(tmp_path):
+    """Radiance .hdr files, run-length encoded (width ≥ 8) and flat (width < 8), written and
+    read back by Mitsuba 3, are read to the same floats."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    from renderer.imageio import read_rgbe
+    g = np.random.default_rng(2)
+    for w in (5, 40):
+        img = (g.uniform(0, 4, (6, w, 3)) * (g.random((6, w, 1)) < 0.8)).astype(np.float32)
+        img[2, : w // 2] = 1.5                       # a run
+        path = tmp_path / f"sky{w}.hdr"
+        mi.Bitmap(img).write(str(path))
+        assert np.array_equal(read_rgbe(path), np.array(mi.Bitmap(str(path))))
+
+
+def test_hdr_envmap_renders_as_the_exr_one(tmp_path):
+    """The same sky as .hdr and as .exr: the same light (up to RGBE's 8-bit mantissas)."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    exr = envmap_scene(tmp_path).lights.environment
+    hdr_path = tmp_path / "sky.hdr"
+    mi.Bitmap(exr.texels[:, :-1] / np.float32(1.3)).write(str(hdr_path))
+    hdr = envmap_scene(tmp_path, file=hdr_path).lights.environment
+    d = directions(2000, 6)
+    np.testing.assert_allclose(hdr.Le(d), exr.Le(d), rtol=2e-2, atol=1e-3)
+
+
+def test_envmap_passes_the_reference_check():
+    image, _ = render("envmap", "mis")
+    ref, mitsuba = reference("envmap")
+    res = metrics.check(image, ref, mitsuba_relmse=mitsuba)
+    print(res.report())
+    assert res.passed, res.report()
+
+
+@pytest.mark.parametrize("estimator,selection", [("nee", "power"), ("bsdf", "power"),
+                                                 ("mis", "tree")])
+def test_envmap_is_unbiased_under_every_estimator(estimator, selection):
+    """Light sampling alone and BSDF sampling alone are far noisier on the glossy ball than
+    MIS (Mitsuba's path tracer): their image mean is z-tested."""
+    image, stderr = render("envmap", estimator, light_selection=selection)
+    ref, mitsuba = reference("envmap")
+    print(metrics.check(image, ref, mitsuba_relmse=mitsuba).report())
+    assert_unbiased(image, stderr, ref)

@@ -1,5 +1,5 @@
 """Lights: emitting triangles, emitting spheres, point and spot lights, directional lights
-and the constant environment, one module per kind behind one contract
+and the environment (constant or an image), one module per kind behind one contract
 (base.py), and the choice among them (selection.py).
 
 Direct light is estimated in the area formulation (chapter eq. for Ld):
@@ -13,7 +13,7 @@ the same for every shading point; 'tree' walks a light BVH by the importance of 
 the shading point (tree.py). Under 'tree' the kinds are told P(select) = 1 and the sampler
 multiplies in the tree's probability of the light at p. The environment stays outside the
 tree: it is picked first, with its share of the power (as 'power' would pick it), and the
-tree gets the rest, so p_light(sky) = P(sky) / 4π wherever the shading point is;
+tree gets the rest, so p_light(sky) = P(sky) · p_ω(sky) wherever the shading point is;
 directional lights, infinitely far too, stay outside with the sky, picked by power. The tree's
 p_light of a BSDF-sampled hit is taken at the ray's origin, which lies within the spawn
 offset (2⁻¹⁹ of the scene's scale) of the shading point that light sampling used, as the
@@ -29,6 +29,7 @@ from .. import vec
 from .area import AreaLights
 from .base import LightSample
 from .directional import DirectionalLights
+from .envmap import EnvMapLight
 from .environment import EnvironmentLight
 from .point import PointLights
 from .selection import AliasTable, selection_weights
@@ -36,8 +37,8 @@ from .sphere import SphereLights
 from .spot import SpotLights
 from .tree import LightBounds, LightTree
 
-__all__ = ["AreaLights", "DirectionalLights", "EnvironmentLight", "LightSample", "LightSampler",
-           "PointLights", "SceneLights", "SphereLights", "SpotLights"]
+__all__ = ["AreaLights", "DirectionalLights", "EnvMapLight", "EnvironmentLight", "LightSample",
+           "LightSampler", "PointLights", "SceneLights", "SphereLights", "SpotLights"]
 
 #: the kinds the light tree leaves out: infinitely far, they have no place in its boxes
 OUTSIDE_TREE = ("environment", "directionals")
@@ -49,7 +50,7 @@ class SceneLights:
     area: AreaLights
     spheres: SphereLights
     points: PointLights
-    environment: EnvironmentLight | None
+    environment: EnvironmentLight | EnvMapLight | None
     spots: SpotLights | None = None
     directionals: DirectionalLights | None = None
 
@@ -212,8 +213,9 @@ class LightSampler:
                 p[on_sph] *= self.pdf_select(self.start["spheres"] + i, origin[:, on_sph])
         return p
 
-    def pdf_light_escaped(self, n):
-        """pdf_light of n rays that leave the scene: the environment's."""
-        p = self.environment.pdf_light(np.zeros(n, np.int32))
+    def pdf_light_escaped(self, n, direction=None):
+        """pdf_light of n rays that leave the scene along `direction` (3, n): the
+        environment's (the constant one needs only n)."""
+        p = self.environment.pdf_escaped(n, direction)
         return p * self.p_sky if self.tree is not None else p
 

@@ -1,5 +1,5 @@
 """The constant environment: radiance Le from every direction, sampled uniformly on the
-sphere, p_ω = 1 / 4π. Its shadow rays go to infinity."""
+sphere, p_ω = 1 / 4π. Its shadow rays go to infinity. (An image of the sky: envmap.py.)"""
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
@@ -40,3 +40,11 @@ class EnvironmentLight:
     def pdf_light(self, i, origin=None, dist=None, cos_l=None):
         """P(select) / 4π for every ray that leaves the scene."""
         return np.full(len(i), float(self.pmf[0]) / (4 * np.pi))
+
+    def pdf_escaped(self, n, direction=None):
+        """P(select) / 4π of n rays that leave the scene, whatever their direction."""
+        return self.pdf_light(np.zeros(n, np.int32))
+
+    def Le(self, d):
+        """The radiance arriving from directions d (3, N): Le, the same from everywhere."""
+        return self.radiance.astype(np.float32, copy=False).reshape(3, 1)

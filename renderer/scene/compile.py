@@ -22,8 +22,8 @@ from .. import vec
 from ..camera import Camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc
 from ..errors import SceneError
-from ..lights import (AreaLights, DirectionalLights, EnvironmentLight, PointLights, SceneLights,
-                      SphereLights, SpotLights)
+from ..lights import (AreaLights, DirectionalLights, EnvironmentLight, EnvMapLight, PointLights,
+                      SceneLights, SphereLights, SpotLights)
 
 OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5
@@ -288,21 +288,28 @@ class Scene:
             emitter=sph_em[sph_lit], flip=self.sph_sign[sph_lit] < 0, inset=SPHERE_INSET,
             offset_scale=OFFSET_SCALE)
         points = [e for e in desc.emitters if e.type == "point"]
-        envs = [e for e in desc.emitters if e.type == "constant"]
+        envs = [e for e in desc.emitters if e.type in ("constant", "envmap")]
         lo, hi = self.bbox
         self.lights = SceneLights(
             area=area, spheres=spheres,
             points=PointLights(
                 position=np.array([e.position for e in points], np.float64).reshape(-1, 3).T,
                 intensity=np.array([e.intensity for e in points], np.float64).reshape(-1, 3).T),
-            environment=EnvironmentLight(np.asarray(envs[0].radiance, np.float64),
-                                         float(np.linalg.norm(hi - lo) / 2)) if envs else None,
+            environment=self._environment(envs[0], float(np.linalg.norm(hi - lo) / 2))
+            if envs else None,
             spots=SpotLights.from_descs([e for e in desc.emitters if e.type == "spot"]),
             directionals=DirectionalLights.from_descs(
                 [e for e in desc.emitters if e.type == "directional"],
                 float(np.linalg.norm(hi - lo) / 2)))
         self.n_lights = (len(em_tris) + len(sph_lit) + len(points) + len(envs)
                          + self.lights.spots.count + self.lights.directionals.count)
+
+    @staticmethod
+    def _environment(e, bound_radius):
+        """The sky: a constant radiance or an image (envmap)."""
+        if e.type == "envmap":
+            return EnvMapLight.from_image(e.image, e.scale, e.to_world, bound_radius)
+        return EnvironmentLight(np.asarray(e.radiance, np.float64), bound_radius)
 
     # -- Embree ------------------------------------------------------------------------
     def _build_bvh(self):

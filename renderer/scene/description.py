@@ -59,17 +59,19 @@ class BSDFDesc:
 class EmitterDesc:
     """type: 'area' (inside a shape: radiance), 'point' (position, intensity),
     'constant' (radiance), 'spot' (to_world, intensity, cutoff_angle, beam_width),
-    'directional' (direction, irradiance)."""
+    'directional' (direction, irradiance), 'envmap' (image, scale, to_world)."""
     type: str
     source: Source
     radiance: np.ndarray | None = None      # area, constant
     intensity: np.ndarray | None = None     # point, spot (W/sr)
     position: np.ndarray | None = None      # point (world space)
-    to_world: np.ndarray | None = None      # spot: the light's frame (it shines along +z)
+    to_world: np.ndarray | None = None      # spot (it shines along +z), envmap: the frame
     cutoff_angle: float | None = None       # spot, degrees
     beam_width: float | None = None         # spot, degrees
     direction: np.ndarray | None = None     # directional: unit, the way the light travels
     irradiance: np.ndarray | None = None    # directional (W/m²)
+    image: np.ndarray | None = None         # envmap: (H, W, 3) float32 lat-long radiance
+    scale: float = 1.0                      # envmap
 
 
 @dataclass

@@ -28,6 +28,7 @@ from . import transform as tf
 # the module, not its names: renderer.bsdfs imports scene.specs, so either package may be
 # imported first; the registry is only read once a scene is loaded
 from .. import bsdfs, textures
+from .. import imageio
 from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescription,
                           SensorDesc, ShapeDesc, Source)
 from ..errors import SceneError
@@ -213,10 +214,13 @@ class _Loader:
 
     @staticmethod
     def check_single_constant(node: Node, emitters: list[EmitterDesc]):
-        if emitters[-1].type == "constant":
-            first = [e for e in emitters if e.type == "constant"]
+        """One environment at most (Mitsuba: one constant or envmap emitter per scene)."""
+        if emitters[-1].type in ("constant", "envmap"):
+            first = [e for e in emitters if e.type in ("constant", "envmap")]
             if len(first) > 1:
-                fail(node, f"only one constant emitter is allowed (the first is at line "
+                kind = ("constant" if {e.type for e in first} == {"constant"} else
+                        "environment (constant or envmap)")
+                fail(node, f"only one {kind} emitter is allowed (the first is at line "
                            f"{first[0].source.line})")
 
     @staticmethod
@@ -540,6 +544,13 @@ class _Loader:
         if p.type == "directional":
             return EmitterDesc(type="directional", source=source, irradiance=v["irradiance"],
                                direction=self.emitter_direction(p))
+        if p.type == "envmap":
+            m = v["to_world"][:3, :3]
+            if not np.allclose(m.T @ m, np.eye(3), atol=1e-5):
+                fail(p.given["to_world"], "the to_world of an envmap must be a rotation (no "
+                                          "scale or shear)")
+            return EmitterDesc(type="envmap", source=source, image=self.read_envmap(p),
+                               scale=v["scale"], to_world=v["to_world"])
         if v["position"] is not None and v["to_world"] is not None:
             fail(p.given["to_world"], "give either position or to_world, not both (as in "
                                       "Mitsuba)")
@@ -547,6 +558,39 @@ class _Loader:
             v["position"] if v["position"] is not None else np.zeros(3))
         return EmitterDesc(type="point", source=source, intensity=v["intensity"],
                            position=position)
+
+    def read_envmap(self, p: Plugin) -> np.ndarray:
+        """The lat-long image of an envmap: (H, W, 3) float32 linear RGB, H ≥ 3, W ≥ 2 (as
+        Mitsuba requires). Radiance .hdr here, OpenEXR (and PNG / JPEG) by the bitmap reader."""
+        name = p.values["filename"]
+        node = p.where("filename")
+        if not name.strip():
+            fail(node, "filename is empty")
+        path = self.resolve(node, name)
+        if not os.path.isfile(path):
+            fail(node, f"envmap '{name}': file not found" if not os.path.exists(path) else
+                 f"envmap '{name}': is a directory, not an image")
+        with open(path, "rb") as fh:
+            head = fh.read(16)
+        if imageio.is_rgbe(head):
+            try:
+                image = imageio.read_rgbe(path)
+            except (OSError, ValueError) as e:
+                fail(node, f"envmap '{name}': cannot read the Radiance .hdr image: {e}")
+        elif head.startswith(ENVMAP_MAGIC):
+            where = self.source(node)
+            image = textures.read_image(path, False, dict(file=where.file, line=where.line,
+                                                          element="emitter"))
+        else:
+            fail(node, f"envmap '{name}': not an OpenEXR, Radiance .hdr, PNG or JPEG image")
+        if image.shape[-1] == 1:
+            image = np.repeat(image, 3, axis=-1)
+        if image.shape[1] < 2 or image.shape[0] < 3:
+            fail(node, f"envmap '{name}': the image is {image.shape[1]}x{image.shape[0]} "
+                       f"pixels; an environment map needs at least 2x3 (as in Mitsuba)")
+        if not np.isfinite(image).all():
+            fail(node, f"envmap '{name}': the image holds NaN or infinite values")
+        return np.maximum(image, 0)
 
     @staticmethod
     def emitter_direction(p: Plugin) -> np.ndarray:
@@ -565,6 +609,9 @@ class _Loader:
             fail(where, "the direction of a directional emitter is zero (or not finite)")
         return d / length
 
+
+#: the first bytes of the image files an envmap may name besides .hdr: OpenEXR, PNG, JPEG
+ENVMAP_MAGIC = (b"\x76\x2f\x31\x01", b"\x89PNG\r\n\x1a\n", b"\xff\xd8\xff")
 
 BUILDERS: dict[str, Callable[[_Loader, Node, str], Any]] = {
     "integrator": _Loader.build_integrator, "sensor": _Loader.build_sensor,

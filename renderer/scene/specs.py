@@ -245,6 +245,8 @@ PLUGINS: dict[str, dict[str, Spec]] = {
                       "to_world": P("transform", np.eye(4))}),
         "directional": Spec({"irradiance": P("color", gray(1), NONNEG),
                              "direction": P("point"), "to_world": P("transform")}),
+        "envmap": Spec({"filename": P("string", REQUIRED), "scale": P("float", 1.0, NONNEG),
+                        "to_world": P("transform", np.eye(4))}),
     },
 }
 

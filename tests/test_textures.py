@@ -203,7 +203,9 @@ def test_obj_texture_coordinates(tmp_path):
     assert read_obj(obj).uv is None and len(read_obj(obj).vertices) == 3   # not every corner
     for text, message in [("vt 0.5\n", "'vt' needs 2 numbers"),
                           ("vt 0 nan\n", "non-finite"),
-                          ("vt 0 0\nf 1/2 2/1 3/1\n", "texture coordinate index 2 is out of range")]:
+                          ("vt 0 0\nf 1/2 2/1 3/1\n", "texture coordinate index 2 is out of range"),
+                          # an '_' in one field, plain integers in the others
+                          ("vt 0 0\nf 1/1 2 3/a_b\n", "malformed texture index 'a_b'")]:
         obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n" + text + "f 1 2 3\n")
         with pytest.raises(SceneError, match=message):
             read_obj(obj)

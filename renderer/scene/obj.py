@@ -159,7 +159,8 @@ class _Reader:
                 if not re.fullmatch(rb"[+-]?\d+", tok):
                     shown = _show(tok) if tok else "(empty)"
                     self.fail(f"malformed {what} index '{shown}' in face", corner_line(k))
-            raise
+            # all plain integers: the '_' that made them suspect is in another field
+            return np.fromiter(map(int, fields), dtype=np.int64, count=len(fields))
 
     # -- faces --------------------------------------------------------------------------
     def corners(self, f_lines: np.ndarray):

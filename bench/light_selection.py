@@ -28,6 +28,8 @@ BENCH = Path(__file__).resolve().parent
 SELECTIONS = ("uniform", "power", "tree")
 # scene -> (box-filter factor of the reference, spp of each render)
 SCENES = {"veach_mis": (2, 32), "many_lights": (2, 16)}
+# the selections the tree should beat in efficiency, per scene
+TARGETS = {"veach_mis": ("uniform", "power"), "many_lights": ("power",)}
 
 
 def downsample(a, k):
@@ -114,7 +116,19 @@ def report(results, cost, depth, rounds):
                          f"| {x['efficiency']:.3g} | {x['efficiency'] / res['power']['efficiency']:.2f} "
                          f"| {x['efficiency'] / res['uniform']['efficiency']:.2f} |")
         lines.append("")
-    lines += ["## The cost of one selection among 10,000 lights", "",
+    lines += ["## The targets", "",
+              "The tree should beat both uniform and power selection in efficiency on the Veach "
+              "plates, and power selection on the many-lights room. Ratios within about 10 % of 1 "
+              "are within the spread of CPU seconds from run to run on a shared machine.", ""]
+    for name, rivals in TARGETS.items():
+        res = results.get(name)
+        if res is None:
+            continue
+        for rival in rivals:
+            ratio = res["tree"]["efficiency"] / res[rival]["efficiency"]
+            lines.append(f"- {name}, tree against {rival}: {ratio:.2f}x, "
+                         f"{'met' if ratio > 1 else 'not met'}")
+    lines += ["", "## The cost of one selection among 10,000 lights", "",
               f"Random lights in a box, 65,536 shading points; the tree is {depth} levels deep "
               "(⌈log₂ 10,000⌉ = 14). CPU time, the best of 7 interleaved runs.", "",
               "| sampler | µs per sample |", "|---|---:|"]

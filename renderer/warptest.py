@@ -576,6 +576,37 @@ def envmap_routine() -> Routine:
         latlong_domain(env), (w, h - 1), direction_view)
 
 
+def film_domain(radius: float) -> Domain:
+    """Film offsets (x, y) from a pixel's centre, in pixels, within a filter's radius."""
+    def to(p):
+        x, y = np.asarray(p[0], np.float64), np.asarray(p[1], np.float64)
+        return x, y, np.ones(x.shape, bool)
+
+    def frm(x, y):
+        return (x, y), np.ones_like(x)
+    return Domain("film offsets", ((-radius, radius), (-radius, radius)), to, frm, ("x", "y"))
+
+
+def filter_routine() -> Routine:
+    """Mitsuba's default pixel filter (filters.py), as the camera samples it for the corner
+    pixel of a film: the gaussian of stddev ½ cut where the film ends, half a pixel to the
+    pixel centre's left and top."""
+    from .filters import GaussianFilter
+    f = GaussianFilter(0.5)
+    r = f.radius
+
+    def sample(u1, u2):
+        corner = np.zeros(len(u1), np.int64)
+        return (f.positions(corner, u1, 8) - 0.5, f.positions(corner, u2, 8) - 0.5)
+
+    def pdf(lo):
+        return lambda p: f.pdf(p[0], lo, r) * f.pdf(p[1], lo, r)
+    return Routine(
+        "gaussian_filter", "Gaussian pixel filter (σ = 0.5) at a film's corner", 2, sample,
+        pdf(-0.5), pdf(-r), "the whole filter, as if the film went on past its edge",
+        film_domain(r), (31, 31), lambda p: (np.asarray(p[0]) / r, np.asarray(p[1]) / r))
+
+
 def build_routines() -> dict:
     from . import sampling as S
     omc = CONE_OMC
@@ -604,6 +635,7 @@ def build_routines() -> dict:
                 triangle_view),
         ggx_routine(),
         envmap_routine(),
+        filter_routine(),
     ]
     return {r.name: r for r in routines}
 
@@ -611,7 +643,8 @@ def build_routines() -> dict:
 #: the routine names of the lab, plus the light selection of a scene (run_light_selection)
 LIGHT_SELECTION = "light_selection"
 ROUTINE_NAMES = ("uniform_hemisphere", "cosine_hemisphere", "uniform_sphere", "uniform_cone",
-                 "uniform_triangle", "ggx_visible", "envmap", LIGHT_SELECTION)
+                 "uniform_triangle", "ggx_visible", "envmap", "gaussian_filter",
+                 LIGHT_SELECTION)
 DEFAULT_N = 100_000
 MAX_N = 1_000_000
 #: the lab's level: the right pdf should pass it, the mistake fail it

@@ -173,6 +173,8 @@ def report(data, plots):
     loads = data["loads"]
     L.append("# PathLab benchmark results\n")
     L.append(f"- date: {data['date']} ({data['duration_s'] / 60:.1f} minutes), mode: **{data['mode']}**")
+    if data.get("not_measured"):
+        L.append(f"- **incomplete run**: stopped before {', '.join(data['not_measured'])}")
     L.append(f"- command: `{data['command']}` (commit {data['commit']})")
     L.append(f"- machine: {m['nproc']} cores (affinity {m['affinity']}), {m['cpu']}, {m['memory_gb']} GB memory, "
              f"Linux {m['kernel']}")

@@ -309,15 +309,17 @@ def main(argv=None):
     d["load_start"] = loadavg()
     d["repeat"] = b.repeat
     t0 = time.perf_counter()
-    for s in SECTIONS:
-        if s in only:
-            getattr(b, s)()
-    d["duration_s"] = time.perf_counter() - t0
-    d["load_end"] = loadavg()
-    plots = plot(d, out.parent)
-    out.write_text(report(d, plots) + "\n")
     jpath = Path(a.json) if a.json else out.parent / "results.json"
-    jpath.write_text(json.dumps(d, indent=1, default=str) + "\n")
+    todo = [s for s in SECTIONS if s in only]
+    for i, s in enumerate(todo):
+        getattr(b, s)()
+        # after every section the report so far: an interrupted run still leaves its figures
+        d["not_measured"] = todo[i + 1:]
+        d["duration_s"] = time.perf_counter() - t0
+        d["load_end"] = loadavg()
+        plots = plot(d, out.parent)
+        out.write_text(report(d, plots) + "\n")
+        jpath.write_text(json.dumps(d, indent=1, default=str) + "\n")
     print(f"wrote {out}, {jpath}" + "".join(f", {out.parent / p}" for p in plots.values()))
     for name, text, ok in evaluate(d):
         print(f"  {'met' if ok else ('NOT MET' if ok is False else 'n/a'):8s} {name}: {text}")

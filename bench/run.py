@@ -78,7 +78,9 @@ CONFIG = {
 
 # -- running -----------------------------------------------------------------------------------
 class Bench:
-    def __init__(self, mode, use_peers, log=print, wait_quiet=0.0, repeat=1, scenes=None):
+    def __init__(self, mode, use_peers, log=print, wait_quiet=0.0, repeat=1, scenes=None,
+                 checkpoint=lambda: None):
+        self.checkpoint = checkpoint       # called after each scene of the scenes section
         self.wait_quiet = wait_quiet
         self.repeat = max(1, int(repeat))
         self.only_scenes = scenes
@@ -205,6 +207,8 @@ class Bench:
                     run["result"]["repeat_seconds"] = times
                 runs.append(run)
             out[name] = {"runs": runs, "reference": repo_path(ref[2]) if ref else None, "spp": sc["spp"]}
+            self.data["scenes"] = out
+            self.checkpoint()
         self.data["scenes"] = out
 
     def scaling(self):
@@ -295,8 +299,23 @@ def main(argv=None):
         ap.error(f"unknown section(s) {', '.join(bad)}")
     out = Path(a.out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
+    jpath = Path(a.json) if a.json else out.parent / "results.json"
+    todo = [s for s in SECTIONS if s in only]
+
+    def write(remaining):
+        """The report so far (after every section and every scene): an interrupted run keeps
+        what it measured and says which sections it did not reach."""
+        d["not_measured"] = remaining
+        d["duration_s"] = time.perf_counter() - t0
+        d["load_end"] = loadavg()
+        plots = plot(d, out.parent)
+        out.write_text(report(d, plots) + "\n")
+        jpath.write_text(json.dumps(d, indent=1, default=str) + "\n")
+        return plots
+
     b = Bench("quick" if a.quick else "full", not a.no_peers, wait_quiet=a.wait_quiet, repeat=a.repeat,
-              scenes=[x.strip() for x in a.scenes.split(",")] if a.scenes else None)
+              scenes=[x.strip() for x in a.scenes.split(",")] if a.scenes else None,
+              checkpoint=lambda: write(todo[todo.index("scenes"):]))
     d = b.data
     d["command"] = "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:])
     d["date"] = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
@@ -309,17 +328,10 @@ def main(argv=None):
     d["load_start"] = loadavg()
     d["repeat"] = b.repeat
     t0 = time.perf_counter()
-    jpath = Path(a.json) if a.json else out.parent / "results.json"
-    todo = [s for s in SECTIONS if s in only]
+    plots = {}
     for i, s in enumerate(todo):
         getattr(b, s)()
-        # after every section the report so far: an interrupted run still leaves its figures
-        d["not_measured"] = todo[i + 1:]
-        d["duration_s"] = time.perf_counter() - t0
-        d["load_end"] = loadavg()
-        plots = plot(d, out.parent)
-        out.write_text(report(d, plots) + "\n")
-        jpath.write_text(json.dumps(d, indent=1, default=str) + "\n")
+        plots = write(todo[i + 1:])
     print(f"wrote {out}, {jpath}" + "".join(f", {out.parent / p}" for p in plots.values()))
     for name, text, ok in evaluate(d):
         print(f"  {'met' if ok else ('NOT MET' if ok is False else 'n/a'):8s} {name}: {text}")

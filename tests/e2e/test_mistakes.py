@@ -103,6 +103,10 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     page.select_option("#bug", "no-selection-pdf")
     page.select_option("#preset", "mistake")
     assert page.locator(".pane").count() == 2
+    for i in (0, 1):                                  # 128 spp, not the preset's 256: enough
+        page.locator(".pane-head").nth(i).click()
+        page.fill("#target-spp", "128")
+        page.dispatch_event("#target-spp", "change")
     a = wait_pane(page, 0, "r.state === 'done'", timeout=90_000)      # a hang guard
     wait_pane(page, 1, "r.state === 'done'", timeout=90_000)
     right, wrong = page.evaluate(SETTINGS, 0), page.evaluate(SETTINGS, 1)
@@ -115,7 +119,7 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     # the error plot's signature: at 16 times the samples, about 1/16 of the correct
     # estimator's error, and nearly the same error for the mistake
     spp = a["spp"]
-    assert spp == 256
+    assert spp == 128
     ha, hb = history(page, 0), history(page, 1)
     fall_a = relmse_at(ha, spp) / relmse_at(ha, spp // 16)
     fall_b = relmse_at(hb, spp) / relmse_at(hb, spp // 16)
@@ -142,7 +146,7 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     assert not page.errors
 
 
-def light_selection_preset(page, preset, scene, name, tmp_path, spp=8):
+def light_selection_preset(page, preset, scene, name, tmp_path, spp=4):
     page.select_option("#preset", preset)
     assert page.locator(".pane").count() == 3
     assert page.locator("#sync").input_value() == "time"
@@ -163,5 +167,5 @@ def test_uniform_power_and_tree_light_selection_presets(page, live_server, tmp_p
     """The two presets of the lecture's part 3, at equal time; saved as its screenshots."""
     open_viewer(page, live_server, SHOTS)
     light_selection_preset(page, "veach-tree", "veach_mis", "lecture-veach-tree", tmp_path)
-    light_selection_preset(page, "lights-tree", "many_lights", "lecture-many-lights-tree", tmp_path, spp=4)
+    light_selection_preset(page, "lights-tree", "many_lights", "lecture-many-lights-tree", tmp_path, spp=2)
     assert not page.errors

@@ -17,12 +17,12 @@ def cols(a, idx):
 
 def put_cols(a, idx, value):
     """a[..., idx] = value; a (3, N) array row by row (several times faster than a[:, idx])."""
-    if a.ndim == 1 or np.ndim(value) < 2:
-        a[..., idx] = value
-        return
     if not isinstance(idx, slice):
         idx = np.asarray(idx, np.intp)
-    for row, v in zip(a, value):
+    if a.ndim == 1:
+        a[idx] = value
+        return
+    for row, v in zip(a, value if np.ndim(value) == 2 else [value] * len(a)):
         row[idx] = v
 
 

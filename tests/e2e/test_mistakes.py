@@ -22,8 +22,9 @@ from .test_screens import shot_path
 
 OPTIONS = "() => [...document.querySelectorAll('#bug option')].map((o) => [o.value, o.title, o.disabled])"
 SETTINGS = "(i) => window.pathlab.rt.get(i).info.settings"
-# the screenshots for the docs at half the scenes' size, the tests at a quarter
-SHOTS = "?scale=2" if os.environ.get("PATHLAB_SCREENSHOT") else SMALL
+# the screenshots for the docs at half the scenes' size and the preset's 256 spp, the tests
+# at a quarter and 128 spp
+SHOTS, SPOT_SPP = ("?scale=2", 256) if os.environ.get("PATHLAB_SCREENSHOT") else (SMALL, 128)
 
 
 def disabled(page):
@@ -103,9 +104,9 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     page.select_option("#bug", "no-selection-pdf")
     page.select_option("#preset", "mistake")
     assert page.locator(".pane").count() == 2
-    for i in (0, 1):                                  # 128 spp, not the preset's 256: enough
+    for i in (0, 1):
         page.locator(".pane-head").nth(i).click()
-        page.fill("#target-spp", "128")
+        page.fill("#target-spp", str(SPOT_SPP))
         page.dispatch_event("#target-spp", "change")
     a = wait_pane(page, 0, "r.state === 'done'", timeout=90_000)      # a hang guard
     wait_pane(page, 1, "r.state === 'done'", timeout=90_000)
@@ -119,7 +120,7 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     # the error plot's signature: at 16 times the samples, about 1/16 of the correct
     # estimator's error, and nearly the same error for the mistake
     spp = a["spp"]
-    assert spp == 128
+    assert spp == SPOT_SPP
     ha, hb = history(page, 0), history(page, 1)
     fall_a = relmse_at(ha, spp) / relmse_at(ha, spp // 16)
     fall_b = relmse_at(hb, spp) / relmse_at(hb, spp // 16)

@@ -118,7 +118,30 @@ def random_scenes(draw, max_shapes=5):
         emitters.append(EmitterDesc("point", SRC, position=pos,
                                     intensity=draw(st.sampled_from([1e-3, 1.0, 1e4])) * np.ones(3) * scale ** 2))
     if draw(st.integers(0, 3)) == 0:
+        # a spot light anywhere, turned any way, from a pin-prick cone to the whole sphere
+        pos = (world @ np.append(draw(st.tuples(*[st.floats(-3, 3)] * 3)), 1))[:3]
+        turn = T.rotate(np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3))) + [1e-3, 0, 0],
+                        draw(st.floats(-180, 180)))
+        cutoff = draw(st.sampled_from([1e-3, 5.0, 20.0, 90.0, 180.0]))
+        emitters.append(EmitterDesc("spot", SRC, to_world=T.translate(pos) @ turn,
+                                    intensity=draw(st.sampled_from([1e-3, 1.0, 1e4])) * np.ones(3) * scale ** 2,
+                                    cutoff_angle=cutoff,
+                                    beam_width=cutoff * draw(st.sampled_from([0.0, 0.75, 1.0]))))
+    if draw(st.integers(0, 3)) == 0:
+        d = np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3))) + [0, -1e-3, 0]
+        emitters.append(EmitterDesc("directional", SRC, direction=d / np.linalg.norm(d),
+                                    irradiance=draw(_rgb(0, 5))))
+    sky = draw(st.integers(0, 5))
+    if sky == 0:
         emitters.append(EmitterDesc("constant", SRC, radiance=draw(_rgb(0, 2))))
+    elif sky == 1:
+        # an environment map: a tiny image, black, dim or with one blinding texel
+        h, w = draw(st.integers(3, 6)), draw(st.integers(2, 8))
+        image = np.random.default_rng(h * 10 + w).random((h, w, 3)) * draw(st.sampled_from([0.0, 1e-3, 1.0]))
+        image[draw(st.integers(0, h - 1)), draw(st.integers(0, w - 1))] += draw(st.sampled_from([0.0, 1e5]))
+        emitters.append(EmitterDesc("envmap", SRC, image=image.astype(np.float32),
+                                    scale=draw(st.sampled_from([0.0, 1.0, 3.0])),
+                                    to_world=T.rotate([0.3, 1.0, 0.2], draw(st.floats(-180, 180)))))
     # the camera: anywhere near the scene (possibly inside an object), looking at its centre
     # or grazing along a plane
     eye = (world @ np.append(draw(st.tuples(*[st.floats(-4, 4)] * 3)), 1))[:3]

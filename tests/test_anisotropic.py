@@ -68,7 +68,7 @@ def test_projected_area_is_one(cls, au, av):
 
 
 @pytest.mark.parametrize("au, av", PAIRS)
-@pytest.mark.parametrize("theta", [0.0, 60.0, 85.0])
+@pytest.mark.parametrize("theta", [0.0, 60.0, pytest.param(85.0, marks=pytest.mark.slow)])
 def test_ggx_visible_normals_are_a_density(au, av, theta):
     d = AnisotropicGGX(au, av)
     v = local_dir(theta, 30.0).reshape(3, 1)
@@ -212,9 +212,10 @@ def test_roughconductor_sampling(dist, theta, tmp_path):
 
 
 @pytest.mark.parametrize("dist", ["ggx", "beckmann"])
-@pytest.mark.parametrize("theta", [30.0, 160.0])
+@pytest.mark.parametrize("theta", [30.0, pytest.param(160.0, marks=pytest.mark.slow)])
 def test_roughdielectric_sampling(dist, theta, tmp_path):
-    """Reflection and refraction, from outside (θo = 30°) and inside (160°)."""
+    """Reflection and refraction, from outside (θo = 30°) and inside (160°: total internal
+    reflection makes its pdf slow to integrate, so it runs with -m slow)."""
     bsdf = ours(dielectric(dist, 0.3, 0.7), tmp_path)
     wo = local_dir(theta, 25.0)
     sample, pdf = sampler(bsdf, wo, 300_000)

@@ -50,6 +50,8 @@ class Render:
         self._cancel = threading.Event()
         #: held while passes are added to the film, so that a reader never sees half a round
         self._film_lock = threading.Lock()
+        #: the chunks' pixel boundaries when there is one chunk per thread (None: equal tiles)
+        self._bounds = None
 
 
     # -- the public interface -------------------------------------------------------------
@@ -129,15 +131,41 @@ class Render:
         tile = max(1, min(wave, -(-P // self.threads)))
         return tile, max(1, wave // tile)
 
-    def _step(self, spp):
+    def _tiles(self, tile):
+        """The pixel ranges [a, b) of a round's chunks. With one chunk per thread the threads
+        wait for the slowest at the end of every round, so the boundaries follow the work of
+        the last round (see _balance); with more chunks than threads the pool evens it out."""
         P = self.width * self.height
+        if self._bounds is not None and -(-P // tile) == self.threads:
+            return list(zip(self._bounds[:-1].tolist(), self._bounds[1:].tolist()))
+        return [(a, min(a + tile, P)) for a in range(0, P, tile)]
+
+    def _balance(self, tiles, results):
+        """Boundaries that give every thread the same share of the rays of the last round
+        (each chunk's spread evenly over its pixels): where a part of the image has longer
+        paths, its tile shrinks. The image does not depend on the tiling."""
+        if len(tiles) != self.threads or len(tiles) < 2:
+            return
+        cost = np.array([c.camera_rays + c.extension_rays + c.shadow_rays for c, _ in results],
+                        np.float64)
+        if not np.all(cost > 0):
+            return
+        edges = np.array([a for a, _ in tiles] + [tiles[-1][1]], np.float64)
+        cum = np.concatenate(([0.0], np.cumsum(cost)))
+        bounds = np.interp(cum[-1] * np.arange(len(tiles) + 1) / len(tiles), cum, edges)
+        bounds = np.round(bounds).astype(np.int64)
+        bounds[0], bounds[-1] = 0, self.width * self.height
+        if np.all(np.diff(bounds) > 0):
+            self._bounds = bounds
+
+    def _step(self, spp):
         tile, per_round = self._tiling()
-        tiles = [(a, min(a + tile, P)) for a in range(0, P, tile)]
         passes_per_chunk = min(spp, per_round)
         done = 0
         while done < spp and not self._cancel.is_set():
             n = min(passes_per_chunk, spp - done)
             first = self.film.spp
+            tiles = self._tiles(tile)
             jobs = [(a, b, first, n) for a, b in tiles]
             if self._pool is None or len(jobs) == 1:
                 results = [self._chunk(*j) for j in jobs]
@@ -148,6 +176,7 @@ class Render:
                     self.counters.merge(counters)
             if any(acc is None for _, acc in results):
                 break                     # cancelled inside these passes: drop them whole
+            self._balance(tiles, results)
             self._commit(jobs, results, n)
             done += n
         return done

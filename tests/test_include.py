@@ -317,3 +317,21 @@ def test_unused_define_warns(tmp_path):
     assert len(d.warnings) == 2
     assert all("never used" in w for w in d.warnings)
     assert any("typo=3" in w for w in d.warnings) and any("r=2" in w for w in d.warnings)
+
+
+def test_included_root_must_be_a_scene_or_a_plugin(tmp_path):
+    write(tmp_path / "page.xml", '<html version="3.0.0"><body/></html>')
+    main = write(tmp_path / "main.xml", scene('<include filename="page.xml"/>'))
+    with pytest.raises(SceneError, match="root element of an included file is <html>") as e:
+        load_description(main)
+    assert "page.xml:1" in str(e.value)
+
+
+def test_include_name_names_an_included_plugin(tmp_path):
+    """<include name=...> gives the included plugin element its parameter name (Mitsuba 3)."""
+    write(tmp_path / "front.xml", '<bsdf version="3.0.0" type="conductor"/>')
+    main = write(tmp_path / "main.xml", scene(
+        '<bsdf type="twosided" id="two"><include filename="front.xml" name="front"/></bsdf>'
+        '<shape type="sphere"><ref id="two"/></shape>'))
+    d = load_description(main)
+    assert d.shapes[0].bsdf.type == "twosided" and d.shapes[0].bsdf.nested[0].type == "conductor"

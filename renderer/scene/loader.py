@@ -179,11 +179,18 @@ class _Loader:
         if not name.strip():
             fail(node, "filename is empty")
         root = read_include(node, self.resolve(node, name), chain, depth, self.includes)
+        if root.tag != "scene" and root.tag not in OBJECT_TAGS:
+            fail(root, f"the root element of an included file is <{root.tag}>; expected "
+                       f"<scene version=\"3.0.0\"> or one plugin element "
+                       f"({', '.join(OBJECT_TAGS)})")
         self.check_version(root)
         if root.tag == "scene":
             check_attrs(root, {"version"})
         else:
-            del root.attrs["version"]        # a plugin element at the root (Mitsuba 3)
+            # a plugin element at the root (Mitsuba 3); the include's name is its name
+            del root.attrs["version"]
+            if "name" in node.attrs:
+                root.attrs["name"] = node.attrs["name"]
         self.included_by.setdefault(root.file, node.file)
         return root
 

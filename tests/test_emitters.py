@@ -322,3 +322,22 @@ def test_envmap_is_unbiased_under_every_estimator(estimator, selection):
     ref, mitsuba = reference("envmap")
     print(metrics.check(image, ref, mitsuba_relmse=mitsuba).report())
     assert_unbiased(image, stderr, ref)
+
+
+# ======================================================= the built-in material spheres ==
+
+def test_material_spheres_match_their_reference():
+    """The built-in material spheres (plastic, rough plastic, rough glass, rough gold) under
+    the importance-sampled sky, at 64x64 and 64 spp, against the 256x256 Mitsuba 3 reference
+    box-filtered to 64x64 (exact for the box pixel filter): mean within 0.5 %, relMSE at most
+    1.5x Mitsuba's own at that size and spp (recorded in the JSON)."""
+    refs = Path(__file__).resolve().parent.parent / "scenes" / "references"
+    meta = json.loads((refs / "material_spheres.json").read_text())
+    ref = np.load(refs / "material_spheres.npy").reshape(64, 4, 64, 4, 3).mean(axis=(1, 3))
+    with Render(load_scene(str(refs.parent / "material_spheres.xml")),
+                Settings(estimator="mis", seed=SEED, width=64, height=64)) as r:
+        r.step(64)
+        image = r.mean()
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse_64x64"]["64"])
+    print(res.report())
+    assert res.passed, res.report()

@@ -1,26 +1,52 @@
 """The progressive film: per-pixel running sums in float64.
 
-Each pass adds one sample per pixel. From the sum S and the sum of squares Q of n samples:
+Box filter (and filter-sampled positions): each pass adds one sample per pixel. From the
+sum S and the sum of squares Q of n samples:
     mean      = S / n
     variance  = (Q − S²/n) / (n − 1)          (the unbiased sample variance of one sample)
     std error = √(variance / n)                (of the mean: it falls as 1/√n)
-Passes are accumulated in pass order, pixel by pixel, so the result is bit-identical however
-the work was chunked. Optional named buffers (emitted / direct / indirect, per bounce, per MIS
-strategy) keep sums only.
+
+Splatting filter (the gaussian, filters.py): pass k splats every sample i into the pixels p
+its filter covers, giving per pixel a numerator and a denominator
+    N_k(p) = Σ_i w(x_i − p) L_i,   D_k(p) = Σ_i w(x_i − p),
+and the image is the ratio estimator over the K passes, R = ΣN_k / ΣD_k (Mitsuba's hdrfilm
+divides by the summed weights the same way). Its variance, by the delta method:
+    Var(R) ≈ (1/K) · Var(N_k − R·D_k) / mean(D_k)²,
+    Var(N_k − R·D_k) = (ΣN_k² − 2R·ΣN_k·D_k + R²·ΣD_k²) / (K − 1),
+so the film keeps ΣN, ΣN², ΣD, ΣD², ΣN·D: five float64 planes per pixel more than the box
+(D, D², and N·D in three channels). `variance` reports K·Var(R) (the variance of one pass),
+so that std error = √(variance / K) holds for both films.
+
+Passes are accumulated in pass order, pixel by pixel (a whole pass is splatted at once),
+so the result is bit-identical however the work was chunked. Optional named buffers
+(emitted / direct / indirect, per bounce, per MIS strategy) keep sums only; a splatting
+film splats them with the same weights and divides them by the same ΣD.
 """
 from __future__ import annotations
 
 import numpy as np
 
+#: the names under which sums() hands a splatting film's weight sums to another film
+WEIGHT_PLANES = ("film.weight", "film.weight_sq", "film.cross")
+
 
 class Film:
-    def __init__(self, width: int, height: int, buffers: tuple[str, ...] = ()):
+    def __init__(self, width: int, height: int, buffers: tuple[str, ...] = (), rfilter=None):
+        """rfilter: the splatting filter (filters.py, .splats), or None for one sample per
+        pixel. A film made from the buffer names of a splatting film's sums() (which name
+        WEIGHT_PLANES) is a splatting film too, ready for add_sums."""
         self.width, self.height = width, height
         n = width * height
         self.sum = np.zeros((3, n))
         self.sumsq = np.zeros((3, n))
         self.spp = 0
-        self.buffers = {name: np.zeros((3, n)) for name in buffers}
+        self.rfilter = rfilter
+        self.splats = rfilter is not None or WEIGHT_PLANES[0] in buffers
+        self.buffers = {name: np.zeros((3, n)) for name in buffers if name not in WEIGHT_PLANES}
+        if self.splats:
+            self.weight = np.zeros(n)          # ΣD
+            self.weight_sq = np.zeros(n)       # ΣD²
+            self.cross = np.zeros((3, n))      # ΣN·D
 
     def add(self, pixels: slice, radiance, extra: dict | None = None):
         """Add one pass's samples (3, k) for a contiguous pixel range (one sample each)."""
@@ -31,31 +57,92 @@ class Film:
             for name, value in extra.items():
                 self.buffers[name][:, pixels] += value
 
+    def splat(self, radiance, jx, jy, extra: dict | None = None):
+        """Add one whole pass of a splatting film: radiance (3, W·H) of the samples of all
+        pixels in pixel order, at film positions (col + jx, row + jy). Each sample adds
+        w(dx)·w(dy)·L to every pixel within the filter's reach (offsets in a fixed order)."""
+        H, W, R = self.height, self.width, self.rfilter.reach
+        names = list(extra or {})
+        planes = [radiance] + [extra[k] for k in names]
+        v = np.concatenate([np.asarray(p, np.float64) for p in planes]
+                           + [np.ones((1, H * W))]).reshape(-1, H, W)
+        wx = self.rfilter.splat_weights(jx).reshape(-1, H, W)
+        wy = self.rfilter.splat_weights(jy).reshape(-1, H, W)
+        acc = np.zeros((len(v), H + 2 * R, W + 2 * R))
+        for oy in range(2 * R + 1):
+            vy = v * wy[oy]
+            for ox in range(2 * R + 1):
+                acc[:, oy:oy + H, ox:ox + W] += vy * wx[ox]
+        acc = acc[:, R:R + H, R:R + W].reshape(len(v), H * W)
+        N, D = acc[:3], acc[-1]
+        self.sum += N
+        self.sumsq += N * N
+        self.weight += D
+        self.weight_sq += D * D
+        self.cross += N * D
+        for i, name in enumerate(names):
+            self.buffers[name] += acc[3 + 3 * i:6 + 3 * i]
+
+    def sums(self):
+        """(sum, sum of squares, {buffer: sum}, spp), for add_sums of another film; a
+        splatting film's weight sums travel among the buffers, as WEIGHT_PLANES."""
+        buffers = {k: v.copy() for k, v in self.buffers.items()}
+        if self.splats:
+            w = self.weight[None, :]
+            buffers.update(zip(WEIGHT_PLANES, (np.repeat(w, 3, 0), np.repeat(self.weight_sq[None, :], 3, 0),
+                                               self.cross.copy())))
+        return self.sum.copy(), self.sumsq.copy(), buffers, self.spp
+
     def add_sums(self, total, total_sq, buffers: dict, spp: int):
-        """Add the sums of `spp` passes rendered elsewhere (another film's sum, sumsq and
-        buffers, e.g. a chunk of passes with a seed of its own): the mean and variance below
-        then hold for all the passes together. Added in a fixed order, the result is
-        bit-identical wherever the parts were rendered."""
+        """Add the sums of `spp` passes rendered elsewhere (another film's sums(), e.g. a
+        chunk of passes with a seed of its own): the mean and variance below then hold for
+        all the passes together. Added in a fixed order, the result is bit-identical
+        wherever the parts were rendered."""
+        if self.splats != (WEIGHT_PLANES[0] in buffers):
+            raise ValueError("cannot merge the sums of a splatting (gaussian) film with those "
+                             "of a one-sample-per-pixel (box) film")
         self.sum += total
         self.sumsq += total_sq
         for name, value in buffers.items():
-            self.buffers[name] += value
+            if name == WEIGHT_PLANES[0]:
+                self.weight += value[0]
+            elif name == WEIGHT_PLANES[1]:
+                self.weight_sq += value[0]
+            elif name == WEIGHT_PLANES[2]:
+                self.cross += value
+            else:
+                self.buffers[name] += value
         self.spp += spp
 
     def _image(self, flat):
         return flat.T.reshape(self.height, self.width, 3)
 
+    def _ratio(self, numerator):
+        """numerator / ΣD per pixel (0 where no sample weighted the pixel)."""
+        return np.divide(numerator, self.weight, out=np.zeros_like(numerator),
+                         where=self.weight > 0)
+
     def mean(self):
         """(H, W, 3) float32 linear RGB, row 0 at the top."""
+        if self.splats:
+            return self._image(self._ratio(self.sum)).astype(np.float32, copy=False)
         n = max(self.spp, 1)
         return self._image(self.sum / n).astype(np.float32, copy=False)
 
     def variance(self):
-        """Per-pixel sample variance of one sample, (H, W, 3) float32 (zero below 2 spp)."""
+        """Per-pixel sample variance of one sample (one pass of a splatting film: see the
+        module docstring), (H, W, 3) float32 (zero below 2 spp)."""
         n = self.spp
         if n < 2:
             return np.zeros((self.height, self.width, 3), np.float32)
-        var = np.maximum(self.sumsq - self.sum * self.sum / n, 0) / (n - 1)
+        if self.splats:
+            r = self._ratio(self.sum)
+            s = self.sumsq - 2 * r * self.cross + r * r * self.weight_sq
+            mean_d = self.weight / n
+            var = np.divide(np.maximum(s, 0) / (n - 1), mean_d * mean_d,
+                            out=np.zeros_like(s), where=mean_d > 0)
+        else:
+            var = np.maximum(self.sumsq - self.sum * self.sum / n, 0) / (n - 1)
         return self._image(var).astype(np.float32, copy=False)
 
     def stderr(self):
@@ -64,4 +151,6 @@ class Film:
 
     def buffer(self, name):
         """The mean of a named buffer, (H, W, 3) float32."""
+        if self.splats:
+            return self._image(self._ratio(self.buffers[name])).astype(np.float32, copy=False)
         return self._image(self.buffers[name] / max(self.spp, 1)).astype(np.float32, copy=False)

@@ -1,25 +1,26 @@
-"""Reconstruction filters (Mitsuba's `rfilter` plugins) by filter importance sampling.
+"""Reconstruction filters (Mitsuba's `rfilter` plugins).
 
 A pixel with centre c is the filtered image  I(c) = ∫ w(x − c) L(x) dx / ∫ w(x − c) dx,
 the integrals over the film (Mitsuba's hdrfilm samples only the image, [0, W) × [0, H),
-unless sample_border is set). Mitsuba estimates it by splatting every sample into all the
-pixels its filter covers, weighted by w, and dividing by the summed weights. PathLab instead
-draws each camera sample's film position x from the normalised filter itself,
+unless sample_border is set). As Mitsuba does, PathLab places each camera sample uniformly
+in its pixel and the film splats it into all the pixels its filter covers (film.py):
+    I(c) ≈ Σ_i w(x_i − c) L_i / Σ_i w(x_i − c).
+With sample_border, Mitsuba also traces a border of pixels around the image; PathLab
+instead draws each sample's film position from the whole normalised filter,
 p(x) = w(x − c) / ∫ w, so that I(c) = E[L(x)] (filter importance sampling; pbrt-v4's
-FilterSampler). The two agree at convergence, and every sample still belongs to exactly
-one pixel, so the film's per-pixel variance and standard error stay valid.
+FilterSampler): unbiased as well, but each sample then belongs to one pixel only.
 
-The filters are separable, w(x, y) = w(x) w(y), and the film is a rectangle, so each axis
-is sampled on its own: `positions(index, u, size)` turns a pixel's column (or row) and a
-uniform u ∈ [0, 1) into a film coordinate along that axis.
+The filters are separable, w(x, y) = w(x) w(y), so each axis is handled on its own:
+`positions(index, u, size)` turns a pixel's column (or row) and a uniform u ∈ [0, 1) into a
+film coordinate along that axis, `eval(t)` is the weight at offset t from a pixel centre.
 
-  box:       w = 1 on the pixel: x = index + u (the uniform jitter).
+  box:       w = 1 on the pixel: x = index + u (the uniform jitter), no splatting.
   gaussian:  w(t) = max(0, exp(−t²/(2σ²)) − exp(−r²/(2σ²))), r = 4σ, σ = stddev
              (Mitsuba's src/rfilters/gaussian.cpp). Mitsuba's scalar variants weight
              samples with a table of it, 31 values v_k = w(k·r/31) each held constant on
              |t| ∈ [k·r/31, (k+1)·r/31) (ReconstructionFilter::eval_discretized); that
-             step function is the density sampled here, exactly, by inverting its
-             piecewise-linear CDF, restricted to the part of [−r, r] that lies on the film.
+             step function is the weight used here, and the density that sample_border
+             samples, exactly, by inverting its piecewise-linear CDF.
 """
 from __future__ import annotations
 
@@ -33,6 +34,8 @@ class BoxFilter:
     """The box filter: a sample lands uniformly inside its own pixel."""
     name = "box"
     radius = 0.5
+    #: whether the film splats samples into the neighbouring pixels
+    splats = False
 
     def positions(self, index, u, size: int, sample_border: bool = False):
         return np.asarray(index).astype(np.float64) + u
@@ -42,6 +45,7 @@ class GaussianFilter:
     """Mitsuba's windowed Gaussian of standard deviation `stddev` pixels, radius 4·stddev,
     as the step function of its scalar variants' table (see the module docstring)."""
     name = "gaussian"
+    splats = True
 
     def __init__(self, stddev: float = 0.5):
         self.stddev = float(stddev)
@@ -69,36 +73,32 @@ class GaussianFilter:
         """P(T ≤ t) for the untruncated density (piecewise linear between the edges)."""
         return np.interp(t, self.edges, self.cdf)
 
-    def sample(self, u, lo, hi):
-        """Offsets T from the density restricted to [lo, hi] ⊂ [−r, r] (lo < 0 < hi):
-        T = F⁻¹(F(lo) + u·(F(hi) − F(lo))), the inverse of the piecewise-linear CDF."""
-        f_lo, f_hi = self.cumulative(lo), self.cumulative(hi)
-        t = np.interp(f_lo + np.asarray(u, np.float64) * (f_hi - f_lo), self.cdf, self.edges)
-        return np.clip(t, lo, hi)
-
-    def pdf(self, t, lo, hi):
-        """The density of `sample`'s offsets: the step density renormalised on [lo, hi]."""
-        t = np.asarray(t, np.float64)
-        mass = self.cumulative(hi) - self.cumulative(lo)
-        return np.where((t >= lo) & (t <= hi), self.eval(t) / mass, 0.0)
-
-    def bounds(self, index, size: int, sample_border: bool = False):
-        """The offsets [lo, hi] a pixel's samples may take along an axis of `size` pixels:
-        [−r, r], cut to the film unless sample_border (Mitsuba then renders a border of
-        pixels around the film as well)."""
-        centre = np.asarray(index).astype(np.float64) + 0.5
-        lo = np.full_like(centre, -self.radius)
-        hi = np.full_like(centre, self.radius)
-        if not sample_border:
-            lo = np.maximum(lo, -centre)
-            hi = np.minimum(hi, size - centre)
-        return centre, lo, hi
+    def sample(self, u):
+        """Offsets T from the density on [−r, r]: T = F⁻¹(u), the inverse of the
+        piecewise-linear CDF."""
+        t = np.interp(np.asarray(u, np.float64), self.cdf, self.edges)
+        return np.clip(t, -self.radius, self.radius)
 
     def positions(self, index, u, size: int, sample_border: bool = False):
         """Film coordinates along one axis for pixels `index` of an axis of `size` pixels:
-        the centre index + ½ plus an offset drawn from the filter within `bounds`."""
-        centre, lo, hi = self.bounds(index, size, sample_border)
-        return centre + self.sample(u, lo, hi)
+        uniform in the pixel, index + u (the film splats them), or with sample_border the
+        centre index + ½ plus an offset drawn from the whole filter."""
+        if not sample_border:
+            return np.asarray(index).astype(np.float64) + u
+        return np.asarray(index).astype(np.float64) + 0.5 + self.sample(u)
+
+    def splat_weights(self, u):
+        """The weights w(x − c) of samples at x = index + u (u ∈ [0, 1), one per sample)
+        for the pixels o = −R .. R to the right (below) of their own, along one axis:
+        (2R + 1, n), row R + o for offset o, with R the reach of the filter in pixels."""
+        offsets = np.arange(-self.reach, self.reach + 1, dtype=np.float64)
+        return self.eval(np.asarray(u, np.float64)[None, :] - 0.5 - offsets[:, None])
+
+    @property
+    def reach(self) -> int:
+        """R: the farthest pixel a sample in [index, index + 1) can weight is R away
+        (|x − c| < r for a centre c = index + o + ½ needs |o| < r + ½)."""
+        return int(np.ceil(self.radius + 0.5)) - 1
 
 
 def make_filter(name: str, stddev: float = 0.5):

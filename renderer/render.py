@@ -43,7 +43,8 @@ class Render:
         self.tracer = PathTracer(scene, self.settings)
         cam = self.tracer.camera
         self.width, self.height = cam.width, cam.height
-        self.film = Film(self.width, self.height, tuple(buffer_names(self.settings.buffers)))
+        self.film = Film(self.width, self.height, tuple(buffer_names(self.settings.buffers)),
+                         cam.filter if cam.filter.splats and not cam.sample_border else None)
         self.counters = Counters()
         self.threads = self.settings.threads or default_threads()
         self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
@@ -84,10 +85,10 @@ class Render:
 
     def sums(self):
         """The film's raw float64 sums: (sum, sum of squares, {buffer: sum}), each (3, W·H)
-        in row-major pixel order, and spp — what merging independent renders needs."""
+        in row-major pixel order, and spp — what merging independent renders needs (a
+        gaussian film's weight sums come among the buffers: see Film.sums)."""
         with self._film_lock:
-            return (self.film.sum.copy(), self.film.sumsq.copy(),
-                    {k: v.copy() for k, v in self.film.buffers.items()}, self.film.spp)
+            return self.film.sums()
 
     def cancel(self):
         """Ask a running step() to stop after the passes it has finished."""
@@ -188,12 +189,16 @@ class Render:
             self._commit_locked(jobs, results, n)
 
     def _commit_locked(self, jobs, results, n):
+        if self.film.splats:       # a gaussian film: whole passes, in pass order
+            units = [(self._splat, (jobs, results, k)) for k in range(n)]
+        else:
+            units = [(self._add, (a, b, n, acc)) for (a, b, _, _), (_, acc) in zip(jobs, results)]
         i = 0
         interrupted = None
-        while i < len(jobs):
+        while i < len(units):
             try:
-                (a, b, _, _), (_, acc) = jobs[i], results[i]
-                self._add(a, b, n, acc)
+                add, args = units[i]
+                add(*args)
                 i += 1
             except KeyboardInterrupt as e:      # pragma: no cover - timing dependent
                 interrupted = e
@@ -226,3 +231,16 @@ class Render:
             part = slice(i * k, (i + 1) * k)
             extra = {name: buf[:, part] for name, buf in acc.buffers.items()}
             self.film.add(slice(a, b), acc.L[:, part], extra)
+
+    def _splat(self, jobs, results, k):
+        """Splat pass k of a round into a gaussian film: the pass's samples of all the
+        chunks (which tile the image in pixel order) at the jitter the integrator gave the
+        camera (rng.PIXEL), so that the image does not depend on the chunking."""
+        P = self.width * self.height
+        parts = [(acc, slice(k * (b - a), (k + 1) * (b - a))) for (a, b, _, _), (_, acc) in zip(jobs, results)]
+        radiance = np.concatenate([acc.L[:, part] for acc, part in parts], axis=1)
+        extra = {name: np.concatenate([acc.buffers[name][:, part] for acc, part in parts], axis=1)
+                 for name in self.film.buffers}
+        keys = rng.pixel_sample_keys(self.settings.seed, np.full(P, jobs[0][2] + k), np.arange(P), P)
+        jx, jy = rng.uniform2(keys, rng.PIXEL)
+        self.film.splat(radiance, jx, jy, extra)

@@ -1,11 +1,16 @@
-"""The film's reconstruction filters (renderer/filters.py): Mitsuba 3's gaussian, its default.
+"""The film's reconstruction filters (renderer/filters.py) and the splatting film
+(renderer/film.py): Mitsuba 3's gaussian, its default.
 
-* χ² tests that the camera's film positions of a pixel follow the normalised, truncated
-  filter (an interior pixel, a corner pixel whose filter the film cuts, sample_border), and
-  negative controls: the uniform jitter, and the untruncated filter at the corner.
+* χ² tests that with sample_border the camera's film positions of a pixel follow the whole
+  normalised filter, and a negative control (the uniform jitter); without it they are the
+  uniform jitter, and the film splats them.
+* The splat against the sum Σ w(x_i − p) L_i written out; bit-identical images whatever the
+  threads, wave size and steps; the reported stderr against the spread of independent
+  renders; merging the sums of several renders.
 * The loader: no <rfilter> is Mitsuba's gaussian (stddev 0.5), stddev is read and checked.
 * scenes/tests/filter_edges.xml (no <rfilter>; thin bars, a disk, a ball) against its
-  converged Mitsuba 3 reference; the box filter fails the same test.
+  converged Mitsuba 3 reference: relMSE at most 1.5x Mitsuba's own at equal spp; the box
+  filter fails the same test.
 """
 from __future__ import annotations
 
@@ -15,8 +20,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pathlab import batch
 from renderer import Render, Settings, metrics
 from renderer.camera import Camera
+from renderer.film import WEIGHT_PLANES, Film
 from renderer.errors import SceneError
 from renderer.filters import BoxFilter, GaussianFilter, make_filter
 from renderer.scene import Scene
@@ -45,7 +52,7 @@ def film_domain(cx: float, cy: float, radius: float) -> stats.Domain:
                         to, frm, ("x", "y"))
 
 
-def pixel_sampler(filt, col, row, sample_border=False):
+def pixel_sampler(filt, col, row, sample_border=True):
     """The film positions a camera with this filter gives pixel (col, row)."""
     def sample(u1, u2):
         n = len(u1)
@@ -54,19 +61,16 @@ def pixel_sampler(filt, col, row, sample_border=False):
     return sample
 
 
-def pixel_pdf(filt, col, row, sample_border=False):
-    """The normalised filter around the pixel's centre, cut to the film."""
-    cx, lox, hix = filt.bounds(np.array(col), SIZE, sample_border)
-    cy, loy, hiy = filt.bounds(np.array(row), SIZE, sample_border)
-
+def pixel_pdf(filt, col, row):
+    """The normalised filter around the pixel's centre."""
     def pdf(p):
-        return filt.pdf(p[0] - cx, lox, hix) * filt.pdf(p[1] - cy, loy, hiy)
+        return filt.eval(p[0] - col - 0.5) * filt.eval(p[1] - row - 0.5)
     return pdf
 
 
-def chi2_pixel(filt, col, row, sampler=None, sample_border=False, name="", seed=5):
-    return stats.chi2_test_2d(sampler or pixel_sampler(filt, col, row, sample_border),
-                              pixel_pdf(filt, col, row, sample_border),
+def chi2_pixel(filt, col, row, sampler=None, name="", seed=5):
+    return stats.chi2_test_2d(sampler or pixel_sampler(filt, col, row),
+                              pixel_pdf(filt, col, row),
                               film_domain(col + 0.5, row + 0.5, filt.radius), n=300_000,
                               bins=(31, 31), seed=seed, name=name, **LEVEL)
 
@@ -74,22 +78,14 @@ def chi2_pixel(filt, col, row, sampler=None, sample_border=False, name="", seed=
 # ===================================================================== sampling (χ²) ==
 
 @pytest.mark.parametrize("stddev, seed", [(0.5, 1), (0.3, 2), (1.0, 3)])
-def test_interior_pixel_follows_the_filter(stddev, seed):
+def test_sample_border_follows_the_filter(stddev, seed):
     filt = GaussianFilter(stddev)
-    stats.check(chi2_pixel(filt, 11, 12, name=f"gaussian {stddev} interior pixel", seed=seed))
+    stats.check(chi2_pixel(filt, 11, 12, name=f"gaussian {stddev} sample_border", seed=seed))
 
 
-def test_corner_pixel_follows_the_truncated_filter():
-    """Pixel (0, 0): the film cuts its filter at x, y = 0; Mitsuba's hdrfilm then weights it
-    by the part of the filter on the film, and so must the samples."""
+def test_sample_border_corner_pixel_keeps_the_whole_filter():
     filt = GaussianFilter(0.5)
-    stats.check(chi2_pixel(filt, 0, 0, name="gaussian corner pixel"))
-
-
-def test_sample_border_keeps_the_whole_filter():
-    filt = GaussianFilter(0.5)
-    stats.check(chi2_pixel(filt, 0, SIZE - 1, sample_border=True,
-                           name="gaussian corner pixel, sample_border"))
+    stats.check(chi2_pixel(filt, 0, SIZE - 1, name="gaussian corner pixel, sample_border"))
 
 
 def test_negative_control_uniform_jitter():
@@ -99,13 +95,12 @@ def test_negative_control_uniform_jitter():
     stats.check_rejects(r)
 
 
-def test_negative_control_corner_without_truncation():
-    """Samples of the whole filter at the corner pixel (some fall off the film) against
-    the cut filter: the test must see the difference."""
-    filt = GaussianFilter(0.5)
-    r = chi2_pixel(filt, 0, 0, sampler=pixel_sampler(filt, 0, 0, sample_border=True),
-                   name="NEGATIVE CONTROL untruncated filter at the corner")
-    stats.check_rejects(r)
+def test_without_sample_border_positions_are_the_uniform_jitter():
+    """As Mitsuba's independent sampler: index + u, the film then splats the sample."""
+    u = np.linspace(0, 1, 101, endpoint=False, dtype=np.float32)
+    for col in (0, 5, SIZE - 1):
+        assert np.array_equal(GaussianFilter(0.5).positions(np.full(u.shape, col), u, SIZE),
+                              BoxFilter().positions(np.full(u.shape, col), u, SIZE))
 
 
 def test_filter_shape_is_mitsubas_table():
@@ -125,13 +120,13 @@ def test_filter_shape_is_mitsubas_table():
     assert filt.cumulative(-r) == 0 and filt.cumulative(r) == pytest.approx(1.0)
 
 
-def test_positions_stay_on_the_film_and_are_finite():
+def test_positions_stay_within_the_filter_and_are_finite():
     u = np.linspace(0, 1, 1001, endpoint=False, dtype=np.float32)
     for stddev in (1e-300, 0.01, 0.5, 100.0):
         filt = GaussianFilter(stddev)
         for col in (0, 5, SIZE - 1):
-            x = filt.positions(np.full(u.shape, col), u, SIZE)
-            assert np.all(np.isfinite(x)) and np.all((x >= 0) & (x <= SIZE)), stddev
+            x = filt.positions(np.full(u.shape, col), u, SIZE, sample_border=True)
+            assert np.all(np.isfinite(x)) and np.all(np.abs(x - col - 0.5) <= filt.radius + 1e-12), stddev
 
 
 def test_stddev_eighth_is_the_box_filter():
@@ -189,49 +184,131 @@ def test_unsupported_rfilter_names_the_supported_ones(tmp_path):
         load_description(scene_with_film(tmp_path, '<rfilter type="lanczos"/>'))
 
 
+# ==================================================================== the splat film ==
+
+def edges_scene(**sensor):
+    d = load_description(SCENE_DIR / "filter_edges.xml")
+    assert d.sensor.rfilter == "gaussian"
+    for k, v in sensor.items():
+        setattr(d.sensor, k, v)
+    return Scene(d)
+
+
+def test_splat_is_the_weighted_sum_written_out():
+    """One pass: N(p) = Σ_i w(x_i − p) L_i and D(p) = Σ_i w(x_i − p), w(dx)·w(dy) from the
+    table, over the samples i of all pixels (x_i = pixel + jitter), the image N / D."""
+    W, H = 7, 5
+    filt = GaussianFilter(0.6)
+    gen = np.random.default_rng(1)
+    L = gen.random((3, W * H))
+    jx, jy = gen.random(W * H).astype(np.float32), gen.random(W * H).astype(np.float32)
+    film = Film(W, H, ("direct",), rfilter=filt)
+    film.splat(L, jx, jy, {"direct": 2 * L})
+    film.spp = 1
+    col, row = np.arange(W * H) % W + jx, np.arange(W * H) // W + jy
+    N, D = np.zeros((3, H, W)), np.zeros((H, W))
+    for y in range(H):
+        for x in range(W):
+            w = filt.eval(col - x - 0.5) * filt.eval(row - y - 0.5)
+            N[:, y, x], D[y, x] = L @ w, w.sum()
+    np.testing.assert_allclose(film.mean(), (N / D).transpose(1, 2, 0), rtol=1e-6)
+    np.testing.assert_allclose(film.buffer("direct"), 2 * film.mean(), rtol=1e-6)
+    np.testing.assert_allclose(film.weight.reshape(H, W), D, rtol=1e-12)
+
+
+def render_sums(scene, spp_steps, **settings):
+    with Render(scene, Settings(estimator="mis", seed=3, width=24, height=20, **settings)) as r:
+        for n in spp_steps:
+            r.step(n)
+        return [r.mean(), r.stderr(), r.buffer("direct")] + list(r.sums()[:2])
+
+
+def test_splat_film_is_bit_identical_whatever_the_batching():
+    scene = edges_scene()
+    base = render_sums(scene, [6], threads=1, buffers=("direct", "bounces"))
+    for steps, extra in [([6], dict(threads=2)), ([1, 2, 3], dict(threads=2, wave_size=256)),
+                         ([4, 2], dict(threads=1, wave_size=1000)), ([5, 1], dict(threads=2, wave_size=2048))]:
+        other = render_sums(scene, steps, buffers=("direct", "bounces"), **extra)
+        assert all(np.array_equal(a, b) for a, b in zip(base, other)), (steps, extra)
+
+
+def test_stderr_matches_the_spread_of_independent_renders():
+    """The delta-method stderr of the ratio estimator against the standard deviation of
+    the means of 30 renders with different seeds, pixel by pixel: the mean of the reported
+    variances over the mean of the observed ones (each observed variance has 29 degrees
+    of freedom, so over 1,440 pixel channels the ratio is good to a few per cent)."""
+    scene = edges_scene(width=16, height=10)
+    means, errs = [], []
+    for seed in range(30):
+        with Render(scene, Settings(estimator="mis", light_selection="uniform", seed=200 + seed)) as r:
+            r.step(8)
+            means.append(r.mean())
+            errs.append(r.stderr())
+    observed = np.var(np.array(means, np.float64), axis=0, ddof=1)
+    reported = np.mean(np.square(np.array(errs, np.float64)), axis=0)
+    ratio = reported.mean() / observed.mean()
+    print(f"reported / observed variance of the mean: {ratio:.3f}")
+    assert 0.85 < ratio < 1.15
+
+
+def test_merged_sums_of_gaussian_renders():
+    """pathlab's merge of independent renders (sums() → Film.add_sums) keeps the weights:
+    one render merged is that render bit for bit, two are ΣN / ΣD over both; the weight
+    sums are no buffers of the result; a box render's sums do not merge into a gaussian's."""
+    scene = edges_scene(width=12, height=8)
+    chunks = []
+    for seed in (1, 2):
+        with Render(scene, Settings(estimator="nee", seed=seed, buffers=("direct", "bounces"))) as r:
+            r.step(3)
+            total, total_sq, buffers, spp = r.sums()
+            chunks.append({"sum": total, "sumsq": total_sq, "buffers": buffers, "spp": spp,
+                           "width": r.width, "height": r.height, "mean": r.mean(), "stderr": r.stderr()})
+    one = batch.merge_chunks(chunks[:1])
+    assert np.array_equal(one["mean"], chunks[0]["mean"]) and np.array_equal(one["stderr"], chunks[0]["stderr"])
+    assert not set(WEIGHT_PLANES) & set(one["buffers"]) and "direct" in one["buffers"]
+    both = batch.merge_chunks(chunks)
+    n = sum(c["sum"] for c in chunks)
+    d = sum(c["buffers"][WEIGHT_PLANES[0]][0] for c in chunks)
+    np.testing.assert_allclose(both["mean"], (n / d).T.reshape(8, 12, 3), rtol=1e-6)
+    assert both["spp"] == 6
+    box = Film(12, 8)
+    with pytest.raises(ValueError, match="cannot merge"):
+        box.add_sums(chunks[0]["sum"], chunks[0]["sumsq"], chunks[0]["buffers"], 3)
+
+
 # ========================================================== against Mitsuba 3 itself ==
 
-SPP = 256
+SPP = 64                # the spp of Mitsuba's relMSE in the reference's JSON
 
 
 def render_edges(rfilter: str):
     """scenes/tests/filter_edges.xml at SPP (mis, lights picked uniformly as Mitsuba does),
     with its own filter (the gaussian: it has no <rfilter>) or another one."""
-    d = load_description(SCENE_DIR / "filter_edges.xml")
-    assert d.sensor.rfilter == "gaussian"
-    d.sensor.rfilter = rfilter
-    with Render(Scene(d), Settings(estimator="mis", light_selection="uniform", seed=7)) as r:
+    scene = edges_scene(rfilter=rfilter)
+    with Render(scene, Settings(estimator="mis", light_selection="uniform", seed=7)) as r:
         r.step(SPP)
         return r.mean(), r.stderr()
 
 
-def edges_check(image, stderr):
-    """The yardstick's mean test (the masked image mean within 0.5 % of Mitsuba's), and
-    the error per pixel: relMSE against the reference at most 1.5x what the render's own
-    noise and the reference's explain. That second half is where a wrong filter shows: the
-    box filter's edges are sharper than the reference's everywhere."""
+def edges_check(image):
+    """The yardstick: the masked image mean within 0.5 % of Mitsuba's, and relMSE against
+    the reference at most 1.5x Mitsuba's own at equal spp. The second half is where a wrong
+    filter shows: the box filter's edges are sharper than the reference's everywhere."""
     ref = np.load(SCENE_DIR / "references" / "filter_edges.npy")
-    ref_se = np.load(SCENE_DIR / "references" / "filter_edges.stderr.npy")
     meta = json.loads((SCENE_DIR / "references" / "filter_edges.json").read_text())
-    res = metrics.check(image, ref)
-    noise = metrics.relmse_estimate(image, stderr) + metrics.relmse_estimate(ref, ref_se)
-    error = metrics.relmse(image, ref)
-    # figures for the log: Mitsuba splats each sample into ~16 pixels, so at equal spp its
-    # own relMSE is several times lower than that of one filter-sampled sample per pixel
-    print(res.report(), f"\nrelMSE {error:.3g}, explained by noise {noise:.3g} "
-          f"(ratio {error / noise:.2f}); Mitsuba's at 64 spp {meta['mitsuba_relmse']['64']:.3g}")
-    return res.passed and error <= 1.5 * noise, res
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"][str(SPP)])
+    print(res.report())
+    return res
 
 
 def test_gaussian_filter_matches_mitsuba():
     image, stderr = render_edges("gaussian")
-    ok, res = edges_check(image, stderr)
-    assert ok, res.report()
+    res = edges_check(image)
+    assert res.passed, res.report()
     assert np.all(np.abs(metrics.bias_z(image, stderr, np.load(
         SCENE_DIR / "references" / "filter_edges.npy"))) < 4)
 
 
 def test_box_filter_fails_the_same_test():
-    image, stderr = render_edges("box")
-    ok, _ = edges_check(image, stderr)
-    assert not ok
+    image, _ = render_edges("box")
+    assert not edges_check(image).passed

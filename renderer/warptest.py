@@ -588,22 +588,18 @@ def film_domain(radius: float) -> Domain:
 
 
 def filter_routine() -> Routine:
-    """Mitsuba's default pixel filter (filters.py), as the camera samples it for the corner
-    pixel of a film: the gaussian of stddev ½ cut where the film ends, half a pixel to the
-    pixel centre's left and top."""
+    """Mitsuba's default pixel filter (filters.py) as a film with sample_border draws its
+    samples' offsets from a pixel's centre: the gaussian of stddev ½, tabulated as Mitsuba
+    does, w(x) w(y) normalised over [−r, r]². (Without sample_border the film places samples
+    uniformly in their pixel and splats them, which needs no sampling routine.)"""
     from .filters import GaussianFilter
     f = GaussianFilter(0.5)
     r = f.radius
-
-    def sample(u1, u2):
-        corner = np.zeros(len(u1), np.int64)
-        return (f.positions(corner, u1, 8) - 0.5, f.positions(corner, u2, 8) - 0.5)
-
-    def pdf(lo):
-        return lambda p: f.pdf(p[0], lo, r) * f.pdf(p[1], lo, r)
     return Routine(
-        "gaussian_filter", "Gaussian pixel filter (σ = 0.5) at a film's corner", 2, sample,
-        pdf(-0.5), pdf(-r), "the whole filter, as if the film went on past its edge",
+        "gaussian_filter", "Gaussian pixel filter (σ = 0.5), sampled over its whole support", 2,
+        lambda u1, u2: (f.sample(u1), f.sample(u2)),
+        lambda p: f.eval(p[0]) * f.eval(p[1]),
+        constant(1 / (2 * r) ** 2), "a uniform pdf over the filter's square [−r, r]²",
         film_domain(r), (31, 31), lambda p: (np.asarray(p[0]) / r, np.asarray(p[1]) / r))
 
 

@@ -5,13 +5,13 @@ the shading point p, p_ω = p_A · r² / cosθy (cosθy at the light; zero when 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
 from .. import sampling, vec
-from .base import LightSample, mean_rgb
+from .base import LightSample, Lights, mean_rgb
 from .tree import LightBounds
 
 
@@ -35,7 +35,7 @@ class Gather32(NamedTuple):
 
 
 @dataclass
-class AreaLights:
+class AreaLights(Lights):
     """Every emitting triangle of the scene, float64 arrays (3, n) / (n,)."""
     of_triangle: np.ndarray        # (T,) the light of each scene triangle, −1 if none
     v0: np.ndarray                 # (3, n) vertex and edges: q = v0 + b1·e1 + b2·e2
@@ -73,9 +73,6 @@ class AreaLights:
         """Each triangle's share of its emitter's area."""
         em_area = np.bincount(self.emitter, weights=self.area)
         return self.area / np.maximum(em_area[self.emitter], 1e-300)
-
-    def selected(self, pmf):
-        return replace(self, pmf=pmf)
 
     def bounds(self) -> LightBounds:
         """Each triangle's box; it emits into the hemisphere of its normal (θo = 0, θe = π/2)."""

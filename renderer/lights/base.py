@@ -22,6 +22,7 @@ and the kinds a ray can hit (delta False) also
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
@@ -43,3 +44,24 @@ class LightSample(NamedTuple):
 def mean_rgb(rgb):
     """The mean of the three channels of (3, n) colours: the scalar that power weighs."""
     return np.asarray(rgb, np.float64).mean(axis=0)
+
+
+class Lights:
+    """What the kinds share: selected(pmf) is the same lights told the probability of
+    picking each; each light is all of its emitter (share 1) unless the kind says otherwise."""
+
+    def selected(self, pmf):
+        return replace(self, pmf=pmf)
+
+    @property
+    def share(self):
+        return np.ones(self.count)
+
+
+class LightsWithoutShape(Lights):
+    """Lights that are no shape of the scene (point, spot, directional): each is its own
+    emitter, numbered −2, −3, ... apart from the shapes' emitters."""
+
+    @property
+    def emitter(self):
+        return -2 - np.arange(self.count)

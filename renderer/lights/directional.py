@@ -5,15 +5,15 @@ goes to infinity. Its power, for light selection, is what crosses the scene's bo
 disc: Φ = E · πR² (Mitsuba's sample_ray weight)."""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
-from .base import LightSample, mean_rgb
+from .base import LightSample, LightsWithoutShape, mean_rgb
 
 
 @dataclass
-class DirectionalLights:
+class DirectionalLights(LightsWithoutShape):
     direction: np.ndarray          # (3, n) float64 unit direction the light travels along
     irradiance: np.ndarray         # (3, n) float64 E
     bound_radius: float            # the scene's bounding sphere, for the power
@@ -36,17 +36,6 @@ class DirectionalLights:
         """Φ = E · πR² through the scene's bounding disc."""
         r = max(self.bound_radius, 1e-6)
         return mean_rgb(self.irradiance) * np.pi * r * r
-
-    @property
-    def emitter(self):
-        return -2 - np.arange(self.count)        # each its own emitter, apart from the shapes
-
-    @property
-    def share(self):
-        return np.ones(self.count)
-
-    def selected(self, pmf):
-        return replace(self, pmf=pmf)
 
     def sample(self, p, i, u1, u2) -> LightSample:
         wi = -np.take(self.direction, i, 1)

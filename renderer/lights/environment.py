@@ -2,16 +2,16 @@
 sphere, p_ω = 1 / 4π. Its shadow rays go to infinity. (An image of the sky: envmap.py.)"""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import sampling
-from .base import LightSample, mean_rgb
+from .base import LightSample, Lights, mean_rgb
 
 
 @dataclass
-class EnvironmentLight:
+class EnvironmentLight(Lights):
     radiance: np.ndarray           # (3,) float64 Le
     bound_radius: float            # the scene's bounding sphere, for the sky's power
     pmf: np.ndarray | None = None  # (1,) P(select), once selected()
@@ -26,9 +26,6 @@ class EnvironmentLight:
 
     emitter = np.array([-1])
     share = np.ones(1)
-
-    def selected(self, pmf):
-        return replace(self, pmf=pmf)
 
     def sample(self, p, i, u1, u2) -> LightSample:
         wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)

@@ -22,20 +22,20 @@ Every cell where Le can be non-zero has a positive weight, so the estimator is u
 the same p_ω is the MIS weight's pdf for BSDF-sampled rays that escape."""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import vec
 from ..sampling2d import PiecewiseConstant2D
-from .base import LightSample, mean_rgb
+from .base import LightSample, Lights, mean_rgb
 
 #: Mitsuba's luminance weights of linear sRGB (the distribution's, as Mitsuba weighs it)
 LUMINANCE = np.array([0.212671, 0.715160, 0.072169])
 
 
 @dataclass
-class EnvMapLight:
+class EnvMapLight(Lights):
     texels: np.ndarray             # (H, W + 1, 3) float32 Le · scale, the first column repeated
     to_world: np.ndarray           # (3, 3) the map's frame: a rotation
     distribution: PiecewiseConstant2D
@@ -76,9 +76,6 @@ class EnvMapLight:
         mean = (cells * solid[..., None]).sum(axis=(0, 1)) / (4 * np.pi)
         r = max(self.bound_radius, 1e-6)
         return np.array([mean_rgb(mean.reshape(3, 1))[0] * np.pi * np.pi * r * r])
-
-    def selected(self, pmf):
-        return replace(self, pmf=pmf)
 
     # -- the lat-long map --------------------------------------------------------------------
     def to_uv(self, d):

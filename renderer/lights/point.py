@@ -2,17 +2,17 @@
 the pdf is the selection probability alone (the direction is certain)."""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import vec
-from .base import LightSample, mean_rgb
+from .base import LightSample, LightsWithoutShape, mean_rgb
 from .tree import LightBounds
 
 
 @dataclass
-class PointLights:
+class PointLights(LightsWithoutShape):
     position: np.ndarray           # (3, n) float64
     intensity: np.ndarray          # (3, n) float64 I
     pmf: np.ndarray | None = None  # (n,) P(select), once selected()
@@ -26,17 +26,6 @@ class PointLights:
     def power(self):
         """Φ = I · 4π of each point light."""
         return mean_rgb(self.intensity) * 4 * np.pi
-
-    @property
-    def emitter(self):
-        return -2 - np.arange(self.count)        # each its own emitter, apart from the shapes
-
-    @property
-    def share(self):
-        return np.ones(self.count)
-
-    def selected(self, pmf):
-        return replace(self, pmf=pmf)
 
     def bounds(self) -> LightBounds:
         """A point; it emits into every direction (θo = π)."""

@@ -7,17 +7,17 @@ for float32.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import sampling, vec
-from .base import LightSample, mean_rgb
+from .base import LightSample, Lights, mean_rgb
 from .tree import LightBounds
 
 
 @dataclass
-class SphereLights:
+class SphereLights(Lights):
     """Every emitting sphere of the scene, float64 arrays (3, n) / (n,)."""
     of_sphere: np.ndarray          # (S,) the light of each scene sphere, −1 if none
     center: np.ndarray             # (3, n)
@@ -38,13 +38,6 @@ class SphereLights:
     def power(self):
         """Φ = Le · 4πr² · π of each sphere."""
         return mean_rgb(self.radiance) * 4 * np.pi * self.radius ** 2 * np.pi
-
-    @property
-    def share(self):
-        return np.ones(self.count)
-
-    def selected(self, pmf):
-        return replace(self, pmf=pmf)
 
     def bounds(self) -> LightBounds:
         """Each sphere's box; it emits into every direction (θo = π)."""

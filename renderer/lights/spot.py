@@ -10,17 +10,17 @@ frame (to_world⁻¹ applied to the direction, then normalised), as Mitsuba does
 to_world bends the cone the same way."""
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import vec
-from .base import LightSample, mean_rgb
+from .base import LightSample, LightsWithoutShape, mean_rgb
 from .tree import LightBounds
 
 
 @dataclass
-class SpotLights:
+class SpotLights(LightsWithoutShape):
     position: np.ndarray           # (3, n) float64
     intensity: np.ndarray          # (3, n) float64 I at the centre of the beam
     to_local: np.ndarray           # (n, 3, 3) inverse of the linear part of to_world
@@ -56,17 +56,6 @@ class SpotLights:
         width = np.maximum(c - b, 1e-12)
         solid = np.where(c - b > 1e-6, 1 - (np.sin(c) - np.sin(b)) / width, 1 - np.cos(c))
         return mean_rgb(self.intensity) * 2 * np.pi * solid
-
-    @property
-    def emitter(self):
-        return -2 - np.arange(self.count)        # each its own emitter, apart from the shapes
-
-    @property
-    def share(self):
-        return np.ones(self.count)
-
-    def selected(self, pmf):
-        return replace(self, pmf=pmf)
 
     def bounds(self) -> LightBounds:
         """A point emitting into the cone of the beam (θo = β) and past it up to the cutoff

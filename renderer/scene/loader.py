@@ -293,13 +293,7 @@ class _Loader:
         name = node.attrs.get("name")
         if not name:
             fail(node, "a parameter needs a 'name' attribute")
-        what = f"{plugin.category} '{plugin.type}'"
-        if name not in spec.params:
-            accepted = ", ".join(spec.params) or "none"
-            fail(node, f"unknown parameter '{name}' for {what} (accepted: {accepted})")
-        if name in plugin.given:
-            fail(node, f"parameter '{name}' is given twice (first at line "
-                       f"{plugin.given[name].line})")
+        what = self.new_param(node, plugin, spec, name)
         p = spec.params[name]
         tags = KIND_TAGS[p.kind]
         if node.tag not in tags:
@@ -311,6 +305,19 @@ class _Loader:
             fail(node, f"{name} = {_shown(node)} is invalid: {problem}")
         plugin.values[name] = value
         plugin.given[name] = node
+
+    @staticmethod
+    def new_param(node: Node, plugin: Plugin, spec: Spec, name: str) -> str:
+        """Check that `name` is a parameter of the plugin, given for the first time; returns
+        the plugin's description for messages (bsdf 'diffuse')."""
+        what = f"{plugin.category} '{plugin.type}'"
+        if name not in spec.params:
+            accepted = ", ".join(spec.params) or "none"
+            fail(node, f"unknown parameter '{name}' for {what} (accepted: {accepted})")
+        if name in plugin.given:
+            fail(node, f"parameter '{name}' is given twice (first at line "
+                       f"{plugin.given[name].line})")
+        return what
 
     def names_texture(self, node: Node) -> bool:
         """A <ref> to a texture defined earlier."""
@@ -324,12 +331,7 @@ class _Loader:
         if not name:
             fail(node, f"a <{node.tag}> to a texture inside {what} needs a 'name' attribute: "
                        f"the parameter it gives (e.g. name=\"reflectance\")")
-        if name not in spec.params:
-            accepted = ", ".join(spec.params) or "none"
-            fail(node, f"unknown parameter '{name}' for {what} (accepted: {accepted})")
-        if name in plugin.given:
-            fail(node, f"parameter '{name}' is given twice (first at line "
-                       f"{plugin.given[name].line})")
+        self.new_param(node, plugin, spec, name)
         texturable = sorted(f"{kind}'s {cls.tint_param}" for kind, cls in bsdfs.REGISTRY.items()
                             if cls.tint_param)
         if plugin.category != "bsdf" or bsdfs.REGISTRY[plugin.type].tint_param != name:

@@ -36,7 +36,8 @@ from .bsdfs import make_bsdf
 from .lights import LightSampler
 from .mis import HEURISTICS
 from .settings import Settings
-from .wavefront import Accumulator, Counters, Materials, Paths, drop_misses, occluded
+from .materials import Materials
+from .wavefront import Accumulator, Counters, Paths, drop_misses, occluded
 
 RR_MIN, RR_MAX = 0.05, 0.95
 TWO_PI = 2 * np.pi

@@ -242,6 +242,19 @@ def test_transform_elements_in_xml(tmp_path):
     np.testing.assert_allclose(apply(dd.to_world, [0, 1, 1]), [1, 2, 0], atol=1e-12)
 
 
+def test_rotate_axis_must_be_unit_in_xml(tmp_path):
+    """Mitsuba 3 builds its rotation from the axis as given: for (0, 0, 2) and 90° its matrix
+    is [[0, -2, 0], [2, 0, 0], [0, 0, 4]], no rotation. The loader refuses such an axis
+    instead of rendering something else than Mitsuba; a unit axis rounded as exporters write
+    it is taken."""
+    shape = """<shape type="rectangle"><transform name="to_world">
+               <rotate {} angle="90"/></transform></shape>"""
+    with pytest.raises(SceneError, match="length 2, not 1.*does not normalize"):
+        load_body(tmp_path, shape.format('z="2"'))
+    (s,) = load_body(tmp_path, shape.format('x="0.7071" y="0.7071"')).shapes
+    np.testing.assert_allclose(apply(s.to_world, [1, 1, 0]), [1, 1, 0], atol=1e-3)   # the axis stays
+
+
 def test_lookat_without_up_follows_mitsuba(tmp_path):
     sensor = SENSOR.replace('<float name="fov" value="40"/>', """<float name="fov" value="40"/>
         <transform name="to_world"><lookat origin="0, 0, 0" target="1, 2, 3"/></transform>""")

@@ -11,6 +11,8 @@ from .xml import (Node, check_attrs, fail, no_children, parse_bool, parse_float,
                   parse_int, tokenize)
 
 TRANSFORM_OPS = ("translate", "scale", "rotate", "matrix", "lookat")
+#: how far from 1 a rotation axis's length may be (rounded unit axes in exported scenes)
+AXIS_TOLERANCE = 1e-3
 
 
 def property_value(node: Node):
@@ -121,6 +123,12 @@ def rotate_op(op: Node) -> np.ndarray:
     if not np.any(axis):
         fail(op, "rotation axis is zero; give x=\"1\", y=\"1\" or z=\"1\" (or axis=\"x, y, "
                  "z\")")
+    norm = float(np.linalg.norm(axis)) if np.all(np.isfinite(axis)) else float("inf")
+    if abs(norm - 1) > AXIS_TOLERANCE:
+        # Mitsuba 3 builds t·aaᵀ + cos·I + sin·[a]× from the axis as given, which for
+        # |a| ≠ 1 is no rotation: a scene that means a rotation renders otherwise there
+        fail(op, f"rotation axis has length {norm:.6g}, not 1: Mitsuba 3 does not normalize "
+                 f"it (the transform would also scale); give a unit axis")
     try:
         return tf.rotate(axis, angle)
     except ValueError as e:

@@ -34,8 +34,9 @@ def scale(v) -> np.ndarray:
 
 
 def rotate(axis, angle_deg: float) -> np.ndarray:
-    """Right-handed rotation by angle_deg degrees about `axis` (normalized here, as Mitsuba
-    does). Raises ValueError for a zero or non-finite axis."""
+    """Right-handed rotation by angle_deg degrees about `axis`, normalized here. (Mitsuba 3's
+    rotate does not normalize: there a non-unit axis also scales, and the loader refuses
+    one; see properties.rotate_op.) Raises ValueError for a zero or non-finite axis."""
     a = _vec3(axis, "rotation axis")
     if not np.all(np.isfinite(a)) or not np.any(a):
         raise ValueError("rotation axis must be a non-zero finite vector")

@@ -64,7 +64,7 @@ class PathTracer:
         # the light sampler of direct illumination: every light for nee / mis; for plain path
         # tracing only the point lights, which no BSDF sample can ever hit
         self.lights = LightSampler(scene.lights, settings.light_selection,
-                                   delta_only=self.estimator == "bsdf")
+                                   delta_only=self.estimator == "bsdf", materials=scene.materials)
         # pdf_light of lights hit by BSDF samples, needed by mis only
         self.mis = self.estimator == "mis"
         self.emitter_radiance = np.array(scene.emitter_radiance, np.float32).reshape(-1, 3).T.copy()
@@ -86,7 +86,7 @@ class PathTracer:
         counters.camera_rays += n0
         P = Paths(sid=np.arange(n0, dtype=np.int32), key=keys, o=o, d=d,
                   beta=np.ones((3, n0), np.float32), pdf_prev=np.zeros(n0, np.float32),
-                  delta_prev=np.ones(n0, bool), eta2=np.ones(n0, np.float32))
+                  delta_prev=np.ones(n0, bool), eta2=np.ones(n0, np.float32), lobe=None)
         depth = 0
         while P.n:
             counters.paths_alive.append(P.n)
@@ -119,9 +119,11 @@ class PathTracer:
             groups = self.materials.groups(surf.material)
             if self.materials.any_tinted:
                 surf.tint = self.materials.tint_at(surf.material, surf.uv)
+            lobe = self.lights.lobes(P.d, surf.ns, surf.material)    # the light tree's, or None
             if self.lights.count:
-                self.direct(P, surf, frame, wo, groups, depth, acc, counters)
+                self.direct(P, surf, frame, wo, groups, depth, acc, counters, lobe)
             self.indirect(P, surf, frame, wo, groups, depth)
+            P.lobe = lobe
             alive = vec.max_component(P.beta) > 0
             if self.s.russian_roulette and depth + 1 >= self.rr_depth:
                 alive &= self.russian_roulette(P, depth)
@@ -156,7 +158,8 @@ class PathTracer:
             return
         sphere = None if surf.sphere is None else surf.sphere[lit]
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], lambda: self.lights.pdf_light(
-            surf.prim[lit], sphere, vec.cols(P.o, lit), surf.t[lit], cos_on[cos_on > 0]))
+            surf.prim[lit], sphere, vec.cols(P.o, lit), surf.t[lit], cos_on[cos_on > 0],
+            None if P.lobe is None else vec.cols(P.lobe, lit)))
         Le = np.take(self.emitter_radiance, surf.emitter[lit], axis=1)
         value = vec.cols(P.beta, lit) * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[lit], value, depth + 1, "bsdf" if depth else None,
@@ -183,7 +186,7 @@ class PathTracer:
         return np.where(delta_prev, 1.0, w)
 
     # -- Ld: direct illumination by light sampling -----------------------------------------
-    def direct(self, P, surf, frame, wo, groups, depth, acc, counters):
+    def direct(self, P, surf, frame, wo, groups, depth, acc, counters, lobe=None):
         """Ld = f · Le · cosθ · w / p, one light sample and one shadow ray per vertex;
         p = p_light in solid angle, the light's selection probability folded in (area
         formulation: p = P(light) · p_A · r² / cosθy); w = 1 (nee, and point lights) or the
@@ -195,7 +198,8 @@ class PathTracer:
         keys = at.of(P.key)
         ls = self.lights.sample(at.of(surf.p),
                                 rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_SELECT)),
-                                rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_POINT)))
+                                rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_POINT)),
+                                None if lobe is None else at.of(lobe))
         s, t = frame
         wi_world = np.asarray(ls.wi, np.float32)
         wi = vec.to_local(wi_world, at.of(s), at.of(t), at.of(surf.ns))

@@ -67,7 +67,8 @@ class Counters:
 
 class Paths:
     """The state of the alive paths, structure of arrays."""
-    __slots__ = ("sid", "key", "o", "d", "beta", "pdf_prev", "delta_prev", "eta2")
+    __slots__ = ("sid", "key", "o", "d", "beta", "pdf_prev", "delta_prev", "eta2",
+                 "lobe")      # lobe: the light tree's lobe of the last vertex (or None)
 
     def __init__(self, **kw):
         for k, v in kw.items():
@@ -82,7 +83,8 @@ class Paths:
         return Paths(sid=self.sid[idx], key=self.key[idx], o=np.take(self.o, idx, 1),
                      d=np.take(self.d, idx, 1), beta=np.take(self.beta, idx, 1),
                      pdf_prev=self.pdf_prev[idx], delta_prev=self.delta_prev[idx],
-                     eta2=self.eta2[idx])
+                     eta2=self.eta2[idx],
+                     lobe=None if self.lobe is None else np.take(self.lobe, idx, 1))
 
 
 def drop_misses(P, hits, compact_always):

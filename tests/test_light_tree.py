@@ -1,7 +1,7 @@
 """The light tree (renderer/lights/tree.py): selection by importance at the shading point.
 
 - χ² of the lights the tree picks at random shading points against the pmf it reports, which
-  sums to one over the lights;
+  sums to one over the lights, with and without the lobes of glossy receivers;
 - p_light of the lights that BSDF-sampled rays hit (what MIS weighs) equals the pdf of the
   light sample that produced the same point;
 - the walk takes at most ⌈log₂ n⌉ levels (one numpy step each for every path) for 10,000 lights;
@@ -17,7 +17,7 @@ import pytest
 
 from renderer import Render, Settings, metrics, vec
 from renderer.lights import LightSampler
-from renderer.lights.tree import LightBounds, LightTree
+from renderer.lights.tree import NO_LOBE, LightBounds, LightTree, lobe_alpha2
 from renderer.scene import transform
 from renderer.scene.compile import Scene
 from renderer.scene.description import (EmitterDesc, IntegratorDesc, SceneDescription, SensorDesc,
@@ -78,6 +78,55 @@ def test_tree_picks_lights_with_the_pmf_it_reports(n_lights, seed):
                                       name=f"tree of {n_lights} lights at {np.round(p, 2)}", **LEVEL))
 
 
+def random_lobes(n, g, a2=(0.0001, 0.04, 0.3)):
+    """Lobes (4, n) of glossy receivers: random mirror directions, α² among a2."""
+    r = g.normal(size=(3, n))
+    return np.concatenate([r / np.linalg.norm(r, axis=0), g.choice(a2, (1, n))]).astype(np.float32)
+
+
+@pytest.mark.parametrize("n_lights,seed,a2", [(9, 5, 0.0001), (60, 6, 0.04), (500, 7, 0.3)])
+def test_tree_with_a_glossy_lobe_picks_lights_with_the_pmf_it_reports(n_lights, seed, a2):
+    tree = LightTree(random_bounds(n_lights, seed))
+    g = np.random.default_rng(200 + seed)
+    p = g.uniform(-6, 6, 3)
+    n_draws = 200_000
+    pb = np.repeat(p.reshape(3, 1), n_draws, axis=1).astype(np.float32)
+    lobe = np.repeat(random_lobes(1, g, (a2,)), n_draws, axis=1)
+    s = tree.sample(pb, stats.uniforms(n_draws, 1, seed=3000 + seed)[0], lobe)
+    pmf_all = tree.pmf(np.arange(n_lights), pb[:, :n_lights], lobe[:, :n_lights])
+    assert 0.5 < pmf_all.sum() <= 1 + 1e-6, pmf_all.sum()
+    # the lobe term is positive: it takes no light away from those their bounds allow
+    no_lobe = tree.pmf(np.arange(n_lights), pb[:, :n_lights])
+    assert np.all(pmf_all[no_lobe > 0] > 0)
+    picked = s.pmf > 0
+    assert np.array_equal(s.pmf[picked], tree.pmf(s.light[picked], pb[:, picked], lobe[:, picked]))
+    counts = np.bincount(s.light[picked], minlength=n_lights)
+    lost = (n_draws - picked.sum(), n_draws * max(1 - pmf_all.sum(), 0))
+    stats.check(stats.chi2_counts(counts, n_draws * pmf_all, remainder=lost,
+                                  name=f"tree of {n_lights} lights, lobe α² {a2}", **LEVEL))
+
+
+def test_a_glossy_lobe_favours_the_light_in_its_mirror_direction():
+    """Two equal lights at equal distances: a rough conductor's lobe aimed at one picks it
+    nearly always, the other keeps a chance; α² = 1 is no lobe at all."""
+    lo = np.array([[-2.0, 2.0], [2.0, 2.0], [0.0, 0.0]])
+    tree = LightTree(LightBounds.omnidirectional(lo, lo + 0.01, np.ones(2)))
+    p = np.zeros((3, 2), np.float32)
+    r = np.array([-1.0, 1.0, 0.0]) / np.sqrt(2)
+    pmf = tree.pmf(np.arange(2), p, np.tile(np.append(r, 0.01)[:, None], 2).astype(np.float32))
+    assert pmf[0] > 0.99 and 0 < pmf[1] < 0.01
+    flat = tree.pmf(np.arange(2), p, np.tile(np.append(r, NO_LOBE)[:, None], 2).astype(np.float32))
+    assert np.array_equal(flat, tree.pmf(np.arange(2), p))
+
+
+def test_lobes_of_the_veach_plates():
+    """α² of the plates' roughness (0.3, 0.12, 0.04, 0.01), NO_LOBE for the diffuse backdrop."""
+    scene = builtin_scene("veach_mis")
+    a2 = sorted(lobe_alpha2(m) for m in scene.materials)
+    np.testing.assert_allclose(a2, [0.01 ** 2, 0.04 ** 2, 0.12 ** 2, 0.3 ** 2, NO_LOBE, NO_LOBE],
+                               rtol=1e-6)
+
+
 def test_tree_pmf_follows_the_shading_point():
     """Two equal lights: the nearer one is picked more often; a light facing away, never."""
     lo = np.array([[-4.0, 4.0], [0.0, 0.0], [0.0, 0.0]])
@@ -110,16 +159,20 @@ def lights_scene(emitters=()):
     return Scene(SceneDescription("tree", sensor(), IntegratorDesc(), shapes, list(emitters)))
 
 
-@pytest.mark.parametrize("p", [[0.0, 0.0, 0.0], [2.5, -1.0, 1.0], [-1.0, 2.0, 1.5]])
-def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p):
+@pytest.mark.parametrize("p,glossy", [([0.0, 0.0, 0.0], False), ([2.5, -1.0, 1.0], False),
+                                      ([-1.0, 2.0, 1.5], False), ([0.5, 0.5, 0.5], True)])
+def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy):
     """What MIS weighs a BSDF sample by: pdf_light of the point it hit on a light, at the
-    origin of the ray, equals the pdf with which light sampling produced that point."""
+    origin of the ray (with the lobe of the point it left), equals the pdf with which light
+    sampling produced that point."""
     scene = lights_scene()
     ls = LightSampler(scene.lights, "tree")
     n = 20_000
     us = stats.uniforms(n, 4, seed=77 + int(10 * p[0]))
     pb = np.repeat(np.asarray(p, np.float64).reshape(3, 1), n, axis=1)
-    s = ls.sample(pb.astype(np.float32), (us[0], us[1]), (us[2], us[3]))
+    # glossy: half the points with lobes of several roughnesses, half without
+    lobe = random_lobes(n, np.random.default_rng(8), (0.001, 0.05, NO_LOBE)) if glossy else None
+    s = ls.sample(pb.astype(np.float32), (us[0], us[1]), (us[2], us[3]), lobe)
     ok = np.flatnonzero(s.valid)
     assert len(ok) > n // 4
     # where the light sample's ray arrives: trace it and ask pdf_light of what it hits
@@ -133,18 +186,21 @@ def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p):
     sphere = np.take(scene.tri_sphere, prim)
     tri = np.take(ls.area.of_triangle, prim)
     cos_l = np.where(tri >= 0, -vec.dot(s.wi[:, on], np.take(ls.area.n, np.maximum(tri, 0), axis=1)), 1.0)
-    pdf = ls.pdf_light(prim, sphere, origin[:, same], dist, cos_l)
+    pdf = ls.pdf_light(prim, sphere, origin[:, same], dist, cos_l,
+                       None if lobe is None else lobe[:, on])
     np.testing.assert_allclose(pdf, s.pdf[on], rtol=2e-3)
 
 
-def test_select_and_pdf_select_agree_exactly():
+@pytest.mark.parametrize("glossy", [False, True])
+def test_select_and_pdf_select_agree_exactly(glossy):
     scene = lights_scene()
     ls = LightSampler(scene.lights, "tree")
     g = np.random.default_rng(5)
     p = g.uniform(-3, 3, (3, 50_000)).astype(np.float32)
     us = stats.uniforms(50_000, 2, seed=6)
-    pick, select = ls.select(p, us)
-    assert np.array_equal(ls.pdf_select(pick, p)[select > 0], select[select > 0])
+    lobe = random_lobes(50_000, g, (0.0001, 0.1, NO_LOBE)) if glossy else None
+    pick, select = ls.select(p, us, lobe)
+    assert np.array_equal(ls.pdf_select(pick, p, lobe)[select > 0], select[select > 0])
 
 
 def test_the_walk_is_logarithmic_for_10000_lights():

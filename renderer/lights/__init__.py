@@ -17,7 +17,10 @@ tree gets the rest, so p_light(sky) = P(sky) · p_ω(sky) wherever the shading p
 directional lights, infinitely far too, stay outside with the sky, picked by power. The tree's
 p_light of a BSDF-sampled hit is taken at the ray's origin, which lies within the spawn
 offset (2⁻¹⁹ of the scene's scale) of the shading point that light sampling used, as the
-sphere lights' cone pdf already is.
+sphere lights' cone pdf already is. At glossy surfaces (rough conductors) the tree's
+importance also weighs how much of the surface's microfacet lobe each node can fill
+(tree.lobe_term): the lobe of a shading point (its mirror direction and α²) goes with
+select(), and is kept with the path for the p_light of the light its BSDF-sampled ray hits.
 """
 from __future__ import annotations
 
@@ -35,7 +38,7 @@ from .point import PointLights
 from .selection import AliasTable, selection_weights
 from .sphere import SphereLights
 from .spot import SpotLights
-from .tree import LightBounds, LightTree
+from .tree import NO_LOBE, LightBounds, LightTree, lobe_alpha2
 
 __all__ = ["AreaLights", "DirectionalLights", "EnvMapLight", "EnvironmentLight", "LightSample",
            "LightSampler", "PointLights", "SceneLights", "SphereLights", "SpotLights"]
@@ -59,7 +62,8 @@ class LightSampler:
     """Picks a light (an alias table over every light of every kind, or the light tree), then
     a point on it; and pdf_light, selection included, of the lights that BSDF-sampled rays hit."""
 
-    def __init__(self, lights: SceneLights, policy: str = "power", delta_only: bool = False):
+    def __init__(self, lights: SceneLights, policy: str = "power", delta_only: bool = False,
+                 materials=()):
         # the order of the selection table: triangles, spheres, the sky, point, spot and
         # directional lights
         kinds = {"area": lights.area, "spheres": lights.spheres,
@@ -96,6 +100,10 @@ class LightSampler:
         self.environment, self.points = selected("environment"), selected("points")
         self.spots, self.directionals = selected("spots"), selected("directionals")
         self.kinds = [getattr(self, name) for name in in_table]
+        #: α² of the lobe of each material (materials: the scene's BSDF descriptions), under
+        #: the tree and if some material has a lobe (else None: no lobe term anywhere)
+        a2 = np.array([lobe_alpha2(m) for m in materials], np.float32)
+        self.lobe_a2 = a2 if self.tree is not None and (a2 < NO_LOBE).any() else None
 
     def build_tree(self, kinds, in_table, counts):
         """The light tree over every light of the table but the sky and the directional
@@ -135,8 +143,38 @@ class LightSampler:
         self.tree_light[self.tree_entry] = np.arange(len(self.tree_entry))
         return {name: np.ones(kinds[name].count) for name in in_table}
 
-    def select(self, p, us):
-        """The table entry picked for each shading point and its probability P(select | p)."""
+    def lobes(self, d, ns, material):
+        """The lobes (4, N) float32 of the shading points where rays d arrive, for the
+        tree's importance (tree.lobe_term): the mirror direction r = d − 2 (d · ns) ns and
+        α² of the material (NO_LOBE: none); None where there is no lobe term (no tree, or no
+        glossy surface among the points)."""
+        if self.lobe_a2 is None:
+            return None
+        a2 = np.take(self.lobe_a2, material)
+        if (a2 == NO_LOBE).all():
+            return None
+        lobe = np.empty((4, len(a2)), np.float32)
+        lobe[:3] = d - 2 * vec.dot(d, ns) * ns
+        lobe[3] = a2
+        return lobe
+
+    @staticmethod
+    def lobe_groups(lobe, n):
+        """The points (index arrays, or a slice for all n) with a lobe and those without,
+        each with its lobes (None: no lobe term, whose cost the tree then saves)."""
+        if lobe is None:
+            return [(slice(None), None)]
+        glossy = lobe[3] < NO_LOBE
+        idx = np.flatnonzero(glossy)
+        if len(idx) == n:
+            return [(slice(None), lobe)]
+        rest = np.flatnonzero(~glossy)
+        return (([(idx, np.take(lobe, idx, 1))] if len(idx) else [])
+                + ([(rest, None)] if len(rest) else []))
+
+    def select(self, p, us, lobe=None):
+        """The table entry picked for each shading point and its probability P(select | p);
+        lobe: the points' lobes (lobes()) or None."""
         if self.tree is None:
             pick = self.table.sample(*us)
             return pick, np.take(self.table.pmf, pick)
@@ -150,23 +188,34 @@ class LightSampler:
             pick[far] = np.take(self.outside_entry, k)
             select[far] = np.take(self.outside_pmf, k)
         ground = np.flatnonzero(~out)
-        if len(ground):
-            part = ground if len(ground) < p.shape[1] else slice(None)
-            t = self.tree.sample(p[:, part], us[1][ground])
-            pick[ground] = np.take(self.tree_entry, t.light)
-            select[ground] = (1 - self.p_out) * t.pmf
+        if len(ground) == 0:
+            return pick, select
+        if len(ground) < p.shape[1]:
+            p, us, lobe = p[:, ground], us[1][ground], None if lobe is None else lobe[:, ground]
+        else:
+            us = us[1]
+        t_pick, t_pmf = np.zeros(len(ground), np.int64), np.zeros(len(ground))
+        for sel, lb in self.lobe_groups(lobe, len(ground)):
+            t = self.tree.sample(vec.cols(p, sel), us[sel], lb)
+            t_pick[sel], t_pmf[sel] = t.light, t.pmf
+        pick[ground] = np.take(self.tree_entry, t_pick)
+        select[ground] = (1 - self.p_out) * t_pmf
         return pick, select
 
-    def pdf_select(self, entry, origin):
-        """The tree's P(select | origin) of the table entries (N,) at the ray origins (3, N),
-        computed as select() computed it."""
-        return (1 - self.p_out) * self.tree.pmf(np.take(self.tree_light, entry), origin)
+    def pdf_select(self, entry, origin, lobe=None):
+        """The tree's P(select | origin) of the table entries (N,) at the ray origins (3, N)
+        with the lobes of the points they left, computed as select() computed it."""
+        light = np.take(self.tree_light, entry)
+        pmf = np.zeros(len(light))
+        for sel, lb in self.lobe_groups(lobe, len(light)):
+            pmf[sel] = self.tree.pmf(light[sel], vec.cols(origin, sel), lb)
+        return (1 - self.p_out) * pmf
 
-    def sample(self, p, us, ul) -> LightSample:
+    def sample(self, p, us, ul, lobe=None) -> LightSample:
         """One light sample for each shading point p (3, N) float64; us, ul: uniform pairs
-        for the selection and for the point on the light."""
+        for the selection and for the point on the light; lobe: the points' lobes (lobes())."""
         n = p.shape[1]
-        pick, select = self.select(p, us)
+        pick, select = self.select(p, us, lobe)
         if self.tree is not None:
             return self.sample_picked(p, pick, ul, n, select)
         if len(self.kinds) == 1:      # one kind of light: pick is its index
@@ -193,9 +242,10 @@ class LightSampler:
                                Le=out.Le * valid)
         return out._replace(select=select)
 
-    def pdf_light(self, prim, sphere, origin, dist, cos_l):
+    def pdf_light(self, prim, sphere, origin, dist, cos_l, lobe=None):
         """pdf_light of the points that rays from `origin` hit on emitters (triangle prim,
-        sphere or −1; None: no spheres in the scene), at distance dist, cosθy = cos_l."""
+        sphere or −1; None: no spheres in the scene), at distance dist, cosθy = cos_l; lobe:
+        the lobes of the points the rays left (lobes()), or None."""
         p = np.zeros(len(prim))
         tri = np.take(self.area.of_triangle, prim)
         on_tri = np.flatnonzero(tri >= 0)
@@ -203,14 +253,16 @@ class LightSampler:
             i = tri[on_tri]
             p[on_tri] = self.area.pdf_light(i, None, dist[on_tri], cos_l[on_tri])
             if self.tree is not None:
-                p[on_tri] *= self.pdf_select(self.start["area"] + i, origin[:, on_tri])
+                p[on_tri] *= self.pdf_select(self.start["area"] + i, origin[:, on_tri],
+                                             None if lobe is None else lobe[:, on_tri])
         on_sph = np.flatnonzero(sphere >= 0) if sphere is not None else ()
         if len(on_sph):
             i = self.spheres.of_sphere[sphere[on_sph]]
             p[on_sph] = self.spheres.pdf_light(i, origin[:, on_sph].astype(np.float64, copy=False),
                                                dist[on_sph], cos_l[on_sph])
             if self.tree is not None:
-                p[on_sph] *= self.pdf_select(self.start["spheres"] + i, origin[:, on_sph])
+                p[on_sph] *= self.pdf_select(self.start["spheres"] + i, origin[:, on_sph],
+                                             None if lobe is None else lobe[:, on_sph])
         return p
 
     def pdf_light_escaped(self, n, direction=None):

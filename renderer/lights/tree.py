@@ -13,7 +13,9 @@ importance of each child at the shading point p,
 d the distance from p to the box's centre (no less than half its diagonal), θw the angle
 between the cone's axis and the direction to p, θo the cone's spread, θb the half-angle the
 box subtends from p, θe how far past θo the lights still emit (π/2 for surfaces that emit
-by cosθ). The bounds are conservative: a light that can light p never has I = 0. The walk
+by cosθ). At a glossy receiver (a rough conductor) I is multiplied by g, the GGX lobe
+around the mirror direction at the least angle between it and the node's directions
+(lobe_term). The bounds are conservative: a light that can light p never has I = 0. The walk
 starts with one choice among the nodes of a cut three levels down (up to 8 nodes, the same
 for every shading point; the lights themselves in a tree of up to 8), in proportion to their
 importance: the top of the tree, where the boxes are largest and the bounds loosest, is one
@@ -159,7 +161,9 @@ class LightTree:
         """What importance() reads of each node, one column per node, in two tables (one
         gather each): `near`, for every node, box centre, Φ, the squared half diagonal and
         cos θo; `cone`, read for the nodes whose lights do not all emit every way, the cone
-        axis, cos θo, sin θo and cos θe. `kids`: the two children of each node."""
+        axis, cos θo, sin θo and cos θe. `kids`: the two children of each node. The cut's
+        columns once more, as (6, K, 1) arrays that broadcast over the paths, and the rows of
+        its aimed nodes."""
         c = (self.lo + self.hi) / 2
         r2 = vec.dot(self.hi - c, self.hi - c)
         sin_o = np.sqrt(np.maximum(1 - self.cos_o ** 2, 0))
@@ -169,80 +173,70 @@ class LightTree:
         self.cone = np.concatenate([self.w, self.cos_o[None], sin_o[None],
                                     self.cos_e[None]]).astype(np.float32)
         self.kids = np.stack((self.left, self.right))
+        self.cut_near = self.near[:, self.cut, None]
+        self.cut_aimed = np.flatnonzero(self.cut_near[5, :, 0] > -1)
+        self.cut_cone = (self.cone[:, self.cut[self.cut_aimed], None] if len(self.cut_aimed)
+                         else None)
 
-    def importance(self, node, p):
-        """I(p) = Φ cos θ' / d² of the nodes (N,) or (2, N) at the points p (3, N) float32.
-
-        A node whose lights emit every way (θo = π: spheres, points) has cos θ' = 1, so
-        I = Φ / d²; the cone's term is computed for the others (cone_term), on their own
-        when they are few."""
+    def importance(self, node, p, lobe=None):
+        """I(p) = Φ cos θ' / d² · g of the nodes (N,) or (2, N) at the points p (3, N)
+        float32, g the receiver's lobe term where a lobe is given (lobe_term)."""
         shape = np.shape(node)
-        cx, cy, cz, phi, r2, cos_o = np.take(self.near, np.ravel(node), axis=1).reshape((6,) + shape)
+        flat = np.ravel(node)
+        near = np.take(self.near, flat, axis=1).reshape((6,) + shape)
+        aimed = near[5] > -1
+        cone = np.take(self.cone, flat, axis=1).reshape((6,) + shape) if aimed.any() else None
+        return self.weigh(near, cone, aimed, p, lobe)
+
+    def choose_in_cut(self, p, lobe=None):
+        """The importance of the cut's nodes at every point p (K, N), no gathers (the same
+        K nodes for every path; the cone's term only in the rows of the nodes that have
+        one), and its running sum over the cut (K, N)."""
+        imp = self.weigh(self.cut_near, self.cut_cone, self.cut_aimed, p, lobe)
+        return imp, np.cumsum(imp, axis=0)
+
+    def weigh(self, near, cone, aimed, p, lobe):
+        """I(p) of nodes given by their `near` and `cone` columns (6, ...) at the points p.
+        A node whose lights emit every way (θo = π: spheres, points) has cos θ' = 1, so
+        I = Φ g / d²; the cone's term is computed where a node has one (`aimed`: a bool per
+        node, or the rows of the cut that are aimed)."""
+        cx, cy, cz, phi, r2, cos_o = near
         to_p = (p[0] - cx, p[1] - cy, p[2] - cz)
         d2 = np.maximum(to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2], TINY)
-        far = np.maximum(d2, r2)
-        aimed = np.flatnonzero(cos_o > -1)
-        if 2 * len(aimed) > cos_o.size:        # most nodes aimed: the cone's term for all
-            return phi * self.cone_term(node, to_p, d2, r2) / far
-        imp = phi / far
-        if len(aimed):
-            flat = imp.reshape(-1)
-            on = [a.reshape(-1)[aimed] for a in (*to_p, d2, r2, phi, far)]
-            flat[aimed] = on[5] * self.cone_term(np.ravel(node)[aimed], on[:3], on[3], on[4]) / on[6]
+        imp = phi / np.maximum(d2, r2)
+        if cone is None and lobe is None:
+            return imp
+        inv_d = 1 / np.sqrt(d2)
+        sin2_b = np.minimum(r2 / d2, 1)          # sin²θb = r² / d²: the sphere around the box
+        sin_b, cos_b = np.sqrt(sin2_b), np.sqrt(1 - sin2_b)
+        inside = d2 <= r2                         # p in that sphere: θb = π
+        if cone is not None:
+            if aimed.dtype == bool:               # nodes of a walk: all of them
+                imp *= cone_term(cone, to_p, inv_d, sin_b, cos_b, inside)
+            else:                                 # the cut: its aimed rows
+                a = aimed
+                imp[a] *= cone_term(cone, [t[a] for t in to_p], inv_d[a], sin_b[a], cos_b[a],
+                                    inside[a])
+        if lobe is not None:
+            imp *= lobe_term(lobe, to_p, inv_d, sin_b, cos_b, inside)
         return imp
 
-    def cone_term(self, node, to_p, d2, r2):
-        """cos θ' (0 where θ' ≥ θe) of the nodes at the offsets to_p from their box centres
-        (1 for the nodes that emit every way).
-
-        cos θ' = cos max(0, θw − α), α = θo + θb, without the angles themselves: cos and sin
-        of α by the sum formulas, and cos(θw − α) = cos θw cos α + sin θw sin α when θw > α
-        (else θ' = 0). sin²θb = r² / d² for the sphere of radius r around the box."""
-        shape = np.shape(node)
-        wx, wy, wz, cos_o, sin_o, cos_e = np.take(self.cone, np.ravel(node), axis=1).reshape((6,) + shape)
-        cos_w = np.minimum(np.maximum((wx * to_p[0] + wy * to_p[1] + wz * to_p[2]) / np.sqrt(d2), -1), 1)
-        sin_w = np.sqrt(1 - cos_w * cos_w)
-        sin2_b = np.minimum(r2 / d2, 1)
-        sin_b, cos_b = np.sqrt(sin2_b), np.sqrt(1 - sin2_b)
-        cos_a = cos_o * cos_b - sin_o * sin_b
-        sin_a = sin_o * cos_b + cos_o * sin_b
-        # θw ≤ α, α > π, or p in the sphere (θb = π): θ' = 0, cos θ' = 1
-        within = (cos_w >= cos_a) | (sin_a < 0) | (d2 <= r2)
-        cos_t = np.minimum(np.maximum(cos_w * cos_a + sin_w * sin_a, within), 1)     # cos θ'
-        return cos_t * (cos_t > cos_e)
-
-    def branch(self, node, p):
+    def branch(self, node, p, lobe=None):
         """The children (2, N) of the interior nodes (N,), and the probabilities of going
         left and right for p (float32): both children's importance in one batch."""
         kids = np.take(self.kids, node, axis=1)
-        il, ir = self.importance(kids, p)
+        il, ir = self.importance(kids, p, lobe)
         total = il + ir
         inv = np.divide(1, total, out=np.zeros_like(total), where=total > 0)
         return kids, il * inv, ir * inv
 
-    def choose_in_cut(self, p):
-        """The importance of the cut's nodes at every point p (K, N), no gathers (the same
-        K nodes for every path; the cone's term only in the rows of the nodes that have
-        one), and its running sum over the cut (K, N)."""
-        cx, cy, cz, phi, r2, cos_o = self.near[:, self.cut, None]
-        to_p = (p[0] - cx, p[1] - cy, p[2] - cz)
-        d2 = np.maximum(to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2], TINY)
-        far = np.maximum(d2, r2)
-        imp = phi / far
-        aimed = np.flatnonzero(cos_o[:, 0] > -1)
-        if len(aimed):
-            rows = [a[aimed] for a in (*to_p, d2, far)]
-            imp[aimed] = phi[aimed] * self.cone_term(self.cut[aimed, None], rows[:3], rows[3],
-                                                     r2[aimed]) / rows[4]
-        return imp, np.cumsum(imp, axis=0)
-
     # -- the two walks ------------------------------------------------------------------------
-    def sample(self, p, u) -> TreeSample:
+    def sample(self, p, u, lobe=None) -> TreeSample:
         """Walk from the root to a light for each point p (3, N) with one uniform u: first one
         of the cut's nodes in proportion to its importance, then down the tree, left with
         probability P_left; u is rescaled to [0, 1) within each choice. The walk carries only
         the paths still walking: a path that reaches its leaf (or a node no light below which
-        can light p) leaves the arrays, once."""
+        can light p) leaves the arrays, once. lobe: the receivers' lobes (lobe_term) or None."""
         count = p.shape[1]
         p = np.asarray(p, np.float32)
         u = np.array(u, np.float64)
@@ -250,7 +244,7 @@ class LightTree:
         pmf = np.ones(count)
         if self.left[0] < 0:
             return TreeSample(light, pmf, 0)
-        imp, cdf = self.choose_in_cut(p)
+        imp, cdf = self.choose_in_cut(p, lobe)
         total = cdf[-1]
         ut = u * total
         j = (cdf[:-1] <= ut).sum(axis=0)
@@ -275,8 +269,9 @@ class LightTree:
                     return TreeSample(light, pmf, levels)
                 walking = go_on if walking is None else walking[go_on]
                 node, u, p, path_pmf = node[go_on], u[go_on], p[:, go_on], path_pmf[go_on]
+                lobe = None if lobe is None else lobe[:, go_on]
             levels += 1
-            kids, p_left, p_right = self.branch(node, p)
+            kids, p_left, p_right = self.branch(node, p, lobe)
             go_left = u < p_left
             p_taken = np.where(go_left, p_left, p_right)
             path_pmf = path_pmf * p_taken
@@ -285,7 +280,7 @@ class LightTree:
             node = np.where(go_left, kids[0], kids[1])
             dead = (p_left + p_right) <= 0            # nothing below this node can light p
 
-    def pmf(self, light, p):
+    def pmf(self, light, p, lobe=None):
         """The probability that sample() picks `light` (N,) at the points p (3, N): its
         node's share of the cut's importance times the branch probabilities below, computed
         as sample() computes them."""
@@ -293,7 +288,7 @@ class LightTree:
         p = np.asarray(p, np.float32)
         if self.left[0] < 0:
             return np.ones(len(light))
-        imp, cdf = self.choose_in_cut(p)
+        imp, cdf = self.choose_in_cut(p, lobe)
         total = cdf[-1]
         ij = np.take_along_axis(imp, np.take(self.cut_of, light)[None], 0)[0]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -301,12 +296,71 @@ class LightTree:
         for level in range(self.cut_depth, self.depth):
             nodes = self.trail[light, level]
             if (nodes >= 0).all():                  # most levels: no gathers of the points
-                _, p_left, p_right = self.branch(nodes, p)
+                _, p_left, p_right = self.branch(nodes, p, lobe)
                 pmf *= np.where(self.went_right[light, level], p_right, p_left)
                 continue
             on = np.flatnonzero(nodes >= 0)
             if len(on) == 0:
                 break
-            _, p_left, p_right = self.branch(nodes[on], p[:, on])
+            _, p_left, p_right = self.branch(nodes[on], p[:, on],
+                                             None if lobe is None else lobe[:, on])
             pmf[on] *= np.where(self.went_right[light[on], level], p_right, p_left)
         return pmf
+
+
+def cone_term(cone, to_p, inv_d, sin_b, cos_b, inside):
+    """cos θ' (0 where θ' ≥ θe) of nodes with the `cone` columns (axis, cos θo, sin θo, cos θe)
+    at the offsets to_p from their box centres (1 for the nodes that emit every way).
+
+    cos θ' = cos max(0, θw − α), α = θo + θb, without the angles themselves: cos and sin of
+    α by the sum formulas, and cos(θw − α) = cos θw cos α + sin θw sin α when θw > α (else
+    θ' = 0). `inside`: p is in the sphere around the box (θb = π)."""
+    wx, wy, wz, cos_o, sin_o, cos_e = cone
+    cos_w = np.minimum(np.maximum((wx * to_p[0] + wy * to_p[1] + wz * to_p[2]) * inv_d, -1), 1)
+    sin_w = np.sqrt(1 - cos_w * cos_w)
+    cos_a = cos_o * cos_b - sin_o * sin_b
+    sin_a = sin_o * cos_b + cos_o * sin_b
+    # θw ≤ α, α > π, or p in the sphere: θ' = 0, cos θ' = 1
+    within = (cos_w >= cos_a) | (sin_a < 0) | inside
+    cos_t = np.minimum(np.maximum(cos_w * cos_a + sin_w * sin_a, within), 1)     # cos θ'
+    return cos_t * (cos_t > cos_e)
+
+
+def lobe_term(lobe, to_p, inv_d, sin_b, cos_b, inside):
+    """g, how much of a glossy receiver's lobe a node can fill: the rows of `lobe` (4, N)
+    float32 are the mirror direction r of the view direction about the shading normal and
+    α² of the receiver's microfacet roughness.
+
+    θr = max(0, ∠(r, direction to the box's centre) − θb) is the least angle between r and
+    the node's directions (cos θr by the difference formula, as in cone_term); a half vector
+    at θh = θr / 2 from the normal reaches the node, and g is the GGX distribution there
+    relative to its peak, D(θh) / D(0) = (α² / (α² cos²θh + sin²θh))², with cos²θh =
+    (1 + cos θr) / 2, sin²θh = (1 − cos θr) / 2. g > 0 everywhere: every light keeps a
+    chance; sample() and pmf() use the same g, so the pmf stays exact."""
+    rx, ry, rz, a2 = lobe
+    cos_r = np.minimum(np.maximum(-(rx * to_p[0] + ry * to_p[1] + rz * to_p[2]) * inv_d, -1), 1)
+    sin_r = np.sqrt(1 - cos_r * cos_r)
+    c = np.where((cos_r >= cos_b) | inside, 1, cos_r * cos_b + sin_r * sin_b)       # cos θr
+    g = (a2 + a2) / ((1 + a2) - c * (1 - a2))
+    return g * g
+
+
+#: lobe_alpha2 of a material without a lobe term
+NO_LOBE = 1.0
+
+
+def lobe_alpha2(desc) -> float:
+    """α² of the lobe that lobe_term gives a material (a BSDF description): a rough
+    conductor's roughness (the larger of an anisotropic pair; Beckmann's α · √2, whose peak
+    the GGX shape then covers); the wider of a two-sided material's sides; NO_LOBE for
+    every other material, whose light may come from anywhere above (or below) it."""
+    if desc is None:
+        return NO_LOBE
+    if desc.type == "twosided":
+        return max(lobe_alpha2(m) for m in desc.nested)
+    if desc.type != "roughconductor":
+        return NO_LOBE
+    alpha = max(desc.params["alpha"], desc.params.get("alpha_v") or 0)
+    if desc.params["distribution"] == "beckmann":
+        alpha *= np.sqrt(2)
+    return float(min(max(alpha, 1e-3), 0.999) ** 2)

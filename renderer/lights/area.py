@@ -18,7 +18,9 @@ from .tree import LightBounds
 class Gather32(NamedTuple):
     """What sample() gathers per triangle, in float32 (the precision of shading points);
     pdf_light of a ray that hits the triangle reads the float64 pmf_per_area. The fields
-    are rows of one table, so that a sample gathers them all in one np.take."""
+    are rows of one table, so that a sample gathers them all in one np.take; a field that
+    every triangle shares (the normal of one rectangle, one radiance, one P(select) / area)
+    is not gathered at all but broadcast, as a column of shape (rows, 1)."""
     v0: np.ndarray                 # (3, n)
     e1: np.ndarray
     e2: np.ndarray
@@ -27,11 +29,28 @@ class Gather32(NamedTuple):
     pmf_per_area: np.ndarray       # (n,) P(select) / area
     offset: np.ndarray             # (n,) how far shadow rays stop short of the light
 
+    #: the rows of each field in the table
+    ROWS = ((0, 3), (3, 6), (6, 9), (9, 12), (12, 15), (15, 16), (16, 17))
+
     @classmethod
-    def of(cls, table):
-        """The fields as views of the rows of a (17, n) table."""
-        return cls(table[0:3], table[3:6], table[6:9], table[9:12], table[12:15], table[15],
-                   table[16])
+    def split(cls, table):
+        """(rows of the fields that vary, gathered per sample; a function of the gathered
+        rows giving every field, the shared ones as broadcast columns)."""
+        shared = [bool(np.all(table[a:b] == table[a:b, :1])) for a, b in cls.ROWS]
+        varying = np.concatenate([np.arange(a, b) for (a, b), sh in zip(cls.ROWS, shared) if not sh]
+                                 + [np.zeros(0, int)])
+        columns = [table[a:b, :1] if b - a > 1 else table[a, :1] for a, b in cls.ROWS]
+
+        def fields(gathered):
+            out, start = [], 0
+            for (a, b), sh, col in zip(cls.ROWS, shared, columns):
+                if sh:
+                    out.append(col)
+                else:
+                    out.append(gathered[start:start + b - a] if b - a > 1 else gathered[start])
+                    start += b - a
+            return cls(*out)
+        return np.ascontiguousarray(table[varying]), fields
 
 
 @dataclass
@@ -51,6 +70,9 @@ class AreaLights(Lights):
     delta = False
     pmf_per_area: np.ndarray | None = field(default=None, init=False, repr=False)
     table32: np.ndarray | None = field(default=None, init=False, repr=False)   # Gather32's rows
+    #: the rows of table32 that differ between triangles, and how they become Gather32's fields
+    varying32: np.ndarray | None = field(default=None, init=False, repr=False)
+    fields32: object = field(default=None, init=False, repr=False)
 
     def __post_init__(self):
         if self.pmf is None:
@@ -58,6 +80,8 @@ class AreaLights(Lights):
         self.pmf_per_area = self.pmf / np.maximum(self.area, 1e-300)
         self.table32 = np.vstack((self.v0, self.e1, self.e2, self.n, self.radiance,
                                   self.pmf_per_area, self.offset_scale * self.mag)).astype(np.float32)
+        if self.count:
+            self.varying32, self.fields32 = Gather32.split(self.table32)
 
     @property
     def count(self):
@@ -84,7 +108,7 @@ class AreaLights(Lights):
     def sample(self, p, i, u1, u2) -> LightSample:
         """q uniform on triangle i, p_ω = P(select) / area · r² / cosθy."""
         b1, b2 = sampling.square_to_uniform_triangle(u1, u2)
-        g = Gather32.of(np.take(self.table32, i, axis=1))     # every field of triangle i
+        g = self.fields32(np.take(self.varying32, i, axis=1))   # every field of triangle i
         q = g.v0 + b1 * g.e1 + b2 * g.e2
         to = q - p
         dist2 = vec.dot(to, to)

@@ -115,8 +115,19 @@ def to_local(v, s, t, n):
 
 
 def to_world(v, s, t, n):
-    """Local vectors v = (x, y, z) in the frame (s, t, n) back to world space."""
-    return v[0] * s + v[1] * t + v[2] * n
+    """Local vectors v = (x, y, z) in the frame (s, t, n) back to world space:
+    x·s + y·t + z·n, row by row in place in the output when all four share one dtype and
+    shape (the same roundings as the expression)."""
+    if (len({a.dtype for a in (v, s, t, n)}) > 1
+            or not v.shape == s.shape == t.shape == n.shape):
+        return v[0] * s + v[1] * t + v[2] * n
+    out = np.empty(v.shape, v.dtype)
+    tmp = np.empty(v.shape[1:], v.dtype)
+    for row, k in zip(out, range(3)):
+        np.multiply(v[0], s[k], out=row)
+        row += np.multiply(v[1], t[k], out=tmp)
+        row += np.multiply(v[2], n[k], out=tmp)
+    return out
 
 
 def luminance(rgb):

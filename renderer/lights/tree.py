@@ -43,6 +43,7 @@ from .. import vec
 
 TINY = np.float32(1e-30)
 CUT_DEPTH = 3          # the walk starts with one choice among the (up to 8) nodes this deep
+BLOCK = 16384          # paths per walk: the arrays of one level then stay in the CPU's cache
 
 
 class LightBounds(NamedTuple):
@@ -173,10 +174,23 @@ class LightTree:
         self.cone = np.concatenate([self.w, self.cos_o[None], sin_o[None],
                                     self.cos_e[None]]).astype(np.float32)
         self.kids = np.stack((self.left, self.right))
+        # twigs, the nodes of two lights: their branch is by power alone (fixed), the lights
+        # of one small emitter as a rule (a lamp's two triangles), which no bound tells apart
+        self.twig = np.zeros(len(self.left), bool)
+        inner = np.flatnonzero(self.left >= 0)
+        self.twig[inner] = (self.light[self.left[inner]] >= 0) & (self.light[self.right[inner]] >= 0)
+        self.fixed = np.zeros((2, len(self.left)), np.float32)
+        t = np.flatnonzero(self.twig)
+        both = self.phi[self.left[t]] + self.phi[self.right[t]]
+        safe = np.where(both > 0, both, 1)
+        self.fixed[0, t] = np.where(both > 0, self.phi[self.left[t]] / safe, 0.5)
+        self.fixed[1, t] = np.where(both > 0, self.phi[self.right[t]] / safe, 0.5)
         self.cut_near = self.near[:, self.cut, None]
-        self.cut_aimed = np.flatnonzero(self.cut_near[5, :, 0] > -1)
-        self.cut_cone = (self.cone[:, self.cut[self.cut_aimed], None] if len(self.cut_aimed)
-                         else None)
+        aimed = np.flatnonzero(self.cut_near[5, :, 0] > -1)
+        self.cut_cone = self.cone[:, self.cut[aimed], None] if len(aimed) else None
+        # the cut's rows that have a cone (a slice for all: views, no copies)
+        self.cut_aimed = slice(None) if len(aimed) == len(self.cut) else aimed
+        self.any_aimed = bool((self.cos_o > -1).any())
 
     def importance(self, node, p, lobe=None):
         """I(p) = Φ cos θ' / d² · g of the nodes (N,) or (2, N) at the points p (3, N)
@@ -184,9 +198,8 @@ class LightTree:
         shape = np.shape(node)
         flat = np.ravel(node)
         near = np.take(self.near, flat, axis=1).reshape((6,) + shape)
-        aimed = near[5] > -1
-        cone = np.take(self.cone, flat, axis=1).reshape((6,) + shape) if aimed.any() else None
-        return self.weigh(near, cone, aimed, p, lobe)
+        cone = np.take(self.cone, flat, axis=1).reshape((6,) + shape) if self.any_aimed else None
+        return self.weigh(near, cone, slice(None), p, lobe)
 
     def choose_in_cut(self, p, lobe=None):
         """The importance of the cut's nodes at every point p (K, N), no gathers (the same
@@ -196,10 +209,10 @@ class LightTree:
         return imp, np.cumsum(imp, axis=0)
 
     def weigh(self, near, cone, aimed, p, lobe):
-        """I(p) of nodes given by their `near` and `cone` columns (6, ...) at the points p.
-        A node whose lights emit every way (θo = π: spheres, points) has cos θ' = 1, so
-        I = Φ g / d²; the cone's term is computed where a node has one (`aimed`: a bool per
-        node, or the rows of the cut that are aimed)."""
+        """I(p) of nodes given by their `near` columns (6, ...) at the points p. A node
+        whose lights emit every way (θo = π: spheres, points) has cos θ' = 1, so I = Φ g / d²;
+        the cone's term is computed in the rows `aimed` (those of the cut whose nodes have a
+        cone; all the nodes of a walk, of which `cone` holds the columns, or None)."""
         cx, cy, cz, phi, r2, cos_o = near
         to_p = (p[0] - cx, p[1] - cy, p[2] - cz)
         d2 = np.maximum(to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2], TINY)
@@ -211,27 +224,43 @@ class LightTree:
         sin_b, cos_b = np.sqrt(sin2_b), np.sqrt(1 - sin2_b)
         inside = d2 <= r2                         # p in that sphere: θb = π
         if cone is not None:
-            if aimed.dtype == bool:               # nodes of a walk: all of them
-                imp *= cone_term(cone, to_p, inv_d, sin_b, cos_b, inside)
-            else:                                 # the cut: its aimed rows
-                a = aimed
-                imp[a] *= cone_term(cone, [t[a] for t in to_p], inv_d[a], sin_b[a], cos_b[a],
-                                    inside[a])
+            a = aimed
+            imp[a] *= cone_term(cone, [t[a] for t in to_p], inv_d[a], sin_b[a], cos_b[a], inside[a])
         if lobe is not None:
             imp *= lobe_term(lobe, to_p, inv_d, sin_b, cos_b, inside)
         return imp
 
     def branch(self, node, p, lobe=None):
         """The children (2, N) of the interior nodes (N,), and the probabilities of going
-        left and right for p (float32): both children's importance in one batch."""
+        left and right for p (float32): both children's importance in one batch; at twigs
+        the fixed probabilities by power (products with 0 and 1: exact)."""
         kids = np.take(self.kids, node, axis=1)
+        twig = np.take(self.twig, node)
+        if twig.all():
+            fixed = np.take(self.fixed, node, axis=1)
+            return kids, fixed[0], fixed[1]
         il, ir = self.importance(kids, p, lobe)
-        total = il + ir
-        inv = np.divide(1, total, out=np.zeros_like(total), where=total > 0)
-        return kids, il * inv, ir * inv
+        inv = 1 / np.maximum(il + ir, TINY)            # both 0: both probabilities 0
+        p_left, p_right = il * inv, ir * inv
+        if twig.any():
+            fixed = np.take(self.fixed, node, axis=1)
+            p_left = p_left * ~twig + fixed[0] * twig
+            p_right = p_right * ~twig + fixed[1] * twig
+        return kids, p_left, p_right
 
     # -- the two walks ------------------------------------------------------------------------
     def sample(self, p, u, lobe=None) -> TreeSample:
+        """The walk (walk()) of every point p (3, N) with its uniform u, BLOCK points at a
+        time."""
+        if p.shape[1] <= BLOCK:
+            return self.walk(p, u, lobe)
+        parts = [self.walk(p[:, b:b + BLOCK], u[b:b + BLOCK],
+                           None if lobe is None else lobe[:, b:b + BLOCK])
+                 for b in range(0, p.shape[1], BLOCK)]
+        return TreeSample(np.concatenate([t.light for t in parts]),
+                          np.concatenate([t.pmf for t in parts]), max(t.levels for t in parts))
+
+    def walk(self, p, u, lobe=None) -> TreeSample:
         """Walk from the root to a light for each point p (3, N) with one uniform u: first one
         of the cut's nodes in proportion to its importance, then down the tree, left with
         probability P_left; u is rescaled to [0, 1) within each choice. The walk carries only
@@ -273,14 +302,25 @@ class LightTree:
             levels += 1
             kids, p_left, p_right = self.branch(node, p, lobe)
             go_left = u < p_left
-            p_taken = np.where(go_left, p_left, p_right)
+            go_right = ~go_left
+            # the side taken, by products with 0 and 1 (exact, and cheaper than np.where)
+            p_taken = p_left * go_left + p_right * go_right
             path_pmf = path_pmf * p_taken
             with np.errstate(divide="ignore", invalid="ignore"):
-                u = np.minimum(np.where(go_left, u, u - p_left) / p_taken, 1 - 2 ** -53)
-            node = np.where(go_left, kids[0], kids[1])
-            dead = (p_left + p_right) <= 0            # nothing below this node can light p
+                u = np.minimum((u - p_left * go_right) / p_taken, 1 - 2 ** -53)
+            node = np.take(kids.reshape(-1), np.arange(len(node)) + len(node) * go_right)
+            dead = p_taken <= 0                       # nothing below this node can light p
 
     def pmf(self, light, p, lobe=None):
+        """The probability that sample() picks `light` (N,) at the points p (3, N), BLOCK
+        points at a time (pmf_block)."""
+        if len(light) <= BLOCK:
+            return self.pmf_block(light, p, lobe)
+        return np.concatenate([self.pmf_block(light[b:b + BLOCK], p[:, b:b + BLOCK],
+                                              None if lobe is None else lobe[:, b:b + BLOCK])
+                               for b in range(0, len(light), BLOCK)])
+
+    def pmf_block(self, light, p, lobe=None):
         """The probability that sample() picks `light` (N,) at the points p (3, N): its
         node's share of the cut's importance times the branch probabilities below, computed
         as sample() computes them."""
@@ -297,14 +337,16 @@ class LightTree:
             nodes = self.trail[light, level]
             if (nodes >= 0).all():                  # most levels: no gathers of the points
                 _, p_left, p_right = self.branch(nodes, p, lobe)
-                pmf *= np.where(self.went_right[light, level], p_right, p_left)
+                right = self.went_right[light, level]
+                pmf *= p_left * ~right + p_right * right      # as sample() takes its side
                 continue
             on = np.flatnonzero(nodes >= 0)
             if len(on) == 0:
                 break
             _, p_left, p_right = self.branch(nodes[on], p[:, on],
                                              None if lobe is None else lobe[:, on])
-            pmf[on] *= np.where(self.went_right[light[on], level], p_right, p_left)
+            right = self.went_right[light[on], level]
+            pmf[on] *= p_left * ~right + p_right * right
         return pmf
 
 
@@ -340,7 +382,8 @@ def lobe_term(lobe, to_p, inv_d, sin_b, cos_b, inside):
     rx, ry, rz, a2 = lobe
     cos_r = np.minimum(np.maximum(-(rx * to_p[0] + ry * to_p[1] + rz * to_p[2]) * inv_d, -1), 1)
     sin_r = np.sqrt(1 - cos_r * cos_r)
-    c = np.where((cos_r >= cos_b) | inside, 1, cos_r * cos_b + sin_r * sin_b)       # cos θr
+    # θr ≤ θb or p in the sphere: cos θr = 1
+    c = np.minimum(np.maximum(cos_r * cos_b + sin_r * sin_b, (cos_r >= cos_b) | inside), 1)
     g = (a2 + a2) / ((1 + a2) - c * (1 - a2))
     return g * g
 

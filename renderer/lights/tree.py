@@ -159,20 +159,20 @@ class LightTree:
 
     # -- the importance of nodes at shading points ------------------------------------------
     def pack(self):
-        """What importance() reads of each node, one column per node, in two tables (one
-        gather each): `near`, for every node, box centre, Φ, the squared half diagonal and
-        cos θo; `cone`, read for the nodes whose lights do not all emit every way, the cone
-        axis, cos θo, sin θo and cos θe. `kids`: the two children of each node. The cut's
-        columns once more, as (6, K, 1) arrays that broadcast over the paths, and the rows of
-        its aimed nodes."""
+        """What importance() reads of each node, one column per node of one table (one
+        gather): `near`, its first 5 rows, box centre, Φ and the squared half diagonal; then
+        the cone's 6 rows, axis, cos θo, sin θo and cos θe, read if some node is aimed (its
+        lights do not all emit every way). `kids`: the two children of each node. The cut's
+        columns once more, as (5, K, 1) and (6, A, 1) arrays that broadcast over the paths
+        (A: the cut's aimed nodes)."""
         c = (self.lo + self.hi) / 2
         r2 = vec.dot(self.hi - c, self.hi - c)
         sin_o = np.sqrt(np.maximum(1 - self.cos_o ** 2, 0))
         # float32, the precision of the shading points: the walk is twice as fast as in float64
         phi = self.phi / max(self.phi[0], 1e-300)          # Φ relative to the root's
-        self.near = np.concatenate([c, phi[None], r2[None], self.cos_o[None]]).astype(np.float32)
-        self.cone = np.concatenate([self.w, self.cos_o[None], sin_o[None],
-                                    self.cos_e[None]]).astype(np.float32)
+        self.table = np.concatenate([c, phi[None], r2[None], self.w, self.cos_o[None],
+                                     sin_o[None], self.cos_e[None]]).astype(np.float32)
+        self.near = self.table[:5]
         self.kids = np.stack((self.left, self.right))
         # twigs, the nodes of two lights: their branch is by power alone (fixed), the lights
         # of one small emitter as a rule (a lamp's two triangles), which no bound tells apart
@@ -186,8 +186,8 @@ class LightTree:
         self.fixed[0, t] = np.where(both > 0, self.phi[self.left[t]] / safe, 0.5)
         self.fixed[1, t] = np.where(both > 0, self.phi[self.right[t]] / safe, 0.5)
         self.cut_near = self.near[:, self.cut, None]
-        aimed = np.flatnonzero(self.cut_near[5, :, 0] > -1)
-        self.cut_cone = self.cone[:, self.cut[aimed], None] if len(aimed) else None
+        aimed = np.flatnonzero(self.cos_o[self.cut] > -1)
+        self.cut_cone = self.table[5:, self.cut[aimed], None] if len(aimed) else None
         # the cut's rows that have a cone (a slice for all: views, no copies)
         self.cut_aimed = slice(None) if len(aimed) == len(self.cut) else aimed
         self.any_aimed = bool((self.cos_o > -1).any())
@@ -197,9 +197,9 @@ class LightTree:
         float32, g the receiver's lobe term where a lobe is given (lobe_term)."""
         shape = np.shape(node)
         flat = np.ravel(node)
-        near = np.take(self.near, flat, axis=1).reshape((6,) + shape)
-        cone = np.take(self.cone, flat, axis=1).reshape((6,) + shape) if self.any_aimed else None
-        return self.weigh(near, cone, slice(None), p, lobe)
+        cols = np.take(self.table if self.any_aimed else self.near, flat, axis=1)
+        cols = cols.reshape((len(cols),) + shape)
+        return self.weigh(cols[:5], cols[5:] if self.any_aimed else None, slice(None), p, lobe)
 
     def choose_in_cut(self, p, lobe=None):
         """The importance of the cut's nodes at every point p (K, N), no gathers (the same
@@ -209,20 +209,28 @@ class LightTree:
         return imp, np.cumsum(imp, axis=0)
 
     def weigh(self, near, cone, aimed, p, lobe):
-        """I(p) of nodes given by their `near` columns (6, ...) at the points p. A node
+        """I(p) of nodes given by their `near` columns (5, ...) at the points p. A node
         whose lights emit every way (θo = π: spheres, points) has cos θ' = 1, so I = Φ g / d²;
         the cone's term is computed in the rows `aimed` (those of the cut whose nodes have a
         cone; all the nodes of a walk, of which `cone` holds the columns, or None)."""
-        cx, cy, cz, phi, r2, cos_o = near
+        cx, cy, cz, phi, r2 = near
         to_p = (p[0] - cx, p[1] - cy, p[2] - cz)
-        d2 = np.maximum(to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2], TINY)
+        # (in place where it saves a temporary: the speed of the walk is that of these lines)
+        d2 = to_p[0] * to_p[0]
+        d2 += to_p[1] * to_p[1]
+        d2 += to_p[2] * to_p[2]
+        np.maximum(d2, TINY, out=d2)
         imp = phi / np.maximum(d2, r2)
         if cone is None and lobe is None:
             return imp
-        inv_d = 1 / np.sqrt(d2)
-        sin2_b = np.minimum(r2 / d2, 1)          # sin²θb = r² / d²: the sphere around the box
-        sin_b, cos_b = np.sqrt(sin2_b), np.sqrt(1 - sin2_b)
-        inside = d2 <= r2                         # p in that sphere: θb = π
+        inv_d = np.sqrt(d2)
+        np.divide(1, inv_d, out=inv_d)
+        sin2_b = r2 / d2                          # sin²θb = r² / d²: the sphere around the box
+        inside = sin2_b >= 1                      # p in that sphere: θb = π
+        np.minimum(sin2_b, 1, out=sin2_b)
+        cos_b = 1 - sin2_b
+        sin_b = np.sqrt(sin2_b, out=sin2_b)
+        np.sqrt(cos_b, out=cos_b)
         if cone is not None:
             a = aimed
             imp[a] *= cone_term(cone, [t[a] for t in to_p], inv_d[a], sin_b[a], cos_b[a], inside[a])
@@ -358,14 +366,21 @@ def cone_term(cone, to_p, inv_d, sin_b, cos_b, inside):
     α by the sum formulas, and cos(θw − α) = cos θw cos α + sin θw sin α when θw > α (else
     θ' = 0). `inside`: p is in the sphere around the box (θb = π)."""
     wx, wy, wz, cos_o, sin_o, cos_e = cone
-    cos_w = np.minimum(np.maximum((wx * to_p[0] + wy * to_p[1] + wz * to_p[2]) * inv_d, -1), 1)
-    sin_w = np.sqrt(1 - cos_w * cos_w)
+    cos_w = wx * to_p[0]
+    cos_w += wy * to_p[1]
+    cos_w += wz * to_p[2]
+    cos_w *= inv_d
+    sin_w = 1 - cos_w * cos_w                 # (cos θw may pass ±1 by a rounding: clamped)
+    np.sqrt(np.maximum(sin_w, 0, out=sin_w), out=sin_w)
     cos_a = cos_o * cos_b - sin_o * sin_b
     sin_a = sin_o * cos_b + cos_o * sin_b
     # θw ≤ α, α > π, or p in the sphere: θ' = 0, cos θ' = 1
     within = (cos_w >= cos_a) | (sin_a < 0) | inside
-    cos_t = np.minimum(np.maximum(cos_w * cos_a + sin_w * sin_a, within), 1)     # cos θ'
-    return cos_t * (cos_t > cos_e)
+    cos_t = cos_w * cos_a
+    cos_t += sin_w * sin_a
+    np.maximum(cos_t, within, out=cos_t)      # cos θ' (≤ 1 up to a rounding)
+    cos_t *= cos_t > cos_e
+    return cos_t
 
 
 def lobe_term(lobe, to_p, inv_d, sin_b, cos_b, inside):

@@ -116,7 +116,7 @@ class PathTracer:
             frame = (vec.tangent_frame(surf.ns, surf.dpdu) if self.tangent_frames
                      else vec.onb(surf.ns))
             wo = vec.to_local(-P.d, *frame, surf.ns)
-            groups = self.materials.groups(surf.material)
+            groups = self.materials.groups(surf.material, surf.uv)
             if self.materials.any_tinted:
                 surf.tint = self.materials.tint_at(surf.material, surf.uv)
             lobe = self.lights.lobes(P.d, surf.ns, surf.material)    # the light tree's, or None

@@ -2,7 +2,10 @@
 machinery under the integrator (integrator.py), as wavefront.py is.
 
   Materials     one kernel per distinct BSDF; materials that differ only by a colour f is
-                linear in share a kernel, tinted per path
+                linear in share a kernel, tinted per path; a material with a texture on
+                another colour gets, per bounce, a copy of its kernel with the colours of
+                the paths at it (BSDF.with_colours)
+  Group         the paths at one kernel, and the BSDF they use
   Smooth        the paths at non-delta BSDFs (where light sampling applies), by kernel
 """
 from __future__ import annotations
@@ -12,15 +15,22 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .bsdfs import REGISTRY, BSDFSample, make_bsdf
+from .bsdfs import BSDF, REGISTRY, BSDFSample, make_bsdf
 from .vec import cols, put_cols
+
+
+class Group(NamedTuple):
+    """The paths at one kernel."""
+    kernel: int                 # its index in Materials.kernels
+    bsdf: BSDF                  # the kernel, or (textured) its copy with these paths' colours
+    paths: slice | np.ndarray   # which paths (a slice: all of them)
 
 
 class Smooth(NamedTuple):
     """The paths at non-delta BSDFs (where light sampling applies), gathered by kernel."""
     sel: slice | np.ndarray     # which paths (a slice: all of them)
     n: int
-    groups: list                # [(kernel, paths)] as in Materials.groups
+    groups: list[Group]         # as in Materials.groups
     parts: list                 # where each group lies within sel
 
     def of(self, a):
@@ -32,10 +42,13 @@ class Materials:
     """The BSDF kernels that the paths' materials use. Materials that differ only by their
     tint parameter (a colour that f is linear in, e.g. a diffuse reflectance) share one
     kernel, tinted per path: a Cornell box is one group of paths, not three. A textured
-    tint parameter is such a colour too, looked up per path at the hit's uv (tint_at)."""
+    tint parameter is such a colour too, looked up per path at the hit's uv (tint_at).
+    A material with a texture on a colour f is not linear in (a plastic's diffuse
+    reflectance, a glass's transmittance, a conductor's η) has a kernel of its own, which
+    groups() copies per bounce with the colours of the paths at it (colours_at)."""
 
     def __init__(self, materials, bsdfs, used_materials, hemisphere):
-        kernels, tints, of_material, shared = {}, [], [], set()
+        kernels, tints, of_material, shared, per_path = {}, [], [], set(), {}
         #: material -> the texture of its tint parameter
         self.textures = {}
         for m, desc in enumerate(materials):
@@ -53,16 +66,20 @@ class Materials:
                 key = m
                 tint = np.ones(3, np.float32)
                 kernels[key] = bsdfs[m]
-                inner = desc.nested[0] if desc is not None and len(desc.nested) == 1 else None
-                if inner is not None and inner.textures:
-                    # twosided around one textured BSDF: f is linear in the texture as well
-                    p = REGISTRY[inner.type].tint_param
-                    self.textures[m] = inner.textures[p]
-                    white = replace(inner, params={**inner.params, p: np.ones(3)})
+                textured = textured_part(desc)
+                p = None if textured is None else REGISTRY[textured.type].tint_param
+                if textured is not desc and p is not None and set(textured.textures) == {p}:
+                    # twosided around one textured BSDF linear in it: tinted as well
+                    self.textures[m] = textured.textures[p]
+                    white = replace(textured, params={**textured.params, p: np.ones(3)})
                     kernels[key] = make_bsdf(replace(desc, nested=[white]), hemisphere)
+                elif textured is not None:
+                    per_path[key] = textured
             of_material.append(list(kernels).index(key))
             tints.append(tint)
         self.kernels = list(kernels.values())
+        #: kernel -> the description whose textured colours it takes per path
+        self.per_path = {list(kernels).index(key): d for key, d in per_path.items()}
         self.kernel_of_material = np.array(of_material or [0], np.int32)
         self.tint = np.array(tints or [np.ones(3)], np.float32).T.copy()       # (3, M)
         #: per kernel: False when every material of it has the same tint (then it is folded
@@ -89,59 +106,76 @@ class Materials:
                 tint[:, on] = texture.eval(uv[:, on])
         return tint
 
-    def groups(self, material):
-        """[(kernel, paths)] for the kernels present: a slice when one kernel serves every
-        path (no gathers at all)."""
+    def colours_at(self, k, uv):
+        """The texturable colours of kernel k's material for the paths at uv (2, n): its
+        textures there, its constant colours as they are."""
+        desc = self.per_path[k]
+        return {name: desc.textures[name].eval(uv) if name in desc.textures else desc.params[name]
+                for name in REGISTRY[desc.type].texturable}
+
+    def group(self, k, uv, paths) -> Group:
+        """The paths at kernel k, with the BSDF they use: the kernel, or for a textured
+        material a copy of it with their colours."""
+        bsdf = self.kernels[k]
+        if k in self.per_path:
+            bsdf = bsdf.with_colours(self.colours_at(k, cols(uv, paths)))
+        return Group(k, bsdf, paths)
+
+    def groups(self, material, uv=None) -> list[Group]:
+        """The groups of paths at the kernels present (uv (2, n): the hits' texture
+        coordinates, for textured materials): a slice when one kernel serves every path
+        (no gathers at all)."""
         if len(self.used) == 1:
-            return [(self.used[0], slice(None))]
+            return [self.group(self.used[0], uv, slice(None))]
         kernel = np.take(self.kernel_of_material, material)
         groups = []
         for k in self.used:
             idx = np.flatnonzero(kernel == k)
             if len(idx):
-                groups.append((k, idx if len(idx) < len(material) else slice(None)))
+                groups.append(self.group(k, uv, idx if len(idx) < len(material) else slice(None)))
         return groups
 
     def smooth(self, groups, n) -> Smooth | None:
         """The paths at non-delta kernels, or None if there are none."""
-        smooth = [(k, idx) for k, idx in groups if not self.kernels[k].is_delta]
+        smooth = [g for g in groups if not g.bsdf.is_delta]
         if not smooth:
             return None
         if len(smooth) == len(groups):          # every path is at a smooth BSDF
-            return Smooth(slice(None), n, smooth, [idx for _, idx in smooth])
-        sel = np.concatenate([idx for _, idx in smooth])
+            return Smooth(slice(None), n, smooth, [g.paths for g in smooth])
+        sel = np.concatenate([g.paths for g in smooth])
         parts, start = [], 0
-        for _, idx in smooth:
-            parts.append(slice(start, start + len(idx)))
-            start += len(idx)
+        for g in smooth:
+            parts.append(slice(start, start + len(g.paths)))
+            start += len(g.paths)
         return Smooth(sel, len(sel), smooth, parts)
 
     def eval(self, at: Smooth, wo, wi, tint, with_pdf):
         """f·cosθ for the directions wi (3, at.n) and, with_pdf, pdf_bsdf of the same."""
         f = np.empty((3, at.n), np.float32)
         pdf = np.empty(at.n, np.float32) if with_pdf else None
-        for (k, idx), part in zip(at.groups, at.parts):
+        for g, part in zip(at.groups, at.parts):
             if with_pdf:
-                f[:, part], pdf[part] = self.kernels[k].eval_pdf(cols(wo, idx), wi[:, part])
+                f[:, part], pdf[part] = g.bsdf.eval_pdf(cols(wo, g.paths), wi[:, part])
             else:
-                f[:, part] = self.kernels[k].eval(cols(wo, idx), wi[:, part])
-            if self.tinted[k]:
-                f[:, part] *= cols(tint, idx)
+                f[:, part] = g.bsdf.eval(cols(wo, g.paths), wi[:, part])
+            if self.tinted[g.kernel]:
+                f[:, part] *= cols(tint, g.paths)
         return f, pdf
 
     def sample(self, groups, wo, u1, u2, u3, tint) -> BSDFSample:
         """One BSDF sample per path, each from its own kernel (weight tinted)."""
-        if len(groups) == 1 and isinstance(groups[0][1], slice):     # one kernel: no scatter
-            k = groups[0][0]
-            bs = self.kernels[k].sample(wo, u1, u2, u3)
-            return bs._replace(weight=bs.weight * tint) if self.tinted[k] else bs
+        if len(groups) == 1 and isinstance(groups[0].paths, slice):  # one kernel: no scatter
+            g = groups[0]
+            bs = g.bsdf.sample(wo, u1, u2, u3)
+            return bs._replace(weight=bs.weight * tint) if self.tinted[g.kernel] else bs
         n = wo.shape[1]
         wi, weight = np.empty_like(wo), np.empty((3, n), np.float32)
         pdf, delta, eta = np.empty(n, np.float32), np.empty(n, bool), None
-        for k, idx in groups:
-            bs = self.kernels[k].sample(cols(wo, idx), u1[idx], u2[idx], u3[idx])
+        for g in groups:
+            idx = g.paths
+            bs = g.bsdf.sample(cols(wo, idx), u1[idx], u2[idx], u3[idx])
             put_cols(wi, idx, bs.wi)
-            put_cols(weight, idx, bs.weight * cols(tint, idx) if self.tinted[k] else bs.weight)
+            put_cols(weight, idx, bs.weight * cols(tint, idx) if self.tinted[g.kernel] else bs.weight)
             pdf[idx] = bs.pdf
             delta[idx] = bs.delta
             if bs.eta is not None:
@@ -149,3 +183,15 @@ class Materials:
                     eta = np.ones(n, np.float32)
                 eta[idx] = bs.eta
         return BSDFSample(wi, weight, pdf, delta, eta)
+
+
+def textured_part(desc):
+    """The description that holds a material's textures: the BSDF itself, or the one BSDF
+    nested in it (twosided); None for an untextured material."""
+    if desc is None:
+        return None
+    if desc.textures:
+        return desc
+    if len(desc.nested) == 1 and desc.nested[0].textures:
+        return desc.nested[0]
+    return None

@@ -13,6 +13,8 @@ from renderer.scene.compile import Scene
 from renderer.scene.loader import load_description
 from renderer.scene.ply import read_ply
 
+from common import hits_against_mitsuba
+
 CODES = {"float": "f", "uchar": "B", "int": "i", "double": "d", "short": "h", "uint": "I",
          "char": "b"}
 
@@ -190,22 +192,14 @@ def test_ply_shapes_shade_as_mitsuba(tmp_path, options):
         lo, hi = ours.bbox
         o = (lo + hi)[:, None] / 2 + np.vstack((rng.uniform(-1, 1, (2, n)), np.zeros(n))) \
             * (hi - lo)[:, None] / 2 - 5 * d
-    prim, u, v, t = ours.intersect(o.astype(np.float32), d.astype(np.float32))
-    hit = np.flatnonzero(prim >= 0)
-    surf = ours.surface(prim[hit], u[hit], v[hit], t[hit], o[:, hit].astype(np.float32),
-                        d[:, hit].astype(np.float32))
-    compared = 0
-    for j, k in enumerate(hit):
-        si = theirs.ray_intersect(mi.Ray3f(mi.Point3f(o[:, k]), mi.Vector3f(d[:, k])))
-        if not si.is_valid():
-            continue
+    surf, pairs = hits_against_mitsuba(ours, theirs, o, d)
+    for j, si in pairs:
         ns = np.array(si.sh_frame.n)
         # Mitsuba keeps the winding under a mirroring transform and flips the normal; PathLab
         # reverses the winding instead: the same surface, the normals of either sign agree
         sign = np.sign(np.dot(ns, surf.ns[:, j])) if "scale" in options else 1.0
         np.testing.assert_allclose(sign * surf.ns[:, j], ns, atol=2e-5)
-        compared += 1
-    assert compared > 40
+    assert len(pairs) > 40
 
 
 def test_binary_list_lengths_out_of_range(tmp_path):

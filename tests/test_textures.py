@@ -15,7 +15,7 @@ from renderer.errors import SceneError
 from renderer.scene.compile import Scene
 from renderer.scene.loader import load_description
 
-from common import REFERENCES, builtin_scene
+from common import REFERENCES, builtin_scene, hits_against_mitsuba
 
 SCENE_DIR = Path(__file__).resolve().parent.parent / "scenes" / "tests"
 
@@ -166,25 +166,17 @@ def test_surface_uv_and_dpdu_match_mitsuba(shape, tmp_path):
     d /= np.linalg.norm(d, axis=0)
     o = (lo + hi)[:, None] / 2 + (rng.random((3, 150)) - 0.5) * (hi - lo)[:, None] * 0.9 \
         - 2 * np.linalg.norm(hi - lo) * d
-    prim, u, v, t = ours.intersect(o.astype(np.float32), d.astype(np.float32))
-    hit = np.flatnonzero(prim >= 0)
-    surf = ours.surface(prim[hit], u[hit], v[hit], t[hit], o[:, hit].astype(np.float32),
-                        d[:, hit].astype(np.float32))
-    compared = 0
-    for j, k in enumerate(hit):
-        si = theirs.ray_intersect(mi.Ray3f(mi.Point3f(o[:, k]), mi.Vector3f(d[:, k])))
-        if not si.is_valid():
-            continue
+    surf, pairs = hits_against_mitsuba(ours, theirs, o, d)
+    for j, si in pairs:
         duv = np.abs(np.array(si.uv) - surf.uv[:, j])
         if shape in ("disk", "sphere"):
             duv = np.minimum(duv, 1 - duv)          # the seam at φ = 0
         # the disk is a 512-gon inside PathLab: its hit points differ by ~1e-5
-        assert duv.max() < (3e-4 if shape == "disk" else 1e-5), (shape, k, si.uv, surf.uv[:, j])
+        assert duv.max() < (3e-4 if shape == "disk" else 1e-5), (shape, j, si.uv, surf.uv[:, j])
         want = np.array(si.dp_du)
         np.testing.assert_allclose(surf.dpdu[:, j], want, rtol=1e-3,
                                    atol=1e-3 * np.linalg.norm(want) + 1e-6)
-        compared += 1
-    assert compared > 40
+    assert len(pairs) > 40
 
 
 # ======================================================================== the loader ==
@@ -237,10 +229,19 @@ def test_textures_by_reference_and_inline(tmp_path):
     ('<bsdf type="diffuse" id="x"><texture type="checkerboard"/></bsdf>', "needs a 'name'"),
     ('<bsdf type="diffuse" id="x"><texture type="checkerboard" name="reflectance"/>'
      '<rgb name="reflectance" value="0.5"/></bsdf>', "given twice"),
-    ('<bsdf type="conductor" id="x"><texture type="checkerboard" name="specular_reflectance"/>'
-     '</bsdf>', "cannot texture specular_reflectance"),
-    ('<bsdf type="plastic" id="x"><texture type="checkerboard" name="diffuse_reflectance"/>'
-     '</bsdf>', "cannot texture diffuse_reflectance"),
+    # roughness and indices of refraction stay constant (Mitsuba textures alpha, PathLab not)
+    ('<bsdf type="roughconductor" id="x"><texture type="checkerboard" name="alpha"/>'
+     '</bsdf>', "cannot texture alpha of bsdf 'roughconductor': a texture may give its eta, k, "
+                "specular_reflectance"),
+    ('<bsdf type="roughdielectric" id="x"><float name="alpha_v" value="0.2"/><texture '
+     'type="checkerboard" name="alpha_u"/></bsdf>', "cannot texture alpha_u"),
+    ('<bsdf type="plastic" id="x"><texture type="checkerboard" name="int_ior"/>'
+     '</bsdf>', "cannot texture int_ior"),
+    ('<bsdf type="twosided" id="x"><texture type="checkerboard" name="reflectance"/>'
+     '</bsdf>', "unknown parameter 'reflectance'"),
+    ('<bsdf type="twosided" id="x"><bsdf type="plastic"><texture type="checkerboard" '
+     'name="diffuse_reflectance"/></bsdf><bsdf type="diffuse"/></bsdf>',
+     "only when it is the only one"),
     ('<shape type="rectangle"><texture type="checkerboard" name="reflectance"/></shape>',
      "unknown parameter 'reflectance'"),
     ('<texture type="checkerboard" id="c"/><emitter type="constant"><ref id="c" '
@@ -324,3 +325,126 @@ def test_textured_room_matches_its_reference():
     res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse_64x64"]["64"])
     print(res.report())
     assert res.passed, res.report()
+
+
+# ================================================= textures on every colour parameter ==
+
+#: a colour for every texturable parameter (eta and k within [0, 1], as checkerboard
+#: colours must be)
+COLOURS = {"reflectance": "0.3, 0.6, 0.9", "diffuse_reflectance": "0.3, 0.6, 0.9",
+           "specular_reflectance": "0.9, 0.7, 0.5", "specular_transmittance": "0.6, 0.8, 1",
+           "eta": "0.2, 0.9, 0.6", "k": "0.95, 0.7, 0.5"}
+#: (BSDF, the one nested in it or None, other parameters)
+TEXTURED_BSDFS = [
+    ("diffuse", None, ""), ("plastic", None, ""),
+    ("plastic", None, '<boolean name="nonlinear" value="true"/>'),
+    ("roughplastic", None, '<float name="alpha" value="0.2"/><boolean name="nonlinear" value="true"/>'),
+    ("conductor", None, ""), ("roughconductor", None, '<float name="alpha" value="0.3"/>'),
+    ("dielectric", None, ""), ("roughdielectric", None, '<float name="alpha" value="0.2"/>'),
+    ("thindielectric", None, ""),
+    ("twosided", "plastic", ""), ("twosided", "roughconductor", '<float name="alpha" value="0.3"/>'),
+]
+
+
+def bsdf_xml(kind, inner, extra, textured):
+    """A BSDF whose every texturable colour is a constant, or a checkerboard of that colour
+    on both squares (a constant texture)."""
+    from renderer.bsdfs import REGISTRY
+    name = inner or kind
+    colours = ""
+    for p in REGISTRY[name].texturable:
+        if textured:
+            colours += (f'<texture type="checkerboard" name="{p}"><rgb name="color0" '
+                        f'value="{COLOURS[p]}"/><rgb name="color1" value="{COLOURS[p]}"/></texture>')
+        else:
+            colours += f'<rgb name="{p}" value="{COLOURS[p]}"/>'
+    body = f'<bsdf type="{name}">{extra}{colours}</bsdf>'
+    return f'<bsdf type="twosided">{body}</bsdf>' if inner else body
+
+
+@pytest.mark.parametrize("kind, inner, extra", TEXTURED_BSDFS,
+                         ids=[f"{k}-{i}" if i else k for k, i, _ in TEXTURED_BSDFS])
+def test_a_constant_texture_gives_the_constant_kernel(tmp_path, kind, inner, extra):
+    """A BSDF whose colours are all textures that are one colour everywhere samples and
+    evaluates exactly as the BSDF with those constant colours: the per-path copy of its
+    kernel (Materials.groups) or its per-path tint (diffuse) changes no number."""
+    from renderer.bsdfs import make_bsdf
+    from renderer.materials import Materials
+    d = load_description(scene_file(tmp_path, f"""
+        <shape type="rectangle">{bsdf_xml(kind, inner, extra, False)}</shape>
+        <shape type="sphere">{bsdf_xml(kind, inner, extra, True)}</shape>"""))
+    plain, textured = (s.bsdf for s in d.shapes)
+    assert textured.textures or textured.nested[0].textures
+    constant = make_bsdf(plain)
+    mats = Materials([textured], [make_bsdf(textured)], [0], "cosine")
+    assert mats.per_path or mats.any_tinted             # the colours are looked up per path
+    rng = np.random.default_rng(4)
+    n = 3000
+    wo, wi = (rng.normal(size=(3, n)) for _ in range(2))
+    wo, wi = (np.asarray(w / np.linalg.norm(w, axis=0), np.float32) for w in (wo, wi))
+    u1, u2, u3 = rng.random((3, n), np.float32)
+    uv = rng.random((2, n), np.float32) * 3 - 1
+    material = np.zeros(n, np.int32)
+    groups = mats.groups(material, uv)
+    tint = mats.tint_at(material, uv) if mats.any_tinted else None
+    want, got = constant.sample(wo, u1, u2, u3), mats.sample(groups, wo, u1, u2, u3, tint)
+    for field in ("wi", "weight", "pdf", "delta", "eta"):
+        np.testing.assert_array_equal(getattr(got, field), getattr(want, field), err_msg=field)
+    at = mats.smooth(groups, n)
+    if at is not None:
+        f, pdf = mats.eval(at, wo, wi, tint, with_pdf=True)
+        f_want, pdf_want = constant.eval_pdf(wo, wi)
+        np.testing.assert_array_equal(f, f_want)
+        np.testing.assert_array_equal(pdf, pdf_want)
+
+
+def test_textures_vary_the_colours_per_path(tmp_path):
+    """A checkerboard specular_reflectance on a mirror: each path's weight is the Fresnel
+    reflectance times the square's colour at its uv (and the sampling weight of a textured
+    plastic comes from the texture's mean, as in Mitsuba 3)."""
+    from renderer.bsdfs import make_bsdf
+    from renderer.materials import Materials
+    d = load_description(scene_file(tmp_path, """
+        <shape type="sphere"><bsdf type="conductor"><texture type="checkerboard"
+            name="specular_reflectance"><rgb name="color0" value="1, 0.5, 0"/></texture></bsdf></shape>
+        <shape type="sphere"><bsdf type="plastic"><texture type="checkerboard"
+            name="diffuse_reflectance"><rgb name="color0" value="0.9, 0.9, 0.9"/><rgb
+            name="color1" value="0.1, 0.1, 0.1"/></texture></bsdf></shape>"""))
+    mirror, plastic = (s.bsdf for s in d.shapes)
+    uv = np.array([[0.25, 0.75, 0.25], [0.25, 0.25, 0.75]], np.float32)
+    wo = np.tile(np.array([[0.6], [0], [0.8]], np.float32), 3)
+    mats = Materials([mirror], [make_bsdf(mirror)], [0], "cosine")
+    bs = mats.sample(mats.groups(np.zeros(3, np.int32), uv), wo, *np.full((3, 3), 0.5, np.float32), None)
+    F = make_bsdf(replace_params(mirror, specular_reflectance=np.ones(3))).sample(
+        wo, *np.full((3, 3), 0.5, np.float32)).weight
+    colours = mirror.textures["specular_reflectance"].eval(uv)
+    np.testing.assert_allclose(colours, [[1, 0.2, 0.2], [0.5, 0.2, 0.2], [0, 0.2, 0.2]])
+    np.testing.assert_allclose(bs.weight, F * colours, rtol=1e-6)
+    assert make_bsdf(plastic).w_s == pytest.approx(1 / 1.5)         # s / (d + s), d = 0.5
+
+
+def replace_params(desc, **params):
+    from dataclasses import replace
+    return replace(desc, params={**desc.params, **params}, textures={})
+
+
+def test_textured_materials_scene_passes_the_reference_check():
+    """scenes/tests/textured_materials.xml (textures on a plastic's and a roughplastic's
+    diffuse and specular reflectance, a mirror's specular reflectance, a rough conductor's
+    eta and k, a rough glass's and a thin pane's transmittance) at 64 spp against Mitsuba 3's
+    converged render: image mean within 0.5 %, relMSE at most 1.5x Mitsuba's own at 64 spp."""
+    meta = json.loads((SCENE_DIR / "references" / "textured_materials.json").read_text())
+    ref = np.load(SCENE_DIR / "references" / "textured_materials.npy")
+    with Render(load_scene(str(SCENE_DIR / "textured_materials.xml")),
+                Settings(estimator="mis", seed=7)) as r:
+        r.step(64)
+        image = r.mean()
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])
+    print(res.report())
+    assert res.passed, res.report()
+
+
+def test_the_viewer_lists_the_textured_test_scenes():
+    from server.scenes import SceneCatalog
+    listing = {e["name"]: e["has_reference"] for e in SceneCatalog([SCENE_DIR]).listing()}
+    assert listing["textured_materials"] and listing["textured"]

@@ -11,10 +11,15 @@ Each BSDF class owns what the scene file may say about it and how the renderer t
   needs_third_random  sample() reads u3 (besides the two numbers of the direction)
   tint_param          the colour parameter f is linear in, or None: materials differing
                       only by it share one kernel, tinted per path
+  texturable          the colour parameters a texture may give (those Mitsuba 3 textures)
+  set_colours(...)    the texturable colours, (3, 1) constants or (3, n) one per path, and
+                      what derives from them; with_colours(colours): a copy with its colours
+                      given per path (a textured material's kernel for the paths at it)
   one_sided           reflects on the front side only (what twosided may wrap)
 """
 from __future__ import annotations
 
+import copy
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -53,6 +58,8 @@ class BSDF:
     needs_third_random = False
     #: the name of the colour parameter f is linear in (None: none)
     tint_param: str | None = None
+    #: the colour parameters a texture may give
+    texturable: tuple[str, ...] = ()
     #: reflects on the front side only (the twosided adapter may wrap it)
     one_sided = True
 
@@ -72,6 +79,18 @@ class BSDF:
     def build(cls, params: dict[str, Any], nested: list[BSDFDesc], hemisphere: str) -> "BSDF":
         """The BSDF of a description's parameters (`hemisphere`: how diffuse BSDFs sample)."""
         return cls(**params)
+
+    def set_colours(self, **colours):
+        """Set the texturable colours (each a constant or one (3, n) column per path) and
+        recompute what derives from them."""
+        raise NotImplementedError
+
+    def with_colours(self, colours: dict[str, Any]) -> "BSDF":
+        """A copy with every texturable colour given in `colours`, (3, n) arrays for n
+        paths (or constants); the rest of the BSDF (tables, η, roughness) is shared."""
+        new = copy.copy(self)
+        new.set_colours(**colours)
+        return new
 
     def sample(self, wo, u1, u2, u3) -> BSDFSample:
         raise NotImplementedError
@@ -94,8 +113,9 @@ class BSDF:
 
 
 def rgb(value) -> np.ndarray:
-    """A constant colour as a (3, 1) float32 column that broadcasts against (3, N)."""
-    return np.asarray(value, np.float32).reshape(3, 1)
+    """A colour as a float32 column that broadcasts against (3, N): a constant (3,) becomes
+    (3, 1); per-path colours (3, N) stay as they are."""
+    return np.asarray(value, np.float32).reshape(3, -1)
 
 
 def make_bsdf(desc: BSDFDesc | None, hemisphere: str = "cosine") -> BSDF:

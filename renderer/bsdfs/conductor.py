@@ -13,15 +13,19 @@ from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
 class Conductor(BSDF):
     params = Spec(dict(FRESNEL_PARAMS))
     is_delta = True
+    texturable = ("eta", "k", "specular_reflectance")
 
     @classmethod
     def from_params(cls, plugin):
         return fresnel_params(plugin)
 
     def __init__(self, eta, k, specular_reflectance, fresnel_none=False):
+        self.set_colours(eta, k, specular_reflectance)
+        self.fresnel_none = fresnel_none
+
+    def set_colours(self, eta, k, specular_reflectance):
         self.eta, self.k = rgb(eta), rgb(k)
         self.spec = rgb(specular_reflectance)
-        self.fresnel_none = fresnel_none
 
     def sample(self, wo, u1, u2, u3):
         wi = np.stack((-wo[0], -wo[1], wo[2]))

@@ -22,12 +22,16 @@ DIELECTRIC_PARAMS = {"int_ior": P("ior", IOR_TABLE["bk7"], POSITIVE),
 @register("dielectric")
 class Dielectric(BSDF):
     params = Spec(dict(DIELECTRIC_PARAMS))
+    texturable = ("specular_reflectance", "specular_transmittance")
     is_delta = True
     needs_third_random = True           # u3 < F chooses reflection over refraction
     one_sided = False                   # the side is read from the sign of cosθo
 
     def __init__(self, int_ior, ext_ior, specular_reflectance, specular_transmittance):
         self.eta = np.float32(int_ior / ext_ior)
+        self.set_colours(specular_reflectance, specular_transmittance)
+
+    def set_colours(self, specular_reflectance, specular_transmittance):
         self.R = rgb(specular_reflectance)
         self.T = rgb(specular_transmittance)
 

@@ -16,14 +16,18 @@ from .base import BSDF, BSDFSample, register, rgb
 class Diffuse(BSDF):
     params = Spec({"reflectance": P("color", gray(0.5), UNIT)})
     tint_param = "reflectance"          # f = ρ/π is linear in ρ
+    texturable = ("reflectance",)
 
     @classmethod
     def build(cls, params, nested, hemisphere):
         return cls(hemisphere=hemisphere, **params)
 
     def __init__(self, reflectance, hemisphere: str = "cosine"):
-        self.rho = rgb(reflectance)
+        self.set_colours(reflectance)
         self.cosine = hemisphere == "cosine"
+
+    def set_colours(self, reflectance):
+        self.rho = rgb(reflectance)
 
     def sample(self, wo, u1, u2, u3):
         if self.cosine:

@@ -10,7 +10,8 @@ One-sided. The integrator reads the lobe of every sample from its `delta` flag: 
 sampling and MIS see the diffuse lobe only (eval and pdf), the specular lobe is reached by
 sampling alone. u3 chooses the lobe with probability
   P(specular) ∝ F(cosθo) · w_s,  P(diffuse) ∝ (1 − F(cosθo)) · (1 − w_s),
-w_s = mean(specular_reflectance) / (mean(diffuse_reflectance) + mean(specular_reflectance)).
+w_s = mean(specular_reflectance) / (mean(diffuse_reflectance) + mean(specular_reflectance))
+(a textured colour counts with its mean over the texture, as in Mitsuba 3).
 """
 from __future__ import annotations
 
@@ -39,17 +40,24 @@ def specular_sampling_weight(diffuse_reflectance, specular_reflectance) -> float
 class Coated(BSDF):
     """What both plastics share: the diffuse base under a coating of relative IOR η."""
     needs_third_random = True           # u3 chooses the lobe
+    texturable = ("diffuse_reflectance", "specular_reflectance")
 
     def __init__(self, diffuse_reflectance, specular_reflectance, int_ior, ext_ior, nonlinear,
                  internal_reflectance):
         eta = int_ior / ext_ior
         self.eta = np.float32(eta)
         self.inv_eta2 = np.float32(1 / (eta * eta))
+        self.nonlinear, self.internal_reflectance = nonlinear, internal_reflectance
+        # of the constant colours, or of a texture's mean: w_s does not vary over the surface
+        self.w_s = np.float32(specular_sampling_weight(diffuse_reflectance, specular_reflectance))
+        self.set_colours(diffuse_reflectance, specular_reflectance)
+
+    def set_colours(self, diffuse_reflectance, specular_reflectance):
         rho = rgb(diffuse_reflectance)
         # ρ / (1 − F_dr) or ρ / (1 − ρ F_dr): the base with its bounces under the coating
-        self.rho = (rho / (1 - (rho if nonlinear else 1) * internal_reflectance)).astype(np.float32)
+        F_dr = self.internal_reflectance
+        self.rho = (rho / (1 - (rho if self.nonlinear else 1) * F_dr)).astype(np.float32)
         self.spec = rgb(gray(1) if specular_reflectance is None else specular_reflectance)
-        self.w_s = np.float32(specular_sampling_weight(diffuse_reflectance, specular_reflectance))
 
     def prob_specular(self, t_o):
         """P(specular lobe) for the share t_o of light entering the coating at wo."""

@@ -20,6 +20,7 @@ from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 @register("roughconductor")
 class RoughConductor(BSDF):
     params = Spec({**ROUGH_PARAMS, **FRESNEL_PARAMS})
+    texturable = ("eta", "k", "specular_reflectance")
 
     @classmethod
     def from_params(cls, plugin):
@@ -28,9 +29,12 @@ class RoughConductor(BSDF):
     def __init__(self, alpha, eta, k, specular_reflectance, fresnel_none=False,
                  distribution="ggx", alpha_v=None):
         self.dist = make_distribution(distribution, alpha, alpha_v)
+        self.set_colours(eta, k, specular_reflectance)
+        self.fresnel_none = fresnel_none
+
+    def set_colours(self, eta, k, specular_reflectance):
         self.eta, self.k = rgb(eta), rgb(k)
         self.spec = rgb(specular_reflectance)
-        self.fresnel_none = fresnel_none
 
     def fresnel(self, cos_h):
         if self.fresnel_none:

@@ -32,6 +32,7 @@ def up(w):
 @register("roughdielectric")
 class RoughDielectric(BSDF):
     params = Spec({**ROUGH_PARAMS, **DIELECTRIC_PARAMS})
+    texturable = ("specular_reflectance", "specular_transmittance")
     needs_third_random = True           # u3 < F(wo·m) chooses reflection over refraction
     one_sided = False
 
@@ -44,6 +45,9 @@ class RoughDielectric(BSDF):
                  distribution="beckmann", alpha_v=None):
         self.dist = make_distribution(distribution, alpha, alpha_v)
         self.eta = np.float32(int_ior / ext_ior)
+        self.set_colours(specular_reflectance, specular_transmittance)
+
+    def set_colours(self, specular_reflectance, specular_transmittance):
         self.R = rgb(specular_reflectance)
         self.T = rgb(specular_transmittance)
 

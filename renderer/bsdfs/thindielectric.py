@@ -18,12 +18,16 @@ from .fresnel import fresnel_dielectric
 @register("thindielectric")
 class ThinDielectric(BSDF):
     params = Spec(dict(DIELECTRIC_PARAMS))
+    texturable = ("specular_reflectance", "specular_transmittance")
     is_delta = True
     needs_third_random = True           # u3 < R' chooses reflection over transmission
     one_sided = False
 
     def __init__(self, int_ior, ext_ior, specular_reflectance, specular_transmittance):
         self.eta = np.float32(int_ior / ext_ior)
+        self.set_colours(specular_reflectance, specular_transmittance)
+
+    def set_colours(self, specular_reflectance, specular_transmittance):
         self.R = rgb(specular_reflectance)
         self.T = rgb(specular_transmittance)
 

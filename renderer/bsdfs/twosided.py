@@ -43,6 +43,11 @@ class TwoSided(BSDF):
         self.is_delta = front.is_delta and self.back.is_delta
         self.needs_third_random = front.needs_third_random or self.back.needs_third_random
 
+    def with_colours(self, colours):
+        """The one nested BSDF with its colours given per path, on both sides (the loader
+        lets only a lone nested BSDF be textured)."""
+        return TwoSided(self.front.with_colours(colours))
+
     def _both(self, method, wo, *args):
         back = wo[2] < 0
         wo_f = _flip(wo, back)

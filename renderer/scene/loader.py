@@ -332,12 +332,12 @@ class _Loader:
             fail(node, f"a <{node.tag}> to a texture inside {what} needs a 'name' attribute: "
                        f"the parameter it gives (e.g. name=\"reflectance\")")
         self.new_param(node, plugin, spec, name)
-        texturable = sorted(f"{kind}'s {cls.tint_param}" for kind, cls in bsdfs.REGISTRY.items()
-                            if cls.tint_param)
-        if plugin.category != "bsdf" or bsdfs.REGISTRY[plugin.type].tint_param != name:
-            fail(node, f"PathLab cannot texture {name} of {what}: a texture may give only a "
-                       f"colour that the BSDF is linear in ({', '.join(texturable)}); give a "
-                       f"constant value instead")
+        texturable = bsdfs.REGISTRY[plugin.type].texturable if plugin.category == "bsdf" else ()
+        if name not in texturable:
+            can = (f"a texture may give its {', '.join(texturable)}" if texturable else
+                   "a texture may give only a BSDF's colours")
+            fail(node, f"PathLab cannot texture {name} of {what}: {can} (roughness and "
+                       f"indices of refraction stay constant); give a constant value instead")
         if node.tag == "ref":
             _, obj = self.resolve_ref(node)
         else:

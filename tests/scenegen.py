@@ -4,6 +4,7 @@ from tiny and intense to huge and dim, cameras at grazing angles or inside objec
 from __future__ import annotations
 
 import copy
+from dataclasses import replace
 
 import numpy as np
 from hypothesis import strategies as st
@@ -50,7 +51,7 @@ def bsdfs():
     rough = st.tuples(alpha, _rgb(0, 1), st.booleans()).map(lambda a: BSDFDesc(
         "roughconductor", {"alpha": a[0], "eta": np.array([0.2, 0.9, 1.1]),
                            "k": np.array([3.9, 2.4, 2.2]), "specular_reflectance": a[1],
-                           "fresnel_none": a[2]}, SRC))
+                           "fresnel_none": a[2], "distribution": "ggx"}, SRC))
     mirror = _rgb(0, 1).map(lambda r: BSDFDesc(
         "conductor", {"eta": np.zeros(3), "k": np.ones(3), "specular_reflectance": r,
                       "fresnel_none": True}, SRC))
@@ -67,9 +68,23 @@ def bsdfs():
                        st.sampled_from(textures.FILTER_TYPES), scale).map(
         lambda a: textures.Bitmap(np.random.default_rng(a[0] * 3 + a[1]).random((a[0], a[1], 3)),
                                   a[3], a[2], T.scale([a[4], a[4], 1])))
-    textured = st.one_of(checker, bitmap).map(lambda t: BSDFDesc(
+    texture = st.one_of(checker, bitmap)
+    textured = texture.map(lambda t: BSDFDesc(
         "diffuse", {"reflectance": t.mean}, SRC, textures={"reflectance": t}))
-    return st.one_of(diffuse, rough, mirror, glass, twosided, textured)
+    # textures on the colours of the other BSDFs (their kernels copied per path)
+    plastic = st.tuples(ior, st.booleans()).map(lambda a: BSDFDesc(
+        "plastic", {"diffuse_reflectance": np.full(3, 0.5), "specular_reflectance": None,
+                    "int_ior": a[0], "ext_ior": 1.0, "nonlinear": a[1]}, SRC))
+    thin = ior.map(lambda n: BSDFDesc(
+        "thindielectric", {"int_ior": n, "ext_ior": 1.0, "specular_reflectance": np.ones(3),
+                           "specular_transmittance": np.ones(3)}, SRC))
+    on = [(plastic, "diffuse_reflectance"), (plastic, "specular_reflectance"),
+          (mirror, "specular_reflectance"), (rough, "eta"), (rough, "k"),
+          (glass, "specular_transmittance"), (thin, "specular_reflectance")]
+    textured_colour = st.one_of(*[st.tuples(b, texture).map(
+        lambda a, name=name: replace(a[0], params={**a[0].params, name: a[1].mean},
+                                     textures={name: a[1]})) for b, name in on])
+    return st.one_of(diffuse, rough, mirror, glass, twosided, textured, textured_colour)
 
 
 def transforms(max_scale=1e4, max_offset=1e4):

@@ -334,10 +334,11 @@ class _Loader:
         self.new_param(node, plugin, spec, name)
         texturable = bsdfs.REGISTRY[plugin.type].texturable if plugin.category == "bsdf" else ()
         if name not in texturable:
-            can = (f"a texture may give its {', '.join(texturable)}" if texturable else
+            can = (f"a texture may give its {', '.join(texturable)} (roughness and indices of "
+                   f"refraction stay constant)" if texturable else
                    "a texture may give only a BSDF's colours")
-            fail(node, f"PathLab cannot texture {name} of {what}: {can} (roughness and "
-                       f"indices of refraction stay constant); give a constant value instead")
+            fail(node, f"PathLab cannot texture {name} of {what}: {can}; give a constant "
+                       f"value instead")
         if node.tag == "ref":
             _, obj = self.resolve_ref(node)
         else:

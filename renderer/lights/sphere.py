@@ -7,7 +7,7 @@ for float32.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -29,6 +29,24 @@ class SphereLights(Lights):
     offset_scale: float
     pmf: np.ndarray | None = None  # (n,) P(select), once selected()
     delta = False
+    #: what sample() gathers per sphere, once selected(): the rows of SAMPLE_ROWS, float64
+    table: np.ndarray | None = field(default=None, init=False, repr=False)
+    radiance32: np.ndarray | None = field(default=None, init=False, repr=False)
+    any_flip: bool = field(default=False, init=False, repr=False)
+
+    #: the rows of `table`: centre (3), r, r², the r² that a point must exceed to lie
+    #: outside, how far shadow rays stop short of the sphere, P(select)
+    SAMPLE_ROWS = 8
+
+    def __post_init__(self):
+        if self.pmf is None:
+            return
+        r2 = self.radius * self.radius
+        self.table = np.vstack((self.center, self.radius, r2, r2 * (1 + 1e-9),
+                                self.offset_scale * (vec.max_abs_component(self.center) + self.radius),
+                                self.pmf))
+        self.radiance32 = self.radiance.astype(np.float32)
+        self.any_flip = bool(np.any(self.flip))
 
     @property
     def count(self):
@@ -45,15 +63,15 @@ class SphereLights(Lights):
         return LightBounds.omnidirectional(self.center - r, self.center + r, self.power)
 
     def sample(self, p, i, u1, u2) -> LightSample:
-        c = np.take(self.center, i, 1)
-        r = np.take(self.radius, i)
+        g = np.take(self.table, i, 1)              # the rows of SAMPLE_ROWS of sphere i
+        c, r, r2, r2_outside, offset, pmf = g[0:3], g[3], g[4], g[5], g[6], g[7]
         to = c - p
         dc2 = vec.dot(to, to)
         dc = np.sqrt(dc2)
-        outside = dc2 > r * r * (1 + 1e-9)
+        outside = dc2 > r2_outside
         axis = to / np.where(dc > 0, dc, 1)
         # the cone the sphere subtends: sin²θmax = r²/d², 1 − cosθmax = sin² / (1 + cosθmax)
-        sin2 = np.minimum(r * r / np.where(outside, dc2, 1), 1)
+        sin2 = np.minimum(r2 / np.where(outside, dc2, 1), 1)
         cos_max = np.sqrt(1 - sin2)
         omc = sin2 / (1 + cos_max)
         s, t = vec.onb(axis)
@@ -61,16 +79,14 @@ class SphereLights(Lights):
         wi = vec.to_world(wl, s, t, axis)
         # first intersection of p + τ wi with the sphere (tangent rays clamp to the tangent)
         b = vec.dot(wi, to)
-        tau = b - np.sqrt(np.maximum(b * b - (dc2 - r * r), 0))
+        tau = b - np.sqrt(np.maximum(b * b - (dc2 - r2), 0))
         q = p + tau * wi
         nl = (q - c) / r[None, :]
         pdf = sampling.pdf_uniform_cone(omc)
         valid = outside & (omc > 0)
-        target = q + nl * (self.offset_scale * (vec.max_abs_component(c) + r))
+        target = q + nl * offset
         pdf = np.where(valid, pdf, 0)
-        pmf = np.take(self.pmf, i)
-        flip = np.take(self.flip, i)
-        if flip.any():
+        if self.any_flip and (flip := np.take(self.flip, i)).any():
             # a sphere lit from inside: uniform points on its area, p_ω = r²_pq / (A cosθy)
             w = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64)
             qa = c + r * w
@@ -80,16 +96,15 @@ class SphereLights(Lights):
             wia = toa / np.sqrt(np.where(d2 > 0, d2, 1))
             cos_l = -vec.dot(wia, na)
             # inside, with room for the rounding of points on the sphere itself
-            inside = dc2 < r * r * (1 + 1e-4)
+            inside = dc2 < r2 * (1 + 1e-4)
             ok = inside & (cos_l > 0) & (d2 > 0)
             with np.errstate(divide="ignore", invalid="ignore"):
                 pdfa = np.where(ok, d2 / (4 * np.pi * r * r * cos_l), 0)
             # the shadow ray ends inside the inscribed icosphere, or it would hit it
-            ta = qa + na * np.maximum(self.offset_scale * (vec.max_abs_component(c) + r),
-                                      self.inset * r)
+            ta = qa + na * np.maximum(offset, self.inset * r)
             wi, target = np.where(flip, wia, wi), np.where(flip, ta, target)
             pdf, valid = np.where(flip, pdfa, pdf), np.where(flip, ok, valid)
-        Le = np.take(self.radiance, i, 1).astype(np.float32, copy=False) * valid
+        Le = np.take(self.radiance32, i, 1) * valid
         return LightSample(wi, target, True, Le, pdf * pmf, False, valid)
 
     def pdf_light(self, i, origin, dist=None, cos_l=None):

@@ -16,6 +16,8 @@ Which dimension serves what is one table: each entry is a uniform2 pair.
 """
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -69,19 +71,24 @@ def bounce_dim(depth: int, offset: int) -> int:
     return 1 + DIMS_PER_BOUNCE * depth + offset
 
 
-_MASK24 = np.uint64((1 << 24) - 1)
+_MASK24 = np.uint32((1 << 24) - 1)
 _2M24 = np.float32(2.0 ** -24)
+_S8 = np.uint32(8)
+#: where the low and the high 32 bits of a uint64 lie in its view as two uint32
+_LO, _HI = (0, 1) if sys.byteorder == "little" else (1, 0)
 
 
 def uniform2(keys: np.ndarray, dim: int) -> tuple[np.ndarray, np.ndarray]:
     """Two independent uniforms from one hash (bits 40..63 and 0..23): dimensions 2·dim
-    and 2·dim+1 of the stream, for 2-D sample points."""
+    and 2·dim+1 of the stream, for 2-D sample points. The 24-bit integers are cut from the
+    hash's two 32-bit halves and converted as int32, which is exact and much faster than
+    converting uint64."""
     with np.errstate(over="ignore"):
         z = np.add(keys, np.uint64(2 * dim + 2) * _GOLD)
-        tmp = np.empty_like(z)
-        _mix_into(z, tmp)
-    u1 = np.right_shift(z, _S40, out=tmp).astype(np.float32)
+        _mix_into(z, np.empty_like(z))
+    half = z.reshape(-1).view(np.uint32)
+    u1 = np.right_shift(half[_HI::2], _S8).view(np.int32).astype(np.float32)     # bits 40..63
     u1 *= _2M24
-    u2 = np.bitwise_and(z, _MASK24, out=tmp).astype(np.float32)
+    u2 = np.bitwise_and(half[_LO::2], _MASK24).view(np.int32).astype(np.float32)  # bits 0..23
     u2 *= _2M24
-    return u1, u2
+    return u1.reshape(z.shape), u2.reshape(z.shape)

@@ -159,7 +159,7 @@ class PathTracer:
         sphere = None if surf.sphere is None else surf.sphere[lit]
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit], lambda: self.lights.pdf_light(
             surf.prim[lit], sphere, vec.cols(P.o, lit), surf.t[lit], cos_on[cos_on > 0],
-            None if P.lobe is None else vec.cols(P.lobe, lit)))
+            None if P.lobe is None else vec.cols(P.lobe, lit), depth - 1))
         Le = np.take(self.emitter_radiance, surf.emitter[lit], axis=1)
         value = vec.cols(P.beta, lit) * Le * w.astype(np.float32, copy=False)
         acc.deposit(P.sid[lit], value, depth + 1, "bsdf" if depth else None,
@@ -199,7 +199,7 @@ class PathTracer:
         ls = self.lights.sample(at.of(surf.p),
                                 rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_SELECT)),
                                 rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_POINT)),
-                                None if lobe is None else at.of(lobe))
+                                None if lobe is None else at.of(lobe), depth)
         s, t = frame
         wi_world = np.asarray(ls.wi, np.float32)
         wi = vec.to_local(wi_world, at.of(s), at.of(t), at.of(surf.ns))

@@ -1,7 +1,8 @@
 """The light tree (renderer/lights/tree.py): selection by importance at the shading point.
 
 - χ² of the lights the tree picks at random shading points against the pmf it reports, which
-  sums to one over the lights, with and without the lobes of glossy receivers;
+  sums to one over the lights, with and without the lobes of glossy receivers, and of the
+  coarse walk of deep vertices (stopping at the cut);
 - p_light of the lights that BSDF-sampled rays hit (what MIS weighs) equals the pdf of the
   light sample that produced the same point;
 - the walk takes at most ⌈log₂ n⌉ levels (one numpy step each for every path) for 10,000 lights;
@@ -16,7 +17,7 @@ import numpy as np
 import pytest
 
 from renderer import Render, Settings, metrics, vec
-from renderer.lights import LightSampler
+from renderer.lights import WALK_DEPTH, LightSampler
 from renderer.lights.tree import NO_LOBE, LightBounds, LightTree, lobe_alpha2
 from renderer.scene import transform
 from renderer.scene.compile import Scene
@@ -76,6 +77,24 @@ def test_tree_picks_lights_with_the_pmf_it_reports(n_lights, seed):
         lost = (n_draws - picked.sum(), n_draws * max(1 - pmf_all.sum(), 0))
         stats.check(stats.chi2_counts(counts, n_draws * pmf_all, remainder=lost,
                                       name=f"tree of {n_lights} lights at {np.round(p, 2)}", **LEVEL))
+
+
+@pytest.mark.parametrize("n_lights,seed", [(60, 12), (500, 13)])
+def test_the_coarse_walk_picks_lights_with_the_pmf_it_reports(n_lights, seed):
+    """Deep vertices stop at the cut and pick among its node's lights by power."""
+    tree = LightTree(random_bounds(n_lights, seed))
+    g = np.random.default_rng(300 + seed)
+    pb = np.repeat(g.uniform(-6, 6, (3, 1)), 200_000, axis=1).astype(np.float32)
+    s = tree.sample(pb, stats.uniforms(200_000, 1, seed=4000 + seed)[0], coarse=True)
+    assert s.levels == 1
+    pmf_all = tree.pmf(np.arange(n_lights), pb[:, :n_lights], coarse=True)
+    assert 0.99 < pmf_all.sum() <= 1 + 1e-6, pmf_all.sum()
+    picked = s.pmf > 0
+    assert np.array_equal(s.pmf[picked], tree.pmf(s.light[picked], pb[:, picked], coarse=True))
+    counts = np.bincount(s.light[picked], minlength=n_lights)
+    lost = (200_000 - picked.sum(), 200_000 * max(1 - pmf_all.sum(), 0))
+    stats.check(stats.chi2_counts(counts, 200_000 * pmf_all, remainder=lost,
+                                  name=f"coarse walk, {n_lights} lights", **LEVEL))
 
 
 def random_lobes(n, g, a2=(0.0001, 0.04, 0.3)):
@@ -159,9 +178,11 @@ def lights_scene(emitters=()):
     return Scene(SceneDescription("tree", sensor(), IntegratorDesc(), shapes, list(emitters)))
 
 
-@pytest.mark.parametrize("p,glossy", [([0.0, 0.0, 0.0], False), ([2.5, -1.0, 1.0], False),
-                                      ([-1.0, 2.0, 1.5], False), ([0.5, 0.5, 0.5], True)])
-def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy):
+@pytest.mark.parametrize("p,glossy,depth", [([0.0, 0.0, 0.0], False, 0), ([2.5, -1.0, 1.0], False, 0),
+                                            ([-1.0, 2.0, 1.5], False, WALK_DEPTH),
+                                            ([0.5, 0.5, 0.5], True, 0),
+                                            ([0.3, -0.5, 0.5], True, WALK_DEPTH)])
+def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy, depth):
     """What MIS weighs a BSDF sample by: pdf_light of the point it hit on a light, at the
     origin of the ray (with the lobe of the point it left), equals the pdf with which light
     sampling produced that point."""
@@ -172,7 +193,7 @@ def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy):
     pb = np.repeat(np.asarray(p, np.float64).reshape(3, 1), n, axis=1)
     # glossy: half the points with lobes of several roughnesses, half without
     lobe = random_lobes(n, np.random.default_rng(8), (0.001, 0.05, NO_LOBE)) if glossy else None
-    s = ls.sample(pb.astype(np.float32), (us[0], us[1]), (us[2], us[3]), lobe)
+    s = ls.sample(pb.astype(np.float32), (us[0], us[1]), (us[2], us[3]), lobe, depth)
     ok = np.flatnonzero(s.valid)
     assert len(ok) > n // 4
     # where the light sample's ray arrives: trace it and ask pdf_light of what it hits
@@ -187,20 +208,20 @@ def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy):
     tri = np.take(ls.area.of_triangle, prim)
     cos_l = np.where(tri >= 0, -vec.dot(s.wi[:, on], np.take(ls.area.n, np.maximum(tri, 0), axis=1)), 1.0)
     pdf = ls.pdf_light(prim, sphere, origin[:, same], dist, cos_l,
-                       None if lobe is None else lobe[:, on])
+                       None if lobe is None else lobe[:, on], depth)
     np.testing.assert_allclose(pdf, s.pdf[on], rtol=2e-3)
 
 
-@pytest.mark.parametrize("glossy", [False, True])
-def test_select_and_pdf_select_agree_exactly(glossy):
+@pytest.mark.parametrize("glossy,depth", [(False, 0), (True, 0), (True, WALK_DEPTH)])
+def test_select_and_pdf_select_agree_exactly(glossy, depth):
     scene = lights_scene()
     ls = LightSampler(scene.lights, "tree")
     g = np.random.default_rng(5)
     p = g.uniform(-3, 3, (3, 50_000)).astype(np.float32)
     us = stats.uniforms(50_000, 2, seed=6)
     lobe = random_lobes(50_000, g, (0.0001, 0.1, NO_LOBE)) if glossy else None
-    pick, select = ls.select(p, us, lobe)
-    assert np.array_equal(ls.pdf_select(pick, p, lobe)[select > 0], select[select > 0])
+    pick, select = ls.select(p, us, lobe, depth)
+    assert np.array_equal(ls.pdf_select(pick, p, lobe, depth)[select > 0], select[select > 0])
 
 
 def test_the_walk_is_logarithmic_for_10000_lights():

@@ -41,10 +41,14 @@ from .spot import SpotLights
 from .tree import NO_LOBE, LightBounds, LightTree, lobe_alpha2
 
 __all__ = ["AreaLights", "DirectionalLights", "EnvMapLight", "EnvironmentLight", "LightSample",
-           "LightSampler", "PointLights", "SceneLights", "SphereLights", "SpotLights"]
+           "LightSampler", "PointLights", "SceneLights", "SphereLights", "SpotLights", "WALK_DEPTH"]
 
 #: the kinds the light tree leaves out: infinitely far, they have no place in its boxes
 OUTSIDE_TREE = ("environment", "directionals")
+#: the vertices of a path (0: where the camera ray lands) whose light the tree's full walk
+#: picks; at deeper ones, whose light is a smaller part of the image, the walk stops at the
+#: cut and picks among its node's lights by power (tree.sample coarse): one level, not ⌈log₂ n⌉
+WALK_DEPTH = 2
 
 
 @dataclass
@@ -172,9 +176,9 @@ class LightSampler:
         return (([(idx, np.take(lobe, idx, 1))] if len(idx) else [])
                 + ([(rest, None)] if len(rest) else []))
 
-    def select(self, p, us, lobe=None):
+    def select(self, p, us, lobe=None, depth=0):
         """The table entry picked for each shading point and its probability P(select | p);
-        lobe: the points' lobes (lobes()) or None."""
+        lobe: the points' lobes (lobes()) or None; depth: the vertex's (WALK_DEPTH)."""
         if self.tree is None:
             pick = self.table.sample(*us)
             return pick, np.take(self.table.pmf, pick)
@@ -196,26 +200,28 @@ class LightSampler:
             us = us[1]
         t_pick, t_pmf = np.zeros(len(ground), np.int64), np.zeros(len(ground))
         for sel, lb in self.lobe_groups(lobe, len(ground)):
-            t = self.tree.sample(vec.cols(p, sel), us[sel], lb)
+            t = self.tree.sample(vec.cols(p, sel), us[sel], lb, depth >= WALK_DEPTH)
             t_pick[sel], t_pmf[sel] = t.light, t.pmf
         pick[ground] = np.take(self.tree_entry, t_pick)
         select[ground] = (1 - self.p_out) * t_pmf
         return pick, select
 
-    def pdf_select(self, entry, origin, lobe=None):
+    def pdf_select(self, entry, origin, lobe=None, depth=0):
         """The tree's P(select | origin) of the table entries (N,) at the ray origins (3, N)
-        with the lobes of the points they left, computed as select() computed it."""
+        with the lobes and the depth of the vertices they left, computed as select() computed
+        it."""
         light = np.take(self.tree_light, entry)
         pmf = np.zeros(len(light))
         for sel, lb in self.lobe_groups(lobe, len(light)):
-            pmf[sel] = self.tree.pmf(light[sel], vec.cols(origin, sel), lb)
+            pmf[sel] = self.tree.pmf(light[sel], vec.cols(origin, sel), lb, depth >= WALK_DEPTH)
         return (1 - self.p_out) * pmf
 
-    def sample(self, p, us, ul, lobe=None) -> LightSample:
+    def sample(self, p, us, ul, lobe=None, depth=0) -> LightSample:
         """One light sample for each shading point p (3, N) float64; us, ul: uniform pairs
-        for the selection and for the point on the light; lobe: the points' lobes (lobes())."""
+        for the selection and for the point on the light; lobe: the points' lobes (lobes());
+        depth: the vertex's (WALK_DEPTH)."""
         n = p.shape[1]
-        pick, select = self.select(p, us, lobe)
+        pick, select = self.select(p, us, lobe, depth)
         if self.tree is not None:
             return self.sample_picked(p, pick, ul, n, select)
         if len(self.kinds) == 1:      # one kind of light: pick is its index
@@ -242,10 +248,10 @@ class LightSampler:
                                Le=out.Le * valid)
         return out._replace(select=select)
 
-    def pdf_light(self, prim, sphere, origin, dist, cos_l, lobe=None):
+    def pdf_light(self, prim, sphere, origin, dist, cos_l, lobe=None, depth=0):
         """pdf_light of the points that rays from `origin` hit on emitters (triangle prim,
-        sphere or −1; None: no spheres in the scene), at distance dist, cosθy = cos_l; lobe:
-        the lobes of the points the rays left (lobes()), or None."""
+        sphere or −1; None: no spheres in the scene), at distance dist, cosθy = cos_l; lobe
+        and depth: the lobes (lobes()) or None and the depth of the vertex the rays left."""
         p = np.zeros(len(prim))
         tri = np.take(self.area.of_triangle, prim)
         on_tri = np.flatnonzero(tri >= 0)
@@ -254,7 +260,7 @@ class LightSampler:
             p[on_tri] = self.area.pdf_light(i, None, dist[on_tri], cos_l[on_tri])
             if self.tree is not None:
                 p[on_tri] *= self.pdf_select(self.start["area"] + i, origin[:, on_tri],
-                                             None if lobe is None else lobe[:, on_tri])
+                                             None if lobe is None else lobe[:, on_tri], depth)
         on_sph = np.flatnonzero(sphere >= 0) if sphere is not None else ()
         if len(on_sph):
             i = self.spheres.of_sphere[sphere[on_sph]]
@@ -262,7 +268,7 @@ class LightSampler:
                                                dist[on_sph], cos_l[on_sph])
             if self.tree is not None:
                 p[on_sph] *= self.pdf_select(self.start["spheres"] + i, origin[:, on_sph],
-                                             None if lobe is None else lobe[:, on_sph])
+                                             None if lobe is None else lobe[:, on_sph], depth)
         return p
 
     def pdf_light_escaped(self, n, direction=None):

@@ -43,6 +43,7 @@ from .. import vec
 
 TINY = np.float32(1e-30)
 CUT_DEPTH = 3          # the walk starts with one choice among the (up to 8) nodes this deep
+ONE_MINUS = np.float32(1 - 2 ** -24)     # the float32 below 1
 BLOCK = 16384          # paths per walk: the arrays of one level then stay in the CPU's cache
 
 
@@ -191,6 +192,19 @@ class LightTree:
         # the cut's rows that have a cone (a slice for all: views, no copies)
         self.cut_aimed = slice(None) if len(aimed) == len(self.cut) else aimed
         self.any_aimed = bool((self.cos_o > -1).any())
+        # the coarse choice below the cut: the lights of each cut node by power, one key per
+        # light in (j, j + 1] for cut node j (the running share of its node's power)
+        group = self.cut_of
+        self.coarse_light = np.argsort(group, kind="stable")
+        phi = self.phi[self.leaf_of]
+        node_phi = np.bincount(group, weights=phi, minlength=len(self.cut))
+        self.coarse_share = phi / np.where(node_phi > 0, node_phi, 1)[group]     # Φ / Φ_node
+        g = group[self.coarse_light]
+        first = np.searchsorted(g, np.arange(len(self.cut)))
+        run = np.cumsum(self.coarse_share[self.coarse_light])
+        self.coarse_key = g + run - np.concatenate([[0], run])[first][g]
+        last = np.r_[g[1:] != g[:-1], True]
+        self.coarse_key[last] = g[last] + 1                   # exactly the next node's start
 
     def importance(self, node, p, lobe=None):
         """I(p) = Φ cos θ' / d² · g of the nodes (N,) or (2, N) at the points p (3, N)
@@ -257,23 +271,25 @@ class LightTree:
         return kids, p_left, p_right
 
     # -- the two walks ------------------------------------------------------------------------
-    def sample(self, p, u, lobe=None) -> TreeSample:
+    def sample(self, p, u, lobe=None, coarse=False) -> TreeSample:
         """The walk (walk()) of every point p (3, N) with its uniform u, BLOCK points at a
-        time."""
+        time; coarse: stop at the cut and pick among its node's lights by power."""
         if p.shape[1] <= BLOCK:
-            return self.walk(p, u, lobe)
+            return self.walk(p, u, lobe, coarse)
         parts = [self.walk(p[:, b:b + BLOCK], u[b:b + BLOCK],
-                           None if lobe is None else lobe[:, b:b + BLOCK])
+                           None if lobe is None else lobe[:, b:b + BLOCK], coarse)
                  for b in range(0, p.shape[1], BLOCK)]
         return TreeSample(np.concatenate([t.light for t in parts]),
                           np.concatenate([t.pmf for t in parts]), max(t.levels for t in parts))
 
-    def walk(self, p, u, lobe=None) -> TreeSample:
+    def walk(self, p, u, lobe=None, coarse=False) -> TreeSample:
         """Walk from the root to a light for each point p (3, N) with one uniform u: first one
         of the cut's nodes in proportion to its importance, then down the tree, left with
         probability P_left; u is rescaled to [0, 1) within each choice. The walk carries only
         the paths still walking: a path that reaches its leaf (or a node no light below which
-        can light p) leaves the arrays, once. lobe: the receivers' lobes (lobe_term) or None."""
+        can light p) leaves the arrays, once. lobe: the receivers' lobes (lobe_term) or None.
+        coarse: after the cut, the light by its share of its cut node's power (coarse_key),
+        a walk of one level."""
         count = p.shape[1]
         p = np.asarray(p, np.float32)
         u = np.array(u, np.float64)
@@ -289,9 +305,18 @@ class LightTree:
         below = np.where(j > 0, np.take_along_axis(cdf, np.maximum(j - 1, 0)[None], 0)[0], 0)
         with np.errstate(divide="ignore", invalid="ignore"):
             path_pmf = pmf * np.where(total > 0, ij / total, 0)
-            u = np.minimum((ut - below) / ij, 1 - 2 ** -53)
-        node = np.take(self.cut, j)
+            # below the cut u is float32, as the branch probabilities are
+            u = np.minimum((ut - below) / ij, ONE_MINUS)
         dead = total <= 0                             # no light can light p
+        if coarse:
+            k = np.minimum(np.searchsorted(self.coarse_key, j + u, side="right"),
+                           len(self.coarse_key) - 1)
+            light = np.where(dead, 0, np.take(self.coarse_light, k))
+            share = np.take(self.coarse_share, light)
+            return TreeSample(light, np.where(dead, 0, path_pmf * share), 1)
+        u = u.astype(np.float32)
+        node = np.take(self.cut, j)
+        ar = np.arange(count)
         walking = None                  # None: every path of the wave, in its own arrays
         levels = 1
         while True:
@@ -315,20 +340,21 @@ class LightTree:
             p_taken = p_left * go_left + p_right * go_right
             path_pmf = path_pmf * p_taken
             with np.errstate(divide="ignore", invalid="ignore"):
-                u = np.minimum((u - p_left * go_right) / p_taken, 1 - 2 ** -53)
-            node = np.take(kids.reshape(-1), np.arange(len(node)) + len(node) * go_right)
+                u = np.minimum((u - p_left * go_right) / p_taken, ONE_MINUS)
+            node = np.take(kids.reshape(-1), ar[:len(node)] + len(node) * go_right)
             dead = p_taken <= 0                       # nothing below this node can light p
 
-    def pmf(self, light, p, lobe=None):
+    def pmf(self, light, p, lobe=None, coarse=False):
         """The probability that sample() picks `light` (N,) at the points p (3, N), BLOCK
         points at a time (pmf_block)."""
         if len(light) <= BLOCK:
-            return self.pmf_block(light, p, lobe)
+            return self.pmf_block(light, p, lobe, coarse)
         return np.concatenate([self.pmf_block(light[b:b + BLOCK], p[:, b:b + BLOCK],
-                                              None if lobe is None else lobe[:, b:b + BLOCK])
+                                              None if lobe is None else lobe[:, b:b + BLOCK],
+                                              coarse)
                                for b in range(0, len(light), BLOCK)])
 
-    def pmf_block(self, light, p, lobe=None):
+    def pmf_block(self, light, p, lobe=None, coarse=False):
         """The probability that sample() picks `light` (N,) at the points p (3, N): its
         node's share of the cut's importance times the branch probabilities below, computed
         as sample() computes them."""
@@ -341,6 +367,8 @@ class LightTree:
         ij = np.take_along_axis(imp, np.take(self.cut_of, light)[None], 0)[0]
         with np.errstate(divide="ignore", invalid="ignore"):
             pmf = np.ones(len(light)) * np.where(total > 0, ij / total, 0)
+        if coarse:
+            return pmf * np.take(self.coarse_share, light)
         for level in range(self.cut_depth, self.depth):
             nodes = self.trail[light, level]
             if (nodes >= 0).all():                  # most levels: no gathers of the points

@@ -20,6 +20,7 @@ import numpy as np
 
 from pathlab import resources
 from renderer import Render, Settings, load_scene
+from renderer.lights import WALK_DEPTH
 from renderer.lights.selection import AliasTable
 from renderer.lights.tree import LightBounds, LightTree
 from renderer.metrics import relmse
@@ -58,7 +59,8 @@ def measure(name, rounds, spp_scale):
     for sel, rs in runs.items():
         e, cpu, wall = (float(np.mean(x)) for x in zip(*rs))
         out[sel] = {"relmse": e, "cpu_seconds": cpu, "wall_seconds": wall,
-                    "efficiency": 1 / (e * cpu), "spp": spp, "size": f"{w}x{h}"}
+                    "efficiency": 1 / (e * cpu), "spp": spp, "size": f"{w}x{h}",
+                    "round_efficiency": [1 / (x[0] * x[1]) for x in rs]}
     return out
 
 
@@ -104,7 +106,9 @@ def report(results, cost, depth, rounds):
              f"thread, {rounds} rounds of interleaved renders (seeds 100, 101, ...), the mean of the "
              "rounds. relMSE against the scene's reference (box-filtered to the render size); "
              "seconds are the render's CPU seconds; efficiency = 1 / (relMSE × seconds). All "
-             "figures come from the same run; compare the ratios.", ""]
+             "figures come from the same run; compare the ratios. The tree walks its whole depth "
+             f"at the first {WALK_DEPTH} vertices of a path and stops at its cut at deeper ones "
+             "(renderer/lights/__init__.py, WALK_DEPTH).", ""]
     for name, res in results.items():
         r0 = next(iter(res.values()))
         lines += [f"## {name} ({r0['size']}, {r0['spp']} spp)", "",
@@ -119,14 +123,19 @@ def report(results, cost, depth, rounds):
     lines += ["## The targets", "",
               "The tree should beat both uniform and power selection in efficiency on the Veach "
               "plates, and power selection on the many-lights room. Ratios within about 10 % of 1 "
-              "are within the spread of CPU seconds from run to run on a shared machine.", ""]
+              "are within the spread of CPU seconds from run to run on a shared machine; in "
+              "brackets the lowest and highest ratio of the rounds (each round's renders have the "
+              "same seed).", ""]
     for name, rivals in TARGETS.items():
         res = results.get(name)
         if res is None:
             continue
         for rival in rivals:
             ratio = res["tree"]["efficiency"] / res[rival]["efficiency"]
-            lines.append(f"- {name}, tree against {rival}: {ratio:.2f}x, "
+            rounds_ratio = [t / r for t, r in zip(res["tree"]["round_efficiency"],
+                                                  res[rival]["round_efficiency"])]
+            lines.append(f"- {name}, tree against {rival}: {ratio:.2f}x "
+                         f"[{min(rounds_ratio):.2f}–{max(rounds_ratio):.2f}], "
                          f"{'met' if ratio > 1 else 'not met'}")
     lines += ["", "## The cost of one selection among 10,000 lights", "",
               f"Random lights in a box, 65,536 shading points; the tree is {depth} levels deep "

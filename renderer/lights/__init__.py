@@ -21,6 +21,9 @@ sphere lights' cone pdf already is. At glossy surfaces (rough conductors) the tr
 importance also weighs how much of the surface's microfacet lobe each node can fill
 (tree.lobe_term): the lobe of a shading point (its mirror direction and α²) goes with
 select(), and is kept with the path for the p_light of the light its BSDF-sampled ray hits.
+From the third vertex of a path on (WALK_DEPTH) the tree's walk stops at its cut: a deep
+vertex's light is a small part of the image, and the full walk would cost there what it
+costs at the first; the p_light of a BSDF hit uses the walk of the vertex the ray left.
 """
 from __future__ import annotations
 

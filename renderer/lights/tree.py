@@ -19,19 +19,24 @@ around the mirror direction at the least angle between it and the node's directi
 starts with one choice among the nodes of a cut three levels down (up to 8 nodes, the same
 for every shading point; the lights themselves in a tree of up to 8), in proportion to their
 importance: the top of the tree, where the boxes are largest and the bounds loosest, is one
-choice, not three. The probability of a
-light is its cut node's share of the cut's importance times the branch probabilities on its
-path below, so pdf(light | p) is exact and is recomputed the same way for the lights that
-BSDF-sampled rays hit (the MIS weight). Orientation cones: an emitting triangle emits into
-the hemisphere of its normal (θo = 0, θe = π/2); spheres and point lights into every
-direction (θo = π).
+choice, not three. The probability of a light is its cut node's share of the cut's
+importance times the branch probabilities on its path below, so pdf(light | p) is exact and
+is recomputed the same way for the lights that BSDF-sampled rays hit (the MIS weight).
+Below a twig (a node of two lights, as a rule the two triangles of one small lamp) the
+branch is by power. A coarse walk (what deep vertices of a path use, lights/__init__.py)
+stops at the cut and picks among its node's lights by power: pdf = the node's share of the
+cut's importance · Φ / Φ_node. Orientation cones: an emitting triangle emits into the
+hemisphere of its normal (θo = 0, θe = π/2); spheres and point lights into every direction
+(θo = π).
 
 Both walks are vectorised over the wave: each level of the tree is one numpy step for every
 path at once, both children's importance in one batch, the cone's term only where a node has
 one (spheres and points have none: I = Φ / d²), and a path leaves the walk's arrays once it
-reaches its light; the cut's importance needs no gathers at all. The tree is split at the
-median light along the widest axis of the lights' centres, so its depth is ⌈log₂ n⌉ and a
-sample costs O(log n).
+reaches its light; the cut's importance needs no gathers at all; BLOCK paths walk at a
+time, so that a level's arrays stay in the cache. The importance is float32 and without
+trigonometry (cos and sin of sums and differences of angles by the addition formulas, as
+pbrt-v4 does). The tree is split at the median light along the widest axis of the lights'
+centres, so its depth is ⌈log₂ n⌉ and a sample costs O(log n).
 """
 from __future__ import annotations
 
@@ -447,6 +452,6 @@ def lobe_alpha2(desc) -> float:
     if desc.type != "roughconductor":
         return NO_LOBE
     alpha = max(desc.params["alpha"], desc.params.get("alpha_v") or 0)
-    if desc.params["distribution"] == "beckmann":
+    if desc.params.get("distribution", "ggx") == "beckmann":      # Mitsuba's default: GGX
         alpha *= np.sqrt(2)
     return float(min(max(alpha, 1e-3), 0.999) ** 2)

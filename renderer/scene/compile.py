@@ -350,14 +350,14 @@ class Scene:
         # hit point rebuilt from the barycentrics in float64 (not o + t·d), then rounded once:
         # p = v0 + b1·e1 + b2·e2, one coordinate at a time (no (9, N) float64 gather)
         p = np.empty((3, len(prim)))
-        idx = prim.astype(np.intp)
+        idx = prim.astype(np.intp)      # converted once, not inside every np.take
         for k in range(3):
             p[k] = (np.take(self.tri_geom[k], idx) + b1 * np.take(self.tri_geom[3 + k], idx)
                     + b2 * np.take(self.tri_geom[6 + k], idx))
-        nm = np.take(self.tri_nmag, prim, axis=1)
+        nm = np.take(self.tri_nmag, idx, axis=1)
         ng, mag = nm[0:3], nm[3]
-        material, emitter = np.take(self.tri_i, prim, axis=1)
-        sphere = np.take(self.tri_sphere, prim) if len(self.sph_radius) else None
+        material, emitter = np.take(self.tri_i, idx, axis=1)
+        sphere = np.take(self.tri_sphere, idx) if len(self.sph_radius) else None
         ns = ng
         if self.tri_smooth is not None:
             sm = np.flatnonzero(np.take(self.tri_smooth, prim))

@@ -29,6 +29,7 @@ isotropic classes then, so isotropic materials keep their exact arithmetic.
 As in Mitsuba 3, α is at least ALPHA_MIN: α = 0 is a near-perfect mirror, not a Dirac delta.
 All classes offer, for v above the surface:
   sample(v, u1, u2) -> m         pdf(v, m): the density of m in solid angle
+  D(m)                           G1(v, m, vm): vm = v·m when the caller has it
   weight(v, w, m)   -> D G1(v) G1(w) |v·m| / (pdf(v, m) cosθv), the factor both microfacet
                        lobes (reflection, refraction) keep in f·cosθ / p
 """
@@ -41,8 +42,40 @@ from ..scene.specs import P, Plugin, in_range
 from ..scene.xml import fail
 
 PI = np.float32(np.pi)
+TWO_PI = np.float32(2 * np.pi)
 #: the smallest roughness (Mitsuba 3 clamps α to it)
 ALPHA_MIN = 1e-4
+
+
+# Speed machinery below the maths: the kernels run on every path of a bounce, so they reuse
+# their arrays (out=, in place) with the same operations in the same order as the formulas
+# in the comments, which keeps every result bit for bit.
+
+def keep(x, ok):
+    """np.where(ok, x, 0) in x itself (x broadcast to ok's shape first if it is smaller)."""
+    shape = np.broadcast_shapes(x.shape, ok.shape)
+    if x.shape != shape:
+        x = np.array(np.broadcast_to(x, shape))
+    np.copyto(x, 0, where=~ok)
+    return x
+
+
+def dot(a, b):
+    """a · b = a.x b.x + a.y b.y + a.z b.z for every column (vec.dot's roundings)."""
+    d = a[0] * b[0]
+    d += a[1] * b[1]
+    d += a[2] * b[2]
+    return d
+
+
+def normalized(a):
+    """a / |a| for every column, in place in a (columns of length 0 stay as they are):
+    vec.normalize's roundings."""
+    n = dot(a, a)
+    np.sqrt(n, out=n)
+    np.copyto(n, 1, where=~(n > 0))
+    a /= n
+    return a
 
 
 class Distribution:
@@ -62,43 +95,92 @@ class GGX(Distribution):
     visible = True
 
     def D(self, m):
-        s2 = m[0] * m[0] + m[1] * m[1]
-        c2 = m[2] * m[2]
-        den = s2 + self.a2 * c2
+        # den = sin²θm + α² cos²θm,  D = α² / (π den²)
+        den = m[0] * m[0]
+        den += m[1] * m[1]
+        den += np.multiply(m[2], m[2]) * self.a2
+        ok = (m[2] > 0) & (den > 0)
+        d = PI * den
+        d *= den
         with np.errstate(divide="ignore", invalid="ignore"):
-            d = self.a2 / (PI * den * den)
-        return np.where((m[2] > 0) & (den > 0), d, 0).astype(np.float32, copy=False)
+            np.divide(self.a2, d, out=d)
+        return keep(d, ok).astype(np.float32, copy=False)
 
-    def G1(self, v, m):
-        s2 = v[0] * v[0] + v[1] * v[1]
+    def G1(self, v, m, vm=None):
+        """G1(v) where v·m (vm, when the caller has it) and cosθv agree, else 0."""
         c2 = v[2] * v[2]
+        # g = 2 / (1 + √(1 + α² tan²θv)),  tan²θv = sin²θv / cos²θv
+        g = v[0] * v[0]
+        g += v[1] * v[1]
         with np.errstate(divide="ignore", invalid="ignore"):
-            tan2 = s2 / c2
-            g = 2 / (1 + np.sqrt(1 + self.a2 * tan2))
-        same_side = vec.dot(v, m) * v[2] > 0
-        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
+            g /= c2
+            g *= self.a2
+            g += 1
+            np.sqrt(g, out=g)
+            g += 1
+            np.divide(2, g, out=g)
+        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
+        same_side &= c2 > 0
+        return keep(g, same_side).astype(np.float32, copy=False)
 
     def sample_visible(self, v, u1, u2):
         """A microfacet normal m with density D_v(m) (v must be above the surface)."""
         a = self.alpha
-        # stretch the view vector into the hemisphere configuration
-        vh = vec.normalize(np.stack((a * v[0], a * v[1], v[2])))
-        lensq = vh[0] * vh[0] + vh[1] * vh[1]
-        inv = np.where(lensq > 0, 1 / np.sqrt(np.where(lensq > 0, lensq, 1)), 0)
-        t1 = np.stack((np.where(lensq > 0, -vh[1] * inv, 1), vh[0] * inv, np.zeros_like(lensq)))
+        # stretch the view vector into the hemisphere configuration: vh = |(α vx, α vy, vz)|
+        vh = np.empty(v.shape, np.result_type(a, v))
+        np.multiply(a, v[0], out=vh[0])
+        np.multiply(a, v[1], out=vh[1])
+        vh[2] = v[2]
+        normalized(vh)
+        # an orthonormal frame (t1, t2, vh): t1 = (−vh.y, vh.x, 0) / √lensq (or (1, 0, 0)),
+        # t2 = vh × t1
+        lensq = vh[0] * vh[0]
+        lensq += vh[1] * vh[1]
+        has = lensq > 0
+        inv = np.sqrt(lensq)
+        with np.errstate(divide="ignore"):
+            np.divide(1, inv, out=inv)
+        keep(inv, has)
+        t1 = np.empty_like(vh)
+        np.negative(vh[1], out=t1[0])
+        t1[0] *= inv
+        np.copyto(t1[0], 1, where=~has)
+        np.multiply(vh[0], inv, out=t1[1])
+        t1[2] = 0
         t2 = vec.cross(vh, t1)
-        # a uniform disk point, squeezed onto the visible half of the projected hemisphere
+        # a uniform disk point, squeezed onto the visible half of the projected hemisphere:
+        # r = √u1, φ = 2π u2, p1 = r cos φ, p2 = r sin φ, s = (1 + vh.z) / 2,
+        # p2 ← (1 − s) √max(0, 1 − p1²) + s p2,  p3 = √max(0, 1 − p1² − p2²)
         r = np.sqrt(u1)
-        phi = np.float32(2 * np.pi) * u2
-        p1 = r * np.cos(phi)
-        p2 = r * np.sin(phi)
-        s = 0.5 * (1 + vh[2])
-        p2 = (1 - s) * np.sqrt(np.maximum(0, 1 - p1 * p1)) + s * p2
-        p3 = np.sqrt(np.maximum(0, 1 - p1 * p1 - p2 * p2))
-        nh = p1 * t1 + p2 * t2 + p3 * vh
-        # unstretch
-        m = np.stack((a * nh[0], a * nh[1], np.maximum(nh[2], 0)))
-        return vec.normalize(m).astype(np.float32, copy=False)
+        phi = TWO_PI * u2
+        p1 = np.cos(phi)
+        p1 *= r
+        p2 = np.sin(phi, out=phi)
+        p2 *= r
+        s = 1 + vh[2]
+        s *= 0.5
+        rest = p1 * p1
+        np.subtract(1, rest, out=rest)             # 1 − p1²
+        q = np.maximum(0, rest)
+        np.sqrt(q, out=q)
+        q *= 1 - s
+        p2 *= s
+        p2 += q
+        rest -= np.multiply(p2, p2, out=q)         # 1 − p1² − p2²
+        p3 = np.maximum(0, rest, out=rest)
+        np.sqrt(p3, out=p3)
+        # nh = p1 t1 + p2 t2 + p3 vh
+        nh = t1
+        nh *= p1
+        t2 *= p2
+        nh += t2
+        vh *= p3
+        nh += vh
+        # unstretch: m = |(α nh.x, α nh.y, max(nh.z, 0))|
+        nh[0] *= a
+        nh[1] *= a
+        np.maximum(nh[2], 0, out=nh[2])
+        return normalized(nh).astype(np.float32, copy=False)
 
     def pdf_visible(self, v, m):
         """D_v(m) = G1(v, m) max(0, v·m) D(m) / cosθv."""
@@ -128,14 +210,14 @@ class Beckmann(Distribution):
             d = np.exp(-tan2 / self.a2) / (PI * self.a2 * c2 * c2)
         return np.where((m[2] > 0) & np.isfinite(d), d, 0).astype(np.float32, copy=False)
 
-    def G1(self, v, m):
+    def G1(self, v, m, vm=None):
         s2 = v[0] * v[0] + v[1] * v[1]
         c2 = v[2] * v[2]
         with np.errstate(divide="ignore", invalid="ignore"):
             a = np.sqrt(c2 / (self.a2 * s2))          # 1 / (α tanθv)
             g = np.where(a >= 1.6, 1, (3.535 * a + 2.181 * a * a) / (1 + 2.276 * a + 2.577 * a * a))
         g = np.where(s2 == 0, 1, g)                      # normal incidence: no masking
-        same_side = vec.dot(v, m) * v[2] > 0
+        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
         return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
 
     def sample(self, v, u1, u2):
@@ -168,12 +250,12 @@ class AnisotropicGGX(GGX):
             d = 1 / (PI * self.au * self.av * q * q)
         return np.where((m[2] > 0) & (q > 0), d, 0).astype(np.float32, copy=False)
 
-    def G1(self, v, m):
+    def G1(self, v, m, vm=None):
         c2 = v[2] * v[2]
         with np.errstate(divide="ignore", invalid="ignore"):
             tan2 = ((self.au * v[0]) ** 2 + (self.av * v[1]) ** 2) / c2
             g = 2 / (1 + np.sqrt(1 + tan2))
-        same_side = vec.dot(v, m) * v[2] > 0
+        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
         return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
 
     def sample_visible(self, v, u1, u2):
@@ -198,14 +280,14 @@ class AnisotropicBeckmann(Beckmann):
             d = np.exp(-tan2) / (PI * self.au * self.av * c2 * c2)
         return np.where((m[2] > 0) & np.isfinite(d), d, 0).astype(np.float32, copy=False)
 
-    def G1(self, v, m):
+    def G1(self, v, m, vm=None):
         s2 = (self.au * v[0]) ** 2 + (self.av * v[1]) ** 2     # α(φ)² sin²θv
         c2 = v[2] * v[2]
         with np.errstate(divide="ignore", invalid="ignore"):
             a = np.sqrt(c2 / s2)                                 # 1 / (α(φ) tanθv)
             g = np.where(a >= 1.6, 1, (3.535 * a + 2.181 * a * a) / (1 + 2.276 * a + 2.577 * a * a))
         g = np.where(s2 == 0, 1, g)
-        same_side = vec.dot(v, m) * v[2] > 0
+        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
         return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
 
     def sample(self, v, u1, u2):

@@ -11,21 +11,37 @@ from .conductors import CONDUCTORS
 
 def fresnel_conductor(cos_i, eta, k):
     """Unpolarised reflectance of a conductor for cosθi ≥ 0; eta, k are (3, 1) columns.
-    The classic closed form with a² + b² = |η̂² − sin²θ| (η̂ = η + ik)."""
+    The classic closed form with a² + b² = |η̂² − sin²θ| (η̂ = η + ik):
+        t0 = η² − k² − sin²θ,  a² + b² = √(t0² + 4η²k²),  a = √((a² + b² + t0) / 2)
+        Rs = (a² + b² + cos²θ − 2a cosθ) / (a² + b² + cos²θ + 2a cosθ)
+        Rp = Rs (cos²θ (a² + b²) + sin⁴θ − 2a cosθ sin²θ) / (... + 2a cosθ sin²θ)
+        F = (Rp + Rs) / 2.
+    The (3, n) steps are computed in place in four arrays (the same operations in the same
+    order as these formulas)."""
     c2 = np.minimum(cos_i * cos_i, 1)
     s2 = 1 - c2
     eta2, k2 = eta * eta, k * k
     t0 = eta2 - k2 - s2
-    a2pb2 = np.sqrt(np.maximum(t0 * t0 + 4 * eta2 * k2, 0))
-    a = np.sqrt(np.maximum(0.5 * (a2pb2 + t0), 0))
-    t1 = a2pb2 + c2
+    a2pb2 = t0 * t0
+    a2pb2 += 4 * eta2 * k2
+    np.sqrt(np.maximum(a2pb2, 0, out=a2pb2), out=a2pb2)
+    a = np.add(a2pb2, t0, out=t0)                        # t0 is not needed any more
+    a *= 0.5
+    np.sqrt(np.maximum(a, 0, out=a), out=a)
     t2 = 2 * cos_i * a
-    rs = (t1 - t2) / np.maximum(t1 + t2, 1e-30)
-    t3 = c2 * a2pb2 + s2 * s2
-    t4 = t2 * s2
-    rp = rs * (t3 - t4) / np.maximum(t3 + t4, 1e-30)
+    t1 = np.add(a2pb2, c2, out=a)                        # nor is a
+    rs = t1 - t2
+    rs /= np.maximum(np.add(t1, t2, out=t1), 1e-30, out=t1)
+    t3 = np.multiply(a2pb2, c2, out=a2pb2)
+    t3 += s2 * s2
+    t4 = np.multiply(t2, s2, out=t2)
+    rp = np.subtract(t3, t4, out=t1)
+    rp *= rs
+    rp /= np.maximum(np.add(t3, t4, out=t3), 1e-30, out=t3)
+    rp += rs
+    rp *= 0.5
     # rounding can take it a hair below 0 (η = 1, k = 0 at normal incidence)
-    return np.clip(0.5 * (rp + rs), 0, 1).astype(np.float32, copy=False)
+    return np.clip(rp, 0, 1, out=rp).astype(np.float32, copy=False)
 
 
 def fresnel_dielectric(cos_i, eta):

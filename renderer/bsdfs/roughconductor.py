@@ -5,6 +5,7 @@ f(wo, wi) = F(wo·m) D(m) G1(wo) G1(wi) / (4 cosθo cosθi),   m = (wo + wi)/|wo
 p(wi) = p(m) / (4 wo·m), the Jacobian of the mirror map. Sampling the GGX visible normals:
 p(wi) = D_wo(m) / (4 wo·m) = G1(wo) D(m) / (4 cosθo), so the weight f·cosθi/p is just
 F(wo·m) · G1(wi); Beckmann normals m ~ D cosθm give F · G1(wo) G1(wi) (wo·m) / (cosθo cosθm).
+eval_pdf computes m, wo·m, D(m) and G1(wo) once for both f·cosθi and p.
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from .. import vec
 from ..scene.specs import Spec
 from .base import BSDF, BSDFSample, register, rgb
 from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
-from .microfacet import ROUGH_PARAMS, make_distribution, roughness
+from .microfacet import ROUGH_PARAMS, dot, keep, make_distribution, normalized, roughness
 
 
 @register("roughconductor")
@@ -36,40 +37,58 @@ class RoughConductor(BSDF):
         self.eta, self.k = rgb(eta), rgb(k)
         self.spec = rgb(specular_reflectance)
 
-    def fresnel(self, cos_h):
+    def fresnel(self, cos_h, x):
+        """F(cos θh) R x (R x for the material "none"), x per path."""
         if self.fresnel_none:
-            return self.spec
-        return self.spec * fresnel_conductor(cos_h, self.eta, self.k)
+            return self.spec * x
+        F = fresnel_conductor(cos_h, self.eta, self.k)
+        F *= self.spec
+        F *= x
+        return F
 
     def sample(self, wo, u1, u2, u3):
         m = self.dist.sample(wo, u1, u2)
-        wo_m = vec.dot(wo, m)
-        wi = (2 * wo_m * m - wo).astype(np.float32, copy=False)          # mirror wo about m
+        wo_m = dot(wo, m)
+        wi = m * (2 * wo_m)
+        wi -= wo                                   # wi = 2 (wo·m) m − wo: wo mirrored about m
+        wi = wi.astype(np.float32, copy=False)
         ok = (wo[2] > 0) & (wi[2] > 0) & (wo_m > 0)
-        weight = self.fresnel(wo_m) * np.where(ok, self.dist.weight(wo, wi, m), 0)
+        weight = self.fresnel(wo_m, keep(self.dist.weight(wo, wi, m), ok))
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.dist.visible:
-                pdf = np.where(ok, self.dist.G1(wo, m) * self.dist.D(m) / (4 * wo[2]), 0)
+                # p = G1(wo) D(m) / (4 cosθo)
+                pdf = self.dist.G1(wo, m, wo_m)
+                pdf *= self.dist.D(m)
+                pdf /= 4 * wo[2]
             else:
-                pdf = np.where(ok, self.dist.pdf(wo, m) / (4 * wo_m), 0)
-        return BSDFSample(wi, weight.astype(np.float32, copy=False), pdf.astype(np.float32, copy=False),
+                # p = p(m) / (4 wo·m)
+                pdf = self.dist.pdf(wo, m)
+                pdf /= 4 * wo_m
+        return BSDFSample(wi, weight.astype(np.float32, copy=False),
+                          keep(pdf, ok).astype(np.float32, copy=False),
                           np.zeros(wo.shape[1], bool))
 
     def eval_pdf(self, wo, wi):
         ok = (wo[2] > 0) & (wi[2] > 0)
-        m = vec.normalize(wo + wi)
+        m = normalized(wo + wi)
+        wo_m = dot(wo, m)
         D = self.dist.D(m)
-        g1o = self.dist.G1(wo, m)
+        # common = G1(wo) D / (4 cosθo)
+        common = self.dist.G1(wo, m, wo_m)
+        common *= D
         with np.errstate(divide="ignore", invalid="ignore"):
-            common = np.where(ok, g1o * D / (4 * wo[2]), 0).astype(np.float32, copy=False)
-        # f·cosθi = F D G1(wo) G1(wi) / (4 cosθo); pdf = G1(wo) D / (4 cosθo) (visible
-        # normals) or p(m) / (4 wo·m)
-        wo_m = vec.dot(wo, m)
-        value = self.fresnel(wo_m) * (common * self.dist.G1(wi, m))
+            common /= 4 * wo[2]
+        common = keep(common, ok).astype(np.float32, copy=False)
+        # f·cosθi = F D G1(wo) G1(wi) / (4 cosθo) = F · common · G1(wi); pdf = common
+        # (visible normals) or p(m) / (4 wo·m)
+        g1i = self.dist.G1(wi, m)
+        g1i *= common
+        value = self.fresnel(wo_m, g1i)
         if not self.dist.visible:
             with np.errstate(divide="ignore", invalid="ignore"):
-                common = np.where(ok & (wo_m > 0), self.dist.pdf(wo, m) / (4 * wo_m), 0)
-            common = common.astype(np.float32, copy=False)
+                common = self.dist.pdf(wo, m)
+                common /= 4 * wo_m
+            common = keep(common, ok & (wo_m > 0)).astype(np.float32, copy=False)
         return value.astype(np.float32, copy=False), common
 
     def eval(self, wo, wi):

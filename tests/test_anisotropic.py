@@ -215,12 +215,19 @@ def test_roughconductor_sampling(dist, theta, tmp_path):
 @pytest.mark.parametrize("theta", [30.0, pytest.param(160.0, marks=pytest.mark.slow)])
 def test_roughdielectric_sampling(dist, theta, tmp_path):
     """Reflection and refraction, from outside (θo = 30°) and inside (160°: total internal
-    reflection makes its pdf slow to integrate, so it runs with -m slow)."""
+    reflection makes its pdf slow to integrate, so it runs with -m slow).
+
+    From inside, the pdf jumps along the critical angle: no cell crossing it meets the
+    integrator's tolerance, so every such cell splits to the depth limit. The splits past
+    depth 7 took 8 to 30 times as long as the rest of the test and move no bin's expected
+    count by more than 1e-3 samples (measured against depth 9 for both distributions), against
+    a Poisson deviation of at least √5 in every cell kept: the statistic (the same to 1e-4)
+    and so the power are unchanged; a pdf of α_u 0.33 for samples of 0.3 is still rejected."""
     bsdf = ours(dielectric(dist, 0.3, 0.7), tmp_path)
     wo = local_dir(theta, 25.0)
     sample, pdf = sampler(bsdf, wo, 300_000)
     r = stats.chi2_test_2d(sample, pdf, stats.sphere_domain(), n=300_000, bins=(30, 40),
-                           dims=3, seed=40 + int(theta),
+                           dims=3, seed=40 + int(theta), max_depth=7 if theta > 90 else 9,
                            name=f"anisotropic roughdielectric {dist} θo={theta}", **LEVEL)
     stats.check(r)
 

@@ -254,12 +254,19 @@ def test_beckmann_negative_control():
     pytest.param("roughdielectric_beckmann", 170.0, marks=SLOW)])
 def test_roughdielectric_sampling_chi2(name, theta, tmp_path):
     """Reflection and refraction together, over the whole sphere, from either side (θo > 90°:
-    from inside, where total internal reflection takes a part of the lobe)."""
+    from inside, where total internal reflection takes a part of the lobe).
+
+    From inside, the pdf jumps along the critical angle and every bin crossing it splits to
+    the integrator's depth limit: depth 7 instead of 9 (3 to 10 times faster) moves no
+    expected count by more than 0.01 samples (measured for every case here), against a Poisson
+    deviation of at least √5 in every cell kept, so the statistic (the same to 0.003) and the
+    test's power are unchanged; a pdf of α 0.385 for samples of 0.35 is still rejected."""
     bsdf = ours(BSDFS[name], tmp_path)
     n = 400_000
     fn, pdf = sampler(bsdf, local_dir(theta, 40.0), n)
     r = stats.chi2_test_2d(fn, pdf, stats.sphere_domain(), n=n, bins=(30, 40), dims=3,
-                           seed=900 + int(theta), name=f"{name} θo={theta}", **LEVEL)
+                           seed=900 + int(theta), max_depth=7 if theta > 90 else 9,
+                           name=f"{name} θo={theta}", **LEVEL)
     stats.check(r)
 
 

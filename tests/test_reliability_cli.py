@@ -1,8 +1,8 @@
 """The command line under hostile input, degenerate scenes and interruption, in subprocesses.
 
 * Every file of the hostile corpus (tests/corpus/) through `python -m pathlab.cli render FILE
-  --spp 1 --out OUT.png` (a third of them in the default profile, all under -m slow, and
-  all through the CLI's main() in-process by default): exactly one line on stderr, `pathlab: error: FILE:LINE: ...` with
+  --spp 1 --out OUT.png` (a third of them in the default profile, the other two thirds
+  under -m slow, and all through the CLI's main() in-process by default): exactly one line on stderr, `pathlab: error: FILE:LINE: ...` with
   what is wrong (the message test_loader.py expects), no traceback, exit status 2, no output
   file, within 20 s, under an address-space limit of 2 GiB (RLIMIT_AS), so that no input can
   blow up memory or time.
@@ -87,7 +87,7 @@ def _high_water_kib(pid: int) -> int:
 
 # Each subprocess spends ~0.5 s importing numpy and the renderer, so the default profile
 # runs every file through the CLI's main() in this process and a third of them (and the
-# ones that attack the parser or memory) in subprocesses; the slow profile runs all 83.
+# ones that attack the parser or memory) in subprocesses; the slow profile runs the others.
 ATTACKS = {"entity_bomb.xml", "external_entity.xml", "film200000.xml", "deep_nesting.xml",
            "garbage.bin.xml", "obj_binary.xml", "not_utf8.xml", "doctype_html.xml"}
 SUBPROCESS_SAMPLE = sorted(set(sorted(CORPUS_EXPECT)[::3]) | ATTACKS)
@@ -195,7 +195,9 @@ def test_corpus_files_are_one_clear_line_through_a_subprocess(corpus_runs):
 
 @pytest.mark.slow
 def test_every_corpus_file_through_a_subprocess(tmp_path):
-    check_corpus_runs(_corpus_runs(tmp_path, sorted(CORPUS_EXPECT)))
+    """The files the default profile's sample leaves out (CI runs both profiles, so every
+    file goes through a subprocess once)."""
+    check_corpus_runs(_corpus_runs(tmp_path, sorted(set(CORPUS_EXPECT) - set(SUBPROCESS_SAMPLE))))
 
 
 def test_the_entity_bomb_and_huge_films_are_refused_before_any_allocation(tmp_path):

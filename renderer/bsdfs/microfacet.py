@@ -199,42 +199,90 @@ class GGX(Distribution):
         return self.G1(w, m)
 
 
+def smith_beckmann(a):
+    """The rational fit of the Beckmann G1 at a = 1 / (α tanθv), in a's array:
+    (3.535a + 2.181a²) / (1 + 2.276a + 2.577a²), 1 for a ≥ 1.6."""
+    full = a >= 1.6
+    # the fit at min(a, 1.6) is finite, so the choice is the exact blend fit·(a < 1.6) + (a ≥ 1.6)
+    # (a NaN stays NaN, as np.where leaves it): no branch per element
+    below = np.less(a, 1.6)
+    np.minimum(a, 1.6, out=a)
+    num = 3.535 * a
+    num += np.multiply(2.181, a) * a
+    den = np.multiply(a, 2.276)
+    den += 1
+    den += np.multiply(2.577, a) * a
+    num /= den
+    num *= below
+    num += full
+    return num
+
+
 class Beckmann(Distribution):
     name = "beckmann"
     visible = False
 
     def D(self, m):
         c2 = m[2] * m[2]
+        # D = exp(−tan²θm / α²) / (π α² cos⁴θm),  tan²θm = (mx² + my²) / cos²θm
+        d = m[0] * m[0]
+        d += m[1] * m[1]
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            tan2 = (m[0] * m[0] + m[1] * m[1]) / c2
-            d = np.exp(-tan2 / self.a2) / (PI * self.a2 * c2 * c2)
-        return np.where((m[2] > 0) & np.isfinite(d), d, 0).astype(np.float32, copy=False)
+            d /= c2
+            np.negative(d, out=d)
+            d /= self.a2
+            np.exp(d, out=d)
+            den = c2 * (PI * self.a2)
+            den *= c2
+            d /= den
+        return keep(d, (m[2] > 0) & np.isfinite(d)).astype(np.float32, copy=False)
 
     def G1(self, v, m, vm=None):
-        s2 = v[0] * v[0] + v[1] * v[1]
+        s2 = v[0] * v[0]
+        s2 += v[1] * v[1]
         c2 = v[2] * v[2]
+        normal = s2 == 0                                 # normal incidence: no masking
         with np.errstate(divide="ignore", invalid="ignore"):
-            a = np.sqrt(c2 / (self.a2 * s2))          # 1 / (α tanθv)
-            g = np.where(a >= 1.6, 1, (3.535 * a + 2.181 * a * a) / (1 + 2.276 * a + 2.577 * a * a))
-        g = np.where(s2 == 0, 1, g)                      # normal incidence: no masking
+            a = np.multiply(self.a2, s2, out=s2)
+            np.sqrt(np.divide(c2, a, out=a), out=a)      # 1 / (α tanθv)
+            g = smith_beckmann(a)
+        np.copyto(g, 1, where=normal)
         same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
-        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
+        same_side &= c2 > 0
+        return keep(g, same_side).astype(np.float32, copy=False)
 
     def sample(self, v, u1, u2):
         """m ~ D(m) cosθm: the slope (tanθ cos φ, tanθ sin φ) with tan²θ = −α² ln(1 − u1)."""
-        tan_t = self.alpha * np.sqrt(-np.log1p(-u1))
-        phi = np.float32(2 * np.pi) * u2
-        m = np.stack((tan_t * np.cos(phi), tan_t * np.sin(phi), np.ones_like(tan_t)))
-        return vec.normalize(m).astype(np.float32, copy=False)
+        tan_t = np.negative(u1)
+        np.negative(np.log1p(tan_t, out=tan_t), out=tan_t)
+        np.sqrt(tan_t, out=tan_t)
+        tan_t *= self.alpha
+        return slopes_normal(tan_t, tan_t, u2)
 
     def pdf(self, v, m):
-        return (self.D(m) * np.maximum(m[2], 0)).astype(np.float32, copy=False)
+        p = self.D(m)
+        p *= np.maximum(m[2], 0)
+        return p.astype(np.float32, copy=False)
 
     def weight(self, v, w, m):
         """D G1(v) G1(w) |v·m| / (D cosθm cosθv)."""
+        vm = dot(v, m)
+        g = self.G1(v, m, vm)
+        g *= self.G1(w, m)
+        g *= np.abs(vm, out=vm)
         with np.errstate(divide="ignore", invalid="ignore"):
-            g = self.G1(v, m) * self.G1(w, m) * np.abs(vec.dot(v, m)) / (m[2] * v[2])
-        return np.where((m[2] > 0) & (v[2] > 0), g, 0).astype(np.float32, copy=False)
+            g /= m[2] * v[2]
+        return keep(g, (m[2] > 0) & (v[2] > 0)).astype(np.float32, copy=False)
+
+
+def slopes_normal(rx, ry, u2):
+    """The normal |(rx cos φ, ry sin φ, 1)| of the slopes at φ = 2π u2."""
+    phi = TWO_PI * u2
+    m = np.empty((3,) + rx.shape, np.result_type(rx, phi))
+    np.multiply(rx, np.cos(phi), out=m[0])
+    np.multiply(ry, np.sin(phi, out=phi), out=m[1])
+    m[2] = 1
+    return normalized(m).astype(np.float32, copy=False)
 
 
 class AnisotropicGGX(GGX):
@@ -245,25 +293,43 @@ class AnisotropicGGX(GGX):
         self.av = np.float32(max(alpha_v, ALPHA_MIN))
 
     def D(self, m):
+        # q = mx²/α_u² + my²/α_v² + mz²,  D = 1 / (π α_u α_v q²)
+        q = np.square(m[0] / self.au)
+        q += np.square(m[1] / self.av)
+        q += m[2] * m[2]
+        ok = (m[2] > 0) & (q > 0)
+        d = q * (PI * self.au * self.av)
+        d *= q
         with np.errstate(divide="ignore", invalid="ignore"):
-            q = (m[0] / self.au) ** 2 + (m[1] / self.av) ** 2 + m[2] * m[2]
-            d = 1 / (PI * self.au * self.av * q * q)
-        return np.where((m[2] > 0) & (q > 0), d, 0).astype(np.float32, copy=False)
+            np.divide(1, d, out=d)
+        return keep(d, ok).astype(np.float32, copy=False)
 
     def G1(self, v, m, vm=None):
         c2 = v[2] * v[2]
+        # tan²θv = (α_u² vx² + α_v² vy²) / vz²,  g = 2 / (1 + √(1 + tan²θv))
+        g = np.square(self.au * v[0])
+        g += np.square(self.av * v[1])
         with np.errstate(divide="ignore", invalid="ignore"):
-            tan2 = ((self.au * v[0]) ** 2 + (self.av * v[1]) ** 2) / c2
-            g = 2 / (1 + np.sqrt(1 + tan2))
+            g /= c2
+            g += 1
+            np.sqrt(g, out=g)
+            g += 1
+            np.divide(2, g, out=g)
         same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
-        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
+        same_side &= c2 > 0
+        return keep(g, same_side).astype(np.float32, copy=False)
 
     def sample_visible(self, v, u1, u2):
         """Stretch v by (α_u, α_v), draw a visible normal of GGX with α = 1, unstretch."""
-        vh = vec.normalize(np.stack((self.au * v[0], self.av * v[1], v[2])))
-        nh = GGX.sample_visible(UNIT_GGX, vh, u1, u2)
-        m = np.stack((self.au * nh[0], self.av * nh[1], np.maximum(nh[2], 0)))
-        return vec.normalize(m).astype(np.float32, copy=False)
+        vh = np.empty(v.shape, np.result_type(self.au, v))
+        np.multiply(self.au, v[0], out=vh[0])
+        np.multiply(self.av, v[1], out=vh[1])
+        vh[2] = v[2]
+        nh = GGX.sample_visible(UNIT_GGX, normalized(vh), u1, u2)
+        nh[0] *= self.au
+        nh[1] *= self.av
+        np.maximum(nh[2], 0, out=nh[2])
+        return normalized(nh).astype(np.float32, copy=False)
 
 
 class AnisotropicBeckmann(Beckmann):
@@ -275,27 +341,36 @@ class AnisotropicBeckmann(Beckmann):
 
     def D(self, m):
         c2 = m[2] * m[2]
+        # D = exp(−tan²) / (π α_u α_v cos⁴θm),  tan² = (mx²/α_u² + my²/α_v²) / cos²θm
+        d = np.square(m[0] / self.au)
+        d += np.square(m[1] / self.av)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            tan2 = ((m[0] / self.au) ** 2 + (m[1] / self.av) ** 2) / c2
-            d = np.exp(-tan2) / (PI * self.au * self.av * c2 * c2)
-        return np.where((m[2] > 0) & np.isfinite(d), d, 0).astype(np.float32, copy=False)
+            d /= c2
+            np.exp(np.negative(d, out=d), out=d)
+            den = c2 * (PI * self.au * self.av)
+            den *= c2
+            d /= den
+        return keep(d, (m[2] > 0) & np.isfinite(d)).astype(np.float32, copy=False)
 
     def G1(self, v, m, vm=None):
-        s2 = (self.au * v[0]) ** 2 + (self.av * v[1]) ** 2     # α(φ)² sin²θv
+        s2 = np.square(self.au * v[0])                   # α(φ)² sin²θv
+        s2 += np.square(self.av * v[1])
         c2 = v[2] * v[2]
+        normal = s2 == 0
         with np.errstate(divide="ignore", invalid="ignore"):
-            a = np.sqrt(c2 / s2)                                 # 1 / (α(φ) tanθv)
-            g = np.where(a >= 1.6, 1, (3.535 * a + 2.181 * a * a) / (1 + 2.276 * a + 2.577 * a * a))
-        g = np.where(s2 == 0, 1, g)
+            a = np.sqrt(np.divide(c2, s2, out=s2), out=s2)   # 1 / (α(φ) tanθv)
+            g = smith_beckmann(a)
+        np.copyto(g, 1, where=normal)
         same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
-        return np.where(same_side & (c2 > 0), g, 0).astype(np.float32, copy=False)
+        same_side &= c2 > 0
+        return keep(g, same_side).astype(np.float32, copy=False)
 
     def sample(self, v, u1, u2):
         """m ~ D(m) cosθm: the slopes (α_u r cos φ, α_v r sin φ), r² = −ln(1 − u1)."""
-        r = np.sqrt(-np.log1p(-u1))
-        phi = np.float32(2 * np.pi) * u2
-        m = np.stack((self.au * r * np.cos(phi), self.av * r * np.sin(phi), np.ones_like(r)))
-        return vec.normalize(m).astype(np.float32, copy=False)
+        r = np.negative(u1)
+        np.negative(np.log1p(r, out=r), out=r)
+        np.sqrt(r, out=r)
+        return slopes_normal(self.au * r, self.av * r, u2)
 
 
 #: GGX of unit roughness: the stretched configuration of the anisotropic visible normals

@@ -60,6 +60,21 @@ def keep(x, ok):
     return x
 
 
+def select(cond, x, y):
+    """np.where(cond, x, y) for float32 x and y (arrays or scalars, broadcast), by bit masks: the same bits without a branch per element, which costs np.where
+    many times a multiply when cond is random (a lobe chosen per path)."""
+    x, y = np.asarray(x), np.asarray(y)
+    if x.dtype != np.float32 or y.dtype != np.float32:
+        return np.where(cond, x, y)
+    x, y = np.broadcast_arrays(x, y)
+    mask = cond.astype(np.int32)
+    np.negative(mask, out=mask)                      # all 32 bits set where cond
+    out = np.bitwise_and(x.view(np.int32), mask)
+    np.invert(mask, out=mask)
+    out |= np.bitwise_and(y.view(np.int32), mask)
+    return out.view(np.float32)
+
+
 def dot(a, b):
     """a · b = a.x b.x + a.y b.y + a.z b.z for every column (vec.dot's roundings)."""
     d = a[0] * b[0]

@@ -21,12 +21,12 @@ from ..scene.specs import Spec
 from .base import BSDF, BSDFSample, register, rgb
 from .dielectric import DIELECTRIC_PARAMS
 from .fresnel import fresnel_dielectric
-from .microfacet import ROUGH_PARAMS, make_distribution, roughness
+from .microfacet import ROUGH_PARAMS, dot, keep, make_distribution, normalized, roughness, select
 
 
 def up(w):
     """w turned to the upper side of the surface (−w below it)."""
-    return np.where(w[2] < 0, -w, w).astype(np.float32, copy=False)
+    return select(w[2] < 0, -w, w).astype(np.float32, copy=False)
 
 
 @register("roughdielectric")
@@ -54,46 +54,58 @@ class RoughDielectric(BSDF):
     def sample(self, wo, u1, u2, u3):
         wo_up = up(wo)
         m = self.dist.sample(wo_up, u1, u2)
-        wo_m = vec.dot(wo, m)
+        wo_m = dot(wo, m)
         F, cos_t, eta_it, eta_ti = fresnel_dielectric(wo_m, self.eta)
         reflect = u3 < F
-        wr = 2 * wo_m * m - wo
-        wt = m * (wo_m * eta_ti + cos_t) - wo * eta_ti          # refract wo through m
-        wi = np.where(reflect, wr, wt).astype(np.float32, copy=False)
-        wi_m = vec.dot(wi, m)
-        ok = (wo[2] != 0) & np.where(reflect, wi[2] * wo[2] > 0, wi[2] * wo[2] < 0)
+        wr = m * (2 * wo_m)
+        wr -= wo                                                 # reflect wo about m
+        wt = m * (wo_m * eta_ti + cos_t)
+        wt -= wo * eta_ti                                        # refract wo through m
+        wi = select(reflect, wr, wt).astype(np.float32, copy=False)
+        wi_m = dot(wi, m)
+        side = wi[2] * wo[2]
+        ok = (reflect & (side > 0)) | (~reflect & (side < 0))
+        ok &= wo[2] != 0
         with np.errstate(divide="ignore", invalid="ignore"):
             denom = wo_m + eta_it * wi_m
-            dwm_dwi = np.where(reflect, 1 / (4 * np.abs(wi_m)),
-                               eta_it * eta_it * np.abs(wi_m) / (denom * denom))
-            pdf = self.dist.pdf(wo_up, m) * np.where(reflect, F, 1 - F) * dwm_dwi
+            abs_wi_m = np.abs(wi_m)
+            dwm_dwi = select(reflect, 1 / (4 * abs_wi_m),
+                             eta_it * eta_it * abs_wi_m / (denom * denom))
+            pdf = self.dist.pdf(wo_up, m)
+            pdf *= select(reflect, F, 1 - F)
+            pdf *= dwm_dwi
         g = self.dist.weight(wo_up, wi, m)
         ok &= (g > 0) & (pdf > 0) & np.isfinite(pdf)
-        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti)) * np.where(ok, g, 0)
+        weight = select(reflect, self.R, self.T * (eta_ti * eta_ti))
+        weight *= keep(g, ok)
         return BSDFSample(wi, weight.astype(np.float32, copy=False),
-                          np.where(ok, pdf, 0).astype(np.float32, copy=False),
+                          keep(pdf, ok).astype(np.float32, copy=False),
                           np.zeros(wo.shape[1], bool),
-                          np.where(reflect, 1, eta_it).astype(np.float32, copy=False))
+                          select(reflect, np.float32(1), eta_it).astype(np.float32, copy=False))
 
     def eval_pdf(self, wo, wi):
         reflect = wo[2] * wi[2] > 0
-        eta = np.where(wo[2] > 0, self.eta, 1 / self.eta).astype(np.float32, copy=False)
-        m = vec.normalize(wo + wi * np.where(reflect, 1, eta))
-        m = up(m)
-        wo_m, wi_m = vec.dot(wo, m), vec.dot(wi, m)
+        eta = select(wo[2] > 0, self.eta, 1 / self.eta).astype(np.float32, copy=False)
+        m = up(normalized(wo + wi * select(reflect, np.float32(1), eta)))
+        wo_m, wi_m = dot(wo, m), dot(wi, m)
         ok = (wo[2] * wi[2] != 0) & (wo_m * wo[2] > 0) & (wi_m * wi[2] > 0)
         D = self.dist.D(m)
-        G = self.dist.G1(wo, m) * self.dist.G1(wi, m)
+        G = self.dist.G1(wo, m, wo_m)
+        G *= self.dist.G1(wi, m, wi_m)
         F = fresnel_dielectric(wo_m, self.eta)[0]
         with np.errstate(divide="ignore", invalid="ignore"):
             denom = wo_m + eta * wi_m
-            f_r = F * D * G / (4 * np.abs(wo[2]))
+            FDG = F * D * G
+            f_r = FDG / (4 * np.abs(wo[2]))
             f_t = np.abs((1 - F) * D * G * wo_m * wi_m / (wo[2] * denom * denom))
-            value = np.where(reflect, self.R * f_r, self.T * f_t)
-            dwm_dwi = np.where(reflect, 1 / (4 * np.abs(wi_m)), eta * eta * np.abs(wi_m) / (denom * denom))
-            pdf = self.dist.pdf(up(wo), m) * np.where(reflect, F, 1 - F) * dwm_dwi
-        value = np.where(ok & np.isfinite(value), value, 0).astype(np.float32, copy=False)
-        pdf = np.where(ok & np.isfinite(pdf), pdf, 0).astype(np.float32, copy=False)
+            value = select(reflect, self.R * f_r, self.T * f_t)
+            abs_wi_m = np.abs(wi_m)
+            dwm_dwi = select(reflect, 1 / (4 * abs_wi_m), eta * eta * abs_wi_m / (denom * denom))
+            pdf = self.dist.pdf(up(wo), m)
+            pdf *= select(reflect, F, 1 - F)
+            pdf *= dwm_dwi
+        value = keep(value, ok & np.isfinite(value)).astype(np.float32, copy=False)
+        pdf = keep(pdf, ok & np.isfinite(pdf)).astype(np.float32, copy=False)
         return value, pdf
 
     def eval(self, wo, wi):

@@ -19,7 +19,7 @@ from .. import sampling, vec
 from ..scene.specs import Spec
 from .base import BSDFSample, register
 from .fresnel import fresnel_dielectric
-from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness
+from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, dot, keep, normalized, roughness, select
 from .plastic import PLASTIC_PARAMS, Coated
 
 #: the table of t(μ): μ = 0, 1/63, ..., 1 (μ = 0 evaluated at 1e-6), as in Mitsuba 3
@@ -86,34 +86,51 @@ class RoughPlastic(Coated):
         ps = self.prob_specular(lerp_table(self.t, wo[2]))
         specular = u3 < ps
         m = self.dist.sample(wo, u1, u2)
-        wr = 2 * vec.dot(wo, m) * m - wo
+        wr = m * (2 * dot(wo, m))
+        wr -= wo                                         # wr = 2 (wo·m) m − wo
         wd = sampling.square_to_cosine_hemisphere(u1, u2)
-        wi = np.where(specular, wr, wd).astype(np.float32, copy=False)
+        wi = select(specular, wr, wd).astype(np.float32, copy=False)
         value, pdf = self.eval_pdf(wo, wi)
         ok = (pdf > 0) & (wo[2] > 0)
         with np.errstate(divide="ignore", invalid="ignore"):
-            weight = np.where(ok, value / pdf, 0).astype(np.float32, copy=False)
-        return BSDFSample(wi, weight, np.where(ok, pdf, 0).astype(np.float32, copy=False),
-                          np.zeros(wo.shape[1], bool))
+            value /= pdf                                 # the weight f·cosθi / p
+        return BSDFSample(wi, keep(value, ok), keep(pdf, ok), np.zeros(wo.shape[1], bool))
 
     def eval_pdf(self, wo, wi):
         front = (wo[2] > 0) & (wi[2] > 0)
-        m = vec.normalize(wo + wi)
-        wo_m = vec.dot(wo, m)
+        m = normalized(wo + wi)
+        wo_m = dot(wo, m)
         D = self.dist.D(m)
-        g1o = self.dist.G1(wo, m)
+        g1o = self.dist.G1(wo, m, wo_m)
         F = fresnel_dielectric(wo_m, self.eta)[0]
         t_o, t_i = lerp_table(self.t, wo[2]), lerp_table(self.t, wi[2])
         cos_i = np.where(front, wi[2], 0).astype(np.float32, copy=False)
         ps = self.prob_specular(t_o)
         with np.errstate(divide="ignore", invalid="ignore"):
-            common = g1o * D / (4 * wo[2])
-            spec = self.spec * (F * common * self.dist.G1(wi, m))
-            p_spec = common if self.dist.visible else self.dist.pdf(wo, m) / (4 * wo_m)
-            value = np.where(front, spec + self.diffuse(cos_i, t_o, t_i), 0)
-            pdf = np.where(front, ps * p_spec + (1 - ps) * cos_i * sampling.INV_PI, 0)
-        value = np.where(np.isfinite(value), value, 0).astype(np.float32, copy=False)
-        pdf = np.where(np.isfinite(pdf), pdf, 0).astype(np.float32, copy=False)
+            # common = G1(wo) D / (4 cosθo); f_spec·cosθi = R F common G1(wi)
+            common = g1o
+            common *= D
+            common /= 4 * wo[2]
+            spec = F * common
+            spec *= self.dist.G1(wi, m)
+            value = self.spec * spec
+            value += self.diffuse(cos_i, t_o, t_i)
+            if self.dist.visible:
+                p_spec = common
+            else:
+                p_spec = self.dist.pdf(wo, m)
+                p_spec /= 4 * wo_m
+            # pdf = P(spec) p_spec + (1 − P(spec)) cosθi / π
+            pdf = ps * p_spec
+            p_diffuse = 1 - ps
+            p_diffuse *= cos_i
+            p_diffuse *= sampling.INV_PI
+            pdf += p_diffuse
+        # zero off the front side and where the ratios overflowed
+        ok = np.isfinite(value)
+        ok &= front
+        value = keep(value, ok).astype(np.float32, copy=False)
+        pdf = keep(pdf, front & np.isfinite(pdf)).astype(np.float32, copy=False)
         return value, pdf
 
     def eval(self, wo, wi):

@@ -7,6 +7,7 @@ import numpy as np
 from ..scene.specs import NONNEG, UNIT, P, Plugin, gray
 from ..scene.xml import fail
 from .conductors import CONDUCTORS
+from .microfacet import select
 
 
 def fresnel_conductor(cos_i, eta, k):
@@ -46,19 +47,31 @@ def fresnel_conductor(cos_i, eta, k):
 
 def fresnel_dielectric(cos_i, eta):
     """Reflectance F of a dielectric interface with relative IOR eta = η_int / η_ext, for
-    signed cosθi (negative: arriving from inside). Returns (F, cosθt signed like the
-    transmitted direction, η_it = η_t/η_i, η_ti = 1/η_it). Total internal reflection: F = 1."""
+    signed cosθi (an array; negative: arriving from inside). Returns (F, cosθt signed like the
+    transmitted direction, η_it = η_t/η_i, η_ti = 1/η_it). Total internal reflection: F = 1.
+        cos²θt = 1 − η_ti² (1 − cos²θi)
+        a_s = (|cosθi| − η_it cosθt) / (|cosθi| + η_it cosθt)
+        a_p = (η_it |cosθi| − cosθt) / (η_it |cosθi| + cosθt),   F = (a_s² + a_p²) / 2"""
     outside = cos_i >= 0
-    eta_it = np.where(outside, eta, 1 / eta).astype(np.float32, copy=False)
+    eta_it = select(outside, eta, 1 / eta).astype(np.float32, copy=False)
     eta_ti = (1 / eta_it).astype(np.float32, copy=False)
-    cos_t2 = 1 - eta_ti * eta_ti * (1 - cos_i * cos_i)
+    cos_t2 = 1 - cos_i * cos_i
+    cos_t2 *= eta_ti * eta_ti
+    np.subtract(1, cos_t2, out=cos_t2)
     ci = np.abs(cos_i)
     ct = np.sqrt(np.maximum(cos_t2, 0))
-    a_s = (ci - eta_it * ct) / np.maximum(ci + eta_it * ct, 1e-30)
-    a_p = (eta_it * ci - ct) / np.maximum(eta_it * ci + ct, 1e-30)
-    F = np.where(cos_t2 <= 0, 1, 0.5 * (a_s * a_s + a_p * a_p)).astype(np.float32, copy=False)
-    cos_t = np.where(outside, -ct, ct).astype(np.float32, copy=False)
-    return F, cos_t, eta_it, eta_ti
+    t = eta_it * ct
+    a_s = ci - t
+    a_s /= np.maximum(np.add(ci, t, out=t), 1e-30, out=t)
+    t = eta_it * ci
+    a_p = t - ct
+    a_p /= np.maximum(np.add(t, ct, out=t), 1e-30, out=t)
+    F = np.multiply(a_s, a_s, out=a_s)
+    F += np.multiply(a_p, a_p, out=a_p)
+    F *= 0.5
+    np.copyto(F, 1, where=cos_t2 <= 0)
+    cos_t = select(outside, -ct, ct).astype(np.float32, copy=False)
+    return F.astype(np.float32, copy=False), cos_t, eta_it, eta_ti
 
 
 def fresnel_diffuse_reflectance(eta: float) -> float:

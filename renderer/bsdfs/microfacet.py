@@ -61,17 +61,24 @@ def keep(x, ok):
 
 
 def select(cond, x, y):
-    """np.where(cond, x, y) for float32 x and y (arrays or scalars, broadcast), by bit masks: the same bits without a branch per element, which costs np.where
-    many times a multiply when cond is random (a lobe chosen per path)."""
+    """np.where(cond, x, y) for float32 x and y (arrays or scalars, broadcast) and cond one
+    flag per column, by bit masks, row by row: the same bits without a branch per element
+    (np.where costs many times a multiply when cond is random, e.g. a lobe chosen per path)."""
     x, y = np.asarray(x), np.asarray(y)
-    if x.dtype != np.float32 or y.dtype != np.float32:
+    if x.dtype != np.float32 or y.dtype != np.float32 or np.ndim(cond) != 1:
         return np.where(cond, x, y)
-    x, y = np.broadcast_arrays(x, y)
-    mask = cond.astype(np.int32)
-    np.negative(mask, out=mask)                      # all 32 bits set where cond
-    out = np.bitwise_and(x.view(np.int32), mask)
-    np.invert(mask, out=mask)
-    out |= np.bitwise_and(y.view(np.int32), mask)
+    shape = np.broadcast_shapes(cond.shape, x.shape, y.shape)
+    n = shape[-1]
+    xs = np.broadcast_to(x, shape).view(np.int32).reshape(-1, n)
+    ys = np.broadcast_to(y, shape).view(np.int32).reshape(-1, n)
+    take_x = cond.astype(np.int32)
+    np.negative(take_x, out=take_x)                  # all 32 bits set where cond
+    take_y = np.invert(take_x)
+    out = np.empty(shape, np.int32)
+    tmp = np.empty(n, np.int32)
+    for row, a, b in zip(out.reshape(-1, n), xs, ys):
+        np.bitwise_and(a, take_x, out=row)
+        row |= np.bitwise_and(b, take_y, out=tmp)
     return out.view(np.float32)
 
 

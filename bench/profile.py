@@ -1,9 +1,11 @@
 """Where PathLab's time goes: py-spy samples of a render, summed by function and by line.
 
-    python -m bench.profile [--spp 16] [--threads 1]    (needs `pip install py-spy`)
+    python -m bench.profile [--spp 16] [--threads 1] [--scene cbox] [--selection power]
+                                                        (needs `pip install py-spy`)
 
-Records `python -m bench.pathlab_job` rendering the Cornell box (mis, 256², one thread by
-default, so that every sample is the one render thread) and sums the samples that fall inside
+Records `python -m bench.pathlab_job` rendering a scene (the Cornell box by default; mis,
+256², one thread by default, so that every sample is the one render thread; light selection
+as given) and sums the samples that fall inside
 Render.step: self time by function and by source line, and the inclusive time of the
 integrator's phases.
 """
@@ -23,6 +25,7 @@ from bench.common import ROOT, SCENE_FILES
 PHASES = ["Scene.intersect", "Scene.occluded", "Scene.surface", "PathTracer.emitted",
           "PathTracer.direct", "LightSampler.sample", "AreaLights.sample", "PathTracer.indirect",
           "PathTracer.russian_roulette", "Paths.take", "Accumulator.deposit", "Scene.spawn",
+          "SphereLights.sample", "LightSampler.sample_picked",
           "Film.add", "onb", "to_local", "to_world", "sample_keys", "uniform2",
           "Camera.generate_rays", "Materials.groups", "Materials.sample"]
 
@@ -31,9 +34,9 @@ def available() -> bool:
     return shutil.which("py-spy") is not None
 
 
-def record(spp=16, threads=1, rate=200, scene="cbox"):
+def record(spp=16, threads=1, rate=200, scene="cbox", selection="power"):
     job = {"kind": "cost", "scene": str(SCENE_FILES[scene]), "spp": spp, "warmup": 1, "time_embree": False,
-           "settings": {"estimator": "mis", "threads": threads}}
+           "settings": {"estimator": "mis", "threads": threads, "light_selection": selection}}
     with tempfile.TemporaryDirectory() as d:
         raw = os.path.join(d, "profile.txt")
         env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -88,12 +91,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--spp", type=int, default=16)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--scene", default="cbox")
+    ap.add_argument("--scene", default="cbox", choices=sorted(SCENE_FILES))
+    ap.add_argument("--selection", default="power", choices=("uniform", "power", "tree"))
     a = ap.parse_args(argv)
     if not available():
         print("py-spy not installed (pip install py-spy)")
         return 1
-    r = record(a.spp, a.threads, scene=a.scene)
+    r = record(a.spp, a.threads, scene=a.scene, selection=a.selection)
     if "error" in r:
         print(r["error"])
         return 1

@@ -28,9 +28,23 @@ class Conductor(BSDF):
         self.spec = rgb(specular_reflectance)
 
     def sample(self, wo, u1, u2, u3):
-        wi = np.stack((-wo[0], -wo[1], wo[2]))
+        wi = mirror(wo)
         ok = wo[2] > 0
-        F = self.spec if self.fresnel_none else self.spec * fresnel_conductor(wo[2], self.eta, self.k)
-        weight = (F * ok).astype(np.float32, copy=False)
+        if self.fresnel_none:
+            weight = self.spec * ok
+        else:
+            weight = fresnel_conductor(wo[2], self.eta, self.k)
+            weight *= self.spec
+            weight *= ok                               # F(cosθo) R on the front side
         n = wo.shape[1]
-        return BSDFSample(wi, weight, np.ones(n, np.float32), np.ones(n, bool))
+        return BSDFSample(wi, weight.astype(np.float32, copy=False), np.ones(n, np.float32),
+                          np.ones(n, bool))
+
+
+def mirror(wo):
+    """The mirror direction (−wo.x, −wo.y, wo.z)."""
+    wi = np.empty(wo.shape, wo.dtype)
+    np.negative(wo[0], out=wi[0])
+    np.negative(wo[1], out=wi[1])
+    wi[2] = wo[2]
+    return wi

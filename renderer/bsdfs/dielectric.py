@@ -9,7 +9,9 @@ import numpy as np
 
 from ..scene.specs import IOR_TABLE, POSITIVE, UNIT, P, Spec, gray
 from .base import BSDF, BSDFSample, register, rgb
+from .conductor import mirror
 from .fresnel import fresnel_dielectric
+from .microfacet import select
 
 
 #: the parameters of the dielectric interfaces (smooth, thin, rough)
@@ -38,11 +40,14 @@ class Dielectric(BSDF):
     def sample(self, wo, u1, u2, u3):
         F, cos_t, eta_it, eta_ti = fresnel_dielectric(wo[2], self.eta)
         reflect = u3 < F
-        wr = np.stack((-wo[0], -wo[1], wo[2]))
-        wt = np.stack((-eta_ti * wo[0], -eta_ti * wo[1], cos_t))
-        wi = np.where(reflect, wr, wt).astype(np.float32, copy=False)
-        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti)).astype(np.float32, copy=False)
-        pdf = np.where(reflect, F, 1 - F).astype(np.float32, copy=False)
-        eta = np.where(reflect, 1, eta_it).astype(np.float32, copy=False)
-        weight = weight * (wo[2] != 0)
+        wt = np.empty(wo.shape, np.result_type(eta_ti, wo))    # (−η_ti wo.x, −η_ti wo.y, cosθt)
+        eta_ti_neg = -eta_ti
+        np.multiply(eta_ti_neg, wo[0], out=wt[0])
+        np.multiply(eta_ti_neg, wo[1], out=wt[1])
+        wt[2] = cos_t
+        wi = select(reflect, mirror(wo), wt).astype(np.float32, copy=False)
+        weight = select(reflect, self.R, self.T * (eta_ti * eta_ti)).astype(np.float32, copy=False)
+        pdf = select(reflect, F, 1 - F).astype(np.float32, copy=False)
+        eta = select(reflect, np.float32(1), eta_it).astype(np.float32, copy=False)
+        weight *= wo[2] != 0
         return BSDFSample(wi, weight, pdf, np.ones(wo.shape[1], bool), eta)

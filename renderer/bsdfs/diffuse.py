@@ -38,11 +38,14 @@ class Diffuse(BSDF):
             pdf = sampling.pdf_uniform_hemisphere(wi)
         ok = (wo[2] > 0) & (pdf > 0)
         # weight = f·cosθ / p: ρ for cosine sampling, 2ρcosθ for uniform sampling
+        # (ok as a factor: 2cosθ ≥ 0 is finite, so the product is the masked value exactly)
         if self.cosine:
-            scale = ok.astype(np.float32)
+            weight = self.rho * ok
         else:
-            scale = np.where(ok, 2 * wi[2], 0).astype(np.float32, copy=False)
-        return BSDFSample(wi, self.rho * scale, pdf, np.zeros(wo.shape[1], bool))
+            scale = 2 * wi[2]
+            scale *= ok
+            weight = self.rho * scale.astype(np.float32, copy=False)
+        return BSDFSample(wi, weight, pdf, np.zeros(wo.shape[1], bool))
 
     def eval(self, wo, wi):
         cos_i = np.where((wo[2] > 0) & (wi[2] > 0), wi[2], 0).astype(np.float32, copy=False)

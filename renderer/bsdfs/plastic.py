@@ -20,7 +20,9 @@ import numpy as np
 from .. import sampling
 from ..scene.specs import IOR_TABLE, POSITIVE, UNIT, P, Spec, gray
 from .base import BSDF, BSDFSample, register, rgb
+from .conductor import mirror
 from .fresnel import fresnel_diffuse_reflectance, fresnel_dielectric
+from .microfacet import keep, select
 
 #: the parameters of both plastics (Mitsuba's defaults: polypropylene in air)
 PLASTIC_PARAMS = {"diffuse_reflectance": P("color", gray(0.5), UNIT),
@@ -84,16 +86,17 @@ class Plastic(Coated):
         ps = self.prob_specular(1 - F_o)
         specular = u3 < ps
         wd = sampling.square_to_cosine_hemisphere(u1, u2)
-        wi = np.where(specular, np.stack((-wo[0], -wo[1], wo[2])), wd).astype(np.float32, copy=False)
+        wi = select(specular, mirror(wo), wd).astype(np.float32, copy=False)
         F_i = fresnel_dielectric(wd[2], self.eta)[0]
         pdf_d = (1 - ps) * sampling.pdf_cosine_hemisphere(wd)
-        ok = (wo[2] > 0) & np.where(specular, ps > 0, pdf_d > 0)
+        ok = (specular & (ps > 0)) | (~specular & (pdf_d > 0))
+        ok &= wo[2] > 0
         with np.errstate(divide="ignore", invalid="ignore"):
             # specular: F(cosθo)·R / P(specular); diffuse: f·cosθi / (P(diffuse) cosθi/π)
             w_spec = self.spec * (F_o / ps)
             w_diff = self.rho * ((1 - F_o) * (1 - F_i) * self.inv_eta2 / (1 - ps))
-            weight = np.where(ok, np.where(specular, w_spec, w_diff), 0).astype(np.float32, copy=False)
-        pdf = np.where(ok, np.where(specular, ps, pdf_d), 0).astype(np.float32, copy=False)
+            weight = keep(select(specular, w_spec, w_diff), ok).astype(np.float32, copy=False)
+        pdf = keep(select(specular, ps, pdf_d), ok).astype(np.float32, copy=False)
         return BSDFSample(wi, weight, pdf, specular & ok)
 
     def eval_pdf(self, wo, wi):

@@ -53,9 +53,10 @@ ALPHA_MIN = 1e-4
 
 def keep(x, ok):
     """np.where(ok, x, 0) in x itself (x broadcast to ok's shape first if it is smaller)."""
-    shape = np.broadcast_shapes(x.shape, ok.shape)
-    if x.shape != shape:
-        x = np.array(np.broadcast_to(x, shape))
+    if x.shape != ok.shape:
+        shape = np.broadcast_shapes(x.shape, ok.shape)
+        if x.shape != shape:
+            x = np.array(np.broadcast_to(x, shape))
     np.copyto(x, 0, where=~ok)
     return x
 

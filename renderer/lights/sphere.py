@@ -65,6 +65,7 @@ class SphereLights(Lights):
     def sample(self, p, i, u1, u2) -> LightSample:
         g = np.take(self.table, i, 1)              # the rows of SAMPLE_ROWS of sphere i
         c, r, r2, r2_outside, offset, pmf = g[0:3], g[3], g[4], g[5], g[6], g[7]
+        p = p.astype(np.float64, copy=False)       # exact; once, not inside every operation
         to = c - p
         dc2 = vec.dot(to, to)
         dc = np.sqrt(dc2)

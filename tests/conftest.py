@@ -1,9 +1,36 @@
-"""Shared fixtures: the built-in scenes, loaded once per session."""
+"""Shared fixtures: the built-in scenes, loaded once per session.
+
+Under pytest-xdist (`tests/run_all.sh` runs `-n 2 --dist loadgroup`) the tests are spread
+over the workers by the groups given here:
+* the files whose tests judge time (a server under load, renders killed at moments measured
+  on this machine, the browser) form one group, so that they run one after another in one
+  worker and never beside each other;
+* the files of independent computations without module fixtures are spread test by test;
+* every other file is a group of its own, so that its module fixtures (a server, a built
+  wheel, a batch run) are set up once.
+"""
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 
 from common import REFERENCES, ROOT, SCENES, builtin_scene  # noqa: F401 (re-exported)
+
+TIMED = {"test_reliability_server.py", "test_reliability_cli.py", "test_server.py", "e2e"}
+SPREAD = {"test_anisotropic.py", "test_bsdfs_extra.py", "test_closed_forms.py",
+          "test_reliability_numerics.py", "test_robustness.py", "test_sampling.py"}
+
+
+def pytest_collection_modifyitems(config, items):
+    tests = Path(__file__).resolve().parent
+    for item in items:
+        path = item.path.resolve()
+        top = path.relative_to(tests).parts[0] if path.is_relative_to(tests) else path.name
+        if top in TIMED:
+            item.add_marker(pytest.mark.xdist_group("timed"))
+        elif top not in SPREAD:
+            item.add_marker(pytest.mark.xdist_group(top))
 
 
 @pytest.fixture(scope="session")

@@ -31,8 +31,10 @@ fi
 echo "run_all.sh: installing the package and its test extras into $("$PY" -c 'import sys; print(sys.prefix)')"
 "$PY" -m pip install -q --disable-pip-version-check -e '.[test]'
 
+# Two workers (pytest-xdist), the tests grouped as tests/conftest.py says: the files that judge
+# time run one after another in one worker; `-n 0` among the arguments runs in one process.
 status=0
-"$PY" -m pytest -q "$@" || status=$?
+"$PY" -m pytest -q -n 2 --dist loadgroup "$@" || status=$?
 if [ "$status" -eq 5 ]; then
     echo "run_all.sh: pytest collected no tests (exit 5): nothing was tested" >&2
 fi

@@ -194,7 +194,7 @@ def test_corpus_files_are_one_clear_line_through_a_subprocess(corpus_runs):
 
 
 @pytest.mark.slow
-def test_every_corpus_file_through_a_subprocess(tmp_path):
+def test_the_rest_of_the_corpus_through_a_subprocess(tmp_path):
     """The files the default profile's sample leaves out (CI runs both profiles, so every
     file goes through a subprocess once)."""
     check_corpus_runs(_corpus_runs(tmp_path, sorted(set(CORPUS_EXPECT) - set(SUBPROCESS_SAMPLE))))

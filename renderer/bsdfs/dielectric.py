@@ -8,10 +8,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.specs import IOR_TABLE, POSITIVE, UNIT, P, Spec, gray
+from .arrays import select
 from .base import BSDF, BSDFSample, register, rgb
 from .conductor import mirror
 from .fresnel import fresnel_dielectric
-from .microfacet import select
 
 
 #: the parameters of the dielectric interfaces (smooth, thin, rough)

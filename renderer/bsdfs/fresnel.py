@@ -6,8 +6,8 @@ import numpy as np
 
 from ..scene.specs import NONNEG, UNIT, P, Plugin, gray
 from ..scene.xml import fail
+from .arrays import select
 from .conductors import CONDUCTORS
-from .microfacet import select
 
 
 def fresnel_conductor(cos_i, eta, k):

@@ -19,10 +19,10 @@ import numpy as np
 
 from .. import sampling
 from ..scene.specs import IOR_TABLE, POSITIVE, UNIT, P, Spec, gray
+from .arrays import keep, select
 from .base import BSDF, BSDFSample, register, rgb
 from .conductor import mirror
 from .fresnel import fresnel_diffuse_reflectance, fresnel_dielectric
-from .microfacet import keep, select
 
 #: the parameters of both plastics (Mitsuba's defaults: polypropylene in air)
 PLASTIC_PARAMS = {"diffuse_reflectance": P("color", gray(0.5), UNIT),

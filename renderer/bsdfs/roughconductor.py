@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import vec
 from ..scene.specs import Spec
+from .arrays import dot, keep, normalized
 from .base import BSDF, BSDFSample, register, rgb
 from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
-from .microfacet import ROUGH_PARAMS, dot, keep, make_distribution, normalized, roughness
+from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 
 
 @register("roughconductor")

@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import vec
 from ..scene.specs import Spec
+from .arrays import dot, keep, normalized, select
 from .base import BSDF, BSDFSample, register, rgb
 from .dielectric import DIELECTRIC_PARAMS
 from .fresnel import fresnel_dielectric
-from .microfacet import ROUGH_PARAMS, dot, keep, make_distribution, normalized, roughness, select
+from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 
 
 def up(w):

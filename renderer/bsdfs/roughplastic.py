@@ -17,9 +17,10 @@ import numpy as np
 
 from .. import sampling, vec
 from ..scene.specs import Spec
+from .arrays import dot, keep, normalized, select
 from .base import BSDFSample, register
 from .fresnel import fresnel_dielectric
-from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, dot, keep, normalized, roughness, select
+from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness
 from .plastic import PLASTIC_PARAMS, Coated
 
 #: the table of t(μ): μ = 0, 1/63, ..., 1 (μ = 0 evaluated at 1e-6), as in Mitsuba 3

@@ -233,23 +233,40 @@ class LightSampler:
 
     def sample_picked(self, p, pick, ul, n, select):
         """A point on each picked light; under the tree, P(select | p) is multiplied in."""
-        kind = np.take(self.kind_of, pick)
-        index = np.take(self.index_in_kind, pick)
-        out = LightSample(np.zeros((3, n)), np.zeros((3, n)), np.ones(n, bool),
-                          np.zeros((3, n), np.float32), np.zeros(n), np.zeros(n, bool),
-                          np.zeros(n, bool))
-        for k, light in enumerate(self.kinds):
-            sel = np.flatnonzero(kind == k)
-            if len(sel) == 0:
-                continue
-            r = light.sample(vec.cols(p, sel), index[sel], ul[0][sel], ul[1][sel])
-            for field, value in zip(LightSample._fields, r[:-1]):
-                vec.put_cols(getattr(out, field), sel, value)
+        if len(self.kinds) == 1:      # one kind of light: pick is its index, nothing to merge
+            out = self.kinds[0].sample(p, pick, *ul)
+        else:
+            out = self.merged(p, pick, ul, n)
         if self.tree is not None:
             valid = out.valid & (select > 0)
             out = out._replace(pdf=np.where(valid, out.pdf * select, 0), valid=valid,
                                Le=out.Le * valid)
         return out._replace(select=select)
+
+    def merged(self, p, pick, ul, n) -> LightSample:
+        """The samples of every kind of light, each at its paths, in one LightSample; a flag
+        that every kind gives as the same plain bool (`finite`, `delta`) stays that bool."""
+        kind = np.take(self.kind_of, pick)
+        index = np.take(self.index_in_kind, pick)
+        parts = []
+        for k, light in enumerate(self.kinds):
+            sel = np.flatnonzero(kind == k)
+            if len(sel):
+                parts.append((sel, light.sample(vec.cols(p, sel), index[sel], ul[0][sel],
+                                                ul[1][sel])))
+        empty = LightSample(np.zeros((3, n)), np.zeros((3, n)), np.ones(n, bool),
+                            np.zeros((3, n), np.float32), np.zeros(n), np.zeros(n, bool),
+                            np.zeros(n, bool))
+        fields = {}
+        for i, field in enumerate(LightSample._fields[:-1]):
+            values = [r[i] for _, r in parts]
+            if all(isinstance(v, (bool, np.bool_)) for v in values) and len(set(values)) == 1:
+                fields[field] = values[0]
+                continue
+            fields[field] = getattr(empty, field)
+            for (sel, _), value in zip(parts, values):
+                vec.put_cols(fields[field], sel, value)
+        return LightSample(**fields)
 
     def pdf_light(self, prim, sphere, origin, dist, cos_l, lobe=None, depth=0):
         """pdf_light of the points that rays from `origin` hit on emitters (triangle prim,

@@ -8,7 +8,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.specs import IOR_TABLE, POSITIVE, UNIT, P, Spec, gray
-from .arrays import select
 from .base import BSDF, BSDFSample, register, rgb
 from .conductor import mirror
 from .fresnel import fresnel_dielectric
@@ -45,9 +44,9 @@ class Dielectric(BSDF):
         np.multiply(eta_ti_neg, wo[0], out=wt[0])
         np.multiply(eta_ti_neg, wo[1], out=wt[1])
         wt[2] = cos_t
-        wi = select(reflect, mirror(wo), wt).astype(np.float32, copy=False)
-        weight = select(reflect, self.R, self.T * (eta_ti * eta_ti)).astype(np.float32, copy=False)
-        pdf = select(reflect, F, 1 - F).astype(np.float32, copy=False)
-        eta = select(reflect, np.float32(1), eta_it).astype(np.float32, copy=False)
+        wi = np.where(reflect, mirror(wo), wt).astype(np.float32, copy=False)
+        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti)).astype(np.float32, copy=False)
+        pdf = np.where(reflect, F, 1 - F).astype(np.float32, copy=False)
+        eta = np.where(reflect, 1, eta_it).astype(np.float32, copy=False)
         weight *= wo[2] != 0
         return BSDFSample(wi, weight, pdf, np.ones(wo.shape[1], bool), eta)

@@ -6,7 +6,6 @@ import numpy as np
 
 from ..scene.specs import NONNEG, UNIT, P, Plugin, gray
 from ..scene.xml import fail
-from .arrays import select
 from .conductors import CONDUCTORS
 
 
@@ -53,7 +52,7 @@ def fresnel_dielectric(cos_i, eta):
         a_s = (|cosθi| − η_it cosθt) / (|cosθi| + η_it cosθt)
         a_p = (η_it |cosθi| − cosθt) / (η_it |cosθi| + cosθt),   F = (a_s² + a_p²) / 2"""
     outside = cos_i >= 0
-    eta_it = select(outside, eta, 1 / eta).astype(np.float32, copy=False)
+    eta_it = np.where(outside, eta, 1 / eta).astype(np.float32, copy=False)
     eta_ti = (1 / eta_it).astype(np.float32, copy=False)
     cos_t2 = 1 - cos_i * cos_i
     cos_t2 *= eta_ti * eta_ti
@@ -70,7 +69,7 @@ def fresnel_dielectric(cos_i, eta):
     F += np.multiply(a_p, a_p, out=a_p)
     F *= 0.5
     np.copyto(F, 1, where=cos_t2 <= 0)
-    cos_t = select(outside, -ct, ct).astype(np.float32, copy=False)
+    cos_t = np.where(outside, -ct, ct).astype(np.float32, copy=False)
     return F.astype(np.float32, copy=False), cos_t, eta_it, eta_ti
 
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import sampling
 from ..scene.specs import IOR_TABLE, POSITIVE, UNIT, P, Spec, gray
-from .arrays import keep, select
+from .arrays import keep
 from .base import BSDF, BSDFSample, register, rgb
 from .conductor import mirror
 from .fresnel import fresnel_diffuse_reflectance, fresnel_dielectric
@@ -86,7 +86,7 @@ class Plastic(Coated):
         ps = self.prob_specular(1 - F_o)
         specular = u3 < ps
         wd = sampling.square_to_cosine_hemisphere(u1, u2)
-        wi = select(specular, mirror(wo), wd).astype(np.float32, copy=False)
+        wi = np.where(specular, mirror(wo), wd).astype(np.float32, copy=False)
         F_i = fresnel_dielectric(wd[2], self.eta)[0]
         pdf_d = (1 - ps) * sampling.pdf_cosine_hemisphere(wd)
         ok = (specular & (ps > 0)) | (~specular & (pdf_d > 0))
@@ -95,8 +95,8 @@ class Plastic(Coated):
             # specular: F(cosθo)·R / P(specular); diffuse: f·cosθi / (P(diffuse) cosθi/π)
             w_spec = self.spec * (F_o / ps)
             w_diff = self.rho * ((1 - F_o) * (1 - F_i) * self.inv_eta2 / (1 - ps))
-            weight = keep(select(specular, w_spec, w_diff), ok).astype(np.float32, copy=False)
-        pdf = keep(select(specular, ps, pdf_d), ok).astype(np.float32, copy=False)
+            weight = keep(np.where(specular, w_spec, w_diff), ok).astype(np.float32, copy=False)
+        pdf = keep(np.where(specular, ps, pdf_d), ok).astype(np.float32, copy=False)
         return BSDFSample(wi, weight, pdf, specular & ok)
 
     def eval_pdf(self, wo, wi):

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.specs import Spec
-from .arrays import dot, keep, normalized, select
+from .arrays import dot, keep, normalized
 from .base import BSDF, BSDFSample, register, rgb
 from .dielectric import DIELECTRIC_PARAMS
 from .fresnel import fresnel_dielectric
@@ -26,7 +26,7 @@ from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 
 def up(w):
     """w turned to the upper side of the surface (−w below it)."""
-    return select(w[2] < 0, -w, w).astype(np.float32, copy=False)
+    return np.where(w[2] < 0, -w, w).astype(np.float32, copy=False)
 
 
 @register("roughdielectric")
@@ -61,7 +61,7 @@ class RoughDielectric(BSDF):
         wr -= wo                                                 # reflect wo about m
         wt = m * (wo_m * eta_ti + cos_t)
         wt -= wo * eta_ti                                        # refract wo through m
-        wi = select(reflect, wr, wt).astype(np.float32, copy=False)
+        wi = np.where(reflect, wr, wt).astype(np.float32, copy=False)
         wi_m = dot(wi, m)
         side = wi[2] * wo[2]
         ok = (reflect & (side > 0)) | (~reflect & (side < 0))
@@ -69,24 +69,24 @@ class RoughDielectric(BSDF):
         with np.errstate(divide="ignore", invalid="ignore"):
             denom = wo_m + eta_it * wi_m
             abs_wi_m = np.abs(wi_m)
-            dwm_dwi = select(reflect, 1 / (4 * abs_wi_m),
+            dwm_dwi = np.where(reflect, 1 / (4 * abs_wi_m),
                              eta_it * eta_it * abs_wi_m / (denom * denom))
             pdf = self.dist.pdf(wo_up, m)
-            pdf *= select(reflect, F, 1 - F)
+            pdf *= np.where(reflect, F, 1 - F)
             pdf *= dwm_dwi
         g = self.dist.weight(wo_up, wi, m)
         ok &= (g > 0) & (pdf > 0) & np.isfinite(pdf)
-        weight = select(reflect, self.R, self.T * (eta_ti * eta_ti))
+        weight = np.where(reflect, self.R, self.T * (eta_ti * eta_ti))
         weight *= keep(g, ok)
         return BSDFSample(wi, weight.astype(np.float32, copy=False),
                           keep(pdf, ok).astype(np.float32, copy=False),
                           np.zeros(wo.shape[1], bool),
-                          select(reflect, np.float32(1), eta_it).astype(np.float32, copy=False))
+                          np.where(reflect, 1, eta_it).astype(np.float32, copy=False))
 
     def eval_pdf(self, wo, wi):
         reflect = wo[2] * wi[2] > 0
-        eta = select(wo[2] > 0, self.eta, 1 / self.eta).astype(np.float32, copy=False)
-        m = up(normalized(wo + wi * select(reflect, np.float32(1), eta)))
+        eta = np.where(wo[2] > 0, self.eta, 1 / self.eta).astype(np.float32, copy=False)
+        m = up(normalized(wo + wi * np.where(reflect, 1, eta)))
         wo_m, wi_m = dot(wo, m), dot(wi, m)
         ok = (wo[2] * wi[2] != 0) & (wo_m * wo[2] > 0) & (wi_m * wi[2] > 0)
         D = self.dist.D(m)
@@ -98,11 +98,11 @@ class RoughDielectric(BSDF):
             FDG = F * D * G
             f_r = FDG / (4 * np.abs(wo[2]))
             f_t = np.abs((1 - F) * D * G * wo_m * wi_m / (wo[2] * denom * denom))
-            value = select(reflect, self.R * f_r, self.T * f_t)
+            value = np.where(reflect, self.R * f_r, self.T * f_t)
             abs_wi_m = np.abs(wi_m)
-            dwm_dwi = select(reflect, 1 / (4 * abs_wi_m), eta * eta * abs_wi_m / (denom * denom))
+            dwm_dwi = np.where(reflect, 1 / (4 * abs_wi_m), eta * eta * abs_wi_m / (denom * denom))
             pdf = self.dist.pdf(up(wo), m)
-            pdf *= select(reflect, F, 1 - F)
+            pdf *= np.where(reflect, F, 1 - F)
             pdf *= dwm_dwi
         value = keep(value, ok & np.isfinite(value)).astype(np.float32, copy=False)
         pdf = keep(pdf, ok & np.isfinite(pdf)).astype(np.float32, copy=False)

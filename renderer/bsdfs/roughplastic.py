@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import sampling, vec
 from ..scene.specs import Spec
-from .arrays import dot, keep, normalized, select
+from .arrays import dot, keep, normalized
 from .base import BSDFSample, register
 from .fresnel import fresnel_dielectric
 from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness
@@ -90,7 +90,7 @@ class RoughPlastic(Coated):
         wr = m * (2 * dot(wo, m))
         wr -= wo                                         # wr = 2 (wo·m) m − wo
         wd = sampling.square_to_cosine_hemisphere(u1, u2)
-        wi = select(specular, wr, wd).astype(np.float32, copy=False)
+        wi = np.where(specular, wr, wd).astype(np.float32, copy=False)
         value, pdf = self.eval_pdf(wo, wi)
         ok = (pdf > 0) & (wo[2] > 0)
         with np.errstate(divide="ignore", invalid="ignore"):

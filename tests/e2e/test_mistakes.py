@@ -137,8 +137,10 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     # double counting is NEE's rule: the preset shows it in a pane of light sampling
     page.select_option("#bug", "double-count")
     page.select_option("#preset", "mistake")
-    page.wait_for_function(f"() => ({SETTINGS})(1) && ({SETTINGS})(1).bug === 'double-count'")
-    assert page.evaluate(SETTINGS, 1)["estimator"] == "nee"
+    # choosing the bug re-renders B with it under MIS first; the preset then switches B to
+    # NEE: wait for that render, not for the first one that shows the bug
+    page.wait_for_function(f"() => {{ const s = ({SETTINGS})(1); return s && s.bug === "
+                           f"'double-count' && s.estimator === 'nee'; }}")
     # without a chosen mistake, the preset shows no-cosine
     page.select_option("#bug", "")
     page.select_option("#preset", "mistake")

@@ -296,19 +296,25 @@ def test_untextured_scenes_skip_the_uv_work():
 
 # ============================================================ the scene against Mitsuba ==
 
+def assert_matches_mitsuba(name, spp=64):
+    """scenes/tests/NAME.xml rendered with MIS at spp against its Mitsuba 3 reference: the
+    image mean within 0.5 %, relMSE at most 1.5x Mitsuba's own at the same spp."""
+    meta = json.loads((SCENE_DIR / "references" / f"{name}.json").read_text())
+    ref = np.load(SCENE_DIR / "references" / f"{name}.npy")
+    with Render(load_scene(str(SCENE_DIR / f"{name}.xml")),
+                Settings(estimator="mis", seed=7)) as r:
+        r.step(spp)
+        image = r.mean()
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"][str(spp)])
+    print(res.report())
+    assert res.passed, res.report()
+
+
 def test_textured_scene_passes_the_reference_check():
     """scenes/tests/textured.xml (a checkerboard floor; a PNG on PLY and OBJ meshes with UVs,
     a sphere and a disk) at 64 spp against Mitsuba 3's converged render: image mean within
     0.5 %, relMSE at most 1.5x Mitsuba's own at 64 spp."""
-    meta = json.loads((SCENE_DIR / "references" / "textured.json").read_text())
-    ref = np.load(SCENE_DIR / "references" / "textured.npy")
-    with Render(load_scene(str(SCENE_DIR / "textured.xml")),
-                Settings(estimator="mis", seed=7)) as r:
-        r.step(64)
-        image = r.mean()
-    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])
-    print(res.report())
-    assert res.passed, res.report()
+    assert_matches_mitsuba("textured")
 
 
 def test_textured_room_matches_its_reference():
@@ -433,15 +439,7 @@ def test_textured_materials_scene_passes_the_reference_check():
     diffuse and specular reflectance, a mirror's specular reflectance, a rough conductor's
     eta and k, a rough glass's and a thin pane's transmittance) at 64 spp against Mitsuba 3's
     converged render: image mean within 0.5 %, relMSE at most 1.5x Mitsuba's own at 64 spp."""
-    meta = json.loads((SCENE_DIR / "references" / "textured_materials.json").read_text())
-    ref = np.load(SCENE_DIR / "references" / "textured_materials.npy")
-    with Render(load_scene(str(SCENE_DIR / "textured_materials.xml")),
-                Settings(estimator="mis", seed=7)) as r:
-        r.step(64)
-        image = r.mean()
-    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])
-    print(res.report())
-    assert res.passed, res.report()
+    assert_matches_mitsuba("textured_materials")
 
 
 def test_the_viewer_lists_the_textured_test_scenes():

@@ -48,6 +48,25 @@ TWO_PI = np.float32(2 * np.pi)
 ALPHA_MIN = 1e-4
 
 
+def on_its_side(g, v, m, vm, c2):
+    """G1 as (n,) float32: g where v·m (vm, when the caller has it) and cosθv share their
+    sign and cosθv ≠ 0 (c2 = cos²θv), else 0: a microfacet is seen from its front only."""
+    ok = (dot(v, m) if vm is None else vm) * v[2] > 0
+    ok &= c2 > 0
+    return keep(g, ok).astype(np.float32, copy=False)
+
+
+def ggx_g1(t, v, m, vm, c2):
+    """Smith's G1 of GGX from t = α² tan²θv: 2 / (1 + √(1 + t)), on v's side of m
+    (computed in t)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t += 1
+        np.sqrt(t, out=t)
+        t += 1
+        np.divide(2, t, out=t)
+    return on_its_side(t, v, m, vm, c2)
+
+
 class Distribution:
     """A microfacet distribution of roughness α (clamped to ALPHA_MIN, as Mitsuba 3 does)."""
     name = "?"
@@ -79,19 +98,13 @@ class GGX(Distribution):
     def G1(self, v, m, vm=None):
         """G1(v) where v·m (vm, when the caller has it) and cosθv agree, else 0."""
         c2 = v[2] * v[2]
-        # g = 2 / (1 + √(1 + α² tan²θv)),  tan²θv = sin²θv / cos²θv
-        g = v[0] * v[0]
-        g += v[1] * v[1]
+        # t = α² tan²θv,  tan²θv = sin²θv / cos²θv
+        t = v[0] * v[0]
+        t += v[1] * v[1]
         with np.errstate(divide="ignore", invalid="ignore"):
-            g /= c2
-            g *= self.a2
-            g += 1
-            np.sqrt(g, out=g)
-            g += 1
-            np.divide(2, g, out=g)
-        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
-        same_side &= c2 > 0
-        return keep(g, same_side).astype(np.float32, copy=False)
+            t /= c2
+            t *= self.a2
+        return ggx_g1(t, v, m, vm, c2)
 
     def sample_visible(self, v, u1, u2):
         """A microfacet normal m with density D_v(m) (v must be above the surface)."""
@@ -217,9 +230,7 @@ class Beckmann(Distribution):
             np.sqrt(np.divide(c2, a, out=a), out=a)      # 1 / (α tanθv)
             g = smith_beckmann(a)
         np.copyto(g, 1, where=normal)
-        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
-        same_side &= c2 > 0
-        return keep(g, same_side).astype(np.float32, copy=False)
+        return on_its_side(g, v, m, vm, c2)
 
     def sample(self, v, u1, u2):
         """m ~ D(m) cosθm: the slope (tanθ cos φ, tanθ sin φ) with tan²θ = −α² ln(1 − u1)."""
@@ -276,18 +287,12 @@ class AnisotropicGGX(GGX):
 
     def G1(self, v, m, vm=None):
         c2 = v[2] * v[2]
-        # tan²θv = (α_u² vx² + α_v² vy²) / vz²,  g = 2 / (1 + √(1 + tan²θv))
-        g = np.square(self.au * v[0])
-        g += np.square(self.av * v[1])
+        # t = α(φ)² tan²θv = (α_u² vx² + α_v² vy²) / vz²
+        t = np.square(self.au * v[0])
+        t += np.square(self.av * v[1])
         with np.errstate(divide="ignore", invalid="ignore"):
-            g /= c2
-            g += 1
-            np.sqrt(g, out=g)
-            g += 1
-            np.divide(2, g, out=g)
-        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
-        same_side &= c2 > 0
-        return keep(g, same_side).astype(np.float32, copy=False)
+            t /= c2
+        return ggx_g1(t, v, m, vm, c2)
 
     def sample_visible(self, v, u1, u2):
         """Stretch v by (α_u, α_v), draw a visible normal of GGX with α = 1, unstretch."""
@@ -331,9 +336,7 @@ class AnisotropicBeckmann(Beckmann):
             a = np.sqrt(np.divide(c2, s2, out=s2), out=s2)   # 1 / (α(φ) tanθv)
             g = smith_beckmann(a)
         np.copyto(g, 1, where=normal)
-        same_side = (dot(v, m) if vm is None else vm) * v[2] > 0
-        same_side &= c2 > 0
-        return keep(g, same_side).astype(np.float32, copy=False)
+        return on_its_side(g, v, m, vm, c2)
 
     def sample(self, v, u1, u2):
         """m ~ D(m) cosθm: the slopes (α_u r cos φ, α_v r sin φ), r² = −ln(1 − u1)."""

@@ -4,12 +4,13 @@ The kernels run on every path of a bounce, so they reuse their arrays (out=, in 
 the same operations in the same order as the formulas in their comments, which keeps every
 result bit for bit; these helpers are the steps they share.
   keep(x, ok)          np.where(ok, x, 0) in x itself
-  dot(a, b)            a · b per column (vec.dot's roundings)
   normalized(a)        a / |a| in place (vec.normalize's roundings)
 """
 from __future__ import annotations
 
 import numpy as np
+
+from ..vec import dot
 
 
 def keep(x, ok):
@@ -20,14 +21,6 @@ def keep(x, ok):
             x = np.array(np.broadcast_to(x, shape))
     np.copyto(x, 0, where=~ok)
     return x
-
-
-def dot(a, b):
-    """a · b = a.x b.x + a.y b.y + a.z b.z for every column (vec.dot's roundings)."""
-    d = a[0] * b[0]
-    d += a[1] * b[1]
-    d += a[2] * b[2]
-    return d
 
 
 def normalized(a):

@@ -40,7 +40,8 @@ import numpy as np
 from .. import vec
 from ..scene.specs import P, Plugin, in_range
 from ..scene.xml import fail
-from .arrays import dot, keep, normalized
+from ..vec import dot
+from .arrays import keep, normalized
 
 PI = np.float32(np.pi)
 TWO_PI = np.float32(2 * np.pi)

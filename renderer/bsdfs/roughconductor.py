@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.specs import Spec
-from .arrays import dot, keep, normalized
+from ..vec import dot
+from .arrays import keep, normalized
 from .base import BSDF, BSDFSample, register, rgb
 from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
 from .microfacet import ROUGH_PARAMS, make_distribution, roughness

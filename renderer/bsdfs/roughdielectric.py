@@ -17,7 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.specs import Spec
-from .arrays import dot, keep, normalized
+from ..vec import dot
+from .arrays import keep, normalized
 from .base import BSDF, BSDFSample, register, rgb
 from .dielectric import DIELECTRIC_PARAMS
 from .fresnel import fresnel_dielectric

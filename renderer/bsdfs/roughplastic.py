@@ -17,7 +17,8 @@ import numpy as np
 
 from .. import sampling, vec
 from ..scene.specs import Spec
-from .arrays import dot, keep, normalized
+from ..vec import dot
+from .arrays import keep, normalized
 from .base import BSDFSample, register
 from .fresnel import fresnel_dielectric
 from .microfacet import DISTRIBUTIONS, ROUGH_PARAMS, roughness

@@ -312,6 +312,17 @@ class Scene:
         return EnvironmentLight(np.asarray(e.radiance, np.float64), bound_radius)
 
     # -- Embree ------------------------------------------------------------------------
+    def __getstate__(self):
+        """A scene pickles (to render in another process) without its Embree BVH, which
+        is rebuilt from the same triangles when it is unpickled."""
+        state = self.__dict__.copy()
+        state["embree"] = None
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._build_bvh()
+
     def _build_bvh(self):
         self.embree = None
         if self.n_triangles == 0:

@@ -8,7 +8,7 @@ import pytest
 from renderer import vec
 from renderer.scene.description import EmitterDesc, IntegratorDesc, SceneDescription, SensorDesc, ShapeDesc, Source, MeshData
 from renderer.scene import transform as T
-from renderer.scene.compile import Scene
+from renderer.scene.compile import OFFSET_SCALE, Scene
 
 SRC = Source("<test>", 1, "test")
 N = 20000
@@ -89,9 +89,11 @@ def test_rays_leaving_a_sphere_do_not_hit_it_and_rays_entering_find_the_far_side
     assert np.all(p3 >= 0)
     s3 = sc.surface(p3, u3, v3, t3, o, inward)
     chord = -2 * r * vec.dot(inward.astype(np.float64), surf.ng.astype(np.float64))
-    # the origin starts `inset` inside the surface, which shortens a grazing chord by up to
-    # about inset / cosθ
+    # the origin starts the offset δ or `inset` (past an icosphere; None: an analytic sphere)
+    # inside the surface, whichever is deeper, which changes a grazing chord by up to about
+    # depth / cosθ
     cos = chord / (2 * r)
-    slack = 1e-3 * chord + 2 * surf.inset / cos + 1e-6 * r
+    depth = np.maximum(surf.mag * OFFSET_SCALE, 0 if surf.inset is None else surf.inset)
+    slack = 1e-3 * chord + 2 * depth / cos + 1e-6 * r
     assert np.all(np.abs(s3.t - chord) <= slack)
     assert np.allclose(np.linalg.norm(s3.p.astype(np.float64) - center[:, None], axis=0), r, rtol=1e-5)

@@ -26,6 +26,7 @@ class SphereLights(Lights):
     emitter: np.ndarray            # (n,) the scene emitter of each sphere
     flip: np.ndarray               # (n,) bool: normals inward (emits into the sphere)
     inset: float                   # depth of the traced icosphere inside the sphere, relative
+    #                                (0: spheres traced analytically, no icosphere)
     offset_scale: float
     pmf: np.ndarray | None = None  # (n,) P(select), once selected()
     delta = False
@@ -101,7 +102,7 @@ class SphereLights(Lights):
             ok = inside & (cos_l > 0) & (d2 > 0)
             with np.errstate(divide="ignore", invalid="ignore"):
                 pdfa = np.where(ok, d2 / (4 * np.pi * r * r * cos_l), 0)
-            # the shadow ray ends inside the inscribed icosphere, or it would hit it
+            # the shadow ray ends inside the inscribed icosphere (if traced), or it would hit it
             ta = qa + na * np.maximum(offset, self.inset * r)
             wi, target = np.where(flip, wia, wi), np.where(flip, ta, target)
             pdf, valid = np.where(flip, pdfa, pdf), np.where(flip, ok, valid)

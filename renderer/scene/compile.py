@@ -2,9 +2,12 @@
 
 A scene description (description.py) becomes flat per-triangle tables that the wavefront
 integrator gathers from with one np.take per bounce: geometry (v0, e1, e2, unit normal,
-offset scale) and ids (material, emitting triangle, sphere). Spheres are traced through an
-inscribed icosphere only to learn which sphere a ray meets; the hit point, normal and
-distance are then solved analytically, so spheres are exact.
+offset scale) and ids (material, emitting triangle, sphere). Spheres are exact: in a scene
+with few of them (≤ ANALYTIC_SPHERES) each ray is tested against each sphere (spheres.py),
+and a hit is reported as a representative triangle of the sphere's icosphere, which stays
+in the tables (for its ids and uv map) but not in the BVH; a scene with many spheres traces
+them through inscribed icospheres in the BVH, only to learn which sphere a ray meets, and
+then solves the hit point, normal and distance analytically.
 
 Ray offsets scale with the magnitude of the triangle's coordinates (not one fixed epsilon):
 origins move δ = 2⁻¹⁹ · max|v| along the geometric normal, to the side the ray leaves by,
@@ -18,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import shapes
+from .spheres import AnalyticSpheres
 from .. import vec
 from ..camera import Camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc
@@ -29,6 +33,9 @@ OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5
 #: how far a level-5 icosphere lies inside its sphere, at most (2.85e-4 r), with a margin
 SPHERE_INSET = 3.2e-4
+#: a scene with at most this many spheres tests rays against them one by one (exact, no
+#: icospheres in the BVH); beyond, the per-sphere tests cost more than the icospheres
+ANALYTIC_SPHERES = 16
 
 
 @dataclass
@@ -44,6 +51,7 @@ class Surface:
     sphere: np.ndarray | None   # int32 sphere index, −1 if none (None: no spheres in the scene)
     emitter: np.ndarray    # int32 emitter id, −1 if the surface does not emit
     #: float32 inward offset of sphere points (past the inscribed icosphere), or None
+    #: (none in the scene, or spheres traced analytically: no icosphere to get past)
     inset: np.ndarray | None = None
     #: (3, N) float32 colour of each path's material, for BSDF kernels shared by colours
     tint: np.ndarray | None = None
@@ -74,6 +82,9 @@ class Scene:
         self._materials: list = []
         self._material_ids: dict[int, int] = {}
         self._compile_shapes(desc.shapes)
+        #: the spheres tested one by one (None: none, or icospheres in the BVH)
+        self.spheres = (AnalyticSpheres(self.sph_center, self.sph_radius)
+                        if 0 < len(self.sph_radius) <= ANALYTIC_SPHERES else None)
         self._compile_lights(desc)
         #: (9, T) float64 v0, e1, e2 and (4, T) float32 unit normal, offset scale
         self.tri_geom = np.ascontiguousarray(self.tri_f[0:9])
@@ -285,7 +296,8 @@ class Scene:
         spheres = SphereLights(
             of_sphere=of_sphere, center=self.sph_center[:, sph_lit], radius=self.sph_radius[sph_lit],
             radiance=rad[:, sph_em[sph_lit]] if len(sph_lit) else np.zeros((3, 0)),
-            emitter=sph_em[sph_lit], flip=self.sph_sign[sph_lit] < 0, inset=SPHERE_INSET,
+            emitter=sph_em[sph_lit], flip=self.sph_sign[sph_lit] < 0,
+            inset=0.0 if self.spheres is not None else SPHERE_INSET,
             offset_scale=OFFSET_SCALE)
         points = [e for e in desc.emitters if e.type == "point"]
         envs = [e for e in desc.emitters if e.type in ("constant", "envmap")]
@@ -324,35 +336,68 @@ class Scene:
         self._build_bvh()
 
     def _build_bvh(self):
+        """The Embree BVH of the triangles, without the icospheres of analytic spheres:
+        self.bvh_prim then maps Embree's primID to the triangle index (and −1 to −1)."""
         self.embree = None
-        if self.n_triangles == 0:
+        self.bvh_prim = None
+        triangles = self.world_triangles
+        if self.spheres is not None:
+            kept = np.flatnonzero(self.tri_sphere < 0)
+            self.bvh_prim = np.append(kept, -1).astype(np.int32)
+            triangles = triangles[kept]
+            #: the first triangle of each sphere's icosphere, reported for its hits
+            ids, first = np.unique(self.tri_sphere, return_index=True)
+            self.sphere_prim = first[ids >= 0].astype(np.int32)
+        if len(triangles) == 0:
             return
         from embreex import rtcore_scene
         from embreex.mesh_construction import TriangleMesh
         self.embree = rtcore_scene.EmbreeScene()
-        TriangleMesh(self.embree, np.ascontiguousarray(self.world_triangles, np.float32))
+        TriangleMesh(self.embree, np.ascontiguousarray(triangles, np.float32))
         # build now (not on the first render call), from one thread
         self.embree.run(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32))
 
     def intersect(self, o, d, tfar=None):
         """Closest hits of rays o + t·d (SoA float32 (3, N), d unit). Returns (prim, u, v, t):
-        prim −1 on a miss."""
+        prim −1 on a miss. With analytic spheres, t is float64 and a sphere hit is the
+        sphere's representative triangle with u = v = 0 (Scene.surface solves it)."""
         n = o.shape[1]
-        if self.embree is None or n == 0:
+        if n == 0 or (self.embree is None and self.spheres is None):
             z = np.zeros(n, np.float32)
             return np.full(n, -1, np.int32), z, z, z
-        dists = None if tfar is None else np.ascontiguousarray(tfar, np.float32)
-        r = self.embree.run(vec.aos(o), vec.aos(d), dists=dists, output=1)
-        return r["primID"], r["u"], r["v"], r["tfar"]
+        if self.embree is None:
+            prim = np.full(n, -1, np.int32)
+            u = v = np.zeros(n, np.float32)
+            t = np.full(n, np.inf, np.float32) if tfar is None else np.array(tfar, np.float32)
+        else:
+            dists = None if tfar is None else np.ascontiguousarray(tfar, np.float32)
+            r = self.embree.run(vec.aos(o), vec.aos(d), dists=dists, output=1)
+            prim, u, v, t = r["primID"], r["u"], r["v"], r["tfar"]
+        if self.spheres is None:
+            return prim, u, v, t
+        prim = np.take(self.bvh_prim, prim)     # Embree's primitives → the scene's triangles
+        # the nearer of the triangle hit (or tfar) and the spheres' first crossings
+        sphere, t = self.spheres.closest(o, d, t)
+        on = np.flatnonzero(sphere >= 0)
+        if len(on):
+            prim[on] = np.take(self.sphere_prim, sphere[on])
+            u[on] = 0
+            v[on] = 0
+        return prim, u, v, t
 
     def occluded(self, o, d, tfar):
         """True where something lies on o + t·d, 0 < t < tfar (d need not be unit)."""
         n = o.shape[1]
-        if self.embree is None or n == 0:
+        if n == 0 or (self.embree is None and self.spheres is None):
             return np.zeros(n, bool)
-        r = self.embree.run(vec.aos(o), vec.aos(d), dists=np.ascontiguousarray(tfar, np.float32),
-                            query="OCCLUDED")
-        return r == 0   # embreex: 0 = occluded, −1 = free
+        blocked = np.zeros(n, bool)
+        if self.embree is not None:
+            r = self.embree.run(vec.aos(o), vec.aos(d),
+                                dists=np.ascontiguousarray(tfar, np.float32), query="OCCLUDED")
+            blocked = r == 0   # embreex: 0 = occluded, −1 = free
+        if self.spheres is not None:
+            blocked |= self.spheres.blocked(o, d, tfar)
+        return blocked
 
     def surface(self, prim, u, v, t, o, d) -> Surface:
         """The hit point and frame of each ray (prim ≥ 0 everywhere)."""
@@ -382,8 +427,12 @@ class Scene:
         hs = np.flatnonzero(sphere >= 0) if sphere is not None else ()
         if len(hs):
             t = t.astype(np.float64, copy=False)
-            self._refine_spheres(hs, sphere[hs], vec.cols(o, hs).astype(np.float64, copy=False),
-                                 vec.cols(d, hs).astype(np.float64, copy=False), p, t)
+            o_s = vec.cols(o, hs).astype(np.float64, copy=False)
+            d_s = vec.cols(d, hs).astype(np.float64, copy=False)
+            if self.spheres is not None:      # t is already the exact root (intersect)
+                self._onto_spheres(hs, sphere[hs], o_s + t[hs] * d_s, p)
+            else:
+                self._refine_spheres(hs, sphere[hs], o_s, d_s, p, t)
             sign = self.sph_sign[sphere[hs]]
             nsph = ((vec.cols(p, hs) - vec.cols(self.sph_center, sphere[hs]))
                     * (sign / self.sph_radius[sphere[hs]])).astype(np.float32, copy=False)
@@ -393,11 +442,11 @@ class Scene:
             mag[hs] = (vec.max_abs_component(vec.cols(self.sph_center, sphere[hs]))
                        + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
+        inset = None
+        if len(hs) and self.spheres is None:
             inset = np.zeros(len(prim), np.float32)
             # signed like the normal: the side "into the sphere" is −ng, or +ng when flipped
             inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]] * sign
-        else:
-            inset = None
         uv, dpdu = self._surface_uv(prim, b1, b2, p) if self.needs_uv else (None, None)
         return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, prim,
                        sphere, emitter, inset, uv=uv, dpdu=dpdu)
@@ -437,8 +486,13 @@ class Scene:
         tt = np.where(cc > 0, -b - disc, -b + disc)
         tt = np.maximum(tt, 0)
         t[hs] = tt
-        q = o + tt * d
-        # project onto the sphere to remove the remaining rounding
+        self._onto_spheres(hs, sph, o + tt * d, p)
+
+    def _onto_spheres(self, hs, sph, q, p):
+        """p[:, hs] = the points q (float64) projected onto their spheres, which removes the
+        remaining rounding."""
+        c = vec.cols(self.sph_center, sph)
+        r = self.sph_radius[sph]
         dq = q - c
         vec.put_cols(p, hs, c + dq * (r / np.maximum(vec.length(dq), 1e-300)))
 

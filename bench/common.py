@@ -57,15 +57,29 @@ def loadavg() -> tuple[float, float, float]:
     return os.getloadavg()
 
 
-def peak_rss_mb() -> float:
-    """Peak resident set size of this process (VmHWM), MB."""
+def _worker_pids() -> list[int]:
+    """The live render worker processes of this process (renderer.workers), if any."""
+    w = sys.modules.get("renderer.workers")
+    return w.running_pids() if w is not None else []
+
+
+def _vm_hwm_mb(pid="self") -> float:
     try:
-        for line in open("/proc/self/status"):
+        for line in open(f"/proc/{pid}/status"):
             if line.startswith("VmHWM:"):
                 return int(line.split()[1]) / 1024
     except OSError:
         pass
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return float("nan")
+
+
+def peak_rss_mb() -> float:
+    """Peak resident set size (VmHWM) of this process plus that of each live render worker
+    process, MB (a sum of peaks: at least the peak of the sum)."""
+    own = _vm_hwm_mb()
+    if own != own:
+        own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return own + sum(x for x in map(_vm_hwm_mb, _worker_pids()) if x == x)
 
 
 def machine_busy_seconds() -> float:
@@ -84,8 +98,18 @@ def children_cpu_seconds() -> float:
 
 
 def cpu_seconds() -> float:
+    """CPU seconds of this process, of its ended children and of its live render workers."""
     u = resource.getrusage(resource.RUSAGE_SELF)
-    return u.ru_utime + u.ru_stime
+    c = resource.getrusage(resource.RUSAGE_CHILDREN)
+    total = u.ru_utime + u.ru_stime + c.ru_utime + c.ru_stime
+    tick = os.sysconf("SC_CLK_TCK")
+    for pid in _worker_pids():
+        try:
+            f = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+            total += (int(f[11]) + int(f[12])) / tick        # utime, stime
+        except (OSError, IndexError, ValueError):
+            pass
+    return total
 
 
 def machine() -> dict:

@@ -69,6 +69,12 @@ def settings(job, **over):
     return Settings(**kw)
 
 
+def in_process(r, timed):
+    """Embree's run() can be timed only where it runs in this process: not by a render whose
+    chunks go to worker processes (there Render.stats['embree_share'] alone is measured)."""
+    return None if r.threads > 1 and r.parallel == "processes" else timed
+
+
 def summary(r, cpu, timed):
     st = r.stats
     sec = st["seconds"]
@@ -78,7 +84,7 @@ def summary(r, cpu, timed):
            "rays_per_sample": st["rays"]["total"] / max(st["samples"], 1),
            "embree_seconds": st["embree_seconds"], "embree_share": st["embree_share"],
            "trace_seconds": st.get("trace_seconds"),
-           "threads": r.threads, "paths_alive": st["paths_alive"],
+           "threads": r.threads, "parallel": r.parallel, "paths_alive": st["paths_alive"],
            "embree_thread_share": st["embree_seconds"] / (sec * r.threads) if sec else 0.0}
     if timed is not None:
         rep = timed.report()
@@ -97,6 +103,7 @@ def converge(job):
     # warm-up: first-call costs (allocations, page faults, lazy imports) on a throwaway render
     with Render(scene, settings(job, seed=job.get("seed", 1) + 7919)) as w:
         w.step(1)
+        timed = in_process(w, timed)
     if timed is not None:
         scene.embree = timed
     c0 = cpu_seconds()
@@ -123,12 +130,14 @@ def cost(job):
     from renderer import Render
     scene, load_s = make_scene(job)
     timed = TimedEmbree(scene.embree) if job.get("time_embree", True) and scene.embree is not None else None
-    with Render(scene, settings(job, seed=7919)) as w:
+    parallel = job.get("parallel", "processes")
+    with Render(scene, settings(job, seed=7919), parallel=parallel) as w:
         w.step(job.get("warmup", 1))
+        timed = in_process(w, timed)
     if timed is not None:
         scene.embree = timed
     c0 = cpu_seconds()
-    with Render(scene, settings(job, seed=1)) as r:
+    with Render(scene, settings(job, seed=1), parallel=parallel) as r:
         r.step(job["spp"])
         out = summary(r, cpu_seconds() - c0, timed)
         out["mean_rgb"] = r.mean().reshape(-1, 3).mean(0).tolist()

@@ -58,6 +58,13 @@ def mega(x):
     return "–" if x is None else f"{x / 1e6:.2f} M"
 
 
+def run_share(res):
+    """Embree run() alone over wall × threads: measured only where run() ran in the bench's
+    own process (one thread, or threads), not in render worker processes."""
+    x = res.get("embree_run_share")
+    return "– (in worker processes)" if x is None else f"{100 * x:.0f} %"
+
+
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
@@ -98,7 +105,7 @@ def evaluate(data):
         res = mis_run["result"]
         T.append(("≥ 50 % of render time inside Embree calls (Render.stats['embree_share'], Cornell box mis, 2 threads)",
                   f"{100 * res['embree_share']:.0f} % (of wall × threads: {100 * res['embree_thread_share']:.0f} %; "
-                  f"Embree run() alone: {100 * res.get('embree_run_share', 0):.0f} %)", res["embree_share"] >= 0.5))
+                  f"Embree run() alone: {run_share(res)})", res["embree_share"] >= 0.5))
     for label, what in (("PathLab mis", "power"), ("PathLab mis, uniform selection", "uniform")):
         e_v, run = eff_of("veach_mis", label)
         if run is None:
@@ -122,12 +129,15 @@ def evaluate(data):
                 best[r["threads"]] = min(best.get(r["threads"], 1e9), r["result"]["seconds"])
         if 1 in best and 2 in best:
             x = best[1] / best[2]
-            T.append(("≥ 1.8× from one thread to two", f"{x:.2f}×", x >= 1.8))
+            T.append(("≥ 1.8× from one thread to two (two worker processes)", f"{x:.2f}×", x >= 1.8))
+            if "2 threads" in best:
+                T.append(("(information) two worker processes against two threads of one process",
+                          f"{best['2 threads'] / best[2]:.2f}× faster", None))
             one = [r["result"] for r in th if r["threads"] == 1 and "error" not in r["result"]]
             if one:
                 T.append(("≥ 50 % of wall time inside Embree, one thread (where the share is of wall time)",
                           f"{100 * one[0]['embree_share']:.0f} % (Embree run() alone: "
-                          f"{100 * one[0].get('embree_run_share', 0):.0f} %)", one[0]["embree_share"] >= 0.5))
+                          f"{run_share(one[0])})", one[0]["embree_share"] >= 0.5))
     for est in ("mis", "nee"):
         ep, _ = eff_of("many_lights", f"PathLab {est}, power selection")
         eu, _ = eff_of("many_lights", f"PathLab {est}, uniform selection")
@@ -264,7 +274,7 @@ def report(data, plots):
                 rows.append([r["label"], mega(rps.get("camera")), mega(rps.get("extension")), mega(rps.get("shadow")),
                              mega(rps.get("total")), g(res["rays_per_sample"]),
                              f"{100 * res['embree_share']:.0f} %", f"{100 * res['embree_thread_share']:.0f} %",
-                             f"{100 * res.get('embree_run_share', 0):.0f} %",
+                             run_share(res),
                              f"{mega(er.get('INTERSECT'))} / {mega(er.get('OCCLUDED'))}",
                              mega(res["samples_per_second"] / res["embree_run_share"]) if res.get("embree_run_share") else "–"])
             if rows:
@@ -343,9 +353,10 @@ def report(data, plots):
             if "error" in r:
                 continue
             rows.append([x["threads"], r["spp"], g(r["seconds"]), g(r["cpu_seconds"]), mega(r["samples_per_second"]),
-                         f"{100 * r['embree_share']:.0f} %", f"{100 * r.get('embree_run_share', 0):.0f} %",
+                         f"{100 * r['embree_share']:.0f} %", run_share(r),
                          f"{r.get('other_cores', float('nan')):.2f}"])
-        L.append("Threads (Cornell box mis 256², alternating; the best of each count is used for the ratio):\n")
+        L.append("Threads (Cornell box mis 256², alternating; 1: this process, 2: two worker processes, the "
+                 "default; '2 threads': two threads of one process; the best of each is used for the ratios):\n")
         L.append(table(["threads", "spp", "seconds", "CPU seconds", "samples/s", "embree_share",
                         "Embree run() / (wall × threads)", "others' cores"], rows))
         L.append("")

@@ -53,7 +53,7 @@ CONFIG = {
         "resolution": [64, 128, 256, 512, 1024], "resolution_samples": 1 << 21,
         "triangles": [1_000, 10_000, 100_000, 1_000_000], "triangles_spp": 8,
         "lights": [10, 100, 1_000, 10_000], "lights_spp": 8,
-        "threads_spp": 32, "threads_order": [1, 2, 1, 2],
+        "threads_spp": 32, "threads_order": [1, 2, "2 threads", 1, 2, "2 threads"],
         "interactive_repeats": 15, "memory_size": 2048, "memory_spp": 1, "profile_spp": 16,
     },
     "quick": {
@@ -71,7 +71,7 @@ CONFIG = {
         "resolution": [64, 256], "resolution_samples": 1 << 18,
         "triangles": [1_000, 100_000], "triangles_spp": 2,
         "lights": [10, 10_000], "lights_spp": 2,
-        "threads_spp": 4, "threads_order": [1, 2],
+        "threads_spp": 4, "threads_order": [1, 2, "2 threads"],
         "interactive_repeats": 5, "memory_size": 2048, "memory_spp": 1, "profile_spp": 2,
     },
 }
@@ -242,10 +242,13 @@ class Bench:
         self.log("threads")
         c = self.cfg
         runs = []
+        # 1 and 2: this process, and two worker processes (the default); "2 threads": two
+        # threads of one process (Render(..., parallel="threads"))
         for t in c["threads_order"]:
-            r = self.pathlab({"kind": "cost", "label": f"cbox mis 256², {t} thread(s)",
+            n, parallel = (2, "threads") if t == "2 threads" else (t, "processes")
+            r = self.pathlab({"kind": "cost", "label": f"cbox mis 256², {n} {parallel}",
                               "scene": str(SCENE_FILES["cbox"]), "spp": c["threads_spp"],
-                              "settings": {"estimator": "mis", "threads": t}})
+                              "settings": {"estimator": "mis", "threads": n}, "parallel": parallel})
             runs.append({"threads": t, "result": r})
         self.data["threads"] = runs
 

@@ -1,4 +1,4 @@
-"""Progressive rendering: passes of one sample per pixel, worked in chunks by a thread pool.
+"""Progressive rendering: passes of one sample per pixel, worked in chunks in parallel.
 
     r = Render(scene, Settings(estimator="mis"))
     r.step(4)            # four more passes
@@ -6,8 +6,11 @@
 
 Sample i of pixel p in pass k draws its random numbers from the hash of (seed, k·P + p), and
 each pixel adds its passes in pass order: the image is bit-identical for a given seed
-however the passes are grouped into steps, chunks or threads. Memory is bounded by the wave
-size (paths in flight per chunk), not by the image.
+however the passes are grouped into steps, chunks, threads or processes. Memory is bounded
+by the wave size (paths in flight per chunk), not by the image.
+
+Settings.threads chunks are traced at once: by worker processes (workers.py; the default,
+as threads of one process share the GIL), or by threads with Render(..., parallel="threads").
 """
 from __future__ import annotations
 
@@ -23,6 +26,14 @@ from .film import Film
 from .integrator import PathTracer
 from .settings import Settings
 from .wavefront import Accumulator, Counters
+from . import workers
+from .workers import trace_chunk
+
+PARALLEL = ("processes", "threads")
+#: a round with fewer paths than this is traced in this process (not worth sending)
+MIN_PARALLEL_PATHS = 1 << 13
+#: at most this many bytes of results of rounds sent at once
+ROUNDS_MEMORY = 64 << 20
 
 
 def buffer_names(buffers) -> list[str]:
@@ -37,7 +48,9 @@ def default_threads() -> int:
 
 
 class Render:
-    def __init__(self, scene, settings: Settings | None = None):
+    def __init__(self, scene, settings: Settings | None = None, parallel: str = "processes"):
+        if parallel not in PARALLEL:
+            raise ValueError(f"parallel must be one of {', '.join(PARALLEL)}, not {parallel!r}")
         self.scene = scene
         self.settings = settings or Settings()
         self.tracer = PathTracer(scene, self.settings)
@@ -47,7 +60,12 @@ class Render:
                          cam.filter if cam.filter.splats and not cam.sample_border else None)
         self.counters = Counters()
         self.threads = self.settings.threads or default_threads()
-        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
+        #: how chunks run at once: 'processes' (workers.shared_pool) or 'threads'
+        self.parallel = "threads" if workers.IN_WORKER else parallel
+        self._pool = (ThreadPoolExecutor(self.threads)
+                      if self.threads > 1 and self.parallel == "threads" else None)
+        if self.threads > 1 and self.parallel == "processes":
+            workers.shared_pool().start(self.threads)
         self._cancel = threading.Event()
         #: held while passes are added to the film, so that a reader never sees half a round
         self._film_lock = threading.Lock()
@@ -164,23 +182,32 @@ class Render:
         passes_per_chunk = min(spp, per_round)
         done = 0
         while done < spp and not self._cancel.is_set():
-            n = min(passes_per_chunk, spp - done)
-            first = self.film.spp
+            # several rounds are sent at once (up to ROUNDS_MEMORY of results), so that the
+            # workers do not wait for each other at the end of every round
             tiles = self._tiles(tile)
-            jobs = [(a, b, first, n) for a, b in tiles]
-            if self._pool is None or len(jobs) == 1:
-                results = [self._chunk(*j) for j in jobs]
-            else:
-                results = list(self._pool.map(lambda j: self._chunk(*j), jobs))
-            for counters, _ in results:
-                if counters is not None:
-                    self.counters.merge(counters)
-            if any(acc is None for _, acc in results):
-                break                     # cancelled inside these passes: drop them whole
-            self._balance(tiles, results)
-            self._commit(jobs, results, n)
-            done += n
+            rounds, first = [], self.film.spp
+            while done + sum(n for n, _ in rounds) < spp and (
+                    not rounds or (len(rounds) + 1) * self._round_bytes(passes_per_chunk) <= ROUNDS_MEMORY):
+                n = min(passes_per_chunk, spp - done - sum(n for n, _ in rounds))
+                rounds.append((n, [(a, b, first, n) for a, b in tiles]))
+                first += n
+            results = self._trace([j for _, jobs in rounds for j in jobs])
+            for n, jobs in rounds:
+                mine, results = results[:len(jobs)], results[len(jobs):]
+                for counters, _ in mine:
+                    if counters is not None:
+                        self.counters.merge(counters)
+                if any(acc is None for _, acc in mine):
+                    return done               # cancelled inside these passes: drop them whole
+                self._balance(tiles, mine)
+                self._commit(jobs, mine, n)
+                done += n
         return done
+
+    def _round_bytes(self, n):
+        """The memory that a round's results take: n passes of every pixel, float64 RGB for
+        the image and each buffer."""
+        return n * self.width * self.height * 24 * (1 + len(self.film.buffers))
 
     def _commit(self, jobs, results, n):
         """Add a round of passes to the film; an interrupt (Ctrl-C) arriving meanwhile is
@@ -207,22 +234,26 @@ class Render:
         if interrupted is not None:
             raise interrupted
 
+    def _trace(self, jobs):
+        """A round's chunks [(a, b, first_pass, n_passes)] → [(counters, accumulator)], by
+        worker processes, the thread pool or this thread."""
+        paths = sum((b - a) * n for a, b, _, n in jobs)
+        if self.threads > 1 and len(jobs) > 1 and self.parallel == "processes" \
+                and paths >= MIN_PARALLEL_PATHS:
+            return workers.shared_pool().run(self.scene, self.settings, self.threads,
+                                             self.width * self.height, jobs, self._cancel,
+                                             local=lambda job: self._chunk(*job))
+        if self._pool is not None and len(jobs) > 1:
+            return list(self._pool.map(lambda j: self._chunk(*j), jobs))
+        return [self._chunk(*j) for j in jobs]
+
     def _chunk(self, a, b, first_pass, n_passes):
-        """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1.
+        """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1 here.
         Returns (counters, accumulator); (None, None) when cancelled before it started."""
         if self._cancel.is_set():
             return None, None
-        P = self.width * self.height
-        pix = np.arange(a, b, dtype=np.int64)
-        passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), b - a)
-        pixel = np.tile(pix, n_passes)
-        keys = rng.pixel_sample_keys(self.settings.seed, passes, pixel, P)
-        counters = Counters()
-        t0 = time.perf_counter()
-        acc = self.tracer.trace(keys, pixel, counters)
-        counters.trace_seconds = time.perf_counter() - t0
-        counters.samples = len(keys)
-        return counters, acc
+        return trace_chunk(self.tracer, self.settings.seed, self.width * self.height,
+                           a, b, first_pass, n_passes)
 
     def _add(self, a, b, n_passes, acc):
         """Add a chunk to the film pass by pass (the order that makes images bit-identical)."""

@@ -40,6 +40,15 @@ class Counters:
     samples: int = 0
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False, compare=False)
 
+    def __getstate__(self):             # (sent back from worker processes, without the lock)
+        state = self.__dict__.copy()
+        del state["_lock"]
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._lock = threading.Lock()
+
     def merge(self, other: "Counters"):
         with self._lock:
             self.camera_rays += other.camera_rays

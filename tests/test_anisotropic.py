@@ -327,7 +327,7 @@ def test_brushed_metals_match_mitsuba():
         res = metrics.check(r.mean(), ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])
     print(res.report())
     assert res.passed, res.report()
-    with Render(scene, settings) as r:
+    with Render(scene, settings.replace(threads=1)) as r:    # (this process's tracer, changed)
         r.tracer.tangent_frames = False
         r.step(64)
         wrong = metrics.check(r.mean(), ref, mitsuba_relmse=meta["mitsuba_relmse"]["64"])

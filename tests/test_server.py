@@ -379,9 +379,26 @@ def test_render_stops_when_the_last_viewer_leaves(client, app):
 
 
 def test_render_thread_pool_is_closed():
-    """A render with a thread pool of its own: the pool's threads end with the render."""
+    """Renders of two threads each: by the worker processes (the default), whose work is
+    traced there, or by a thread pool of their own, whose threads end with the render."""
+    from renderer import workers
     app = create_app(max_resolution=256, render_threads=2)
     baseline = {t.ident for t in threading.enumerate()}
+    with TestClient(app) as client:
+        with client.websocket_connect("/ws") as ws:
+            page = Page(ws)
+            page.set_pane(target_spp=4096)
+            page.wait_frame()
+            page.wait_frame()
+            assert len(new_threads(baseline)) >= 1      # the job thread
+            assert len(workers.shared_pool().pids) >= 2
+        wait_until(lambda: app.state.hub.active() == 0, 10)
+        wait_until(lambda: not new_threads(baseline), 10, "render threads to end")
+
+    def threaded(scene, settings):
+        return Render(scene, settings, parallel="threads")
+
+    app = create_app(max_resolution=256, render_threads=2, render_factory=threaded)
     with TestClient(app) as client:
         with client.websocket_connect("/ws") as ws:
             page = Page(ws)

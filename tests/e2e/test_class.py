@@ -64,8 +64,11 @@ def test_waiting_panes_show_their_place_then_render(context, class_server):
         return b.length === 3 && /^waiting: [1-9]\\d* renders? ahead$/.test(b[2].textContent)
             && b[1].textContent.startsWith('waiting');
     }""")
-    states = page.locator("#stats tbody td.state").all_text_contents()
-    assert states[1:] == ["waiting", "waiting"], states
+    # the statistics table follows the badges with the next status message
+    page.wait_for_function("""() => {
+        const s = [...document.querySelectorAll('#stats tbody td.state')].map(td => td.textContent);
+        return s.length === 3 && s[1] === 'waiting' && s[2] === 'waiting';
+    }""")
     GatedRender.gate.set()
     for i in range(3):
         wait_pane(page, i, "r.spp >= 2", timeout=60_000)

@@ -1,0 +1,326 @@
+"""Worker processes that trace a render's chunks in parallel (speed machinery of render.py).
+
+Threads of one process share its GIL: numpy's many short steps per bounce queue behind each
+other, and two threads trace only about 1.3× what one does. Worker processes do not share
+it. Each worker keeps a copy of the scenes it was sent (pickled once per scene; the Embree
+BVH is rebuilt from the same triangles) and a PathTracer per (scene, settings), and traces
+the chunks it is sent, from the same random keys, with the same code. A chunk's result is
+therefore the same bit for bit whichever process traced it, and the image the same as with
+threads or with one thread.
+
+    results = shared_pool().run(scene, settings, 2, W * H, jobs, cancel)
+    # jobs: [(a, b, first_pass, n_passes)], results: [(Counters, Accumulator)]
+
+One pool serves every render of the process, one round at a time (a lock): renders running
+at once take turns by round, as they would share the cores anyway. A worker that dies (a
+crash inside a native library) costs nothing but time: its chunk is traced again in this
+process and the worker replaced. Workers ignore Ctrl-C; the render that owns the round
+handles it.
+"""
+from __future__ import annotations
+
+import atexit
+import functools
+import itertools
+import os
+import pickle
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import traceback
+import weakref
+from collections import OrderedDict
+from multiprocessing.connection import Connection, wait
+
+import numpy as np
+
+from . import rng
+from .wavefront import Counters
+
+#: scenes a worker keeps (least recently used dropped), and PathTracers
+SCENES_KEPT = 4
+TRACERS_KEPT = 8
+
+
+def trace_chunk(tracer, seed, width_height, a, b, first_pass, n_passes):
+    """Trace pixels [a, b) of a W·H image for passes first_pass .. first_pass + n_passes − 1.
+    Returns (counters, accumulator). The same in this process and in a worker."""
+    P = width_height
+    pix = np.arange(a, b, dtype=np.int64)
+    passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), b - a)
+    pixel = np.tile(pix, n_passes)
+    keys = rng.pixel_sample_keys(seed, passes, pixel, P)
+    counters = Counters()
+    t0 = time.perf_counter()
+    acc = tracer.trace(keys, pixel, counters)
+    counters.trace_seconds = time.perf_counter() - t0
+    counters.samples = len(keys)
+    return counters, acc
+
+
+# -- the worker's side ------------------------------------------------------------------------
+def main(fd: int):
+    """A worker process: `python -c "from renderer.workers import main; main(fd)"`, fd one end
+    of a socket pair. It says ('ready',) once imported, then answers messages: ('scene',
+    token, blob), ('forget', token), ('chunk', token, settings, P, job) → ('ok', counters,
+    acc) or ('error', exception, text), ('stop',)."""
+    global IN_WORKER
+    IN_WORKER = True
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    from .integrator import PathTracer
+    conn = Connection(fd)
+    conn.send(("ready",))
+    scenes: dict = {}
+    tracers: OrderedDict = OrderedDict()
+    while True:
+        try:
+            msg = conn.recv()
+        except (EOFError, OSError):
+            return                                  # the render's process has gone
+        kind = msg[0]
+        if kind == "stop":
+            return
+        if kind == "scene":
+            scenes[msg[1]] = pickle.loads(msg[2])
+        elif kind == "forget":
+            scenes.pop(msg[1], None)
+            for key in [k for k in tracers if k[0] == msg[1]]:
+                del tracers[key]
+        elif kind == "chunk":
+            token, settings, P, job = msg[1:]
+            try:
+                key = (token, settings)
+                tracer = tracers.pop(key, None) or PathTracer(scenes[token], settings)
+                tracers[key] = tracer
+                while len(tracers) > TRACERS_KEPT:
+                    tracers.popitem(last=False)
+                reply = ("ok",) + trace_chunk(tracer, settings.seed, P, *job)
+            except BaseException as e:        # sent back, raised by the render that asked
+                reply = ("error", _picklable(e), traceback.format_exc())
+            conn.send(reply)
+
+
+#: True inside a worker process (whose renders never start workers of their own)
+IN_WORKER = False
+
+
+def _picklable(e):
+    try:
+        pickle.dumps(e)
+        return e
+    except Exception:
+        return RuntimeError(f"{type(e).__name__}: {e}")
+
+
+# -- the render's side ------------------------------------------------------------------------
+class _Worker:
+    """One worker process: a fresh interpreter that imports this same renderer package (its
+    folder first on sys.path), joined to this process by a socket pair."""
+
+    def __init__(self):
+        ours, theirs = socket.socketpair()
+        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        code = (f"import sys; sys.path.insert(0, {root!r}); "
+                f"from renderer.workers import main; main({theirs.fileno()})")
+        self.process = subprocess.Popen([sys.executable, "-c", code], pass_fds=(theirs.fileno(),),
+                                        stdin=subprocess.DEVNULL)
+        theirs.close()
+        self.conn = Connection(ours.detach())
+        self.scenes: OrderedDict = OrderedDict()     # tokens this worker holds, oldest first
+        #: it has imported the renderer and said so ('ready'); until then it is not sent work
+        self.ready = False
+
+    def send(self, msg):
+        self.conn.send(msg)
+
+    def stop(self, timeout=2.0):
+        """Ask the worker to end; kill it if it is still busy after `timeout` s."""
+        try:
+            self.conn.send(("stop",))
+        except (OSError, ValueError):
+            pass
+        try:
+            self.process.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        self.conn.close()
+        self.conn = None
+
+
+class WorkerPool:
+    """Worker processes, started on demand, that trace chunks of renders."""
+
+    def __init__(self):
+        self._workers: list[_Worker] = []
+        self._lock = threading.Lock()
+        self._tokens = weakref.WeakKeyDictionary()   # scene → token
+        self._count = itertools.count()
+        #: chunks traced again in this process because their worker died
+        self.recovered = 0
+
+    def run(self, scene, settings, n_workers, P, jobs, cancel, local=None):
+        """Trace jobs [(a, b, first_pass, n_passes)] of a W·H = P image on n_workers workers.
+        Results in job order; (None, None) for jobs left unsent once `cancel` is set.
+        local(job) traces a job in this process: while no worker is ready (they are still
+        starting) and for the job of a worker that died."""
+        if local is None:
+            from .integrator import PathTracer
+            tracer = functools.cache(lambda: PathTracer(scene, settings))
+            local = lambda job: trace_chunk(tracer(), settings.seed, P, *job)     # noqa: E731
+        with self._lock:
+            try:
+                results, error = self._run(scene, settings, n_workers, P, jobs, cancel, local)
+            except BaseException:
+                # Ctrl-C or a failure between messages: replies could no longer be matched
+                # to requests, so the workers are stopped and the pool starts afresh
+                self._close_locked(timeout=0)
+                raise
+        if error is not None:
+            raise error[1] from RuntimeError("in a render worker:\n" + error[2])
+        return results
+
+    def _run(self, scene, settings, n_workers, P, jobs, cancel, local):
+        self._ensure(n_workers)
+        token = self._token(scene)
+        blob = []                                     # the scene's pickle, made once if needed
+        results = [(None, None)] * len(jobs)
+        todo = list(range(len(jobs)))[::-1]
+        busy: dict = {}                               # connection → (worker, job index)
+        error = None
+
+        def more():
+            return bool(todo) and not cancel.is_set() and error is None
+
+        def send_next(w):
+            if more():
+                i = todo.pop()
+                if self._send(w, scene, token, blob, ("chunk", token, settings, P, jobs[i])):
+                    busy[w.conn] = (w, i)
+                else:
+                    todo.append(i)                    # it had gone (replaced): others take it
+
+        for w in self._workers[:n_workers]:
+            if w.ready:
+                send_next(w)
+        while busy or more():
+            starting = {w.conn: w for w in self._workers[:n_workers] if not w.ready}
+            if more() and not busy:
+                # no worker is ready yet (they are starting): trace a job here meanwhile
+                i = todo.pop()
+                results[i] = local(jobs[i])
+                ready = wait(list(starting), timeout=0)
+            else:
+                ready = wait(list(busy) + list(starting))
+            for conn in ready:
+                if conn in starting:
+                    w = starting[conn]
+                    try:
+                        w.ready = conn.recv() == ("ready",)
+                    except (EOFError, OSError):
+                        self._replace(w)
+                        continue
+                    send_next(w)
+                    continue
+                w, i = busy.pop(conn)
+                try:
+                    reply = conn.recv()
+                except (EOFError, OSError):           # it died: its job is traced here
+                    results[i] = local(jobs[i])
+                    self.recovered += 1
+                    self._replace(w)
+                    continue
+                if reply[0] == "ok":
+                    results[i] = (reply[1], reply[2])
+                elif error is None:
+                    error = reply
+                send_next(w)
+        return results, error
+
+    def _send(self, w, scene, token, blob, msg) -> bool:
+        """Send a message, and first the scene if this worker lacks it. False if the worker
+        has gone (it is replaced for the next round)."""
+        try:
+            if token not in w.scenes:
+                if not blob:
+                    blob.append(pickle.dumps(scene, protocol=pickle.HIGHEST_PROTOCOL))
+                w.send(("scene", token, blob[0]))
+                w.scenes[token] = True
+                while len(w.scenes) > SCENES_KEPT:
+                    old, _ = w.scenes.popitem(last=False)
+                    w.send(("forget", old))
+            w.scenes.move_to_end(token)
+            w.send(msg)
+            return True
+        except (OSError, ValueError):
+            self._replace(w)
+            return False
+
+    def _token(self, scene):
+        token = self._tokens.get(scene)
+        if token is None:
+            token = self._tokens[scene] = next(self._count)
+        return token
+
+    def start(self, n, wait_ready: float = 0.0):
+        """Start workers up to n now (they import the renderer while the scene is prepared);
+        with wait_ready > 0, wait up to that many seconds for the first n to be ready."""
+        with self._lock:
+            self._ensure(n)
+            deadline = time.monotonic() + wait_ready
+            while time.monotonic() < deadline:
+                starting = {w.conn: w for w in self._workers[:n] if not w.ready}
+                if not starting:
+                    break
+                for conn in wait(list(starting), max(0.0, deadline - time.monotonic())):
+                    try:
+                        starting[conn].ready = conn.recv() == ("ready",)
+                    except (EOFError, OSError):
+                        self._replace(starting[conn])
+
+    def _ensure(self, n):
+        self._workers = [w for w in self._workers if w.process.poll() is None]
+        while len(self._workers) < n:
+            self._workers.append(_Worker())
+        return self._workers[:n]
+
+    def _replace(self, w):
+        """Stop a worker (killed if busy) and start another in its place."""
+        w.stop(timeout=0)
+        self._workers = [_Worker() if x is w else x for x in self._workers]
+
+    def close(self):
+        with self._lock:
+            self._close_locked()
+
+    def _close_locked(self, timeout=2.0):
+        for w in self._workers:
+            w.stop(timeout)
+        self._workers = []
+
+    @property
+    def pids(self) -> list[int]:
+        """The process ids of the live workers."""
+        return [w.process.pid for w in self._workers if w.process.poll() is None]
+
+
+_POOL: WorkerPool | None = None
+_POOL_LOCK = threading.Lock()
+
+
+def running_pids() -> list[int]:
+    """The process ids of the shared pool's live workers ([] if none was started)."""
+    return _POOL.pids if _POOL is not None else []
+
+
+def shared_pool() -> WorkerPool:
+    """The process's one pool of workers (started on first use, stopped at exit)."""
+    global _POOL
+    with _POOL_LOCK:
+        if _POOL is None:
+            _POOL = WorkerPool()
+            atexit.register(_POOL.close)
+        return _POOL

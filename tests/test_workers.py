@@ -1,0 +1,114 @@
+"""Worker processes (renderer/workers.py): the same image bit for bit as one thread, a dead
+worker's chunk traced again, a worker's error raised in the render, cancel between chunks."""
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from renderer import Render, Settings, load_scene
+from renderer import workers
+from renderer.workers import shared_pool
+from tests.common import SCENES as SCENE_DIR
+
+TEST_SCENE_DIR = SCENE_DIR / "tests"
+
+
+def image(scene, settings, parallel="processes", steps=(3, 2)):
+    with Render(scene, settings, parallel=parallel) as r:
+        for n in steps:
+            r.step(n)
+        return r.mean(), r.variance(), {k: r.buffer(k) for k in r.film.buffers}, r.stats
+
+
+@pytest.mark.parametrize("name, settings", [
+    ("cbox", Settings(estimator="mis", seed=4, width=96, height=80, threads=2,
+                      buffers=("strategies", "bounces"))),
+    ("veach_mis", Settings(estimator="nee", light_selection="tree", seed=2, width=96, height=64,
+                           threads=3)),
+])
+def test_processes_threads_and_one_thread_give_the_same_image(name, settings):
+    scene = load_scene(str(SCENE_DIR / f"{name}.xml"))
+    one = image(scene, settings.replace(threads=1), "threads")
+    for parallel in ("processes", "threads"):
+        other = image(scene, settings, parallel)
+        assert np.array_equal(one[0], other[0]) and np.array_equal(one[1], other[1])
+        assert one[2].keys() == other[2].keys()
+        assert all(np.array_equal(one[2][k], other[2][k]) for k in one[2])
+        assert one[3]["rays"] == other[3]["rays"] and one[3]["samples"] == other[3]["samples"]
+    assert len(shared_pool().pids) >= settings.threads
+
+
+def test_gaussian_film_is_the_same_with_processes():
+    """A splatting film adds whole passes in pass order, whichever process traced them."""
+    scene = load_scene(str(TEST_SCENE_DIR / "filter_edges.xml"))
+    s = Settings(seed=9, width=64, height=64, threads=2)
+    a = image(scene, s.replace(threads=1), "threads", steps=(4,))
+    b = image(scene, s, "processes", steps=(1, 3))
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_a_dead_worker_costs_only_time():
+    """A worker killed while it traces (as a crash in a native library would end it): its
+    chunk is traced again here, the worker replaced, the image unchanged."""
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    s = Settings(seed=1, width=128, height=128, threads=2, wave_size=4096)
+    expected = image(scene, s.replace(threads=1), "threads", steps=(24,))[0]
+    pool = shared_pool()
+    pool.start(2, wait_ready=60)
+    with Render(scene, s) as r:
+        r.step(1)
+        victim = pool.pids[0]
+        before = pool.recovered
+        threading.Timer(0.3, os.kill, (victim, signal.SIGKILL)).start()
+        t0 = time.monotonic()
+        r.step(23)
+        assert time.monotonic() - t0 > 0.3, "the step ended before the worker was killed"
+        assert np.array_equal(r.mean(), expected)
+    assert pool.recovered > before
+    assert victim not in pool.pids and len(pool.pids) >= 2
+    assert np.array_equal(image(scene, s, steps=(24,))[0], expected)     # the pool still works
+
+
+def test_an_error_in_a_worker_is_raised_in_the_render():
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    s = Settings(seed=1, width=32, height=32, threads=2)
+    pool = shared_pool()
+    pool.start(2, wait_ready=60)
+    with pytest.raises(TypeError) as e:
+        pool.run(scene, s, 2, 1024, [(0, 512, 0), (512, 1024, 0)], threading.Event())
+    assert "in a render worker" in str(e.value.__cause__)
+    pids = pool.pids
+    out = pool.run(scene, s, 2, 1024, [(0, 512, 0, 1), (512, 1024, 0, 1)], threading.Event())
+    assert [c.samples for c, _ in out] == [512, 512] and pool.pids == pids
+
+
+def test_cancel_stops_between_chunks():
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    s = Settings(seed=3, width=128, height=128, threads=2, wave_size=2048)
+    with Render(scene, s) as r:
+        r.step(1)
+        threading.Timer(0.4, r.cancel).start()
+        done = r.step(200)
+        assert 0 < done < 200 and r.spp == 1 + done
+        got = r.mean()
+    with Render(scene, s.replace(threads=1), parallel="threads") as r:
+        r.step(1 + done)
+        assert np.array_equal(got, r.mean())
+
+
+def test_renders_in_a_worker_do_not_start_workers(monkeypatch):
+    monkeypatch.setattr(workers, "IN_WORKER", True)
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    with Render(scene, Settings(width=16, height=16, threads=2)) as r:
+        assert r.parallel == "threads"
+
+
+def test_bad_parallel_is_refused():
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    with pytest.raises(ValueError, match="parallel must be one of processes, threads"):
+        Render(scene, Settings(width=16, height=16), parallel="gpu")

@@ -29,7 +29,7 @@ def compiled(desc, path, monkeypatch):
     """The scene with its spheres traced analytically or through icospheres in the BVH."""
     monkeypatch.setattr(scene_compile, "ANALYTIC_SPHERES", 16 if path == "analytic" else 0)
     scene = Scene(desc)
-    assert (scene.spheres is not None) == (path == "analytic")
+    assert (scene.analytic_spheres is not None) == (path == "analytic")
     return scene
 
 
@@ -218,7 +218,7 @@ def test_a_scene_with_analytic_spheres_traces_the_same_after_pickling():
     its primitives back to the scene's triangles)."""
     floor = ShapeDesc("rectangle", T.translate([0, -1, 0]) @ T.rotate([1, 0, 0], -90), SRC)
     sc = Scene(description([sphere([0, 0, 0], 0.5), floor, sphere([0.5, 0.6, 0], 0.2)]))
-    assert sc.spheres is not None
+    assert sc.analytic_spheres is not None
     copy = pickle.loads(pickle.dumps(sc))
     rng = np.random.default_rng(2)
     o = np.repeat(np.array([[0.0], [0.0], [4.0]], np.float32), 4096, axis=1)

@@ -33,8 +33,9 @@ OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5
 #: how far a level-5 icosphere lies inside its sphere, at most (2.85e-4 r), with a margin
 SPHERE_INSET = 3.2e-4
-#: a scene with at most this many spheres tests rays against them one by one (exact, no
-#: icospheres in the BVH); beyond, the per-sphere tests cost more than the icospheres
+#: a scene with at most this many spheres tests every ray against each of them (spheres.py:
+#: exact, no icospheres in the BVH); the tests cost in proportion to the number of spheres,
+#: and beyond about 16 (many_lights' spheres, 256²) more than the icospheres' traversal
 ANALYTIC_SPHERES = 16
 
 
@@ -82,9 +83,14 @@ class Scene:
         self._materials: list = []
         self._material_ids: dict[int, int] = {}
         self._compile_shapes(desc.shapes)
-        #: the spheres tested one by one (None: none, or icospheres in the BVH)
-        self.spheres = (AnalyticSpheres(self.sph_center, self.sph_radius)
-                        if 0 < len(self.sph_radius) <= ANALYTIC_SPHERES else None)
+        #: the spheres that rays are tested against one by one (None: no spheres, or too
+        #: many: icospheres in the BVH), and the first triangle of each sphere's icosphere,
+        #: which stands for the sphere in the hits that intersect reports
+        self.analytic_spheres = None
+        if 0 < len(self.sph_radius) <= ANALYTIC_SPHERES:
+            self.analytic_spheres = AnalyticSpheres(self.sph_center, self.sph_radius)
+            ids, first = np.unique(self.tri_sphere, return_index=True)
+            self.sphere_prim = first[ids >= 0].astype(np.int32)
         self._compile_lights(desc)
         #: (9, T) float64 v0, e1, e2 and (4, T) float32 unit normal, offset scale
         self.tri_geom = np.ascontiguousarray(self.tri_f[0:9])
@@ -297,7 +303,7 @@ class Scene:
             of_sphere=of_sphere, center=self.sph_center[:, sph_lit], radius=self.sph_radius[sph_lit],
             radiance=rad[:, sph_em[sph_lit]] if len(sph_lit) else np.zeros((3, 0)),
             emitter=sph_em[sph_lit], flip=self.sph_sign[sph_lit] < 0,
-            inset=0.0 if self.spheres is not None else SPHERE_INSET,
+            inset=0.0 if self.analytic_spheres is not None else SPHERE_INSET,
             offset_scale=OFFSET_SCALE)
         points = [e for e in desc.emitters if e.type == "point"]
         envs = [e for e in desc.emitters if e.type in ("constant", "envmap")]
@@ -341,13 +347,10 @@ class Scene:
         self.embree = None
         self.bvh_prim = None
         triangles = self.world_triangles
-        if self.spheres is not None:
+        if self.analytic_spheres is not None:
             kept = np.flatnonzero(self.tri_sphere < 0)
             self.bvh_prim = np.append(kept, -1).astype(np.int32)
             triangles = triangles[kept]
-            #: the first triangle of each sphere's icosphere, reported for its hits
-            ids, first = np.unique(self.tri_sphere, return_index=True)
-            self.sphere_prim = first[ids >= 0].astype(np.int32)
         if len(triangles) == 0:
             return
         from embreex import rtcore_scene
@@ -362,7 +365,7 @@ class Scene:
         prim −1 on a miss. With analytic spheres, t is float64 and a sphere hit is the
         sphere's representative triangle with u = v = 0 (Scene.surface solves it)."""
         n = o.shape[1]
-        if n == 0 or (self.embree is None and self.spheres is None):
+        if n == 0 or (self.embree is None and self.analytic_spheres is None):
             z = np.zeros(n, np.float32)
             return np.full(n, -1, np.int32), z, z, z
         if self.embree is None:
@@ -373,11 +376,11 @@ class Scene:
             dists = None if tfar is None else np.ascontiguousarray(tfar, np.float32)
             r = self.embree.run(vec.aos(o), vec.aos(d), dists=dists, output=1)
             prim, u, v, t = r["primID"], r["u"], r["v"], r["tfar"]
-        if self.spheres is None:
+        if self.analytic_spheres is None:
             return prim, u, v, t
         prim = np.take(self.bvh_prim, prim)     # Embree's primitives → the scene's triangles
         # the nearer of the triangle hit (or tfar) and the spheres' first crossings
-        sphere, t = self.spheres.closest(o, d, t)
+        sphere, t = self.analytic_spheres.closest(o, d, t)
         on = np.flatnonzero(sphere >= 0)
         if len(on):
             prim[on] = np.take(self.sphere_prim, sphere[on])
@@ -388,15 +391,15 @@ class Scene:
     def occluded(self, o, d, tfar):
         """True where something lies on o + t·d, 0 < t < tfar (d need not be unit)."""
         n = o.shape[1]
-        if n == 0 or (self.embree is None and self.spheres is None):
+        if n == 0 or (self.embree is None and self.analytic_spheres is None):
             return np.zeros(n, bool)
         blocked = np.zeros(n, bool)
         if self.embree is not None:
             r = self.embree.run(vec.aos(o), vec.aos(d),
                                 dists=np.ascontiguousarray(tfar, np.float32), query="OCCLUDED")
             blocked = r == 0   # embreex: 0 = occluded, −1 = free
-        if self.spheres is not None:
-            blocked |= self.spheres.blocked(o, d, tfar)
+        if self.analytic_spheres is not None:
+            blocked |= self.analytic_spheres.blocked(o, d, tfar)
         return blocked
 
     def surface(self, prim, u, v, t, o, d) -> Surface:
@@ -429,7 +432,7 @@ class Scene:
             t = t.astype(np.float64, copy=False)
             o_s = vec.cols(o, hs).astype(np.float64, copy=False)
             d_s = vec.cols(d, hs).astype(np.float64, copy=False)
-            if self.spheres is not None:      # t is already the exact root (intersect)
+            if self.analytic_spheres is not None:      # t is already the exact root (intersect)
                 self._onto_spheres(hs, sphere[hs], o_s + t[hs] * d_s, p)
             else:
                 self._refine_spheres(hs, sphere[hs], o_s, d_s, p, t)
@@ -443,7 +446,7 @@ class Scene:
                        + self.sph_radius[sphere[hs]])
             material[hs] = self.sph_material[sphere[hs]]
         inset = None
-        if len(hs) and self.spheres is None:
+        if len(hs) and self.analytic_spheres is None:
             inset = np.zeros(len(prim), np.float32)
             # signed like the normal: the side "into the sphere" is −ng, or +ng when flipped
             inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]] * sign

@@ -183,17 +183,26 @@ def test_rays_leaving_a_dielectric_sphere_from_inside_do_not_hit_it_where_they_s
 
 # ================================================== shadow rays to sphere lights =======
 
+#: (floor height, floor half-size, sphere light centre, radius, flip_normals)
+LAMPS = {"above": (-0.5, 1.2, [0.4, 1.0, 0], 0.3, False),
+         "inside": (-0.5, 1.2, [0, 0, 0], 2.0, True),
+         # shadow rays 10⁴ radii long, ending at a light near the origin: beyond δ of its
+         # coordinates (2⁻¹⁹·1.01 r), the float32 direction would end them inside it
+         "small and far": (-5.0, 10.0, [0, 0, 0], 1e-3, False)}
+
+
 @pytest.mark.parametrize("path", PATHS)
-@pytest.mark.parametrize("flip", [False, True], ids=["outside", "inside"])
+@pytest.mark.parametrize("lamp", sorted(LAMPS))
 @pytest.mark.parametrize("scale", [1e-3, 1.0, 1e3])
-def test_shadow_rays_to_a_sphere_light_are_not_blocked_by_it(path, flip, scale, monkeypatch):
+def test_shadow_rays_to_a_sphere_light_are_not_blocked_by_it(path, lamp, scale, monkeypatch):
     """Points of a floor under a sphere light (or inside an emitting sphere with
     flip_normals, lit from inside): every light sample is visible."""
+    height, size, center, radius, flip = LAMPS[lamp]
     rng = np.random.default_rng(11 + flip)
-    floor = ShapeDesc("rectangle", T.scale(scale) @ T.translate([0, -0.5, 0])
-                      @ T.rotate([1, 0, 0], -90) @ T.scale(1.2), SRC, bsdf=diffuse(0.5))
-    lamp = (sphere([0, 0, 0], 2 * scale, emitter=light(1.0), flip_normals=True) if flip
-            else sphere([0.4 * scale, 1.0 * scale, 0], 0.3 * scale, emitter=light(1.0)))
+    floor = ShapeDesc("rectangle", T.scale(scale) @ T.translate([0, height, 0])
+                      @ T.rotate([1, 0, 0], -90) @ T.scale(size), SRC, bsdf=diffuse(0.5))
+    lamp = sphere(np.multiply(center, scale), radius * scale, emitter=light(1.0),
+                  flip_normals=flip)
     sc = compiled(description([floor, lamp]), path, monkeypatch)
     u = rng.random(N).astype(np.float32)
     v = rng.random(N).astype(np.float32)

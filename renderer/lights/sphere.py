@@ -86,7 +86,10 @@ class SphereLights(Lights):
         nl = (q - c) / r[None, :]
         pdf = sampling.pdf_uniform_cone(omc)
         valid = outside & (omc > 0)
-        target = q + nl * offset
+        # the shadow ray ends just off the sphere, toward p: by δ of the sphere's coordinates
+        # and by 2⁻¹⁹ of the ray's length τ, beyond the float32 rounding of its direction
+        # (2⁻²⁴ τ), which would otherwise put the end of a long ray inside a small sphere
+        target = q + nl * (offset + self.offset_scale * tau)
         pdf = np.where(valid, pdf, 0)
         if self.any_flip and (flip := np.take(self.flip, i)).any():
             # a sphere lit from inside: uniform points on its area, p_ω = r²_pq / (A cosθy)

@@ -36,7 +36,8 @@ class SphereLights(Lights):
     any_flip: bool = field(default=False, init=False, repr=False)
 
     #: the rows of `table`: centre (3), r, r², the r² that a point must exceed to lie
-    #: outside, how far shadow rays stop short of the sphere, P(select)
+    #: outside, how far shadow rays stop short of the sphere (δ of its coordinates; and
+    #: 2⁻¹⁹ of the ray's length, added in sample), P(select)
     SAMPLE_ROWS = 8
 
     def __post_init__(self):

@@ -72,7 +72,7 @@ def settings(job, **over):
 def in_process(r, timed):
     """Embree's run() can be timed only where it runs in this process: not by a render whose
     chunks go to worker processes (there Render.stats['embree_share'] alone is measured)."""
-    return None if r.threads > 1 and r.parallel == "processes" else timed
+    return None if r.parallel == "processes" else timed
 
 
 def summary(r, cpu, timed):
@@ -130,7 +130,7 @@ def cost(job):
     from renderer import Render
     scene, load_s = make_scene(job)
     timed = TimedEmbree(scene.embree) if job.get("time_embree", True) and scene.embree is not None else None
-    parallel = job.get("parallel", "processes")
+    parallel = job.get("parallel", "auto")
     with Render(scene, settings(job, seed=7919), parallel=parallel) as w:
         w.step(job.get("warmup", 1))
         timed = in_process(w, timed)

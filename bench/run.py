@@ -245,8 +245,8 @@ class Bench:
         # 1 and 2: this process, and two worker processes (the default); "2 threads": two
         # threads of one process (Render(..., parallel="threads"))
         for t in c["threads_order"]:
-            n, parallel = (2, "threads") if t == "2 threads" else (t, "processes")
-            r = self.pathlab({"kind": "cost", "label": f"cbox mis 256², {n} {parallel}",
+            n, parallel = (2, "threads") if t == "2 threads" else (t, "auto")
+            r = self.pathlab({"kind": "cost", "label": f"cbox mis 256², {t} thread(s)",
                               "scene": str(SCENE_FILES["cbox"]), "spp": c["threads_spp"],
                               "settings": {"estimator": "mis", "threads": n}, "parallel": parallel})
             runs.append({"threads": t, "result": r})

@@ -9,8 +9,11 @@ each pixel adds its passes in pass order: the image is bit-identical for a given
 however the passes are grouped into steps, chunks, threads or processes. Memory is bounded
 by the wave size (paths in flight per chunk), not by the image.
 
-Settings.threads chunks are traced at once: by worker processes (workers.py; the default,
-as threads of one process share the GIL), or by threads with Render(..., parallel="threads").
+Settings.threads chunks are traced at once. Render(..., parallel=...): 'auto' (the default)
+sends them to worker processes (workers.py: threads of one process share the GIL) when there
+are several threads, and traces in this thread when there is one; 'processes' sends even one
+thread's chunks to a worker (for a server that runs renders side by side in its own threads);
+'threads' uses a pool of threads of this process.
 """
 from __future__ import annotations
 
@@ -29,10 +32,11 @@ from .wavefront import Accumulator, Counters
 from . import workers
 from .workers import trace_chunk
 
-PARALLEL = ("processes", "threads")
+PARALLEL = ("auto", "processes", "threads")
 #: a round with fewer paths than this is traced in this process (not worth sending)
 MIN_PARALLEL_PATHS = 1 << 13
-#: at most this many bytes of results of rounds sent at once
+#: rounds sent at once: at most this many chunks a thread, and this many bytes of results
+ROUNDS_CHUNKS = 4
 ROUNDS_MEMORY = 64 << 20
 
 
@@ -48,7 +52,7 @@ def default_threads() -> int:
 
 
 class Render:
-    def __init__(self, scene, settings: Settings | None = None, parallel: str = "processes"):
+    def __init__(self, scene, settings: Settings | None = None, parallel: str = "auto"):
         if parallel not in PARALLEL:
             raise ValueError(f"parallel must be one of {', '.join(PARALLEL)}, not {parallel!r}")
         self.scene = scene
@@ -60,11 +64,14 @@ class Render:
                          cam.filter if cam.filter.splats and not cam.sample_border else None)
         self.counters = Counters()
         self.threads = self.settings.threads or default_threads()
-        #: how chunks run at once: 'processes' (workers.shared_pool) or 'threads'
+        if parallel == "auto":
+            parallel = "processes" if self.threads > 1 else "threads"
+        #: where chunks are traced: 'processes' (workers.shared_pool) or 'threads' (this one
+        #: with one thread); a render inside a worker never starts workers of its own
         self.parallel = "threads" if workers.IN_WORKER else parallel
         self._pool = (ThreadPoolExecutor(self.threads)
                       if self.threads > 1 and self.parallel == "threads" else None)
-        if self.threads > 1 and self.parallel == "processes":
+        if self.parallel == "processes":
             workers.shared_pool().start(self.threads)
         self._cancel = threading.Event()
         #: held while passes are added to the film, so that a reader never sees half a round
@@ -182,12 +189,14 @@ class Render:
         passes_per_chunk = min(spp, per_round)
         done = 0
         while done < spp and not self._cancel.is_set():
-            # several rounds are sent at once (up to ROUNDS_MEMORY of results), so that the
-            # workers do not wait for each other at the end of every round
+            # several rounds are sent at once (up to ROUNDS_CHUNKS chunks a thread and
+            # ROUNDS_MEMORY of results), so that the workers do not wait for each other at
+            # the end of every round
             tiles = self._tiles(tile)
             rounds, first = [], self.film.spp
-            while done + sum(n for n, _ in rounds) < spp and (
-                    not rounds or (len(rounds) + 1) * self._round_bytes(passes_per_chunk) <= ROUNDS_MEMORY):
+            while done + sum(n for n, _ in rounds) < spp and (not rounds or (
+                    (len(rounds) + 1) * len(tiles) <= ROUNDS_CHUNKS * self.threads and
+                    (len(rounds) + 1) * self._round_bytes(passes_per_chunk) <= ROUNDS_MEMORY)):
                 n = min(passes_per_chunk, spp - done - sum(n for n, _ in rounds))
                 rounds.append((n, [(a, b, first, n) for a, b in tiles]))
                 first += n
@@ -238,8 +247,7 @@ class Render:
         """A round's chunks [(a, b, first_pass, n_passes)] → [(counters, accumulator)], by
         worker processes, the thread pool or this thread."""
         paths = sum((b - a) * n for a, b, _, n in jobs)
-        if self.threads > 1 and len(jobs) > 1 and self.parallel == "processes" \
-                and paths >= MIN_PARALLEL_PATHS:
+        if self.parallel == "processes" and paths >= MIN_PARALLEL_PATHS:
             return workers.shared_pool().run(self.scene, self.settings, self.threads,
                                              self.width * self.height, jobs, self._cancel,
                                              local=lambda job: self._chunk(*job))

@@ -11,8 +11,8 @@ threads or with one thread.
     results = shared_pool().run(scene, settings, 2, W * H, jobs, cancel)
     # jobs: [(a, b, first_pass, n_passes)], results: [(Counters, Accumulator)]
 
-One pool serves every render of the process, one round at a time (a lock): renders running
-at once take turns by round, as they would share the cores anyway. A worker that dies (a
+One pool serves every render of the process: a round leases the free workers it asks for,
+so renders running at once (in threads, as the viewer's server runs them) trace side by side. A worker that dies (a
 crash inside a native library) costs nothing but time: its chunk is traced again in this
 process and the worker replaced. Workers ignore Ctrl-C; the render that owns the round
 handles it.
@@ -152,64 +152,73 @@ class _Worker:
 
 
 class WorkerPool:
-    """Worker processes, started on demand, that trace chunks of renders."""
+    """Worker processes, started on demand, that trace chunks of renders. A render's round
+    leases the free workers it asks for (at least one, waiting for one if all are leased), so
+    renders running at once in threads of this process trace side by side."""
 
-    def __init__(self):
+    def __init__(self, size: int = 1):
+        #: workers kept at least (more if a render asks for more)
+        self.size = size
         self._workers: list[_Worker] = []
-        self._lock = threading.Lock()
+        self._free: list[_Worker] = []
+        self._cond = threading.Condition()
         self._tokens = weakref.WeakKeyDictionary()   # scene → token
         self._count = itertools.count()
         #: chunks traced again in this process because their worker died
         self.recovered = 0
 
     def run(self, scene, settings, n_workers, P, jobs, cancel, local=None):
-        """Trace jobs [(a, b, first_pass, n_passes)] of a W·H = P image on n_workers workers.
-        Results in job order; (None, None) for jobs left unsent once `cancel` is set.
-        local(job) traces a job in this process: while no worker is ready (they are still
-        starting) and for the job of a worker that died."""
+        """Trace jobs [(a, b, first_pass, n_passes)] of a W·H = P image on up to n_workers
+        workers. Results in job order; (None, None) for jobs left unsent once `cancel` is
+        set. local(job) traces a job in this process: while none of the leased workers is
+        ready (they are still starting) and for the job of a worker that died."""
         if local is None:
             from .integrator import PathTracer
             tracer = functools.cache(lambda: PathTracer(scene, settings))
             local = lambda job: trace_chunk(tracer(), settings.seed, P, *job)     # noqa: E731
-        with self._lock:
-            try:
-                results, error = self._run(scene, settings, n_workers, P, jobs, cancel, local)
-            except BaseException:
-                # Ctrl-C or a failure between messages: replies could no longer be matched
-                # to requests, so the workers are stopped and the pool starts afresh
-                self._close_locked(timeout=0)
-                raise
+        lease = self._lease(n_workers)
+        try:
+            results, error = self._run(lease, scene, settings, P, jobs, cancel, local)
+        except BaseException:
+            # Ctrl-C or a failure between messages: replies could no longer be matched to
+            # requests, so these workers are stopped and others started in their place
+            for i, w in enumerate(lease):
+                lease[i] = self._replace(w)
+            raise
+        finally:
+            self._release(lease)
         if error is not None:
             raise error[1] from RuntimeError("in a render worker:\n" + error[2])
         return results
 
-    def _run(self, scene, settings, n_workers, P, jobs, cancel, local):
-        self._ensure(n_workers)
-        token = self._token(scene)
+    def _run(self, lease, scene, settings, P, jobs, cancel, local):
+        with self._cond:
+            token = self._token(scene)
         blob = []                                     # the scene's pickle, made once if needed
         results = [(None, None)] * len(jobs)
         todo = list(range(len(jobs)))[::-1]
-        busy: dict = {}                               # connection → (worker, job index)
+        busy: dict = {}                               # connection → (lease index, job index)
         error = None
 
         def more():
             return bool(todo) and not cancel.is_set() and error is None
 
-        def send_next(w):
+        def send_next(k):
             if more():
                 i = todo.pop()
-                if self._send(w, scene, token, blob, ("chunk", token, settings, P, jobs[i])):
-                    busy[w.conn] = (w, i)
-                else:
-                    todo.append(i)                    # it had gone (replaced): others take it
+                if self._send(lease[k], scene, token, blob, ("chunk", token, settings, P, jobs[i])):
+                    busy[lease[k].conn] = (k, i)
+                else:                                 # it had gone: another takes the job
+                    todo.append(i)
+                    lease[k] = self._replace(lease[k])
 
-        for w in self._workers[:n_workers]:
+        for k, w in enumerate(lease):
             if w.ready:
-                send_next(w)
+                send_next(k)
         while busy or more():
-            starting = {w.conn: w for w in self._workers[:n_workers] if not w.ready}
+            starting = {w.conn: k for k, w in enumerate(lease) if not w.ready}
             if more() and not busy:
-                # no worker is ready yet (they are starting): trace a job here meanwhile
+                # no leased worker is ready yet (they are starting): trace a job here
                 i = todo.pop()
                 results[i] = local(jobs[i])
                 ready = wait(list(starting), timeout=0)
@@ -217,32 +226,32 @@ class WorkerPool:
                 ready = wait(list(busy) + list(starting))
             for conn in ready:
                 if conn in starting:
-                    w = starting[conn]
+                    k = starting[conn]
                     try:
-                        w.ready = conn.recv() == ("ready",)
+                        lease[k].ready = conn.recv() == ("ready",)
                     except (EOFError, OSError):
-                        self._replace(w)
+                        lease[k] = self._replace(lease[k])
                         continue
-                    send_next(w)
+                    send_next(k)
                     continue
-                w, i = busy.pop(conn)
+                k, i = busy.pop(conn)
                 try:
                     reply = conn.recv()
                 except (EOFError, OSError):           # it died: its job is traced here
                     results[i] = local(jobs[i])
                     self.recovered += 1
-                    self._replace(w)
+                    lease[k] = self._replace(lease[k])
                     continue
                 if reply[0] == "ok":
                     results[i] = (reply[1], reply[2])
                 elif error is None:
                     error = reply
-                send_next(w)
+                send_next(k)
         return results, error
 
     def _send(self, w, scene, token, blob, msg) -> bool:
         """Send a message, and first the scene if this worker lacks it. False if the worker
-        has gone (it is replaced for the next round)."""
+        has gone."""
         try:
             if token not in w.scenes:
                 if not blob:
@@ -256,7 +265,6 @@ class WorkerPool:
             w.send(msg)
             return True
         except (OSError, ValueError):
-            self._replace(w)
             return False
 
     def _token(self, scene):
@@ -265,46 +273,80 @@ class WorkerPool:
             token = self._tokens[scene] = next(self._count)
         return token
 
+    # -- the workers: started, leased, released, replaced -----------------------------------
+    def _lease(self, n) -> list[_Worker]:
+        with self._cond:
+            self._grow(n)
+            while not self._free:
+                self._cond.wait()
+            # ready workers first; then those still starting
+            self._free.sort(key=lambda w: not w.ready)
+            lease, self._free = self._free[:n], self._free[n:]
+            return lease
+
+    def _release(self, lease):
+        with self._cond:
+            self._free.extend(w for w in lease if w in self._workers)
+            self._cond.notify_all()
+
+    def _grow(self, n):
+        dead = [w for w in self._workers if w.process.poll() is not None and w in self._free]
+        for w in dead:
+            self._swap(w)
+        while len(self._workers) < max(n, self.size):
+            w = _Worker()
+            self._workers.append(w)
+            self._free.append(w)
+
+    def _replace(self, w) -> _Worker:
+        """Stop a leased worker (killed if busy); another takes its place in the lease."""
+        w.stop(timeout=0)
+        with self._cond:
+            return self._swap(w, into_free=False)
+
+    def _swap(self, w, into_free=True):
+        new = _Worker()
+        self._workers = [new if x is w else x for x in self._workers]
+        if w in self._free:
+            self._free.remove(w)
+        if into_free:
+            self._free.append(new)
+        return new
+
     def start(self, n, wait_ready: float = 0.0):
         """Start workers up to n now (they import the renderer while the scene is prepared);
-        with wait_ready > 0, wait up to that many seconds for the first n to be ready."""
-        with self._lock:
-            self._ensure(n)
+        with wait_ready > 0, wait up to that many seconds for n of them to be ready."""
+        with self._cond:
+            self._grow(n)
+        if wait_ready <= 0:
+            return
+        lease = self._lease(n)
+        try:
             deadline = time.monotonic() + wait_ready
             while time.monotonic() < deadline:
-                starting = {w.conn: w for w in self._workers[:n] if not w.ready}
+                starting = {w.conn: k for k, w in enumerate(lease) if not w.ready}
                 if not starting:
                     break
                 for conn in wait(list(starting), max(0.0, deadline - time.monotonic())):
+                    k = starting[conn]
                     try:
-                        starting[conn].ready = conn.recv() == ("ready",)
+                        lease[k].ready = conn.recv() == ("ready",)
                     except (EOFError, OSError):
-                        self._replace(starting[conn])
-
-    def _ensure(self, n):
-        self._workers = [w for w in self._workers if w.process.poll() is None]
-        while len(self._workers) < n:
-            self._workers.append(_Worker())
-        return self._workers[:n]
-
-    def _replace(self, w):
-        """Stop a worker (killed if busy) and start another in its place."""
-        w.stop(timeout=0)
-        self._workers = [_Worker() if x is w else x for x in self._workers]
+                        lease[k] = self._replace(lease[k])
+        finally:
+            self._release(lease)
 
     def close(self):
-        with self._lock:
-            self._close_locked()
-
-    def _close_locked(self, timeout=2.0):
-        for w in self._workers:
-            w.stop(timeout)
-        self._workers = []
+        """Stop every worker (a render running meanwhile traces the rest here)."""
+        with self._cond:
+            workers, self._workers, self._free = self._workers, [], []
+        for w in workers:
+            w.stop()
 
     @property
     def pids(self) -> list[int]:
         """The process ids of the live workers."""
-        return [w.process.pid for w in self._workers if w.process.poll() is None]
+        return [w.process.pid for w in list(self._workers) if w.process.poll() is None]
 
 
 _POOL: WorkerPool | None = None
@@ -317,10 +359,12 @@ def running_pids() -> list[int]:
 
 
 def shared_pool() -> WorkerPool:
-    """The process's one pool of workers (started on first use, stopped at exit)."""
+    """The process's one pool of workers (started on first use, stopped at exit), at least
+    one a core."""
     global _POOL
     with _POOL_LOCK:
         if _POOL is None:
-            _POOL = WorkerPool()
+            cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+            _POOL = WorkerPool(size=max(1, min(cores or 1, 8)))
             atexit.register(_POOL.close)
         return _POOL

@@ -8,7 +8,8 @@ for. After each slice it makes a Snapshot (encoded layers and statistics) and pu
 each subscriber's one-frame slot: a slow page just finds a newer snapshot there, never a queue.
 
 Scheduling: the Scheduler runs every job that wants passes on at most `workers` threads
-(the cores, each render single-threaded), one slice (about SLICE_SECONDS) at a time. Jobs
+(the cores, each render single-threaded, its passes traced by a worker process of its own
+while the slice runs: worker_render), one slice (about SLICE_SECONDS) at a time. Jobs
 that have no frame yet go first, in the order they came; the others by the render time they
 have had, least first, so that every render progresses at the same rate of CPU time however
 many there are. A job that wakes up after idling starts at the least time of the others, not
@@ -115,6 +116,12 @@ def render_bytes(width: int, height: int, buffers) -> int:
     each extra buffer (24 bytes each), and a snapshot of float16 layers (6 bytes each)."""
     sums = 2 + len(buffer_names(buffers))
     return width * height * sums * (24 + 6)
+
+
+def worker_render(scene, settings):
+    """A job's Render: its passes are traced in a worker process (renderer.workers), so that
+    the renders that the worker threads run side by side do not queue for one GIL."""
+    return renderer.Render(scene, settings, parallel="processes")
 
 
 def cpu_cores() -> int:
@@ -478,7 +485,7 @@ class Hub:
                  max_memory: int = 2 << 30):
         self.max_renders = max_renders
         self.max_memory = max_memory
-        self.render_factory = render_factory or renderer.Render
+        self.render_factory = render_factory or worker_render
         self.scheduler = Scheduler(workers or cpu_cores())
         self.lock = threading.Lock()
         self.jobs: list[RenderJob] = []

@@ -378,6 +378,25 @@ def test_render_stops_when_the_last_viewer_leaves(client, app):
     wait_until(lambda: not new_threads(baseline), 10, "no threads left behind")
 
 
+def test_renders_trace_in_worker_processes():
+    """The server's renders (one thread each) trace their passes in worker processes, so two
+    of them side by side do not queue for one GIL; the images are those of one thread."""
+    from renderer import workers
+    app = create_app(max_resolution=256)
+    with TestClient(app) as client:
+        with client.websocket_connect("/ws") as ws:
+            page = Page(ws)
+            page.set_pane(target_spp=8)
+            page.wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1].get("spp", 0) >= 8,
+                      60, "8 spp")
+            job = app.state.hub.jobs[0]
+            assert job.render.parallel == "processes" and job.render.threads == 1
+            assert workers.running_pids()
+            with Render(job.scene, job.settings.replace(threads=1), parallel="threads") as r:
+                r.step(job.render.spp)
+                assert np.array_equal(r.mean(), job.render.mean())
+
+
 def test_render_thread_pool_is_closed():
     """Renders of two threads each: by the worker processes (the default), whose work is
     traced there, or by a thread pool of their own, whose threads end with the render."""

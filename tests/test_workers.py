@@ -92,7 +92,14 @@ def test_cancel_stops_between_chunks():
     s = Settings(seed=3, width=128, height=128, threads=2, wave_size=2048)
     with Render(scene, s) as r:
         r.step(1)
-        threading.Timer(0.4, r.cancel).start()
+
+        def cancel_after_some_passes():
+            deadline = time.monotonic() + 60
+            while r.spp < 4 and time.monotonic() < deadline:
+                time.sleep(0.005)
+            r.cancel()
+
+        threading.Thread(target=cancel_after_some_passes).start()
         done = r.step(200)
         assert 0 < done < 200 and r.spp == 1 + done
         got = r.mean()
@@ -108,7 +115,45 @@ def test_renders_in_a_worker_do_not_start_workers(monkeypatch):
         assert r.parallel == "threads"
 
 
+def test_one_thread_in_a_worker_process():
+    """parallel='processes' with one thread (as the viewer's server renders): the chunks go
+    to a worker, with the same image; 'auto' with one thread traces here."""
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    s = Settings(seed=6, width=64, height=64, threads=1)
+    with Render(scene, s) as r:
+        assert r.parallel == "threads"
+    pool = shared_pool()
+    pool.start(2, wait_ready=60)
+    recovered, pids = pool.recovered, pool.pids
+    a = image(scene, s, "threads", steps=(8,))
+    b = image(scene, s, "processes", steps=(8,))
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+    assert a[3]["trace_seconds"] > 0 and b[3]["trace_seconds"] > 0
+    assert pool.recovered == recovered and pool.pids == pids
+
+
+def test_renders_side_by_side_lease_their_own_workers():
+    """Two renders stepping at once in two threads each lease a worker (none waits for the
+    other's round), and each image is its own one-thread image."""
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    pool = shared_pool()
+    pool.start(2, wait_ready=60)
+    settings = [Settings(seed=k, width=96, height=96, threads=1) for k in (1, 2)]
+    expected = [image(scene, s, "threads", steps=(6,))[0] for s in settings]
+    got = [None, None]
+
+    def run(k):
+        got[k] = image(scene, settings[k], "processes", steps=(2, 4))[0]
+
+    ts = [threading.Thread(target=run, args=(k,)) for k in (0, 1)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join(120)
+    assert all(np.array_equal(g, e) for g, e in zip(got, expected))
+
+
 def test_bad_parallel_is_refused():
     scene = load_scene(str(SCENE_DIR / "cbox.xml"))
-    with pytest.raises(ValueError, match="parallel must be one of processes, threads"):
+    with pytest.raises(ValueError, match="parallel must be one of auto, processes, threads"):
         Render(scene, Settings(width=16, height=16), parallel="gpu")

@@ -9,7 +9,7 @@ import time
 import pytest
 
 from renderer import Render
-from server.hub import cpu_cores
+from server.hub import cpu_cores, worker_render
 
 from .conftest import LiveServer, free_port
 from .test_page import SMALL, open_viewer, wait_pane
@@ -40,7 +40,7 @@ def context(browser, class_server):
     yield ctx
     ctx.close()
     hub = class_server.hub
-    hub.render_factory, hub.max_renders, hub.scheduler.workers = Render, 64, cpu_cores()
+    hub.render_factory, hub.max_renders, hub.scheduler.workers = worker_render, 64, cpu_cores()
     deadline = time.monotonic() + 15
     while hub.active() and time.monotonic() < deadline:
         time.sleep(0.05)

@@ -786,10 +786,12 @@ def test_sphere_light_cone_sampling(dist, radius):
     np.testing.assert_allclose(s.pdf, 1 / (2 * np.pi * omc), rtol=1e-6)
     np.testing.assert_allclose(ls.spheres.pdf_light(np.zeros(1, np.int64), p.reshape(3, 1)), 1 / (2 * np.pi * omc), rtol=1e-6)
     np.testing.assert_allclose(s.Le, 3.0)
-    # the points: on the sphere (pushed out by the offset), on the cap visible from p
+    # the points: on the sphere, pushed out by the offset δ of the sphere's coordinates and
+    # by 2⁻¹⁹ of the shadow ray's length τ (the distance from p to the point on the sphere)
     off = 2.0 ** -19 * (np.abs(c).max() + radius)
     rel = s.target - c[:, None]
-    np.testing.assert_allclose(vec.length(rel), radius + off, rtol=1e-7, atol=1e-9 * dist)
+    tau = vec.length(s.target - p[:, None]) / (1 + 2.0 ** -19)
+    np.testing.assert_allclose(vec.length(rel), radius + off + 2.0 ** -19 * tau, rtol=1e-7, atol=1e-9 * dist)
     cap = vec.dot(rel, (p - c)[:, None]) / (vec.length(rel) * np.linalg.norm(p - c))
     assert np.all(cap >= radius / dist - 1e-7), cap.min()
     # wi points at the sampled point

@@ -43,6 +43,11 @@ from .wavefront import Counters
 #: scenes a worker keeps (least recently used dropped), and PathTracers
 SCENES_KEPT = 4
 TRACERS_KEPT = 8
+#: glibc's allocator in the workers: keep freed memory for the next bounce's arrays instead
+#: of returning it to the system and faulting it in again (Cornell box 256², one pass: 3,981
+#: page faults → 232, about 4 % less CPU time)
+MALLOC = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20), "MALLOC_TRIM_THRESHOLD_": str(128 << 20),
+          "MALLOC_TOP_PAD_": str(16 << 20)}
 
 
 def trace_chunk(tracer, seed, width_height, a, b, first_pass, n_passes):
@@ -92,7 +97,7 @@ def main(fd: int):
         elif kind == "chunk":
             token, settings, P, job = msg[1:]
             try:
-                key = (token, settings)
+                key = (token, settings.replace(seed=0))   # (the seed comes with the job)
                 tracer = tracers.pop(key, None) or PathTracer(scenes[token], settings)
                 tracers[key] = tracer
                 while len(tracers) > TRACERS_KEPT:
@@ -125,8 +130,9 @@ class _Worker:
         root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
         code = (f"import sys; sys.path.insert(0, {root!r}); "
                 f"from renderer.workers import main; main({theirs.fileno()})")
+        env = {**MALLOC, **os.environ}                 # (a user's own settings win)
         self.process = subprocess.Popen([sys.executable, "-c", code], pass_fds=(theirs.fileno(),),
-                                        stdin=subprocess.DEVNULL)
+                                        stdin=subprocess.DEVNULL, env=env)
         theirs.close()
         self.conn = Connection(ours.detach())
         self.scenes: OrderedDict = OrderedDict()     # tokens this worker holds, oldest first

@@ -97,3 +97,32 @@ def test_rays_leaving_a_sphere_do_not_hit_it_and_rays_entering_find_the_far_side
     slack = 1e-3 * chord + 2 * depth / cos + 1e-6 * r
     assert np.all(np.abs(s3.t - chord) <= slack)
     assert np.allclose(np.linalg.norm(s3.p.astype(np.float64) - center[:, None], axis=0), r, rtol=1e-5)
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1e3])
+@pytest.mark.parametrize("height, size, lamp", [(-5.0, 10.0, 1e-3), (-50.0, 100.0, 1e-2), (-1.0, 1.0, 0.5)])
+def test_shadow_rays_to_a_small_far_area_light_are_not_blocked_by_it(scale, height, size, lamp):
+    """A small lamp near the origin lighting a floor far below: every light sample is
+    visible. The shadow ray stops short of the light by more than the float32 rounding of
+    its length (before, 99.9 % of these samples were blocked by the lamp itself)."""
+    from renderer.lights import LightSampler
+    from renderer.scene.description import BSDFDesc
+    rng = np.random.default_rng(5)
+    grey = BSDFDesc("diffuse", {"reflectance": np.full(3, 0.5)}, SRC)
+    floor = ShapeDesc("rectangle", T.scale(scale) @ T.translate([0, height, 0]) @ T.rotate([1, 0, 0], -90)
+                      @ T.scale(size), SRC, bsdf=grey)
+    lamp = ShapeDesc("rectangle", T.scale(scale) @ T.rotate([1, 0, 0], 90) @ T.scale(lamp), SRC, bsdf=grey,
+                     emitter=EmitterDesc("area", SRC, radiance=np.full(3, 1.0)))
+    sc = scene_of([floor, lamp])
+    n = 20000
+    u, v = rng.random(n).astype(np.float32), rng.random(n).astype(np.float32)
+    fold = u + v > 1
+    u, v = np.where(fold, 1 - u, u), np.where(fold, 1 - v, v)
+    prim = (rng.random(n) < 0.5).astype(np.int32)            # the floor's two triangles
+    zero = np.zeros((3, n), np.float32)
+    s = sc.surface(prim, u, v, np.zeros(n, np.float32), zero, zero)
+    ls = LightSampler(sc.lights, "power").sample(s.p.astype(np.float64), rng.random((2, n)), rng.random((2, n)))
+    assert ls.valid.all()
+    o = sc.spawn(s.p, s.ng, s.mag, np.asarray(ls.wi, np.float32), s.inset)
+    blocked = sc.occluded(o, np.asarray(ls.target - o, np.float32), np.ones(n, np.float32))
+    assert not blocked.any(), f"{np.count_nonzero(blocked)} of {n} light samples blocked by their light"

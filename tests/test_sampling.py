@@ -711,8 +711,10 @@ def test_triangle_light_solid_angle(p):
     assert s.valid.all() and not s.delta.any() and s.finite.all()
     np.testing.assert_allclose(vec.length(s.wi), 1, atol=1e-6)
     # sampled points lie on the light (target is q pushed off the surface, toward p, by the
-    # offset 2⁻¹⁹ · max|vertex coordinate|); light samples may be float32
-    np.testing.assert_allclose(s.target[2], center[2] - 2.0 ** -19 * 2.0, atol=1e-6)
+    # offset 2⁻¹⁹ · max|vertex coordinate| and by 2⁻¹⁹ of the distance τ from p to q);
+    # light samples may be float32
+    push = 2.0 ** -19 * (2.0 + vec.length(s.target - p[:, None]))
+    np.testing.assert_allclose(s.target[2], center[2] - push, atol=1e-6)
     assert np.all(np.abs(s.target[0] - center[0]) <= half[0] + 1e-6)
     assert np.all(np.abs(s.target[1] - center[1]) <= half[1] + 1e-6)
     np.testing.assert_allclose(s.Le, 2.0)
@@ -723,7 +725,7 @@ def test_triangle_light_solid_angle(p):
     proj = polygon_irradiance_factor(p, np.array([0, 0, 1.0]), c)
     stats.check(stats.t_test_mean(s.wi[2] * inv, proj, name=f"rectangle projected solid angle {p}", **LEVEL))
     # pdf_light of the same point had a BSDF sample hit it
-    q = s.target - np.array([[0], [0], [-1.0]]) * 2.0 ** -19 * 2.0
+    q = s.target - np.array([[0], [0], [-1.0]]) * push
     dist = vec.length(q - p[:, None])
     cos_l = s.wi[2]                       # the light faces down: cosθy = wi · (0, 0, 1)
     np.testing.assert_allclose(ls.area.pdf_light(np.zeros(n, np.int64), None, dist, cos_l), s.pdf, rtol=1e-5)

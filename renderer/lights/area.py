@@ -119,7 +119,10 @@ class AreaLights(Lights):
         with np.errstate(divide="ignore", invalid="ignore"):
             pdf = np.where(valid, dist2.astype(np.float64, copy=False) * g.pmf_per_area
                            / cos_l, 0)
-        target = q + g.n * g.offset                     # just off the light, toward p
+        # the shadow ray ends just off the light, toward p: by δ of the light's coordinates
+        # and by 2⁻¹⁹ of the ray's length, beyond the float32 rounding of its direction (2⁻²⁴
+        # of it), which would otherwise end a long ray to a small light behind the light
+        target = q + g.n * (g.offset + self.offset_scale * dist)
         Le = g.radiance * valid
         return LightSample(wi, target, True, Le, pdf, False, valid)
 

@@ -131,8 +131,10 @@ class _Worker:
         code = (f"import sys; sys.path.insert(0, {root!r}); "
                 f"from renderer.workers import main; main({theirs.fileno()})")
         env = {**MALLOC, **os.environ}                 # (a user's own settings win)
+        # (stdout closed: nothing a worker prints can mix into the output of a command that
+        # writes its result there; its errors still reach stderr)
         self.process = subprocess.Popen([sys.executable, "-c", code], pass_fds=(theirs.fileno(),),
-                                        stdin=subprocess.DEVNULL, env=env)
+                                        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, env=env)
         theirs.close()
         self.conn = Connection(ours.detach())
         self.scenes: OrderedDict = OrderedDict()     # tokens this worker holds, oldest first

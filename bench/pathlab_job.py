@@ -69,6 +69,16 @@ def settings(job, **over):
     return Settings(**kw)
 
 
+def warm(r):
+    """Before a warm-up render steps: wait for the render's worker processes to start, so that
+    the warm-up gives them the scene and builds their tracers (else it is traced here while
+    they start, and the timed render pays for that once)."""
+    if r.parallel == "processes":
+        from renderer import workers
+        workers.shared_pool().start(r.threads, wait_ready=120)
+    return r
+
+
 def in_process(r, timed):
     """Embree's run() can be timed only where it runs in this process: not by a render whose
     chunks go to worker processes (there Render.stats['embree_share'] alone is measured)."""
@@ -101,7 +111,7 @@ def converge(job):
     timed = TimedEmbree(scene.embree) if job.get("time_embree", True) and scene.embree is not None else None
     ref = find_reference(job["reference"]) if job.get("reference") else None
     # warm-up: first-call costs (allocations, page faults, lazy imports) on a throwaway render
-    with Render(scene, settings(job, seed=job.get("seed", 1) + 7919)) as w:
+    with warm(Render(scene, settings(job, seed=job.get("seed", 1) + 7919))) as w:
         w.step(1)
         timed = in_process(w, timed)
     if timed is not None:
@@ -131,7 +141,7 @@ def cost(job):
     scene, load_s = make_scene(job)
     timed = TimedEmbree(scene.embree) if job.get("time_embree", True) and scene.embree is not None else None
     parallel = job.get("parallel", "auto")
-    with Render(scene, settings(job, seed=7919), parallel=parallel) as w:
+    with warm(Render(scene, settings(job, seed=7919), parallel=parallel)) as w:
         w.step(job.get("warmup", 1))
         timed = in_process(w, timed)
     if timed is not None:
@@ -151,7 +161,7 @@ def interactive(job):
     from renderer import Render
     scene, _ = make_scene(job)
     times = []
-    with Render(scene, settings(job, seed=1)) as r:
+    with warm(Render(scene, settings(job, seed=1))) as r:
         for _ in range(job.get("warmup", 2)):
             r.step(1)
         for _ in range(job.get("repeats", 10)):

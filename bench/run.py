@@ -246,7 +246,8 @@ class Bench:
         # threads of one process (Render(..., parallel="threads"))
         for t in c["threads_order"]:
             n, parallel = (2, "threads") if t == "2 threads" else (t, "auto")
-            r = self.pathlab({"kind": "cost", "label": f"cbox mis 256², {t} thread(s)",
+            label = "2 threads of one process" if t == "2 threads" else f"{t} thread(s)"
+            r = self.pathlab({"kind": "cost", "label": f"cbox mis 256², {label}",
                               "scene": str(SCENE_FILES["cbox"]), "spp": c["threads_spp"],
                               "settings": {"estimator": "mis", "threads": n}, "parallel": parallel})
             runs.append({"threads": t, "result": r})

@@ -401,32 +401,24 @@ def test_render_thread_pool_is_closed():
     """Renders of two threads each: by the worker processes (the default), whose work is
     traced there, or by a thread pool of their own, whose threads end with the render."""
     from renderer import workers
-    app = create_app(max_resolution=256, render_threads=2)
-    baseline = {t.ident for t in threading.enumerate()}
-    with TestClient(app) as client:
-        with client.websocket_connect("/ws") as ws:
-            page = Page(ws)
-            page.set_pane(target_spp=4096)
-            page.wait_frame()
-            page.wait_frame()
-            assert len(new_threads(baseline)) >= 1      # the job thread
-            assert len(workers.shared_pool().pids) >= 2
-        wait_until(lambda: app.state.hub.active() == 0, 10)
-        wait_until(lambda: not new_threads(baseline), 10, "render threads to end")
 
     def threaded(scene, settings):
         return Render(scene, settings, parallel="threads")
 
-    app = create_app(max_resolution=256, render_threads=2, render_factory=threaded)
-    with TestClient(app) as client:
-        with client.websocket_connect("/ws") as ws:
-            page = Page(ws)
-            page.set_pane(target_spp=4096)
-            page.wait_frame()
-            page.wait_frame()
-            assert len(new_threads(baseline)) >= 2      # the job thread and its pool
-        wait_until(lambda: app.state.hub.active() == 0, 10)
-        wait_until(lambda: not new_threads(baseline), 10, "render and pool threads to end")
+    baseline = {t.ident for t in threading.enumerate()}
+    for factory, threads_then in ((None, 1), (threaded, 2)):     # the job thread (and its pool)
+        app = create_app(max_resolution=256, render_threads=2, render_factory=factory)
+        with TestClient(app) as client:
+            with client.websocket_connect("/ws") as ws:
+                page = Page(ws)
+                page.set_pane(target_spp=4096)
+                page.wait_frame()
+                page.wait_frame()
+                assert len(new_threads(baseline)) >= threads_then
+                if factory is None:
+                    assert len(workers.shared_pool().pids) >= 2
+            wait_until(lambda: app.state.hub.active() == 0, 10)
+            wait_until(lambda: not new_threads(baseline), 10, "render and pool threads to end")
 
 
 def test_render_cap_is_honoured(client):

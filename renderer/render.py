@@ -193,13 +193,14 @@ class Render:
             # ROUNDS_MEMORY of results), so that the workers do not wait for each other at
             # the end of every round
             tiles = self._tiles(tile)
-            rounds, first = [], self.film.spp
-            while done + sum(n for n, _ in rounds) < spp and (not rounds or (
+            rounds, first, planned = [], self.film.spp, done
+            while planned < spp and (not rounds or (
                     (len(rounds) + 1) * len(tiles) <= ROUNDS_CHUNKS * self.threads and
                     (len(rounds) + 1) * self._round_bytes(passes_per_chunk) <= ROUNDS_MEMORY)):
-                n = min(passes_per_chunk, spp - done - sum(n for n, _ in rounds))
+                n = min(passes_per_chunk, spp - planned)
                 rounds.append((n, [(a, b, first, n) for a, b in tiles]))
                 first += n
+                planned += n
             results = self._trace([j for _, jobs in rounds for j in jobs])
             for n, jobs in rounds:
                 mine, results = results[:len(jobs)], results[len(jobs):]

@@ -235,12 +235,8 @@ class WorkerPool:
             for conn in ready:
                 if conn in starting:
                     k = starting[conn]
-                    try:
-                        lease[k].ready = conn.recv() == ("ready",)
-                    except (EOFError, OSError):
-                        lease[k] = self._replace(lease[k])
-                        continue
-                    send_next(k)
+                    if self._hear_ready(lease, k):
+                        send_next(k)
                     continue
                 k, i = busy.pop(conn)
                 try:
@@ -256,6 +252,15 @@ class WorkerPool:
                     error = reply
                 send_next(k)
         return results, error
+
+    def _hear_ready(self, lease, k) -> bool:
+        """Read the first message of a starting leased worker, which says it is ready; one
+        that died starting is replaced in the lease. Whether lease[k] is now ready."""
+        try:
+            lease[k].ready = lease[k].conn.recv() == ("ready",)
+        except (EOFError, OSError):
+            lease[k] = self._replace(lease[k])
+        return lease[k].ready
 
     def _send(self, w, scene, token, blob, msg) -> bool:
         """Send a message, and first the scene if this worker lacks it. False if the worker
@@ -336,11 +341,7 @@ class WorkerPool:
                 if not starting:
                     break
                 for conn in wait(list(starting), max(0.0, deadline - time.monotonic())):
-                    k = starting[conn]
-                    try:
-                        lease[k].ready = conn.recv() == ("ready",)
-                    except (EOFError, OSError):
-                        lease[k] = self._replace(lease[k])
+                    self._hear_ready(lease, starting[conn])
         finally:
             self._release(lease)
 

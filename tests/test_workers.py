@@ -52,7 +52,7 @@ def test_gaussian_film_is_the_same_with_processes():
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
 
 
-def test_a_dead_worker_costs_only_time():
+def test_a_dead_worker_costs_only_time(monkeypatch):
     """A worker killed while it traces (as a crash in a native library would end it): its
     chunk is traced again here, the worker replaced, the image unchanged."""
     scene = load_scene(str(SCENE_DIR / "cbox.xml"))
@@ -64,10 +64,21 @@ def test_a_dead_worker_costs_only_time():
         r.step(1)
         victim = pool.pids[0]
         before = pool.recovered
-        threading.Timer(0.3, os.kill, (victim, signal.SIGKILL)).start()
-        t0 = time.monotonic()
+        send, sent = pool._send, []
+
+        def send_then_kill(w, *args):
+            # killed right after it was sent its third chunk of the step: it dies holding it
+            # (a kill that landed between two chunks would only fail the next send)
+            ok = send(w, *args)
+            if w.process.pid == victim:
+                sent.append(1)
+                if len(sent) == 3:
+                    os.kill(victim, signal.SIGKILL)
+            return ok
+        monkeypatch.setattr(pool, "_send", send_then_kill)
         r.step(23)
-        assert time.monotonic() - t0 > 0.3, "the step ended before the worker was killed"
+        monkeypatch.undo()
+        assert len(sent) >= 3, "the victim was not sent three chunks"
         assert np.array_equal(r.mean(), expected)
     assert pool.recovered > before
     assert victim not in pool.pids and len(pool.pids) >= 2

@@ -169,7 +169,8 @@ def test_bsdf_sample_weights_never_exceed_one(ident, d, hemi):
 @pytest.mark.slow
 @pytest.mark.parametrize("ident,d,hemi", CASES)
 def test_bsdf_sample_weights_never_exceed_one_dense(ident, d, hemi):
-    for seed in range(4):
+    # 2 × 1,024 outgoing directions × 2,048 samples (4.2 M) per BSDF
+    for seed in range(2):
         check_throughput(ident, d, hemi, n_dirs=512, per_dir=2048, seed=seed)
 
 

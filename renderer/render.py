@@ -189,30 +189,47 @@ class Render:
         passes_per_chunk = min(spp, per_round)
         done = 0
         while done < spp and not self._cancel.is_set():
-            # several rounds are sent at once (up to ROUNDS_CHUNKS chunks a thread and
-            # ROUNDS_MEMORY of results), so that the workers do not wait for each other at
-            # the end of every round
             tiles = self._tiles(tile)
-            rounds, first, planned = [], self.film.spp, done
-            while planned < spp and (not rounds or (
-                    (len(rounds) + 1) * len(tiles) <= ROUNDS_CHUNKS * self.threads and
-                    (len(rounds) + 1) * self._round_bytes(passes_per_chunk) <= ROUNDS_MEMORY)):
-                n = min(passes_per_chunk, spp - planned)
-                rounds.append((n, [(a, b, first, n) for a, b in tiles]))
+            rounds = self._plan(len(tiles), passes_per_chunk, spp - done)
+            first = self.film.spp
+            jobs = []
+            for n in rounds:
+                jobs += [(a, b, first, n) for a, b in tiles]
                 first += n
-                planned += n
-            results = self._trace([j for _, jobs in rounds for j in jobs])
-            for n, jobs in rounds:
-                mine, results = results[:len(jobs)], results[len(jobs):]
-                for counters, _ in mine:
-                    if counters is not None:
-                        self.counters.merge(counters)
-                if any(acc is None for _, acc in mine):
-                    return done               # cancelled inside these passes: drop them whole
-                self._balance(tiles, mine)
-                self._commit(jobs, mine, n)
-                done += n
+            results = self._trace(jobs, self._window(len(tiles), passes_per_chunk))
+            try:
+                for r, n in enumerate(rounds):
+                    mine = [next(results) for _ in tiles]
+                    for counters, _ in mine:
+                        if counters is not None:
+                            self.counters.merge(counters)
+                    if any(acc is None for _, acc in mine):
+                        return done           # cancelled inside these passes: drop them whole
+                    self._balance(tiles, mine)
+                    self._commit(jobs[r * len(tiles):(r + 1) * len(tiles)], mine, n)
+                    done += n
+            finally:
+                getattr(results, "close", lambda: None)()
         return done
+
+    def _plan(self, n_tiles, passes_per_chunk, spp):
+        """The passes of each round traced at once. Worker processes get the whole step as
+        one stream (their results are read round by round as they arrive, see _window);
+        threads several rounds at once (up to ROUNDS_CHUNKS chunks a thread and
+        ROUNDS_MEMORY of results), so that they do not wait for each other at the end of
+        every round."""
+        rounds, planned = [], 0
+        while planned < spp and (self.parallel == "processes" or not rounds or (
+                (len(rounds) + 1) * n_tiles <= ROUNDS_CHUNKS * self.threads and
+                (len(rounds) + 1) * self._round_bytes(passes_per_chunk) <= ROUNDS_MEMORY)):
+            rounds.append(min(passes_per_chunk, spp - planned))
+            planned += rounds[-1]
+        return rounds
+
+    def _window(self, n_tiles, passes_per_chunk):
+        """How many chunks the workers may trace ahead of the round being added to the
+        film: ROUNDS_MEMORY of results, and at least two rounds."""
+        return n_tiles * max(2, ROUNDS_MEMORY // self._round_bytes(passes_per_chunk))
 
     def _round_bytes(self, n):
         """The memory that a round's results take: n passes of every pixel, float64 RGB for
@@ -244,17 +261,18 @@ class Render:
         if interrupted is not None:
             raise interrupted
 
-    def _trace(self, jobs):
-        """A round's chunks [(a, b, first_pass, n_passes)] → [(counters, accumulator)], by
-        worker processes, the thread pool or this thread."""
+    def _trace(self, jobs, window):
+        """The chunks [(a, b, first_pass, n_passes)] of a step → an iterator of their
+        (counters, accumulator) in job order, from worker processes (at most `window`
+        chunks ahead of the one read), the thread pool or this thread."""
         paths = sum((b - a) * n for a, b, _, n in jobs)
         if self.parallel == "processes" and paths >= MIN_PARALLEL_PATHS:
-            return workers.shared_pool().run(self.scene, self.settings, self.threads,
-                                             self.width * self.height, jobs, self._cancel,
-                                             local=lambda job: self._chunk(*job))
+            return workers.shared_pool().imap(self.scene, self.settings, self.threads,
+                                              self.width * self.height, jobs, self._cancel,
+                                              local=lambda job: self._chunk(*job), window=window)
         if self._pool is not None and len(jobs) > 1:
-            return list(self._pool.map(lambda j: self._chunk(*j), jobs))
-        return [self._chunk(*j) for j in jobs]
+            return self._pool.map(lambda j: self._chunk(*j), jobs)
+        return (self._chunk(*j) for j in jobs)
 
     def _chunk(self, a, b, first_pass, n_passes):
         """Trace pixels [a, b) for passes first_pass .. first_pass + n_passes − 1 here.

@@ -10,12 +10,17 @@ threads or with one thread.
 
     results = shared_pool().run(scene, settings, 2, W * H, jobs, cancel)
     # jobs: [(a, b, first_pass, n_passes)], results: [(Counters, Accumulator)]
+    for result in shared_pool().imap(..., window=8): ...    # the same, as they arrive
 
-One pool serves every render of the process: a round leases the free workers it asks for,
-so renders running at once (in threads, as the viewer's server runs them) trace side by side. A worker that dies (a
-crash inside a native library) costs nothing but time: its chunk is traced again in this
-process and the worker replaced. Workers ignore Ctrl-C; the render that owns the round
-handles it.
+A step's chunks are dealt out as workers become free, each worker holding one chunk and a
+second one queued behind it while there is work for all (so that it never waits for the
+next message); the render adds each round to its film while the workers trace the next.
+
+One pool serves every render of the process: a step leases the free workers it asks for,
+so renders running at once (in threads, as the viewer's server runs them) trace side by
+side. A worker that dies (a crash inside a native library) costs nothing but time: its
+chunks are traced again in this process and the worker replaced. Workers ignore Ctrl-C;
+the render that owns the step handles it.
 """
 from __future__ import annotations
 
@@ -180,52 +185,68 @@ class WorkerPool:
         workers. Results in job order; (None, None) for jobs left unsent once `cancel` is
         set. local(job) traces a job in this process: while none of the leased workers is
         ready (they are still starting) and for the job of a worker that died."""
+        return list(self.imap(scene, settings, n_workers, P, jobs, cancel, local))
+
+    def imap(self, scene, settings, n_workers, P, jobs, cancel, local=None, window=None):
+        """run() as a stream: yields the results in job order, each as soon as it and those
+        before it are traced, while the workers go on with the next jobs; at most `window`
+        jobs (default: all) are traced ahead of the one the caller waits for. A worker's
+        error is raised once the jobs it had been given ahead are done."""
         if local is None:
             from .integrator import PathTracer
             tracer = functools.cache(lambda: PathTracer(scene, settings))
             local = lambda job: trace_chunk(tracer(), settings.seed, P, *job)     # noqa: E731
         lease = self._lease(n_workers)
+        busy: dict = {}          # connection → (lease index, its jobs in the order sent)
         try:
-            results, error = self._run(lease, scene, settings, P, jobs, cancel, local)
-        except BaseException:
-            # Ctrl-C or a failure between messages: replies could no longer be matched to
-            # requests, so these workers are stopped and others started in their place
-            for i, w in enumerate(lease):
-                lease[i] = self._replace(w)
-            raise
+            yield from self._stream(lease, busy, scene, settings, P, jobs, cancel, local,
+                                    window or len(jobs))
         finally:
+            # Ctrl-C, a failure between messages, or a caller that stopped reading: the
+            # replies still due could no longer be matched to their jobs, so the workers
+            # that owe one are stopped and others started in their place
+            for k, _ in list(busy.values()):
+                lease[k] = self._replace(lease[k])
             self._release(lease)
-        if error is not None:
-            raise error[1] from RuntimeError("in a render worker:\n" + error[2])
-        return results
 
-    def _run(self, lease, scene, settings, P, jobs, cancel, local):
+    def _stream(self, lease, busy, scene, settings, P, jobs, cancel, local, window):
         with self._cond:
             token = self._token(scene)
         blob = []                                     # the scene's pickle, made once if needed
-        results = [(None, None)] * len(jobs)
-        todo = list(range(len(jobs)))[::-1]
-        busy: dict = {}                               # connection → (lease index, job index)
+        results = [None] * len(jobs)
+        todo = list(range(len(jobs)))[::-1]           # the jobs not yet sent, next one last
+        given = 0                                     # results handed to the caller so far
         error = None
 
-        def more():
-            return bool(todo) and not cancel.is_set() and error is None
+        def may_send():
+            return (bool(todo) and todo[-1] < given + window and not cancel.is_set()
+                    and error is None)
 
         def send_next(k):
-            if more():
+            """Keep worker k busy: one job, and a second one queued behind it while there
+            are jobs for every worker (so that it never waits for the next message)."""
+            conn = lease[k].conn
+            sent = busy.get(conn, (k, []))[1]
+            while may_send() and len(sent) < (2 if len(todo) >= len(lease) else 1):
                 i = todo.pop()
-                if self._send(lease[k], scene, token, blob, ("chunk", token, settings, P, jobs[i])):
-                    busy[lease[k].conn] = (k, i)
-                else:                                 # it had gone: another takes the job
-                    todo.append(i)
-                    lease[k] = self._replace(lease[k])
+                if not self._send(lease[k], scene, token, blob, ("chunk", token, settings, P, jobs[i])):
+                    todo.append(i)                    # it had gone: another takes the job
+                    self._lost(lease, busy, k, jobs, results, local)
+                    return
+                sent.append(i)
+                busy[conn] = (k, sent)
 
-        for k, w in enumerate(lease):
-            if w.ready:
-                send_next(k)
-        while busy or more():
+        while given < len(jobs):
+            while given < len(jobs) and results[given] is not None:
+                yield results[given]
+                given += 1
+            for k, w in enumerate(lease):           # (the window may have moved on)
+                if w.ready:
+                    send_next(k)
+            if given == len(jobs) or not (busy or may_send()):
+                break
             starting = {w.conn: k for k, w in enumerate(lease) if not w.ready}
-            if more() and not busy:
+            if may_send() and not busy:
                 # no leased worker is ready yet (they are starting): trace a job here
                 i = todo.pop()
                 results[i] = local(jobs[i])
@@ -238,20 +259,31 @@ class WorkerPool:
                     if self._hear_ready(lease, k):
                         send_next(k)
                     continue
-                k, i = busy.pop(conn)
+                k, sent = busy[conn]
                 try:
                     reply = conn.recv()
-                except (EOFError, OSError):           # it died: its job is traced here
-                    results[i] = local(jobs[i])
-                    self.recovered += 1
-                    lease[k] = self._replace(lease[k])
+                except (EOFError, OSError):           # it died: its jobs are traced here
+                    self._lost(lease, busy, k, jobs, results, local)
                     continue
+                i = sent.pop(0)
+                if not sent:
+                    del busy[conn]
                 if reply[0] == "ok":
                     results[i] = (reply[1], reply[2])
                 elif error is None:
                     error = reply
                 send_next(k)
-        return results, error
+        if error is not None:
+            raise error[1] from RuntimeError("in a render worker:\n" + error[2])
+        for _ in range(given, len(jobs)):             # left unsent: cancelled
+            yield None, None
+
+    def _lost(self, lease, busy, k, jobs, results, local):
+        """Worker k has died: the jobs it held are traced here, and it is replaced."""
+        for i in busy.pop(lease[k].conn, (k, []))[1]:
+            results[i] = local(jobs[i])
+            self.recovered += 1
+        lease[k] = self._replace(lease[k])
 
     def _hear_ready(self, lease, k) -> bool:
         """Read the first message of a starting leased worker, which says it is ready; one

@@ -168,3 +168,43 @@ def test_bad_parallel_is_refused():
     scene = load_scene(str(SCENE_DIR / "cbox.xml"))
     with pytest.raises(ValueError, match="parallel must be one of auto, processes, threads"):
         Render(scene, Settings(width=16, height=16), parallel="gpu")
+
+
+def test_the_stream_gives_results_in_job_order_within_its_window(monkeypatch):
+    """imap: the results of run() in job order, one at a time, while no worker was ever sent
+    a job more than `window` ahead of the one the caller waits for."""
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    s = Settings(seed=8, width=32, height=32, threads=2)
+    jobs = [(a, a + 256, k, 1) for k in range(3) for a in range(0, 1024, 256)]    # 12 chunks
+    pool = shared_pool()
+    pool.start(2, wait_ready=60)
+    expected = pool.run(scene, s, 2, 1024, jobs, threading.Event())
+    send, sent = pool._send, []
+
+    def record(w, scene_, token, blob, msg):
+        sent.append(jobs.index(msg[4]))
+        return send(w, scene_, token, blob, msg)
+    monkeypatch.setattr(pool, "_send", record)
+    for window in (1, 3):
+        sent.clear()
+        for given, (counters, acc) in enumerate(pool.imap(scene, s, 2, 1024, jobs,
+                                                          threading.Event(), window=window)):
+            assert max(sent) < given + window, f"job {max(sent)} sent while the caller waited for {given}"
+            assert counters.samples == 256 and np.array_equal(acc.L, expected[given][1].L)
+        assert sorted(sent) == list(range(len(jobs)))
+
+
+def test_a_caller_that_stops_reading_leaves_the_pool_working():
+    """Closing the stream with chunks still owed (an exception in the caller): the workers
+    that owe them are replaced, and the next stream's results are right."""
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    s = Settings(seed=8, width=64, height=64, threads=2)
+    jobs = [(a, a + 1024, k, 1) for k in range(4) for a in range(0, 4096, 1024)]
+    pool = shared_pool()
+    pool.start(2, wait_ready=60)
+    expected = pool.run(scene, s, 2, 4096, jobs, threading.Event())
+    stream = pool.imap(scene, s, 2, 4096, jobs, threading.Event())
+    next(stream)
+    stream.close()
+    got = pool.run(scene, s, 2, 4096, jobs, threading.Event())
+    assert all(np.array_equal(a[1].L, b[1].L) for a, b in zip(expected, got))

@@ -31,6 +31,7 @@ import os
 import pickle
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import threading
@@ -38,7 +39,7 @@ import time
 import traceback
 import weakref
 from collections import OrderedDict
-from multiprocessing.connection import Connection, wait
+from multiprocessing.connection import wait
 
 import numpy as np
 
@@ -53,6 +54,46 @@ TRACERS_KEPT = 8
 #: page faults → 232, about 4 % less CPU time)
 MALLOC = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20), "MALLOC_TRIM_THRESHOLD_": str(128 << 20),
           "MALLOC_TOP_PAD_": str(16 << 20)}
+
+
+class Channel:
+    """Messages over one end of a socket pair: pickled with protocol 5, numpy arrays sent
+    out of band, straight from their memory and received straight into theirs (a 786 KB
+    result took 3.4 ms through multiprocessing's Connection, 0.5 ms this way)."""
+
+    def __init__(self, sock: socket.socket):
+        self.sock = sock
+
+    def fileno(self):
+        return self.sock.fileno()
+
+    def send(self, obj):
+        buffers = []
+        head = pickle.dumps(obj, protocol=5, buffer_callback=buffers.append)
+        raws = [b.raw() for b in buffers]
+        sizes = [len(head)] + [r.nbytes for r in raws]
+        self.sock.sendall(struct.pack(f"<I{len(sizes)}Q", len(sizes), *sizes) + head)
+        for r in raws:
+            self.sock.sendall(r)
+
+    def recv(self):
+        n, = struct.unpack("<I", self._read(4))
+        sizes = struct.unpack(f"<{n}Q", self._read(8 * n))
+        head = self._read(sizes[0])
+        return pickle.loads(head, buffers=[self._read(size) for size in sizes[1:]])
+
+    def _read(self, size) -> bytearray:
+        buf = bytearray(size)
+        view, got = memoryview(buf), 0
+        while got < size:
+            k = self.sock.recv_into(view[got:], size - got)
+            if k == 0:
+                raise EOFError("the other end has closed")
+            got += k
+        return buf
+
+    def close(self):
+        self.sock.close()
 
 
 def trace_chunk(tracer, seed, width_height, a, b, first_pass, n_passes):
@@ -81,7 +122,7 @@ def main(fd: int):
     IN_WORKER = True
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     from .integrator import PathTracer
-    conn = Connection(fd)
+    conn = Channel(socket.socket(fileno=fd))
     conn.send(("ready",))
     scenes: dict = {}
     tracers: OrderedDict = OrderedDict()
@@ -141,7 +182,7 @@ class _Worker:
         self.process = subprocess.Popen([sys.executable, "-c", code], pass_fds=(theirs.fileno(),),
                                         stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, env=env)
         theirs.close()
-        self.conn = Connection(ours.detach())
+        self.conn = Channel(ours)
         self.scenes: OrderedDict = OrderedDict()     # tokens this worker holds, oldest first
         #: it has imported the renderer and said so ('ready'); until then it is not sent work
         self.ready = False
@@ -301,7 +342,7 @@ class WorkerPool:
             if token not in w.scenes:
                 if not blob:
                     blob.append(pickle.dumps(scene, protocol=pickle.HIGHEST_PROTOCOL))
-                w.send(("scene", token, blob[0]))
+                w.send(("scene", token, pickle.PickleBuffer(blob[0])))   # (out of band)
                 w.scenes[token] = True
                 while len(w.scenes) > SCENES_KEPT:
                     old, _ = w.scenes.popitem(last=False)

@@ -208,3 +208,24 @@ def test_a_caller_that_stops_reading_leaves_the_pool_working():
     stream.close()
     got = pool.run(scene, s, 2, 4096, jobs, threading.Event())
     assert all(np.array_equal(a[1].L, b[1].L) for a, b in zip(expected, got))
+
+
+def test_the_channel_carries_arrays_out_of_band_and_reports_a_closed_end():
+    import pickle
+    import socket
+    a, b = socket.socketpair()
+    ours, theirs = workers.Channel(a), workers.Channel(b)
+    big = np.random.default_rng(1).random((3, 50_000))
+    msg = ("ok", {"L": big, "view": big[:, ::7], "empty": np.zeros((3, 0))},
+           pickle.PickleBuffer(b"scene bytes"), [1, 2.5, None])
+    sender = threading.Thread(target=ours.send, args=(msg,))   # (larger than the socket's buffer)
+    sender.start()
+    got = theirs.recv()
+    sender.join()
+    assert got[0] == "ok" and got[3] == [1, 2.5, None] and bytes(got[2]) == b"scene bytes"
+    assert np.array_equal(got[1]["L"], big) and np.array_equal(got[1]["view"], big[:, ::7])
+    assert got[1]["empty"].shape == (3, 0)
+    ours.close()
+    with pytest.raises(EOFError):
+        theirs.recv()
+    theirs.close()

@@ -12,14 +12,13 @@ threads or with one thread.
     # jobs: [(a, b, first_pass, n_passes)], results: [(Counters, Accumulator)]
     for result in shared_pool().imap(..., window=8): ...    # the same, as they arrive
 
-A step's chunks are dealt out as workers become free, each worker holding one chunk and a
-second one queued behind it while there is work for all (so that it never waits for the
-next message); the render adds each round to its film while the workers trace the next.
+A step's chunks are dealt out as workers become free, and the render adds each round to
+its film while the workers trace the next ones.
 
 One pool serves every render of the process: a step leases the free workers it asks for,
 so renders running at once (in threads, as the viewer's server runs them) trace side by
 side. A worker that dies (a crash inside a native library) costs nothing but time: its
-chunks are traced again in this process and the worker replaced. Workers ignore Ctrl-C;
+chunk is traced again in this process and the worker replaced. Workers ignore Ctrl-C;
 the render that owns the step handles it.
 """
 from __future__ import annotations
@@ -232,13 +231,13 @@ class WorkerPool:
         """run() as a stream: yields the results in job order, each as soon as it and those
         before it are traced, while the workers go on with the next jobs; at most `window`
         jobs (default: all) are traced ahead of the one the caller waits for. A worker's
-        error is raised once the jobs it had been given ahead are done."""
+        error is raised once the jobs already sent are done."""
         if local is None:
             from .integrator import PathTracer
             tracer = functools.cache(lambda: PathTracer(scene, settings))
             local = lambda job: trace_chunk(tracer(), settings.seed, P, *job)     # noqa: E731
         lease = self._lease(n_workers)
-        busy: dict = {}          # connection → (lease index, its jobs in the order sent)
+        busy: dict = {}                      # connection → (lease index, job index)
         try:
             yield from self._stream(lease, busy, scene, settings, P, jobs, cancel, local,
                                     window or len(jobs))
@@ -264,18 +263,15 @@ class WorkerPool:
                     and error is None)
 
         def send_next(k):
-            """Keep worker k busy: one job, and a second one queued behind it while there
-            are jobs for every worker (so that it never waits for the next message)."""
-            conn = lease[k].conn
-            sent = busy.get(conn, (k, []))[1]
-            while may_send() and len(sent) < (2 if len(todo) >= len(lease) else 1):
-                i = todo.pop()
-                if not self._send(lease[k], scene, token, blob, ("chunk", token, settings, P, jobs[i])):
-                    todo.append(i)                    # it had gone: another takes the job
-                    self._lost(lease, busy, k, jobs, results, local)
-                    return
-                sent.append(i)
-                busy[conn] = (k, sent)
+            """Give worker k the next job (the workers take them as they become free)."""
+            if not may_send() or lease[k].conn in busy:
+                return
+            i = todo.pop()
+            if self._send(lease[k], scene, token, blob, ("chunk", token, settings, P, jobs[i])):
+                busy[lease[k].conn] = (k, i)
+            else:                                     # it had gone: another takes the job
+                todo.append(i)
+                lease[k] = self._replace(lease[k])
 
         while given < len(jobs):
             while given < len(jobs) and results[given] is not None:
@@ -300,15 +296,16 @@ class WorkerPool:
                     if self._hear_ready(lease, k):
                         send_next(k)
                     continue
-                k, sent = busy[conn]
+                k, i = busy[conn]
                 try:
                     reply = conn.recv()
-                except (EOFError, OSError):           # it died: its jobs are traced here
-                    self._lost(lease, busy, k, jobs, results, local)
-                    continue
-                i = sent.pop(0)
-                if not sent:
+                except (EOFError, OSError):           # it died: its job is traced here
                     del busy[conn]
+                    results[i] = local(jobs[i])
+                    self.recovered += 1
+                    lease[k] = self._replace(lease[k])
+                    continue
+                del busy[conn]                        # (only once its reply is read whole)
                 if reply[0] == "ok":
                     results[i] = (reply[1], reply[2])
                 elif error is None:
@@ -318,13 +315,6 @@ class WorkerPool:
             raise error[1] from RuntimeError("in a render worker:\n" + error[2])
         for _ in range(given, len(jobs)):             # left unsent: cancelled
             yield None, None
-
-    def _lost(self, lease, busy, k, jobs, results, local):
-        """Worker k has died: the jobs it held are traced here, and it is replaced."""
-        for i in busy.pop(lease[k].conn, (k, []))[1]:
-            results[i] = local(jobs[i])
-            self.recovered += 1
-        lease[k] = self._replace(lease[k])
 
     def _hear_ready(self, lease, k) -> bool:
         """Read the first message of a starting leased worker, which says it is ready; one

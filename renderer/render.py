@@ -279,6 +279,8 @@ class Render:
         Returns (counters, accumulator); (None, None) when cancelled before it started."""
         if self._cancel.is_set():
             return None, None
+        if self.parallel == "threads":          # (this process traces by design)
+            workers.tune_allocator()
         return trace_chunk(self.tracer, self.settings.seed, self.width * self.height,
                            a, b, first_pass, n_passes)
 

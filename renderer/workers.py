@@ -53,6 +53,27 @@ TRACERS_KEPT = 8
 #: page faults → 232, about 4 % less CPU time)
 MALLOC = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20), "MALLOC_TRIM_THRESHOLD_": str(128 << 20),
           "MALLOC_TOP_PAD_": str(16 << 20)}
+#: glibc's mallopt() parameters of the same settings
+_MALLOPT = {"MALLOC_MMAP_THRESHOLD_": -3, "MALLOC_TRIM_THRESHOLD_": -1, "MALLOC_TOP_PAD_": -2}
+_TUNED = False
+
+
+def tune_allocator():
+    """The workers' allocator settings (MALLOC) in this process too, through glibc's
+    mallopt(), once: for renders traced here (one thread, or threads). Settings the user
+    gave in the environment are left alone; nothing happens without glibc."""
+    global _TUNED
+    if _TUNED:
+        return
+    _TUNED = True
+    try:
+        import ctypes
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    for name, value in MALLOC.items():
+        if name not in os.environ:
+            mallopt(_MALLOPT[name], int(value))
 
 
 class Channel:

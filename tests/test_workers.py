@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 
@@ -229,3 +231,24 @@ def test_the_channel_carries_arrays_out_of_band_and_reports_a_closed_end():
     with pytest.raises(EOFError):
         theirs.recv()
     theirs.close()
+
+
+def test_a_render_traced_here_reuses_its_memory():
+    """A render traced in this process sets glibc's allocator as the workers' (keep freed
+    memory for the next bounce's arrays): few page faults a pass, where the default
+    allocator took about 3,600 for the Cornell box at 256² (returning the arrays' memory to
+    the system after each bounce and faulting it in again)."""
+    code = (
+        "import resource, sys\n"
+        "from renderer import Render, Settings, load_scene\n"
+        f"scene = load_scene({str(SCENE_DIR / 'cbox.xml')!r})\n"
+        "r = Render(scene, Settings(estimator='mis', seed=1, width=256, height=256, threads=1))\n"
+        "r.step(2)\n"
+        "f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt\n"
+        "r.step(3)\n"
+        "print((resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0) / 3)\n")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("MALLOC_")}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, env=env, cwd=str(SCENE_DIR.parent))
+    assert out.returncode == 0, out.stderr
+    assert float(out.stdout) < 1000, f"{out.stdout.strip()} page faults a pass"

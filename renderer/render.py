@@ -209,7 +209,7 @@ class Render:
                     self._commit(jobs[r * len(tiles):(r + 1) * len(tiles)], mine, n)
                     done += n
             finally:
-                getattr(results, "close", lambda: None)()
+                results.close()
         return done
 
     def _plan(self, n_tiles, passes_per_chunk, spp):

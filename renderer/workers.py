@@ -50,11 +50,10 @@ SCENES_KEPT = 4
 TRACERS_KEPT = 8
 #: glibc's allocator in the workers: keep freed memory for the next bounce's arrays instead
 #: of returning it to the system and faulting it in again (Cornell box 256², one pass: 3,981
-#: page faults → 232, about 4 % less CPU time)
-MALLOC = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20), "MALLOC_TRIM_THRESHOLD_": str(128 << 20),
-          "MALLOC_TOP_PAD_": str(16 << 20)}
-#: glibc's mallopt() parameters of the same settings
-_MALLOPT = {"MALLOC_MMAP_THRESHOLD_": -3, "MALLOC_TRIM_THRESHOLD_": -1, "MALLOC_TOP_PAD_": -2}
+#: page faults → 232, about 4 % less CPU time): environment variable → (mallopt() parameter
+#: of the same setting, value)
+MALLOC = {"MALLOC_MMAP_THRESHOLD_": (-3, 32 << 20), "MALLOC_TRIM_THRESHOLD_": (-1, 128 << 20),
+          "MALLOC_TOP_PAD_": (-2, 16 << 20)}
 _TUNED = False
 
 
@@ -71,9 +70,9 @@ def tune_allocator():
         mallopt = ctypes.CDLL(None).mallopt
     except (OSError, AttributeError):
         return
-    for name, value in MALLOC.items():
+    for name, (param, value) in MALLOC.items():
         if name not in os.environ:
-            mallopt(_MALLOPT[name], int(value))
+            mallopt(param, value)
 
 
 class Channel:
@@ -196,7 +195,8 @@ class _Worker:
         root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
         code = (f"import sys; sys.path.insert(0, {root!r}); "
                 f"from renderer.workers import main; main({theirs.fileno()})")
-        env = {**MALLOC, **os.environ}                 # (a user's own settings win)
+        env = {**{name: str(value) for name, (_, value) in MALLOC.items()},
+               **os.environ}                           # (a user's own settings win)
         # (stdout closed: nothing a worker prints can mix into the output of a command that
         # writes its result there; its errors still reach stderr)
         self.process = subprocess.Popen([sys.executable, "-c", code], pass_fds=(theirs.fileno(),),

@@ -3,7 +3,9 @@ worker's chunk traced again, a worker's error raised in the render, cancel betwe
 from __future__ import annotations
 
 import os
+import pickle
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -213,8 +215,6 @@ def test_a_caller_that_stops_reading_leaves_the_pool_working():
 
 
 def test_the_channel_carries_arrays_out_of_band_and_reports_a_closed_end():
-    import pickle
-    import socket
     a, b = socket.socketpair()
     ours, theirs = workers.Channel(a), workers.Channel(b)
     big = np.random.default_rng(1).random((3, 50_000))

@@ -138,6 +138,7 @@ def evaluate(data):
                 T.append(("≥ 50 % of wall time inside Embree, one thread (where the share is of wall time)",
                           f"{100 * one[0]['embree_share']:.0f} % (Embree run() alone: "
                           f"{run_share(one[0])})", one[0]["embree_share"] >= 0.5))
+    T.extend(floor_targets(data, eff_of("cbox", "Mitsuba 3 scalar_rgb")[0]))
     for est in ("mis", "nee"):
         ep, _ = eff_of("many_lights", f"PathLab {est}, power selection")
         eu, _ = eff_of("many_lights", f"PathLab {est}, uniform selection")
@@ -174,6 +175,35 @@ def evaluate(data):
         T.append((f"memory: a {mem['width']}² render under 2 GB peak RSS",
                   f"{mem['peak_rss_mb']:.0f} MiB (before the render: {mem['rss_before_render_mb']:.0f} MiB)",
                   mem["peak_rss_mb"] < 2048))
+    return T
+
+
+def floor_best(data):
+    """The fastest run of the floor and of PathLab's one-thread render (the floor section)."""
+    best = {}
+    for x in data.get("floor", []):
+        r = x["result"]
+        if "error" not in r and (x["who"] not in best or r["seconds"] < best[x["who"]]["seconds"]):
+            best[x["who"]] = r
+    return best.get("floor"), best.get("PathLab")
+
+
+def floor_targets(data, scalar_efficiency):
+    """What the floor tells of the targets: PathLab against it, and the most that the floor
+    itself reaches (its Embree share; its efficiency on two threads if they scaled perfectly)."""
+    fl, pl = floor_best(data)
+    if fl is None:
+        return []
+    T = [("(information) the floor's share of time inside Embree (bench/floor.py: the fewest numpy steps of a "
+          "MIS path tracer of the Cornell box, one thread)", f"{100 * fl['embree_share']:.0f} %", None)]
+    if pl is not None:
+        per = fl["samples_per_second"] / pl["samples_per_second"]
+        T.append(("(information) PathLab's one-thread time per sample against the floor's, same run",
+                  f"{per:.2f}×", None))
+    if scalar_efficiency and fl.get("relmse"):
+        x = 2 / (fl["relmse"] * fl["seconds"]) / scalar_efficiency
+        T.append(("(information) the floor's Cornell box efficiency on two threads (twice one thread's) against "
+                  "Mitsuba 3 scalar_rgb", f"{x:.2f}×", None))
     return T
 
 
@@ -359,6 +389,21 @@ def report(data, plots):
                  "default; '2 threads': two threads of one process; the best of each is used for the ratios):\n")
         L.append(table(["threads", "spp", "seconds", "CPU seconds", "samples/s", "embree_share",
                         "Embree run() / (wall × threads)", "others' cores"], rows))
+        L.append("")
+    fl, pl = floor_best(data)
+    if fl is not None:
+        L.append("## The floor\n")
+        L.append("bench/floor.py runs the Cornell box's estimator (mis, balance heuristic, power selection, Russian "
+                 "roulette) with the fewest numpy steps: float32, diffuse triangles and area lights only, numpy's "
+                 "random generator, no film. Alternating with PathLab's one-thread render, the fastest of each:\n")
+        rows = [["the floor", fl["spp"], g(fl["seconds"]), mega(fl["samples_per_second"]),
+                 f"{100 * fl['embree_share']:.0f} %", g(fl.get("relmse", float("nan"))),
+                 ", ".join(f"{100 * v:+.2f} %" for v in fl.get("mean_difference", []))]]
+        if pl is not None:
+            rows.append(["PathLab, one thread", pl["spp"], g(pl["seconds"]), mega(pl["samples_per_second"]),
+                         f"{100 * pl['embree_share']:.0f} %", "–", "–"])
+        L.append(table(["run", "spp", "seconds", "samples/s", "Embree share", "relMSE", "masked mean vs reference"],
+                       rows))
         L.append("")
     if "interactive" in data and "error" not in data["interactive"]:
         it = data["interactive"]

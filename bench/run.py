@@ -3,7 +3,7 @@
     python bench/run.py --out bench/RESULTS.md          # the full run (about 15–20 minutes)
     python bench/run.py --quick --out /tmp/quick.md     # a smoke run (about 2 minutes)
 
-Options: --only scenes,scaling,threads,interactive,memory,profile (default: all);
+Options: --only scenes,scaling,threads,floor,interactive,memory,profile (default: all);
 --no-peers (skip Mitsuba 3); --json PATH (raw results; default beside --out).
 Every measurement runs in a subprocess of its own (bench/pathlab_job.py, which measures with
 pathlab.bench.series, and pathlab.mitsuba's worker for Mitsuba 3); bench/report.py writes
@@ -31,7 +31,7 @@ from pathlab import mitsuba                                             # noqa: 
 from pathlab.bench import doubling                                      # noqa: E402
 from pathlab.common import BatchError                                   # noqa: E402
 
-SECTIONS = ("scenes", "scaling", "threads", "interactive", "memory", "profile")
+SECTIONS = ("scenes", "scaling", "threads", "floor", "interactive", "memory", "profile")
 
 
 CONFIG = {
@@ -54,7 +54,7 @@ CONFIG = {
         "triangles": [1_000, 10_000, 100_000, 1_000_000], "triangles_spp": 8,
         "lights": [10, 100, 1_000, 10_000], "lights_spp": 8,
         "threads_spp": 32, "threads_order": [1, 2, "2 threads", 1, 2, "2 threads"],
-        "interactive_repeats": 15, "memory_size": 2048, "memory_spp": 1, "profile_spp": 16,
+        "floor_spp": 32, "floor_repeats": 2, "interactive_repeats": 15, "memory_size": 2048, "memory_spp": 1, "profile_spp": 16,
     },
     "quick": {
         "scenes": {
@@ -72,7 +72,7 @@ CONFIG = {
         "triangles": [1_000, 100_000], "triangles_spp": 2,
         "lights": [10, 10_000], "lights_spp": 2,
         "threads_spp": 4, "threads_order": [1, 2, "2 threads"],
-        "interactive_repeats": 5, "memory_size": 2048, "memory_spp": 1, "profile_spp": 2,
+        "floor_spp": 4, "floor_repeats": 1, "interactive_repeats": 5, "memory_size": 2048, "memory_spp": 1, "profile_spp": 2,
     },
 }
 
@@ -252,6 +252,20 @@ class Bench:
                               "settings": {"estimator": "mis", "threads": n}, "parallel": parallel})
             runs.append({"threads": t, "result": r})
         self.data["threads"] = runs
+
+    def floor(self):
+        """bench/floor.py and PathLab's one-thread render of the Cornell box, alternating."""
+        self.log("floor")
+        c, runs = self.cfg, []
+        for _ in range(c["floor_repeats"]):
+            runs.append({"who": "floor", "result": self.pathlab({
+                "kind": "floor", "label": "cbox, the floor (bench/floor.py), one thread",
+                "scene": str(SCENE_FILES["cbox"]), "spp": c["floor_spp"], "reference": "cbox"})})
+            runs.append({"who": "PathLab", "result": self.pathlab({
+                "kind": "cost", "label": "cbox mis 256², PathLab, one thread",
+                "scene": str(SCENE_FILES["cbox"]), "spp": c["floor_spp"],
+                "settings": {"estimator": "mis", "threads": 1}, "parallel": "auto"})})
+        self.data["floor"] = runs
 
     def interactive(self):
         self.log("interactive")

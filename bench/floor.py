@@ -83,8 +83,8 @@ class Floor:
             prim, t = hit["primID"], hit["tfar"]
             keep = np.flatnonzero(prim >= 0)
             if len(keep) < len(prim):
-                prim, t, o, d = prim[keep], t[keep], o[:, keep], d[:, keep]
-                beta, sid, pdf_prev = beta[:, keep], sid[keep], pdf_prev[keep]
+                prim, t, sid, pdf_prev = prim[keep], t[keep], sid[keep], pdf_prev[keep]
+                o, d, beta = (np.take(a, keep, 1) for a in (o, d, beta))
             if not len(prim):
                 break
             p = o + t * d
@@ -97,7 +97,7 @@ class Floor:
                 if depth:
                     p_light = np.take(self.hit_pmf_per_area, prim[lit]) * t[lit] ** 2 / cos_o[lit]
                     w = pdf_prev[lit] / (pdf_prev[lit] + p_light)
-                L[:, sid[lit]] += beta[:, lit] * np.take(self.Le, prim[lit], 1) * w
+                add(L, sid[lit], np.take(beta, lit, 1) * np.take(self.Le, prim[lit], 1) * w)
             if depth + 1 >= self.max_depth:
                 break
             beta = beta * (cos_o > 0)                  # one-sided BSDFs: black from behind
@@ -119,10 +119,12 @@ class Floor:
                 p_light = np.take(self.pmf_per_area, i[ok]) * d2[ok] / cos_l[ok]
                 p_bsdf = cos_s[ok] / np.float32(np.pi)
                 c = cos_s[ok] / (p_light + p_bsdf)        # f·cosθ·w_light / p_light, f aside
-                origin = p[:, ok] + self.mag[prim[ok]] * ng[:, ok]
-                blocked = self.trace(origin, (q[:, ok] - origin) * SHADOW_END, np.ones(len(ok), np.float32))
+                ng_ok = np.take(ng, ok, 1)
+                origin = np.take(p, ok, 1) + self.mag[prim[ok]] * ng_ok
+                blocked = self.trace(origin, (np.take(q, ok, 1) - origin) * SHADOW_END,
+                                     np.ones(len(ok), np.float32))
                 free = ok[~blocked]
-                L[:, sid[free]] += beta[:, free] * f[:, free] * np.take(self.Le_l, i[free], 1) * c[~blocked]
+                add(L, sid[free], np.take(beta * f, free, 1) * np.take(self.Le_l, i[free], 1) * c[~blocked])
             # Li: a cosine-weighted direction, β ← β · f·cosθ / p = β · albedo
             u = rng.random((2, m), np.float32)
             r, phi = np.sqrt(u[0]), np.float32(2 * np.pi) * u[1]
@@ -139,11 +141,18 @@ class Floor:
             if depth + 1 >= self.rr_depth:
                 q_rr = np.clip(np.maximum(np.maximum(beta[0], beta[1]), beta[2]), 0.05, 0.95)
                 alive = np.flatnonzero(rng.random(m, np.float32) < q_rr)
-                beta = beta[:, alive] / q_rr[alive]
-                o, d, sid, pdf_prev = o[:, alive], d[:, alive], sid[alive], pdf_prev[alive]
+                beta = np.take(beta, alive, 1) / q_rr[alive]
+                o, d = np.take(o, alive, 1), np.take(d, alive, 1)
+                sid, pdf_prev = sid[alive], pdf_prev[alive]
             if not len(sid):
                 break
         return L
+
+
+def add(L, sid, value):
+    """L[:, sid] += value for unique sid, a row at a time (the fast form of the scatter)."""
+    for row, v in zip(L, value):
+        row[sid] += v
 
 
 def render(scene, width, height, spp, seed=1, warmup=1):

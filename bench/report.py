@@ -138,7 +138,7 @@ def evaluate(data):
                 T.append(("≥ 50 % of wall time inside Embree, one thread (where the share is of wall time)",
                           f"{100 * one[0]['embree_share']:.0f} % (Embree run() alone: "
                           f"{run_share(one[0])})", one[0]["embree_share"] >= 0.5))
-    T.extend(floor_targets(data, eff_of("cbox", "Mitsuba 3 scalar_rgb")[0]))
+    T.extend(bare_targets(data, lambda scene, label: eff_of(scene, label)[0]))
     for est in ("mis", "nee"):
         ep, _ = eff_of("many_lights", f"PathLab {est}, power selection")
         eu, _ = eff_of("many_lights", f"PathLab {est}, uniform selection")
@@ -178,32 +178,36 @@ def evaluate(data):
     return T
 
 
-def floor_best(data):
-    """The fastest run of the floor and of PathLab's one-thread render (the floor section)."""
+def bare_best(data):
+    """(scene, selection) → {"bare": fastest run, "PathLab": fastest run} of the bare section."""
     best = {}
-    for x in data.get("floor", []):
+    for x in data.get("bare", []):
         r = x["result"]
-        if "error" not in r and (x["who"] not in best or r["seconds"] < best[x["who"]]["seconds"]):
-            best[x["who"]] = r
-    return best.get("floor"), best.get("PathLab")
+        slot = best.setdefault((x["scene"], x["selection"]), {})
+        if "error" not in r and (x["who"] not in slot or r["seconds"] < slot[x["who"]]["seconds"]):
+            slot[x["who"]] = r
+    return best
 
 
-def floor_targets(data, scalar_efficiency):
-    """What the floor tells of the targets: PathLab against it, and the most that the floor
-    itself reaches (its Embree share; its efficiency on two threads if they scaled perfectly)."""
-    fl, pl = floor_best(data)
-    if fl is None:
-        return []
-    T = [("(information) the floor's share of time inside Embree (bench/floor.py: the fewest numpy steps of a "
-          "MIS path tracer of the Cornell box, one thread)", f"{100 * fl['embree_share']:.0f} %", None)]
-    if pl is not None:
-        per = fl["samples_per_second"] / pl["samples_per_second"]
-        T.append(("(information) PathLab's one-thread time per sample against the floor's, same run",
-                  f"{per:.2f}×", None))
-    if scalar_efficiency and fl.get("relmse"):
-        x = 2 / (fl["relmse"] * fl["seconds"]) / scalar_efficiency
-        T.append(("(information) the floor's Cornell box efficiency on two threads (twice one thread's) against "
-                  "Mitsuba 3 scalar_rgb", f"{x:.2f}×", None))
+def bare_targets(data, peer_efficiency):
+    """What the bare tracer tells of the targets, per scene and selection: its Embree share,
+    PathLab's time per sample over its own, and its efficiency on two threads (twice one
+    thread's) against Mitsuba 3's (peer_efficiency(scene, variant) → efficiency or None)."""
+    T = []
+    for (scene, selection), runs in bare_best(data).items():
+        bare, pl = runs.get("bare"), runs.get("PathLab")
+        if bare is None:
+            continue
+        parts = [f"Embree {100 * bare['embree_run_share']:.0f} % (all ray queries {100 * bare['embree_share']:.0f} %)"]
+        if pl is not None:
+            parts.append(f"PathLab one thread {bare['samples_per_second'] / pl['samples_per_second']:.2f}× its time "
+                         "per sample")
+        for v in ("scalar_rgb", "llvm_ad_rgb"):
+            e = peer_efficiency(scene, f"Mitsuba 3 {v}")
+            if e and bare.get("relmse"):
+                parts.append(f"on two threads {2 / (bare['relmse'] * bare['seconds']) / e:.2f}× the efficiency of {v}")
+        T.append((f"(information) the bare tracer (bench/bare.py), {scene} mis, {selection} selection",
+                  "; ".join(parts), None))
     return T
 
 
@@ -390,20 +394,29 @@ def report(data, plots):
         L.append(table(["threads", "spp", "seconds", "CPU seconds", "samples/s", "embree_share",
                         "Embree run() / (wall × threads)", "others' cores"], rows))
         L.append("")
-    fl, pl = floor_best(data)
-    if fl is not None:
-        L.append("## The floor\n")
-        L.append("bench/floor.py runs the Cornell box's estimator (mis, balance heuristic, power selection, Russian "
-                 "roulette) with the fewest numpy steps: float32, diffuse triangles and area lights only, numpy's "
-                 "random generator, no film. Alternating with PathLab's one-thread render, the fastest of each:\n")
-        rows = [["the floor", fl["spp"], g(fl["seconds"]), mega(fl["samples_per_second"]),
-                 f"{100 * fl['embree_share']:.0f} %", g(fl.get("relmse", float("nan"))),
-                 ", ".join(f"{100 * v:+.2f} %" for v in fl.get("mean_difference", []))]]
-        if pl is not None:
-            rows.append(["PathLab, one thread", pl["spp"], g(pl["seconds"]), mega(pl["samples_per_second"]),
-                         f"{100 * pl['embree_share']:.0f} %", "–", "–"])
-        L.append(table(["run", "spp", "seconds", "samples/s", "Embree share", "relMSE", "masked mean vs reference"],
-                       rows))
+    best = bare_best(data)
+    if best:
+        L.append("## The bare tracer\n")
+        L.append("bench/bare.py runs the estimator (mis, balance heuristic, the light selection shown, Russian "
+                 "roulette) in the fewest numpy steps: float32, only these scenes' materials and lights, numpy's "
+                 "random generator, no film. Alternating with PathLab's one-thread render of the same scene and "
+                 "selection, the fastest of each; 'ray queries' adds the bare tracer's numpy sphere tests to "
+                 "Embree, as PathLab's embree_share counts its own:\n")
+        rows = []
+        for (scene, selection), runs in best.items():
+            for who in ("bare", "PathLab"):
+                r = runs.get(who)
+                if r is None:
+                    continue
+                bare = who == "bare"
+                rows.append([scene, selection, "the bare tracer" if bare else "PathLab, one thread", r["spp"],
+                             g(r["seconds"]), mega(r["samples_per_second"]),
+                             run_share(r),
+                             f"{100 * r['embree_share']:.0f} %",
+                             g(r["relmse"]) if bare and r.get("relmse") else "–",
+                             ", ".join(f"{100 * v:+.2f} %" for v in r.get("mean_difference", [])) or "–"])
+        L.append(table(["scene", "selection", "run", "spp", "seconds", "samples/s", "Embree run()",
+                        "ray queries (embree_share)", "relMSE", "masked mean vs reference"], rows))
         L.append("")
     if "interactive" in data and "error" not in data["interactive"]:
         it = data["interactive"]

@@ -3,7 +3,7 @@
     python bench/run.py --out bench/RESULTS.md          # the full run (about 15–20 minutes)
     python bench/run.py --quick --out /tmp/quick.md     # a smoke run (about 2 minutes)
 
-Options: --only scenes,scaling,threads,floor,interactive,memory,profile (default: all);
+Options: --only scenes,scaling,threads,bare,interactive,memory,profile (default: all);
 --no-peers (skip Mitsuba 3); --json PATH (raw results; default beside --out).
 Every measurement runs in a subprocess of its own (bench/pathlab_job.py, which measures with
 pathlab.bench.series, and pathlab.mitsuba's worker for Mitsuba 3); bench/report.py writes
@@ -31,7 +31,9 @@ from pathlab import mitsuba                                             # noqa: 
 from pathlab.bench import doubling                                      # noqa: E402
 from pathlab.common import BatchError                                   # noqa: E402
 
-SECTIONS = ("scenes", "scaling", "threads", "floor", "interactive", "memory", "profile")
+#: the bare section's (scene, light selection) pairs: those of the efficiency targets
+BARE_RUNS = (("cbox", "power"), ("veach_mis", "power"), ("veach_mis", "uniform"))
+SECTIONS = ("scenes", "scaling", "threads", "bare", "interactive", "memory", "profile")
 
 
 CONFIG = {
@@ -54,7 +56,7 @@ CONFIG = {
         "triangles": [1_000, 10_000, 100_000, 1_000_000], "triangles_spp": 8,
         "lights": [10, 100, 1_000, 10_000], "lights_spp": 8,
         "threads_spp": 32, "threads_order": [1, 2, "2 threads", 1, 2, "2 threads"],
-        "floor_spp": 32, "floor_repeats": 2, "interactive_repeats": 15, "memory_size": 2048, "memory_spp": 1, "profile_spp": 16,
+        "bare_spp": 32, "bare_repeats": 2, "interactive_repeats": 15, "memory_size": 2048, "memory_spp": 1, "profile_spp": 16,
     },
     "quick": {
         "scenes": {
@@ -72,7 +74,7 @@ CONFIG = {
         "triangles": [1_000, 100_000], "triangles_spp": 2,
         "lights": [10, 10_000], "lights_spp": 2,
         "threads_spp": 4, "threads_order": [1, 2, "2 threads"],
-        "floor_spp": 4, "floor_repeats": 1, "interactive_repeats": 5, "memory_size": 2048, "memory_spp": 1, "profile_spp": 2,
+        "bare_spp": 4, "bare_repeats": 1, "interactive_repeats": 5, "memory_size": 2048, "memory_spp": 1, "profile_spp": 2,
     },
 }
 
@@ -253,19 +255,24 @@ class Bench:
             runs.append({"threads": t, "result": r})
         self.data["threads"] = runs
 
-    def floor(self):
-        """bench/floor.py and PathLab's one-thread render of the Cornell box, alternating."""
-        self.log("floor")
+    def bare(self):
+        """bench/bare.py and PathLab's one-thread render, alternating, on the scenes and
+        light selections of the targets."""
+        self.log("bare")
         c, runs = self.cfg, []
-        for _ in range(c["floor_repeats"]):
-            runs.append({"who": "floor", "result": self.pathlab({
-                "kind": "floor", "label": "cbox, the floor (bench/floor.py), one thread",
-                "scene": str(SCENE_FILES["cbox"]), "spp": c["floor_spp"], "reference": "cbox"})})
-            runs.append({"who": "PathLab", "result": self.pathlab({
-                "kind": "cost", "label": "cbox mis 256², PathLab, one thread",
-                "scene": str(SCENE_FILES["cbox"]), "spp": c["floor_spp"],
-                "settings": {"estimator": "mis", "threads": 1}, "parallel": "auto"})})
-        self.data["floor"] = runs
+        for scene, selection in BARE_RUNS:
+            for _ in range(c["bare_repeats"]):
+                for who in ("bare", "PathLab"):
+                    if who == "bare":
+                        job = {"kind": "bare", "label": f"{scene}, {selection} selection, the bare tracer, one thread",
+                               "scene": str(SCENE_FILES[scene]), "spp": c["bare_spp"], "reference": scene,
+                               "selection": selection}
+                    else:
+                        job = {"kind": "cost", "label": f"{scene} mis, {selection} selection, PathLab, one thread",
+                               "scene": str(SCENE_FILES[scene]), "spp": c["bare_spp"], "parallel": "auto",
+                               "settings": {"estimator": "mis", "threads": 1, "light_selection": selection}}
+                    runs.append({"scene": scene, "selection": selection, "who": who, "result": self.pathlab(job)})
+        self.data["bare"] = runs
 
     def interactive(self):
         self.log("interactive")

@@ -259,8 +259,9 @@ class Bare:
         axis = to / np.sqrt(dc2)
         sin2 = np.minimum(r * r / dc2, 1)
         omc = sin2 / (1 + np.sqrt(1 - sin2))              # 1 − cosθmax
-        cos_t = 1 - u[0] * omc
-        sin_t = np.sqrt(np.maximum(1 - cos_t * cos_t, 0))
+        omc_t = u[0] * omc                                # 1 − cosθ, and sin²θ = (1 − cosθ)(1 + cosθ)
+        cos_t = 1 - omc_t
+        sin_t = np.sqrt(omc_t * (2 - omc_t))
         phi = TWO_PI * u[1]
         s, t = frame(axis)
         wi = sin_t * np.cos(phi) * s + sin_t * np.sin(phi) * t + cos_t * axis

@@ -63,12 +63,15 @@ def pdf_uniform_sphere(w):
 def square_to_uniform_cone(u1, u2, one_minus_cos_max):
     """Directions within angle θmax of +z, uniform in solid angle:
     1 − cosθ = u1·(1 − cosθmax); p(ω) = 1 / (2π (1 − cosθmax)).
-    Takes 1 − cosθmax itself (float64) so that tiny cones keep their precision; the
-    sin θ comes from (1 − cosθ)(1 + cosθ) for the same reason."""
-    one_minus_z = np.asarray(u1, np.float64) * one_minus_cos_max
+    Takes 1 − cosθmax itself so that tiny cones keep their precision; the sin θ comes from
+    (1 − cosθ)(1 + cosθ) for the same reason, so that a float32 array of 1 − cosθmax (one
+    per direction) gives float32 directions as exact as float64 ones; anything else is
+    computed in float64."""
+    dtype = np.float32 if getattr(one_minus_cos_max, "dtype", None) == np.float32 else np.float64
+    one_minus_z = np.asarray(u1, dtype) * one_minus_cos_max
     z = 1 - one_minus_z
     r = np.sqrt(np.maximum(0, one_minus_z * (1 + z)))
-    phi = 2 * np.pi * np.asarray(u2, np.float64)
+    phi = dtype(2 * np.pi) * np.asarray(u2, dtype)
     return np.stack((r * np.cos(phi), r * np.sin(phi), z))
 
 

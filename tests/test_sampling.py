@@ -106,6 +106,22 @@ def test_uniform_cone(omc):
     stats.check(r)
 
 
+@pytest.mark.parametrize("omc", [0.3, 1e-4, 1e-6, 1e-9])
+def test_uniform_cone_float32(omc):
+    """Given a float32 1 − cosθmax per direction (as the sphere lights give it), the cone is
+    sampled in float32, and stays uniform inside however small it is."""
+    def warp(u1, u2):
+        w = sampling.square_to_uniform_cone(np.asarray(u1, np.float32), np.asarray(u2, np.float32),
+                                            np.full(np.shape(u1), omc, np.float32))
+        assert w.dtype == np.float32
+        return w.astype(np.float64)
+    pdf = sampling.pdf_uniform_cone(float(np.float32(omc)))
+    r = stats.chi2_test_2d(warp, lambda w: np.full(np.shape(w)[1:], pdf),
+                           stats.cone_domain(float(np.float32(omc))), n=300_000, bins=(10, 20), seed=18,
+                           name=f"uniform cone float32 1-cos={omc:g}", **LEVEL)
+    stats.check(r)
+
+
 @pytest.mark.parametrize("omc", [1.0, 1e-6])
 def test_uniform_cone_unit_and_inside(omc):
     u1, u2 = stats.uniforms(100_000, 2, seed=16)
@@ -789,16 +805,19 @@ def test_sphere_light_cone_sampling(dist, radius):
     np.testing.assert_allclose(ls.spheres.pdf_light(np.zeros(1, np.int64), p.reshape(3, 1)), 1 / (2 * np.pi * omc), rtol=1e-6)
     np.testing.assert_allclose(s.Le, 3.0)
     # the points: on the sphere, pushed out by the offset δ of the sphere's coordinates and
-    # by 2⁻¹⁹ of the shadow ray's length τ (the distance from p to the point on the sphere)
+    # by 2⁻¹⁹ of the shadow ray's length τ (the distance from p to the point on the sphere),
+    # up to the float32 rounding of the sampled point (a few 2⁻²⁴ of its coordinates and of
+    # τ), which is at most half the offset: every target lies outside the sphere
     off = 2.0 ** -19 * (np.abs(c).max() + radius)
-    rel = s.target - c[:, None]
+    rel = s.target.astype(np.float64) - c[:, None]
     tau = vec.length(s.target - p[:, None]) / (1 + 2.0 ** -19)
-    np.testing.assert_allclose(vec.length(rel), radius + off + 2.0 ** -19 * tau, rtol=1e-7, atol=1e-9 * dist)
+    push = off + 2.0 ** -19 * tau
+    assert np.all(np.abs(vec.length(rel) - (radius + push)) <= push / 2)
     cap = vec.dot(rel, (p - c)[:, None]) / (vec.length(rel) * np.linalg.norm(p - c))
-    assert np.all(cap >= radius / dist - 1e-7), cap.min()
-    # wi points at the sampled point
+    assert np.all(cap >= radius / dist - 1e-6), cap.min()
+    # wi points at the sampled point (a float32 unit vector: to a few of its ulps)
     to = s.target - p[:, None]
-    np.testing.assert_allclose(vec.dot(to, s.wi) / vec.length(to), 1.0, atol=1e-9)
+    np.testing.assert_allclose(vec.dot(to, s.wi) / vec.length(to), 1.0, atol=4e-7)
 
 
 def test_sphere_light_from_inside_is_invalid():

@@ -1,9 +1,12 @@
 """Sphere lights, sampled inside the cone they subtend (uniform in solid angle), which
 never wastes a sample on the far side: p_ω = 1 / (2π(1 − cosθmax)), sin²θmax = r² / d².
 
-A sphere with inward normals (lit from inside) is sampled by area instead: uniform points,
-p_ω = r²_pq / (4πR² cosθy). All in float64: the cone of a small far sphere is too narrow
-for float32.
+The direction is sampled in float32 from quantities that keep their relative precision
+however small and far the sphere: the vector d to the centre (a float64 difference, rounded
+once), 1 − cosθmax = sin²θmax / (1 + cosθmax), sinθ from (1 − cosθ)(1 + cosθ), and the distance
+to the sphere along the sampled direction from the angles alone (sample below); the pdf is
+float64. A sphere with inward normals (lit from inside) is sampled by area instead, in
+float64: uniform points, p_ω = r²_pq / (4πR² cosθy).
 """
 from __future__ import annotations
 
@@ -30,23 +33,20 @@ class SphereLights(Lights):
     offset_scale: float
     pmf: np.ndarray | None = None  # (n,) P(select), once selected()
     delta = False
-    #: what sample() gathers per sphere, once selected(): the rows of SAMPLE_ROWS, float64
+    #: what sample() gathers per sphere, once selected(): `table` (float64) the centre (3)
+    #: and P(select); `table32` r² and how far shadow rays stop short of the sphere (δ of its
+    #: coordinates; 2⁻¹⁹ of the ray's length is added in sample)
     table: np.ndarray | None = field(default=None, init=False, repr=False)
+    table32: np.ndarray | None = field(default=None, init=False, repr=False)
     radiance32: np.ndarray | None = field(default=None, init=False, repr=False)
     any_flip: bool = field(default=False, init=False, repr=False)
-
-    #: the rows of `table`: centre (3), r, r², the r² that a point must exceed to lie
-    #: outside, how far shadow rays stop short of the sphere (δ of its coordinates; and
-    #: 2⁻¹⁹ of the ray's length, added in sample), P(select)
-    SAMPLE_ROWS = 8
 
     def __post_init__(self):
         if self.pmf is None:
             return
-        r2 = self.radius * self.radius
-        self.table = np.vstack((self.center, self.radius, r2, r2 * (1 + 1e-9),
-                                self.offset_scale * (vec.max_abs_component(self.center) + self.radius),
-                                self.pmf))
+        self.table = np.vstack((self.center, self.pmf))
+        self.table32 = np.vstack((self.radius * self.radius, self.offset_scale
+                                  * (vec.max_abs_component(self.center) + self.radius))).astype(np.float32)
         self.radiance32 = self.radiance.astype(np.float32)
         self.any_flip = bool(np.any(self.flip))
 
@@ -65,49 +65,51 @@ class SphereLights(Lights):
         return LightBounds.omnidirectional(self.center - r, self.center + r, self.power)
 
     def sample(self, p, i, u1, u2) -> LightSample:
-        g = np.take(self.table, i, 1)              # the rows of SAMPLE_ROWS of sphere i
-        c, r, r2, r2_outside, offset, pmf = g[0:3], g[3], g[4], g[5], g[6], g[7]
-        p = p.astype(np.float64, copy=False)       # exact; once, not inside every operation
-        to = c - p
+        g = np.take(self.table, i, 1)
+        c, pmf = g[0:3], g[3]
+        r2, offset = np.take(self.table32, i, 1)
+        to64 = c - p                               # float64: exact enough for any sphere
+        to = to64.astype(np.float32)
         dc2 = vec.dot(to, to)
+        outside = dc2 > r2
         dc = np.sqrt(dc2)
-        outside = dc2 > r2_outside
         axis = to / np.where(dc > 0, dc, 1)
         # the cone the sphere subtends: sin²θmax = r²/d², 1 − cosθmax = sin² / (1 + cosθmax)
         sin2 = np.minimum(r2 / np.where(outside, dc2, 1), 1)
-        cos_max = np.sqrt(1 - sin2)
-        omc = sin2 / (1 + cos_max)
+        omc = sin2 / (1 + np.sqrt(1 - sin2))
         s, t = vec.onb(axis)
-        wl = sampling.square_to_uniform_cone(u1, u2, omc)
-        wi = vec.to_world(wl, s, t, axis)
-        # first intersection of p + τ wi with the sphere (tangent rays clamp to the tangent)
-        b = vec.dot(wi, to)
-        tau = b - np.sqrt(np.maximum(b * b - (dc2 - r2), 0))
+        wi = vec.to_world(sampling.square_to_uniform_cone(u1, u2, omc), s, t, axis)
+        # the near crossing of p + τ wi with the sphere, θ from the axis: τ = d (cosθ − √(sin²θmax
+        # − sin²θ)), where sin²θmax − sin²θ = (1 − cosθmax)(1 − u1)(2 − (1 − cosθmax)(1 + u1))
+        # (1 − cosθ = u1 (1 − cosθmax)) has no cancellation
+        tau = dc * ((1 - u1 * omc) - np.sqrt(np.maximum(omc * (1 - u1) * (2 - omc * (1 + u1)), 0)))
         q = p + tau * wi
-        nl = (q - c) / r[None, :]
-        pdf = sampling.pdf_uniform_cone(omc)
         valid = outside & (omc > 0)
-        # the shadow ray ends just off the sphere, toward p: by δ of the sphere's coordinates
-        # and by 2⁻¹⁹ of the ray's length τ, beyond the float32 rounding of its direction
-        # (2⁻²⁴ τ), which would otherwise put the end of a long ray inside a small sphere
-        target = q + nl * (offset + self.offset_scale * tau)
-        pdf = np.where(valid, pdf, 0)
+        pdf = np.where(valid, sampling.pdf_uniform_cone(np.where(valid, omc, 1).astype(np.float64)), 0)
+        # the shadow ray ends just off the sphere, toward p (normal (q − c)/r = (τ wi − d)/r):
+        # by δ of the sphere's coordinates and by 2⁻¹⁹ of the ray's length τ, beyond the
+        # float32 rounding of its direction (2⁻²⁴ τ), which would otherwise put the end of a
+        # long ray inside a small sphere
+        nl = tau * wi - to
+        nl /= np.sqrt(np.maximum(vec.dot(nl, nl), np.float32(1e-38)))
+        target = q + nl * (offset + np.float32(self.offset_scale) * tau)
         if self.any_flip and (flip := np.take(self.flip, i)).any():
             # a sphere lit from inside: uniform points on its area, p_ω = r²_pq / (A cosθy)
             w = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64)
+            r = np.take(self.radius, i)
             qa = c + r * w
             na = -w                                       # inward normal
-            toa = qa - p
+            toa = qa - p.astype(np.float64)
             d2 = vec.dot(toa, toa)
             wia = toa / np.sqrt(np.where(d2 > 0, d2, 1))
             cos_l = -vec.dot(wia, na)
             # inside, with room for the rounding of points on the sphere itself
-            inside = dc2 < r2 * (1 + 1e-4)
+            inside = vec.dot(to64, to64) < r * r * (1 + 1e-4)
             ok = inside & (cos_l > 0) & (d2 > 0)
             with np.errstate(divide="ignore", invalid="ignore"):
                 pdfa = np.where(ok, d2 / (4 * np.pi * r * r * cos_l), 0)
             # the shadow ray ends inside the inscribed icosphere (if traced), or it would hit it
-            ta = qa + na * np.maximum(offset, self.inset * r)
+            ta = qa + na * np.maximum(offset.astype(np.float64), self.inset * r)
             wi, target = np.where(flip, wia, wi), np.where(flip, ta, target)
             pdf, valid = np.where(flip, pdfa, pdf), np.where(flip, ok, valid)
         Le = np.take(self.radiance32, i, 1) * valid

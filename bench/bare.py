@@ -97,11 +97,14 @@ class Bare:
             m.type == "diffuse" or (m.type == "roughconductor" and m.params.get("fresnel_none")
                                     and m.params["distribution"] == "ggx" and "alpha_v" not in m.params))
                  for m in mats)
-        black = all(mats[i].type == "diffuse" and not np.any(mats[i].params["reflectance"])
-                    for i in scene.sph_material)
-        if kinds or not ok or not black or scene.tri_smooth is not None:
+        spheres_ok = not len(scene.sph_radius) or (
+            scene.analytic_spheres is not None and bool(np.all(scene.sph_sign > 0))
+            and all(mats[i].type == "diffuse" and not np.any(mats[i].params["reflectance"])
+                    for i in scene.sph_material))
+        if kinds or not ok or not spheres_ok or scene.tri_smooth is not None:
             raise ValueError("the bare tracer takes flat triangles of diffuse and rough conductor (GGX, "
-                             "material 'none') BSDFs, emitting triangles and black emitting spheres only")
+                             "material 'none') BSDFs, emitting triangles and black, outward emitting spheres "
+                             "traced exactly only")
         self.scene, self.max_depth, self.rr_depth = scene, scene.integrator.max_depth, scene.integrator.rr_depth
         self.camera = scene.camera(width, height)
         material, emitter = scene.tri_i
@@ -117,7 +120,7 @@ class Bare:
         self.ng = scene.tri_nmag[0:3].copy()
         self.mag = scene.tri_nmag[3] * OFFSET
         # embree's primitive → the scene's triangle (spheres are traced here, not by Embree)
-        self.prim_of = scene.bvh_prim if scene.bvh_prim is not None else None
+        self.prim_of = scene.bvh_prim
         # the lights: emitting triangles, then spheres, picked as PathLab picks them ('power':
         # P(light) ∝ Φ; 'uniform': each emitter alike, a mesh's triangles by area)
         a, s = lights.area, lights.spheres

@@ -112,6 +112,25 @@ def cpu_seconds() -> float:
     return total
 
 
+#: the machine probe's array: larger than a core's cache, about the working set of a render
+PROBE_BYTES = 64 << 20
+
+
+def probe() -> float:
+    """GB/s of a numpy multiply streaming over PROBE_BYTES (read and write, the best of three):
+    how fast numpy's memory-bound steps run at this moment. On a shared host this moves with
+    the neighbours' use of the memory system, which /proc/stat cannot see; PathLab, whose
+    steps are memory-bound, slows with it much more than a compiled renderer does."""
+    a = np.ones(PROBE_BYTES // 4, np.float32)
+    b = np.empty_like(a)
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        np.multiply(a, np.float32(1.5), out=b)
+        best = min(best, time.perf_counter() - t0)
+    return 2 * a.nbytes / best / 1e9
+
+
 def machine() -> dict:
     cpu = "unknown"
     try:

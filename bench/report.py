@@ -65,6 +65,11 @@ def run_share(res):
     return "– (in worker processes)" if x is None else f"{100 * x:.0f} %"
 
 
+def probe_text(res):
+    """The machine probe before a measurement (GB/s), or – where the results predate it."""
+    return f"{res['probe_gbps']:.1f}" if "probe_gbps" in res else "–"
+
+
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
@@ -231,6 +236,13 @@ def report(data, plots):
         L.append(f"- CPU used by other processes during each measurement (machine busy time from /proc/stat "
                  f"minus the worker's own CPU time, over the wall time): median {sorted(oc)[len(oc) // 2]:.2f}, "
                  f"max {max(oc):.2f} cores of {m['nproc']} (column \"others' cores\")")
+    pg = data.get("probe_gbps", [])
+    if pg:
+        L.append(f"- machine probe before each measurement (a numpy multiply streaming over 64 MB, bench/common.py "
+                 f"probe): median {sorted(pg)[len(pg) // 2]:.1f} GB/s, {min(pg):.1f}–{max(pg):.1f} (column \"probe "
+                 f"GB/s\")" + (f"; **the machine's speed for numpy changed by {max(pg) / min(pg):.2f}× during the "
+                                "run**: compare measurements taken at similar probes, and read ratios between "
+                                "sections with care" if max(pg) > 1.25 * min(pg) else ""))
     if busy(data):
         L.append("- **the machine was busy** (other processes used more than a quarter of a core during some "
                  "measurements): absolute times are inflated there; the ratios of measurements taken back to back "
@@ -279,7 +291,8 @@ def report(data, plots):
                 res = r["result"]
                 if "error" in res:
                     rows.append([r["label"], "–", "–", "–", "–", "–", "–", "–", "–", "–", "–", "–",
-                                 (res["error"] or "").strip().splitlines()[-1][:80] if res.get("error") else "–"])
+                                 (res["error"] or "").strip().splitlines()[-1][:80] if res.get("error") else "–",
+                                 probe_text(res)])
                     continue
                 p = last(r)
                 e, ec = point_efficiency(p), point_efficiency(p, cpu=True)
@@ -293,10 +306,10 @@ def report(data, plots):
                              g(p["relmse"] - floor) if p.get("relmse") and floor is not None else "–",
                              g(e), g(ec), *ratios, f"{res.get('peak_rss_mb', 0):.0f}",
                              ", ".join(f"{c:.4f}" for c in res.get("mean_rgb", [])),
-                             f"{res.get('other_cores', float('nan')):.2f}"])
+                             f"{res.get('other_cores', float('nan')):.2f}", probe_text(res)])
             L.append(table(["run", "spp", "seconds", "samples/s", "relMSE", "relMSE − floor", "efficiency",
                             "efficiency (CPU s)", "vs scalar_rgb", "vs llvm_ad_rgb", "peak RSS MiB",
-                            "image mean RGB", "others' cores"], rows))
+                            "image mean RGB", "others' cores", "probe GB/s"], rows))
             L.append("")
             rows = []
             for r in runs:
@@ -388,11 +401,11 @@ def report(data, plots):
                 continue
             rows.append([x["threads"], r["spp"], g(r["seconds"]), g(r["cpu_seconds"]), mega(r["samples_per_second"]),
                          f"{100 * r['embree_share']:.0f} %", run_share(r),
-                         f"{r.get('other_cores', float('nan')):.2f}"])
+                         f"{r.get('other_cores', float('nan')):.2f}", probe_text(r)])
         L.append("Threads (Cornell box mis 256², alternating; 1: this process, 2: two worker processes, the "
                  "default; '2 threads': two threads of one process; the best of each is used for the ratios):\n")
         L.append(table(["threads", "spp", "seconds", "CPU seconds", "samples/s", "embree_share",
-                        "Embree run() / (wall × threads)", "others' cores"], rows))
+                        "Embree run() / (wall × threads)", "others' cores", "probe GB/s"], rows))
         L.append("")
     best = bare_best(data)
     if best:
@@ -414,9 +427,10 @@ def report(data, plots):
                              run_share(r),
                              f"{100 * r['embree_share']:.0f} %",
                              g(r["relmse"]) if bare and r.get("relmse") else "–",
-                             ", ".join(f"{100 * v:+.2f} %" for v in r.get("mean_difference", [])) or "–"])
+                             ", ".join(f"{100 * v:+.2f} %" for v in r.get("mean_difference", [])) or "–",
+                             probe_text(r)])
         L.append(table(["scene", "selection", "run", "spp", "seconds", "samples/s", "Embree run()",
-                        "ray queries (embree_share)", "relMSE", "masked mean vs reference"], rows))
+                        "ray queries (embree_share)", "relMSE", "masked mean vs reference", "probe GB/s"], rows))
         L.append("")
     if "interactive" in data and "error" not in data["interactive"]:
         it = data["interactive"]

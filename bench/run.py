@@ -25,7 +25,7 @@ if __package__ in (None, ""):
 from bench import profile as _profile                                   # noqa: E402
 from bench.common import (PEER_VARIANTS, ROOT, SCENE_FILES, THREADS,  # noqa: E402
                           children_cpu_seconds, find_reference, loadavg, machine,
-                          machine_busy_seconds, reference_floor, repo_path, run_worker)
+                          machine_busy_seconds, probe, reference_floor, repo_path, run_worker)
 from bench.report import evaluate, last, plot, report                   # noqa: E402
 from pathlab import mitsuba                                             # noqa: E402
 from pathlab.bench import doubling                                      # noqa: E402
@@ -110,6 +110,7 @@ class Bench:
     def job(self, label, run):
         """One measurement: run() in a subprocess, with the load and others' CPU around it."""
         self.quiet()
+        speed = probe()
         l0 = loadavg()
         b0, c0 = machine_busy_seconds(), children_cpu_seconds()
         t0 = time.perf_counter()
@@ -124,8 +125,11 @@ class Bench:
         others = max(0.0, ((b1 - b0) - (c1 - c0)) / dt) if dt > 0 else float("nan")
         r["other_cores"] = others
         self.data.setdefault("other_cores", []).append(others)
+        r["probe_gbps"] = speed
+        self.data.setdefault("probe_gbps", []).append(speed)
         status = "error: " + r["error"].strip().splitlines()[-1] if "error" in r else "ok"
-        self.log(f"  [{dt:6.1f} s, load {l1[0]:.1f}, others {others:.2f} cores] {label}: {status}")
+        self.log(f"  [{dt:6.1f} s, load {l1[0]:.1f}, others {others:.2f} cores, probe {speed:.1f} GB/s] "
+                 f"{label}: {status}")
         return r
 
     def pathlab(self, job):

@@ -8,9 +8,15 @@ over the workers by the groups given here:
 * the files of independent computations without module fixtures are spread test by test;
 * every other file is a group of its own, so that its module fixtures (a server, a built
   wheel, a batch run) are set up once.
+
+The tests of Ctrl-C send SIGINT as a user's terminal would. A suite started as a background
+job of a script inherits SIGINT ignored (POSIX has such jobs ignore it), and so would every
+render the tests start; pytest_configure gives the suite's processes (and so the ones they
+start) Python's own handler back.
 """
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 
 import pytest
@@ -20,6 +26,11 @@ from common import REFERENCES, ROOT, SCENES, builtin_scene  # noqa: F401 (re-exp
 TIMED = {"test_reliability_server.py", "test_reliability_cli.py", "test_server.py", "e2e"}
 SPREAD = {"test_anisotropic.py", "test_bsdfs_extra.py", "test_closed_forms.py",
           "test_reliability_numerics.py", "test_robustness.py", "test_sampling.py"}
+
+
+def pytest_configure(config):
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def pytest_collection_modifyitems(config, items):

@@ -24,6 +24,8 @@ import time
 import numpy as np
 
 from renderer.lights.selection import selection_weights
+from renderer.vec import dot, onb
+from renderer.wavefront import scatter_add
 
 #: the shadow rays end this fraction of the way to the light sample (off the light)
 SHADOW_END = np.float32(1 - 2.0 ** -12)
@@ -32,19 +34,6 @@ OFFSET = np.float32(2.0 ** -19)
 PI = np.float32(np.pi)
 TWO_PI = np.float32(2 * np.pi)
 DIFFUSE, CONDUCTOR = 0, 1
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def frame(n):
-    """Duff et al.'s orthonormal basis (s, t) around the unit normals n (3, N)."""
-    sign = np.copysign(np.float32(1), n[2])
-    a = -1 / (sign + n[2])
-    b = n[0] * n[1] * a
-    return (np.stack((1 + sign * n[0] * n[0] * a, sign * b, -sign * n[0])),
-            np.stack((b, sign + n[1] * n[1] * a, -n[1])))
 
 
 def ggx_D(m, a2):
@@ -75,12 +64,6 @@ def ggx_sample_visible(v, alpha, u1, u2):
     nh = p1 * t1 + p2 * t2 + p3 * vh
     m = np.stack((alpha * nh[0], alpha * nh[1], np.maximum(nh[2], 0)))
     return m / np.sqrt(dot(m, m))
-
-
-def add(L, sid, value):
-    """L[:, sid] += value for unique sid, a row at a time (the fast form of the scatter)."""
-    for row, v in zip(L, value):
-        row[sid] += v
 
 
 class Bare:
@@ -266,7 +249,7 @@ class Bare:
         cos_t = 1 - omc_t
         sin_t = np.sqrt(omc_t * (2 - omc_t))
         phi = TWO_PI * u[1]
-        s, t = frame(axis)
+        s, t = onb(axis)
         wi = sin_t * np.cos(phi) * s + sin_t * np.sin(phi) * t + cos_t * axis
         b = dot(wi, to)
         f = to - b * wi
@@ -317,7 +300,7 @@ class Bare:
                 if depth:
                     p_light = self.pdf_light_hit(prim[lit], sphere[lit], np.take(o, lit, 1), t[lit], cos_o[lit])
                     w = pdf_prev[lit] / (pdf_prev[lit] + p_light)
-                add(L, sid[lit], np.take(beta, lit, 1) * Le * w)
+                scatter_add(L, sid[lit], np.take(beta, lit, 1) * Le * w)
             if depth + 1 >= self.max_depth:
                 break
             # the paths go on from triangles they hit on the front (spheres reflect nothing)
@@ -328,7 +311,7 @@ class Bare:
             if not len(prim):
                 break
             p = o + t * d
-            s, tt = frame(ng)
+            s, tt = onb(ng)
             wo = np.stack((-dot(d, s), -dot(d, tt), cos_o))
             kind, colour, a2 = np.take(self.kind, prim), np.take(self.colour, prim, 1), np.take(self.a2, prim)
             m = len(prim)
@@ -348,7 +331,7 @@ class Bare:
                     self.sphere_seconds += time.perf_counter() - t0
                 free = ok[~blocked]
                 c = 1 / (p_light[free] + p_bsdf[free])          # w_light / p_light
-                add(L, sid[free], np.take(beta * f * Le, free, 1) * c)
+                scatter_add(L, sid[free], np.take(beta * f * Le, free, 1) * c)
             # Li: a BSDF sample, β ← β · f·cosθ / p
             u = rng.random((2, m), np.float32)
             wl, weight, pdf_prev = self.bsdf_sample(kind, colour, a2, wo, u[0], u[1])

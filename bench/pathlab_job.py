@@ -204,7 +204,7 @@ def bare(job):
     out = {"spp": job["spp"], "seconds": seconds, "cpu_seconds": cpu_seconds() - c0, "width": w, "height": h,
            "samples": w * h * job["spp"], "samples_per_second": w * h * job["spp"] / seconds,
            "embree_seconds": embree, "embree_run_share": embree / seconds, "embree_share": rays / seconds,
-           "mean_rgb": image.reshape(-1, 3).mean(0).tolist()}
+           "mean_rgb": image.reshape(-1, 3).mean(0).tolist(), "load_seconds": load_s}
     if job.get("reference"):
         ref = find_reference(job["reference"])
         out.update(relmse=metrics.relmse(image, ref[0]), reference=repo_path(ref[2]),

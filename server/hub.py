@@ -524,8 +524,9 @@ class Hub:
                               "choose a lower resolution or fewer layers")
         held = [j for j in self.jobs if j is not frees]
         count, memory = len(held), sum(j.memory for j in held)
-        idle = sorted((j for j in held if j.idle() and not self.scheduler.queued(j)),
-                      key=lambda j: j.last_active)
+        # idle whether or not a worker still holds it: after its last frame a job stays in
+        # the scheduler's hands a moment, and stopping it there is safe (run_slice checks)
+        idle = sorted((j for j in held if j.idle()), key=lambda j: j.last_active)
         victims = []
         while count >= self.max_renders or memory + need > self.max_memory:
             if not idle:

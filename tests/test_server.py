@@ -581,6 +581,36 @@ def test_at_the_bound_the_oldest_idle_render_is_freed_and_its_viewer_told():
     wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)
 
 
+def test_a_done_render_still_in_its_worker_s_hands_is_idle_and_can_be_freed():
+    """Between a job's last frame (the page is told it is done) and its worker putting it
+    down, the job is still in the scheduler's hands: it is idle all the same and is freed at
+    the bound, not counted as rendering (the window is short, but a loaded machine hits it)."""
+    app = create_app(max_renders=2, max_resolution=256, render_threads=1)
+    hub = app.state.hub
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(pane=0, target_spp=2, estimator="bsdf")
+        page.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == 0
+                          and m[1]["state"] == "done", 30, "pane 0 done")
+        done = hub.jobs[0]
+        wait_until(lambda: not hub.scheduler.queued(done), 10, "the worker to put it down")
+        with hub.scheduler.cond:
+            hub.scheduler.running.add(done)      # as if its worker had not yet returned
+        try:
+            page.set_pane(pane=1, target_spp=4096, estimator="nee")
+            page.wait_json("pane", pane=1)
+            page.set_pane(pane=2, target_spp=4096, estimator="mis")
+            page.wait(lambda m: m[0] == "json" and (m[1]["type"] == "pane" and m[1]["pane"] == 2
+                                                    or m[1]["type"] == "error"), 15, "pane 2")
+            assert page.messages[-1][1]["type"] == "pane", page.messages[-1][1]
+            assert hub.evictions == 1 and done.cancelled
+        finally:
+            with hub.scheduler.cond:
+                hub.scheduler.running.discard(done)
+            hub.scheduler.wake(done)
+    wait_until(lambda: hub.active() == 0 and not render_threads(), 10)
+
+
 def test_memory_bound_refuses_a_render_larger_than_it():
     app = create_app(max_resolution=256, max_memory_mib=1, render_threads=1)
     with TestClient(app) as c, c.websocket_connect("/ws") as ws:

@@ -40,6 +40,10 @@ class BoxFilter:
     def positions(self, index, u, size: int, sample_border: bool = False):
         return np.asarray(index).astype(np.float64) + u
 
+    def variance_inflation(self) -> float:
+        """Pixels are independent estimates: their errors add as they are."""
+        return 1.0
+
 
 class GaussianFilter:
     """Mitsuba's windowed Gaussian of standard deviation `stddev` pixels, radius 4·stddev,
@@ -93,6 +97,19 @@ class GaussianFilter:
         (2R + 1, n), row R + o for offset o, with R the reach of the filter in pixels."""
         offsets = np.arange(-self.reach, self.reach + 1, dtype=np.float64)
         return self.eval(np.asarray(u, np.float64)[None, :] - 0.5 - offsets[:, None])
+
+    def variance_inflation(self, sample_border: bool = False) -> float:
+        """Var(Σ_p I(p)) / Σ_p Var(I(p)) over a patch of pixels: a splatted sample i adds
+        w_ip·L_i to every pixel p it reaches, so neighbours share its error and
+            Cov(I(p), I(q)) ∝ Σ_i w_ip w_iq,   the factor = E[(Σ_p w_p)²] / E[Σ_p w_p²],
+        with w_p the weights of one sample at a uniform position in its pixel: per axis,
+        squared for the separable 2-D filter (the mean over a fine grid of positions). With
+        sample_border each sample belongs to one pixel: 1."""
+        if sample_border:
+            return 1.0
+        w = self.splat_weights((np.arange(4096) + 0.5) / 4096)
+        axis = np.mean(w.sum(axis=0) ** 2) / np.mean((w * w).sum(axis=0))
+        return float(axis * axis)
 
     @property
     def reach(self) -> int:

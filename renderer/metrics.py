@@ -7,7 +7,10 @@ benchmark scripts, the server's live statistics):
   masked mean       per-channel image mean over the pixels whose reference stays ≤ 1 in every
                     channel (emitters seen directly are left out: their pixel-coverage noise
                     would swamp the mean of a scene with small bright lights)
-  stderr of mean    √(Σ se²) / n over the same pixels (pixels are independent estimates)
+  stderr of mean    √(a · Σ se²) / n over the same pixels, with a = 1 when pixels are
+                    independent estimates (box film) and a = the filter's variance inflation
+                    when a splatting filter makes neighbours share samples (3.3 for
+                    Mitsuba's default gaussian: filters.GaussianFilter.variance_inflation)
   bias z-score      (mean(x) − mean(r)) / √(se_x² + se_r²): a biased estimator's |z| grows
                     like √N, an unbiased one's stays of order 1
 
@@ -71,10 +74,11 @@ def masked_mean(image, mask) -> np.ndarray:
     return _f64(image)[mask].mean(axis=0)
 
 
-def stderr_of_mean(stderr, mask) -> np.ndarray:
-    """(3,) standard error of the masked image mean, from the per-pixel standard errors."""
+def stderr_of_mean(stderr, mask, inflation: float = 1.0) -> np.ndarray:
+    """(3,) standard error of the masked image mean, from the per-pixel standard errors;
+    inflation: Var(sum) / Σ Var of neighbouring pixels (the film's rfilter.variance_inflation)."""
     se = _f64(stderr)[mask]
-    return np.sqrt((se * se).sum(axis=0)) / max(len(se), 1)
+    return np.sqrt(inflation * (se * se).sum(axis=0)) / max(len(se), 1)
 
 
 def mean_difference(image, reference) -> np.ndarray:
@@ -84,14 +88,15 @@ def mean_difference(image, reference) -> np.ndarray:
     return (mx - mr) / np.maximum(np.abs(mr), 1e-12)
 
 
-def bias_z(image, stderr, reference, reference_stderr=None) -> np.ndarray:
+def bias_z(image, stderr, reference, reference_stderr=None, inflation: float = 1.0) -> np.ndarray:
     """(3,) z-score of the masked image mean against the reference's; the reference's own
-    standard error is added in quadrature when given."""
+    standard error is added in quadrature when given (both films of one filter, whose
+    variance inflation is `inflation`)."""
     keep = mean_mask(reference)
     diff = masked_mean(image, keep) - masked_mean(reference, keep)
-    var = stderr_of_mean(stderr, keep) ** 2
+    var = stderr_of_mean(stderr, keep, inflation) ** 2
     if reference_stderr is not None:
-        var = var + stderr_of_mean(reference_stderr, keep) ** 2
+        var = var + stderr_of_mean(reference_stderr, keep, inflation) ** 2
     return diff / np.maximum(np.sqrt(var), 1e-300)
 
 

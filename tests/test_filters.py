@@ -5,8 +5,9 @@
   normalised filter, and a negative control (the uniform jitter); without it they are the
   uniform jitter, and the film splats them.
 * The splat against the sum Σ w(x_i − p) L_i written out; bit-identical images whatever the
-  threads, wave size and steps; the reported stderr against the spread of independent
-  renders; merging the sums of several renders.
+  threads, wave size and steps; the reported stderr, of each pixel and of the image mean
+  (the filter's variance inflation), against the spread of independent renders; merging
+  the sums of several renders.
 * The loader: no <rfilter> is Mitsuba's gaussian (stddev 0.5), stddev is read and checked.
 * scenes/tests/filter_edges.xml (no <rfilter>; thin bars, a disk, a ball) against its
   converged Mitsuba 3 reference: relMSE at most 1.5x Mitsuba's own at equal spp; the box
@@ -251,6 +252,31 @@ def test_stderr_matches_the_spread_of_independent_renders():
     assert 0.85 < ratio < 1.15
 
 
+def test_stderr_of_the_image_mean_counts_the_pixels_the_splats_share():
+    """The standard error of a gaussian film's image mean (metrics.stderr_of_mean with the
+    filter's variance inflation, 3.3 at stddev 0.5) against the spread of the means of 100
+    renders with different seeds: neighbouring pixels share each sample's error, so summing
+    the pixels' variances as if they were independent falls short about 3.3x. 99 degrees of
+    freedom put the observed variance within ±30 % at 2.5σ."""
+    scene = edges_scene(width=32, height=24)
+    inflation = GaussianFilter(0.5).variance_inflation()
+    assert 3.2 < inflation < 3.45 and BoxFilter().variance_inflation() == 1
+    means, errs = [], []
+    for seed in range(100):
+        with Render(scene, Settings(estimator="mis", light_selection="uniform", seed=500 + seed)) as r:
+            r.step(4)
+            means.append(r.mean())
+            errs.append(r.stderr())
+    keep = metrics.mean_mask(np.mean(means, axis=0))
+    observed = np.var([metrics.masked_mean(m, keep) for m in means], axis=0, ddof=1)
+    reported = np.mean([metrics.stderr_of_mean(e, keep, inflation) ** 2 for e in errs], axis=0)
+    independent = np.mean([metrics.stderr_of_mean(e, keep) ** 2 for e in errs], axis=0)
+    print("reported / observed variance of the image mean:", reported / observed,
+          "as if independent:", independent / observed)
+    assert np.all((0.7 < reported / observed) & (reported / observed < 1.4))
+    assert np.all(independent / observed < 0.45)
+
+
 def test_merged_sums_of_gaussian_renders():
     """pathlab's merge of independent renders (sums() → Film.add_sums) keeps the weights:
     one render merged is that render bit for bit, two are ΣN / ΣD over both; the weight
@@ -306,7 +332,7 @@ def test_gaussian_filter_matches_mitsuba():
     res = edges_check(image)
     assert res.passed, res.report()
     assert np.all(np.abs(metrics.bias_z(image, stderr, np.load(
-        SCENE_DIR / "references" / "filter_edges.npy"))) < 4)
+        SCENE_DIR / "references" / "filter_edges.npy"), inflation=GaussianFilter(0.5).variance_inflation())) < 4)
 
 
 def test_box_filter_fails_the_same_test():

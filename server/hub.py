@@ -438,10 +438,6 @@ class Scheduler:
             k = self._key(job)
             return sum(1 for j in self.ready if self._key(j) < k)
 
-    def queued(self, job: RenderJob) -> bool:
-        with self.cond:
-            return job in self.ready or job in self.running
-
     def _next(self) -> RenderJob | None:
         with self.cond:
             while not self.ready:

@@ -593,7 +593,9 @@ def test_a_done_render_still_in_its_worker_s_hands_is_idle_and_can_be_freed():
         page.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == 0
                           and m[1]["state"] == "done", 30, "pane 0 done")
         done = hub.jobs[0]
-        wait_until(lambda: not hub.scheduler.queued(done), 10, "the worker to put it down")
+        sched = hub.scheduler
+        wait_until(lambda: done not in sched.running and done not in sched.ready, 10,
+                   "the worker to put it down")
         with hub.scheduler.cond:
             hub.scheduler.running.add(done)      # as if its worker had not yet returned
         try:

@@ -233,18 +233,23 @@ def test_splat_film_is_bit_identical_whatever_the_batching():
         assert all(np.array_equal(a, b) for a, b in zip(base, other)), (steps, extra)
 
 
+def independent_renders(scene, count: int, spp: int, seed: int):
+    """The means and stderrs of `count` renders of the scene at spp, seeds seed, seed + 1, ..."""
+    means, errs = [], []
+    for k in range(count):
+        with Render(scene, Settings(estimator="mis", light_selection="uniform", seed=seed + k)) as r:
+            r.step(spp)
+            means.append(r.mean())
+            errs.append(r.stderr())
+    return means, errs
+
+
 def test_stderr_matches_the_spread_of_independent_renders():
     """The delta-method stderr of the ratio estimator against the standard deviation of
     the means of 30 renders with different seeds, pixel by pixel: the mean of the reported
     variances over the mean of the observed ones (each observed variance has 29 degrees
     of freedom, so over 1,440 pixel channels the ratio is good to a few per cent)."""
-    scene = edges_scene(width=16, height=10)
-    means, errs = [], []
-    for seed in range(30):
-        with Render(scene, Settings(estimator="mis", light_selection="uniform", seed=200 + seed)) as r:
-            r.step(8)
-            means.append(r.mean())
-            errs.append(r.stderr())
+    means, errs = independent_renders(edges_scene(width=16, height=10), 30, spp=8, seed=200)
     observed = np.var(np.array(means, np.float64), axis=0, ddof=1)
     reported = np.mean(np.square(np.array(errs, np.float64)), axis=0)
     ratio = reported.mean() / observed.mean()
@@ -258,15 +263,9 @@ def test_stderr_of_the_image_mean_counts_the_pixels_the_splats_share():
     renders with different seeds: neighbouring pixels share each sample's error, so summing
     the pixels' variances as if they were independent falls short about 3.3x. 99 degrees of
     freedom put the observed variance within ±30 % at 2.5σ."""
-    scene = edges_scene(width=32, height=24)
     inflation = GaussianFilter(0.5).variance_inflation()
     assert 3.2 < inflation < 3.45 and BoxFilter().variance_inflation() == 1
-    means, errs = [], []
-    for seed in range(100):
-        with Render(scene, Settings(estimator="mis", light_selection="uniform", seed=500 + seed)) as r:
-            r.step(4)
-            means.append(r.mean())
-            errs.append(r.stderr())
+    means, errs = independent_renders(edges_scene(width=32, height=24), 100, spp=4, seed=500)
     keep = metrics.mean_mask(np.mean(means, axis=0))
     observed = np.var([metrics.masked_mean(m, keep) for m in means], axis=0, ddof=1)
     reported = np.mean([metrics.stderr_of_mean(e, keep, inflation) ** 2 for e in errs], axis=0)

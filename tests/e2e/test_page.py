@@ -26,7 +26,8 @@ PANE_STATE = """(id) => {
   let hash = 0;
   if (l) for (let i = 0; i < l.pixels.length; i += 3) hash = (hash * 31 + l.pixels[i]) >>> 0;
   return { gen: r.gen, spp: l ? l.spp : 0, frames: r.frames, hash, state: r.stats && r.stats.state,
-           estimator: r.info && r.info.settings.estimator, error: r.error, kind: r.display.kind };
+           estimator: r.info && r.info.settings.estimator, heuristic: r.info && r.info.settings.heuristic,
+           error: r.error, kind: r.display.kind };
 }"""
 
 
@@ -90,7 +91,8 @@ def test_direct_illumination_and_mis_toggles_change_the_stream(page, live_server
     assert page.locator("#heuristic").is_disabled()
     page.locator("#mis").check()
     page.select_option("#heuristic", "power")
-    mis = wait_pane(page, 0, f"r.gen > {nee['gen']} && r.estimator === 'mis'")
+    # (the balance heuristic's render may come first: its frames at low spp are the start's)
+    mis = wait_pane(page, 0, f"r.gen > {nee['gen']} && r.estimator === 'mis' && r.heuristic === 'power'")
     assert len({start["hash"], off["hash"], nee["hash"], mis["hash"]}) == 4
     assert not page.errors
 

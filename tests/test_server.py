@@ -540,13 +540,15 @@ def test_a_waiting_page_is_told_its_place():
                 p.set_pane(target_spp=2, width=16, height=16, seed=i)
                 p.wait_json("pane")
             wait_until(lambda: hub.scheduler.most_running == workers, 10, "the workers to be busy")
-            last = pages[-1].wait_json("queue", timeout=10)
-            assert last["ahead"] == n - workers - 1, last
+            # with every worker busy, the renders queued before the last page's are ahead of
+            # it (its first message may count more: the workers take their renders meanwhile)
+            pages[-1].seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "queue"
+                                   and m[1]["ahead"] == n - workers - 1, 10, "its place")
             GatedRender.gate.set()
             for p in pages:
                 p.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["spp"] == 2, 60)
             places = [m[1]["ahead"] for m in pages[-1].messages if m[0] == "json" and m[1]["type"] == "queue"]
-            assert places == sorted(places, reverse=True) and places[0] == n - workers - 1, places
+            assert places == sorted(places, reverse=True) and places[0] <= n - 1, places
         finally:
             GatedRender.gate.set()
             for cm in cms:

@@ -40,7 +40,7 @@ class BoxFilter:
     def positions(self, index, u, size: int, sample_border: bool = False):
         return np.asarray(index).astype(np.float64) + u
 
-    def variance_inflation(self) -> float:
+    def variance_inflation(self, sample_border: bool = False) -> float:
         """Pixels are independent estimates: their errors add as they are."""
         return 1.0
 

@@ -2,9 +2,11 @@
 machinery under the integrator (integrator.py), as wavefront.py is.
 
   Materials     one kernel per distinct BSDF; materials that differ only by a colour f is
-                linear in share a kernel, tinted per path; a material with a texture on
-                another colour gets, per bounce, a copy of its kernel with the colours of
-                the paths at it (BSDF.with_colours)
+                linear in share a kernel, tinted per path; materials that differ only by
+                a number the BSDF can take per path (a rough conductor's α) share one too,
+                copied per bounce with the numbers of the paths at it (BSDF.with_param);
+                a material with a texture on another colour gets, per bounce, a copy of
+                its kernel with the colours of the paths at it (BSDF.with_colours)
   Group         the paths at one kernel, and the BSDF they use
   Smooth        the paths at non-delta BSDFs (where light sampling applies), by kernel
 """
@@ -51,9 +53,16 @@ class Materials:
         kernels, tints, of_material, shared, per_path = {}, [], [], set(), {}
         #: material -> the texture of its tint parameter
         self.textures = {}
+        #: material -> its value of its kernel's shared_param (NaN: none)
+        self.param_of_material = np.full(max(len(materials), 1), np.nan)
         for m, desc in enumerate(materials):
             param = None if desc is None else bsdfs[m].tint_param
-            if param is not None:
+            if (sharing := shared_param_key(desc, bsdfs[m])) is not None:
+                key = sharing
+                tint = np.ones(3, np.float32)
+                kernels.setdefault(key, bsdfs[m])
+                self.param_of_material[m] = desc.params[bsdfs[m].shared_param]
+            elif param is not None:
                 key = (desc.type, param)
                 tint = np.asarray(desc.params[param], np.float32)
                 if param in desc.textures:
@@ -92,6 +101,12 @@ class Materials:
             if same and key in shared:
                 self.kernels[k] = bsdfs[ms[0]]                  # one colour: no gather
             self.tinted.append(not same)
+        #: the kernels whose materials differ in their shared_param: copied per bounce
+        self.param_kernels = set()
+        for k in range(len(self.kernels)):
+            values = self.param_of_material[self.kernel_of_material == k]
+            if len(values) and not np.isnan(values[0]) and np.any(values != values[0]):
+                self.param_kernels.add(k)
         used = np.unique(self.kernel_of_material[used_materials]) if used_materials else np.zeros(0, int)
         self.used = [int(k) for k in used]
         self.any_tinted = any(self.tinted[k] for k in self.used)
@@ -113,10 +128,12 @@ class Materials:
         return {name: desc.textures[name].eval(uv) if name in desc.textures else desc.params[name]
                 for name in REGISTRY[desc.type].texturable}
 
-    def group(self, k, uv, paths) -> Group:
-        """The paths at kernel k, with the BSDF they use: the kernel, or for a textured
-        material a copy of it with their colours."""
+    def group(self, k, material, uv, paths) -> Group:
+        """The paths at kernel k, with the BSDF they use: the kernel, or a copy of it with
+        their materials' shared_param values, or for a textured material with their colours."""
         bsdf = self.kernels[k]
+        if k in self.param_kernels:
+            bsdf = bsdf.with_param(np.take(self.param_of_material, cols(material, paths)))
         if k in self.per_path:
             bsdf = bsdf.with_colours(self.colours_at(k, cols(uv, paths)))
         return Group(k, bsdf, paths)
@@ -126,13 +143,13 @@ class Materials:
         coordinates, for textured materials): a slice when one kernel serves every path
         (no gathers at all)."""
         if len(self.used) == 1:
-            return [self.group(self.used[0], uv, slice(None))]
+            return [self.group(self.used[0], material, uv, slice(None))]
         kernel = np.take(self.kernel_of_material, material)
         groups = []
         for k in self.used:
             idx = np.flatnonzero(kernel == k)
             if len(idx):
-                groups.append(self.group(k, uv, idx if len(idx) < len(material) else slice(None)))
+                groups.append(self.group(k, material, uv, idx if len(idx) < len(material) else slice(None)))
         return groups
 
     def smooth(self, groups, n) -> Smooth | None:
@@ -183,6 +200,18 @@ class Materials:
                     eta = np.ones(n, np.float32)
                 eta[idx] = bs.eta
         return BSDFSample(wi, weight, pdf, delta, eta)
+
+
+def shared_param_key(desc, bsdf):
+    """The kernel key of a material whose BSDF takes its shared_param per path: its type and
+    every other parameter (materials equal in all of them share the kernel), or None for
+    a BSDF without one, a textured or nested material, or an anisotropic roughness."""
+    name = bsdf.shared_param
+    if name is None or desc is None or desc.textures or desc.nested or "alpha_v" in desc.params:
+        return None
+    rest = tuple(sorted((k, tuple(np.ravel(v).tolist()) if isinstance(v, np.ndarray) else v)
+                        for k, v in desc.params.items() if k != name))
+    return (desc.type, name, rest)
 
 
 def textured_part(desc):

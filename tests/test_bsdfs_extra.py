@@ -336,3 +336,55 @@ def test_extreme_directions_and_numbers_stay_finite(name, tmp_path):
     for a in (s.weight, s.pdf, f, p):
         assert np.all(np.isfinite(a)) and np.all(a >= 0), name
     assert np.all(np.isfinite(s.wi))
+
+
+# ============================================================ kernels shared by materials ==
+
+def test_rough_conductors_differing_only_in_alpha_share_one_kernel(tmp_path):
+    """Materials (renderer/materials.py): rough conductors of one metal and distribution that
+    differ only in α (the Veach plates) share one kernel, which takes α per path; each path's
+    sample, f·cosθ and pdf are then bit for bit those of its own material's BSDF. Another
+    metal, another distribution or an anisotropic roughness keeps a kernel of its own."""
+    from renderer.materials import Materials
+
+    def rough(alpha, extra='<string name="material" value="none"/>', dist="ggx"):
+        return (f'<bsdf type="roughconductor"><string name="distribution" value="{dist}"/>'
+                f'<float name="alpha" value="{alpha}"/>{extra}</bsdf>')
+    elements = [rough(0.3), rough(0.12), rough(0.04), rough(0.01), rough(0, dist="ggx"),
+                rough(0.3, '<string name="material" value="Au"/>'),
+                rough(0.25, dist="beckmann"), rough(0.5, dist="beckmann"),
+                ('<bsdf type="roughconductor"><float name="alpha_u" value="0.1"/>'
+                 '<float name="alpha_v" value="0.3"/></bsdf>'),
+                '<bsdf type="diffuse"/>']
+    path = tmp_path / "scene.xml"
+    path.write_text(SCENE.format(bsdf="").replace(
+        '<shape type="sphere"><ref id="m"/></shape>',
+        "".join(f'<shape type="sphere">{e}</shape>' for e in elements)))
+    descs = [s.bsdf for s in load_description(path).shapes]
+    bsdfs = [make_bsdf(d) for d in descs]
+    mats = Materials(descs, bsdfs, list(range(len(descs))), "cosine")
+    kernel = mats.kernel_of_material
+    assert len(set(kernel[:5])) == 1 and kernel[0] in mats.param_kernels     # the five GGX plates
+    assert kernel[6] == kernel[7] and kernel[6] in mats.param_kernels         # the two Beckmann
+    assert len(set(kernel[[0, 5, 6, 8, 9]])) == 5 and len(mats.kernels) == 5
+
+    n = 4000
+    g = np.random.default_rng(11)
+    material = g.integers(0, len(descs), n).astype(np.int32)
+    wo, wi = random_dirs(n, 1), random_dirs(n, 2)
+    u1, u2, u3 = g.random((3, n), np.float32)
+    groups = mats.groups(material)
+    got = mats.sample(groups, wo, u1, u2, u3, None)
+    at = mats.smooth(groups, n)
+    sel = np.arange(n)[at.sel]                  # the paths in the order eval takes them
+    f, pdf = mats.eval(at, wo, wi[:, sel], None, with_pdf=True)
+    for m, bsdf in enumerate(bsdfs):
+        on = np.flatnonzero(material == m)
+        want = bsdf.sample(wo[:, on], u1[on], u2[on], u3[on])
+        for field in ("wi", "weight", "pdf", "delta"):
+            np.testing.assert_array_equal(getattr(got, field)[..., on], getattr(want, field),
+                                          err_msg=f"{field} of material {m}")
+        where = np.flatnonzero(np.isin(sel, on))
+        f_want, pdf_want = bsdf.eval_pdf(wo[:, on], wi[:, on])
+        np.testing.assert_array_equal(f[:, where], f_want, err_msg=f"f of material {m}")
+        np.testing.assert_array_equal(pdf[where], pdf_want, err_msg=f"pdf of material {m}")

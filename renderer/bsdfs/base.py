@@ -11,6 +11,8 @@ Each BSDF class owns what the scene file may say about it and how the renderer t
   needs_third_random  sample() reads u3 (besides the two numbers of the direction)
   tint_param          the colour parameter f is linear in, or None: materials differing
                       only by it share one kernel, tinted per path
+  shared_param        a number materials may differ by and still share one kernel, which
+                      takes it per path (with_param(values): a copy with them), or None
   texturable          the colour parameters a texture may give (those Mitsuba 3 textures)
   set_colours(...)    the texturable colours, (3, 1) constants or (3, n) one per path, and
                       what derives from them; with_colours(colours): a copy with its colours
@@ -58,6 +60,8 @@ class BSDF:
     needs_third_random = False
     #: the name of the colour parameter f is linear in (None: none)
     tint_param: str | None = None
+    #: a number (a description's parameter) that with_param can give per path, or None
+    shared_param: str | None = None
     #: the colour parameters a texture may give
     texturable: tuple[str, ...] = ()
     #: reflects on the front side only (the twosided adapter may wrap it)
@@ -91,6 +95,10 @@ class BSDF:
         new = copy.copy(self)
         new.set_colours(**colours)
         return new
+
+    def with_param(self, values) -> "BSDF":
+        """A copy whose shared_param is `values`, one per path (n,)."""
+        raise NotImplementedError
 
     def sample(self, wo, u1, u2, u3) -> BSDFSample:
         raise NotImplementedError

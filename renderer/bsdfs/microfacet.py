@@ -73,10 +73,11 @@ class Distribution:
     name = "?"
     visible = False
 
-    def __init__(self, alpha: float):
-        alpha = max(alpha, ALPHA_MIN)
-        self.alpha = np.float32(alpha)
-        self.a2 = np.float32(alpha * alpha)
+    def __init__(self, alpha):
+        """alpha: a number, or one per path (n,) (rough conductors sharing a kernel)."""
+        alpha = np.maximum(np.asarray(alpha, np.float64), ALPHA_MIN)
+        self.alpha = alpha.astype(np.float32)[()]
+        self.a2 = (alpha * alpha).astype(np.float32)[()]
 
 
 class GGX(Distribution):

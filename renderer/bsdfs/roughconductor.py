@@ -9,6 +9,8 @@ eval_pdf computes m, wo·m, D(m) and G1(wo) once for both f·cosθi and p.
 """
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from ..scene.specs import Spec
@@ -23,6 +25,8 @@ from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 class RoughConductor(BSDF):
     params = Spec({**ROUGH_PARAMS, **FRESNEL_PARAMS})
     texturable = ("eta", "k", "specular_reflectance")
+    #: plates of one metal but of different roughness share one kernel, α per path
+    shared_param = "alpha"
 
     @classmethod
     def from_params(cls, plugin):
@@ -33,6 +37,11 @@ class RoughConductor(BSDF):
         self.dist = make_distribution(distribution, alpha, alpha_v)
         self.set_colours(eta, k, specular_reflectance)
         self.fresnel_none = fresnel_none
+
+    def with_param(self, values):
+        new = copy.copy(self)
+        new.dist = make_distribution(self.dist.name, values)
+        return new
 
     def set_colours(self, eta, k, specular_reflectance):
         self.eta, self.k = rgb(eta), rgb(k)

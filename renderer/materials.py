@@ -205,9 +205,9 @@ class Materials:
 def shared_param_key(desc, bsdf):
     """The kernel key of a material whose BSDF takes its shared_param per path: its type and
     every other parameter (materials equal in all of them share the kernel), or None for
-    a BSDF without one, a textured or nested material, or an anisotropic roughness."""
+    a BSDF without one, or a textured or nested material."""
     name = bsdf.shared_param
-    if name is None or desc is None or desc.textures or desc.nested or "alpha_v" in desc.params:
+    if name is None or desc is None or desc.textures or desc.nested:
         return None
     rest = tuple(sorted((k, tuple(np.ravel(v).tolist()) if isinstance(v, np.ndarray) else v)
                         for k, v in desc.params.items() if k != name))

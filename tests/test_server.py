@@ -598,8 +598,8 @@ def test_a_done_render_still_in_its_worker_s_hands_is_idle_and_can_be_freed():
         sched = hub.scheduler
         wait_until(lambda: done not in sched.running and done not in sched.ready, 10,
                    "the worker to put it down")
-        with hub.scheduler.cond:
-            hub.scheduler.running.add(done)      # as if its worker had not yet returned
+        with sched.cond:
+            sched.running.add(done)              # as if its worker had not yet returned
         try:
             page.set_pane(pane=1, target_spp=4096, estimator="nee")
             page.wait_json("pane", pane=1)
@@ -609,9 +609,9 @@ def test_a_done_render_still_in_its_worker_s_hands_is_idle_and_can_be_freed():
             assert page.messages[-1][1]["type"] == "pane", page.messages[-1][1]
             assert hub.evictions == 1 and done.cancelled
         finally:
-            with hub.scheduler.cond:
-                hub.scheduler.running.discard(done)
-            hub.scheduler.wake(done)
+            with sched.cond:
+                sched.running.discard(done)
+            sched.wake(done)
     wait_until(lambda: hub.active() == 0 and not render_threads(), 10)
 
 

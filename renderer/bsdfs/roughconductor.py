@@ -35,6 +35,8 @@ class RoughConductor(BSDF):
     def __init__(self, alpha, eta, k, specular_reflectance, fresnel_none=False,
                  distribution="ggx", alpha_v=None):
         self.dist = make_distribution(distribution, alpha, alpha_v)
+        if alpha_v is not None:
+            self.shared_param = None        # α_u and α_v: no kernel shared by α alone
         self.set_colours(eta, k, specular_reflectance)
         self.fresnel_none = fresnel_none
 

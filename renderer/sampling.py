@@ -1,6 +1,6 @@
 """Sampling warps: uniform points in [0,1)^2 mapped to directions and points, with their pdfs.
 
-Every warp has a matching pdf function; tests/test_sampling.py checks each pair with a χ²
+Every warp has a matching pdf function; tests/test_warps.py checks each pair with a χ²
 goodness-of-fit test. Directions are local (z = the normal) SoA arrays of shape (3, N).
 """
 from __future__ import annotations

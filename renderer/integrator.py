@@ -34,7 +34,7 @@ import numpy as np
 from . import rng, vec
 from .bsdfs import make_bsdf
 from .lights import LightSampler
-from .mis import HEURISTICS
+from .mis import BSDF, HEURISTICS, LIGHT
 from .settings import Settings
 from .materials import Materials
 from .wavefront import Accumulator, Counters, Paths, drop_misses, occluded
@@ -182,7 +182,7 @@ class PathTracer:
             return delta_prev.astype(np.float64, copy=False)
         if delta_prev.all():
             return np.ones(len(delta_prev))
-        w = self.heuristic(pdf_prev.astype(np.float64, copy=False), pdf_light())
+        w = self.heuristic(BSDF, (pdf_light(), pdf_prev.astype(np.float64, copy=False)))
         return np.where(delta_prev, 1.0, w)
 
     # -- Ld: direct illumination by light sampling -----------------------------------------
@@ -212,7 +212,7 @@ class PathTracer:
             if self.bug == "no-selection-pdf":
                 pdf_light = ls.pdf / ls.select   # MISTAKE (no-selection-pdf): P(light) left out
             if self.mis:
-                w = np.where(ls.delta, 1.0, self.heuristic(pdf_light, pdf_bsdf.astype(np.float64)))
+                w = np.where(ls.delta, 1.0, self.heuristic(LIGHT, (pdf_light, pdf_bsdf.astype(np.float64))))
             if self.bug == "no-mis-weights":
                 w = np.ones(at.n)             # MISTAKE (no-mis-weights): w_light = 1 as well
             scale = np.where(ls.valid, (1 if w is None else w) / pdf_light, 0).astype(np.float32)

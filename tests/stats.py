@@ -23,6 +23,12 @@ from renderer.warptest import (Domain, chi2_counts, chi2_test_2d, cone_domain,  
                                hemisphere_domain, integrate, sphere_domain, triangle_domain,
                                uniforms)
 
+#: the level of the sampling modules (test_warps, test_bsdf_sampling, test_lights): each χ²
+#: or mean test runs at α / n_tests, n_tests an upper bound on the statistical tests of one
+#: module (Bonferroni), so that a correct sampler fails a module with probability below α.
+#: Their random numbers come from fixed seeds: every run sees the same samples.
+SAMPLING_LEVEL = dict(alpha=0.01, n_tests=200)
+
 # --------------------------------------------------------------------------------------------
 # Mean tests
 # --------------------------------------------------------------------------------------------

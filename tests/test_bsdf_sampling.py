@@ -1,11 +1,7 @@
 """Statistical tests of BSDF sampling: the GGX visible-normal distribution and the BSDFs'
 sample() against their pdf() (χ², Nori-style), weight = eval / pdf, energy and the smooth
 dielectric's reflection and refraction.
-
-All random numbers come from fixed seeds, so every run sees the same samples. Each χ² or
-mean test runs at level ALPHA / N_TESTS (Bonferroni over the statistical tests of this
-module), so a correct sampler fails the module with probability below ALPHA.
-"""
+Fixed seeds; every test at the level stats.SAMPLING_LEVEL."""
 from __future__ import annotations
 
 import numpy as np
@@ -23,10 +19,7 @@ except ImportError:            # tests/ is not a package: pytest puts it on sys.
     import stats
     from test_fresnel import fresnel_dielectric_ref
 
-ALPHA = 0.01
-#: an upper bound on the number of statistical tests in this module (Bonferroni)
-N_TESTS = 200
-LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
+LEVEL = stats.SAMPLING_LEVEL
 
 SRC = Source("test_bsdf_sampling.py", 0, "test")
 

@@ -1,11 +1,7 @@
 """Statistical tests of light selection and of the lights: the alias table's distribution,
 the selection weights, and each light's points and pdfs (χ², t-tests against solid angles and
 irradiance in closed form).
-
-All random numbers come from fixed seeds, so every run sees the same samples. Each χ² or
-mean test runs at level ALPHA / N_TESTS (Bonferroni over the statistical tests of this
-module), so a correct sampler fails the module with probability below ALPHA.
-"""
+Fixed seeds; every test at the level stats.SAMPLING_LEVEL."""
 from __future__ import annotations
 
 import numpy as np
@@ -24,10 +20,7 @@ try:
 except ImportError:            # tests/ is not a package: pytest puts it on sys.path
     import stats
 
-ALPHA = 0.01
-#: an upper bound on the number of statistical tests in this module (Bonferroni)
-N_TESTS = 200
-LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
+LEVEL = stats.SAMPLING_LEVEL
 
 SRC = Source("test_lights.py", 0, "test")
 

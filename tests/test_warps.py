@@ -1,10 +1,6 @@
 """Statistical tests of the warps (renderer/sampling.py) against their pdf: χ² goodness of
 fit (Nori-style) of the hemisphere, sphere, cone, triangle and disk warps, and their edges.
-
-All random numbers come from fixed seeds, so every run sees the same samples. Each χ² or
-mean test runs at level ALPHA / N_TESTS (Bonferroni over the statistical tests of this
-module), so a correct sampler fails the module with probability below ALPHA.
-"""
+Fixed seeds; every test at the level stats.SAMPLING_LEVEL."""
 from __future__ import annotations
 
 import numpy as np
@@ -17,10 +13,7 @@ try:
 except ImportError:            # tests/ is not a package: pytest puts it on sys.path
     import stats
 
-ALPHA = 0.01
-#: an upper bound on the number of statistical tests in this module (Bonferroni)
-N_TESTS = 200
-LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
+LEVEL = stats.SAMPLING_LEVEL
 
 
 def test_uniform_hemisphere():

@@ -3,6 +3,8 @@ of every shape and the texture lookups against Mitsuba 3 itself, the loader's te
 and a textured scene against its converged Mitsuba 3 reference."""
 from __future__ import annotations
 
+import re
+
 import json
 from pathlib import Path
 
@@ -254,6 +256,13 @@ def test_textures_by_reference_and_inline(tmp_path):
     ('<texture type="bitmap" id="c"/>', "needs a 'filename'"),
 ])
 def test_texture_errors_name_the_place(tmp_path, body, message):
+    # a shape uses the object (one that nothing uses is not built)
+    top = re.match(r'<(bsdf|texture) type="\w+" id="(\w+)"', body)
+    if top:
+        tag, ident = top.groups()
+        body += '<shape type="cube">' + (
+            f'<ref id="{ident}"/>' if tag == "bsdf" else
+            f'<bsdf type="diffuse"><ref name="reflectance" id="{ident}"/></bsdf>') + '</shape>'
     with pytest.raises(SceneError, match=message) as e:
         load_description(scene_file(tmp_path, body))
     assert e.value.line is not None and "scene.xml" in str(e.value)

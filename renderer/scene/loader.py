@@ -7,12 +7,22 @@ scene is a SceneError naming the file, the line and the element, never a traceba
 Structure:
   1. xml.py: the file becomes a small tree of `Node`s that remember their line.
   2. In document order, as Mitsuba's parser: `$name` substitution from `<default>`
-     elements and the caller's overrides, and `<include filename=...>` (the included
-     file's elements spliced in place, sharing the defaults; xml.read_include) (`expand`).
+     elements and the caller's overrides, `<path value=...>` search folders, and
+     `<include filename=...>` (the included file's elements spliced in place, sharing the
+     defaults; xml.read_include) (`expand`).
   3. Every plugin element is checked against its Spec (specs.py; a BSDF's Spec is the
      `params` of its class in renderer/bsdfs/) by `_Loader.read_plugin`, its property
      elements read by properties.py; one small builder per category turns the result into
      a record (a BSDF describes itself: `describe`).
+
+Objects declared at the top level with an id (BSDFs, textures, samplers, films, filters, an
+area emitter; media) are built when a `<ref>` first names them, wherever it stands in the
+file (Mitsuba resolves references after reading the whole scene); one that nothing names is
+not built at all, and only a warning says so, even if PathLab does not support its type.
+
+A file named in the scene (a mesh, a texture, an include) is looked for as Mitsuba's file
+resolver does: in the `<path>` folders of the file that names it (the last declared first),
+then beside that file; PathLab then also tries the folders of the files that include it.
 """
 from __future__ import annotations
 
@@ -35,8 +45,8 @@ from ..errors import SceneError
 from .obj import read_obj
 from .ply import read_ply
 from .properties import property_value
-from .specs import (KIND_TAGS, OBJECT_TAGS, PLUGINS, PROPERTY_TAGS, REQUIRED, TYPE_HINTS,
-                    UNSUPPORTED_TAGS, Plugin, Spec)
+from .specs import (KIND_TAGS, MEDIA_TAGS, OBJECT_TAGS, PLUGINS, PROPERTY_TAGS, REQUIRED,
+                    Plugin, Spec, out_of_domain)
 from .xml import (Includes, Node, check_attrs, fail, no_children, parse_float, parse_xml,
                   read_include)
 
@@ -64,6 +74,12 @@ class _Loader:
         self.file = path
         self.objects: dict[str, tuple[str, Node, Any]] = {}   # id -> (category, node, obj)
         self.declared: dict[str, Node] = {}                   # every id in the file
+        self.owner: dict[str, Node] = {}          # an id -> the top-level element holding it
+        self.pending: dict[str, Node] = {}        # top-level objects built on first <ref>
+        self.building: list[str] = []             # the ids being built (cycles)
+        self.aliases: dict[str, str] = {}         # <alias id= as=>: as -> id
+        self.attached: dict[str, Node] = {}       # an area emitter's id -> the shape's <ref>
+        self.paths: dict[str, list[str]] = {}     # a file -> its <path> folders, last first
         self.warnings: list[str] = []
         self.includes = Includes()
         self.included_by: dict[str, str] = {}     # an included file -> the file including it
@@ -73,14 +89,41 @@ class _Loader:
     def source(self, node: Node) -> Source:
         return Source(node.file, node.line, node.tag)
 
-    def resolve(self, node: Node, name: str) -> str:
-        """A file named in the scene: relative to the file that names it, else to the files
-        that include that one (Mitsuba's file resolver); absolute names stay absolute."""
-        candidates, file = [], node.file
+    def search_folders(self, file: str) -> list[str]:
+        """Where a relative file name in `file` is looked for, in order: the <path> folders
+        of that file (the last declared first, as Mitsuba prepends them), its own folder,
+        then those of the files that include it."""
+        folders = []
         while file is not None:
-            candidates.append(os.path.join(os.path.dirname(os.path.abspath(file)), name))
+            folders += self.paths.get(file, [])
+            folders.append(os.path.dirname(os.path.abspath(file)))
             file = self.included_by.get(file)
-        return next((c for c in candidates if os.path.exists(c)), candidates[0])
+        return folders
+
+    def resolve(self, node: Node, name: str) -> str:
+        """A file named in the scene: the first of search_folders that holds it (absolute
+        names stay absolute); if none does, the name beside the naming file."""
+        if os.path.isabs(name):
+            return name
+        candidates = [os.path.join(folder, name) for folder in self.search_folders(node.file)]
+        return next((c for c in candidates if os.path.exists(c)),
+                    os.path.join(os.path.dirname(os.path.abspath(node.file)), name))
+
+    def read_path(self, node: Node, top: bool):
+        """<path value="folder"/>: one more search folder for the files named in this file
+        (Mitsuba: a direct child of the root, resolved like any file name, must exist)."""
+        check_attrs(node, {"value"}, {"value"})
+        no_children(node)
+        if not top:
+            fail(node, "<path> may only appear directly inside the <scene> of a file")
+        value = node.attrs["value"]
+        if not value.strip():
+            fail(node, "<path value> is empty")
+        folder = self.resolve(node, value)
+        if not os.path.isdir(folder):
+            fail(node, f"<path>: folder '{value}' not found (looked in "
+                       f"{', '.join(self.search_folders(node.file))})")
+        self.paths.setdefault(node.file, []).insert(0, os.path.abspath(folder))
 
     def warn(self, node: Node, message: str):
         self.warnings.append(f"{self.source(node)}: {message}")
@@ -94,14 +137,19 @@ class _Loader:
             self.warn(root, f"the parameter {name}={overrides[name]} given with the scene "
                             f"(-D) is never used: no attribute says ${name}")
         self.collect_ids(root)
+        for child in root.children:
+            if child.tag == "alias":
+                self.read_alias(child)
+            elif self.on_demand(child):
+                self.pending[child.attrs["id"]] = child
         integrator: tuple[Node, IntegratorDesc] | None = None
         sensor: tuple[Node, SensorDesc] | None = None
         shapes: list[ShapeDesc] = []
         emitters: list[EmitterDesc] = []
         for child in root.children:
             tag = child.tag
-            if tag == "default":
-                continue                     # read by expand, in document order
+            if tag in ("default", "alias") or self.on_demand(child):
+                continue                     # read by expand / above; built when named
             elif tag in ("integrator", "sensor"):
                 previous = integrator if tag == "integrator" else sensor
                 if previous is not None:
@@ -112,14 +160,9 @@ class _Loader:
                     integrator = built
                 else:
                     sensor = built
-            elif tag == "texture":
-                if "id" not in child.attrs:
-                    self.warn(child, "a top-level <texture> without an id can never be used")
-                self.build(child, "scene")
-            elif tag == "bsdf":
-                if "id" not in child.attrs:
-                    self.warn(child, "a top-level <bsdf> without an id can never be used")
-                self.build(child, "scene")
+            elif tag in ON_DEMAND:
+                self.warn(child, f"a top-level <{tag}> without an id can never be used; it "
+                                 f"is not built")
             elif tag == "shape":
                 shapes.append(self.build(child, "scene"))
             elif tag == "emitter":
@@ -128,6 +171,8 @@ class _Loader:
             else:
                 self.reject_tag(child, "scene", ("default", "integrator", "sensor", "bsdf",
                                                  "shape", "emitter"))
+        for node in self.pending.values():
+            self.never_used(node)
         if sensor is None:
             fail(root, "the scene has no <sensor>; add <sensor type=\"perspective\"> with a "
                        "<film> to say what to render")
@@ -135,6 +180,39 @@ class _Loader:
             path=self.file, sensor=sensor[1],
             integrator=integrator[1] if integrator else IntegratorDesc(),
             shapes=shapes, emitters=emitters, warnings=self.warnings)
+
+    @staticmethod
+    def on_demand(node: Node) -> bool:
+        """A top-level object built only when a <ref> names it (an area emitter belongs to
+        the shape that names it; other emitters, shapes and the sensor are the scene)."""
+        if node.tag == "emitter":
+            return "id" in node.attrs and node.attrs.get("type") == "area"
+        return node.tag in ON_DEMAND and "id" in node.attrs
+
+    def never_used(self, node: Node):
+        """A top-level object that nothing names: a warning (an error for an area emitter,
+        which only a shape can hold)."""
+        kind = node.attrs.get("type", "")
+        if node.tag == "emitter":
+            fail(node, f"the area emitter '{node.attrs['id']}' is not used by any shape; an "
+                       f"area emitter must be nested inside (or referenced by) the <shape> "
+                       f"that emits")
+        supported = node.tag in OBJECT_TAGS and kind in specs_of(node.tag)
+        why = "" if supported else (f" (PathLab does not support {node.tag} type '{kind}' "
+                                    f"either)" if kind else "")
+        self.warn(node, f"<{node.tag} id=\"{node.attrs['id']}\"> is never used; it is not "
+                        f"built{why}")
+
+    def read_alias(self, node: Node):
+        """<alias id="a" as="b"/>: `b` names the object `a` (Mitsuba 3)."""
+        check_attrs(node, {"id", "as"}, {"id", "as"})
+        no_children(node)
+        source, target = node.attrs["id"], node.attrs["as"]
+        if target in self.declared or target in self.aliases:
+            fail(node, f"alias '{target}' is already an id")
+        if source not in self.declared and source not in self.aliases:
+            fail(node, f"alias of unknown id '{source}'")
+        self.aliases[target] = self.aliases.get(source, source)
 
     @staticmethod
     def check_version(root: Node):
@@ -166,6 +244,10 @@ class _Loader:
                 children[i:i + 1] = holder.children
                 i += len(holder.children)
                 continue
+            if child.tag == "path":
+                self.read_path(child, top)
+                del children[i]
+                continue
             if child.tag == "default" and top:
                 self.read_default(child, params, overrides)
             self.expand(child, params, overrides, chain, depth + 1, top=False)
@@ -195,14 +277,24 @@ class _Loader:
         return root
 
     def collect_ids(self, root: Node):
-        """Remember where every id is defined, to explain references made too early."""
-        stack = list(root.children)
-        while stack:
-            node = stack.pop()
-            ident = node.attrs.get("id")
-            if ident and node.tag != "ref" and "$" not in ident:
-                self.declared.setdefault(ident, node)
-            stack.extend(node.children)
+        """Where every id is defined and which top-level element holds it (a <ref> may name
+        an object defined anywhere in the scene, before or after it); duplicates fail."""
+        for top in root.children:
+            stack = [top]
+            while stack:
+                node = stack.pop()
+                ident = node.attrs.get("id")
+                if ident is not None and node.tag not in ("ref", "alias"):
+                    if not ident or ident.startswith("_"):
+                        fail(node, f"invalid id '{ident}': ids must be non-empty and may not "
+                                   f"start with '_' (reserved by Mitsuba)")
+                    first = self.declared.get(ident)
+                    if first is not None:            # (document order: first is earlier)
+                        fail(node, f"duplicate id '{ident}' (first defined at "
+                                   f"{_place(first, node)})")
+                    self.declared[ident] = node
+                    self.owner[ident] = top
+                stack.extend(reversed(node.children))
 
     def read_default(self, node: Node, params: dict[str, str], overrides: dict[str, str]):
         check_attrs(node, {"name", "value"}, {"name", "value"})
@@ -233,8 +325,8 @@ class _Loader:
     @staticmethod
     def reject_tag(node: Node, parent: str, allowed: tuple[str, ...]):
         tag = node.tag
-        if tag in UNSUPPORTED_TAGS:
-            fail(node, f"<{tag}> is not supported by PathLab")
+        if tag in MEDIA_TAGS:
+            out_of_domain(node, tag)
         if tag in PROPERTY_TAGS:
             fail(node, f"<{parent}> takes no parameters here; a <{tag}> must be inside a "
                        f"plugin element")
@@ -247,20 +339,12 @@ class _Loader:
     # -- generic plugin reading ---------------------------------------------------------
     def build(self, node: Node, parent: str):
         """Build an object element (bsdf, shape, ...) and register its id."""
-        check_attrs(node, {"type", "id", "name"}, {"type"})
+        check_attrs(node, {"type", "id", "name"}, {"type"} if node.tag not in MEDIA_TAGS
+                    else set())
+        out_of_domain(node, node.tag, node.attrs.get("type", ""))
         ident = node.attrs.get("id")
-        if ident is not None:
-            if not ident or ident.startswith("_"):
-                fail(node, f"invalid id '{ident}': ids must be non-empty and may not start "
-                           f"with '_' (reserved by Mitsuba)")
-            if ident in self.objects:
-                fail(node, f"duplicate id '{ident}' (first defined at "
-                           f"{_place(self.objects[ident][1], node)})")
         obj = BUILDERS[node.tag](self, node, parent)
         if ident is not None:
-            if ident in self.objects:        # taken by an object nested inside this one
-                fail(node, f"duplicate id '{ident}' (also used at line "
-                           f"{self.objects[ident][1].line})")
             self.objects[ident] = (node.tag, node, obj)
         return obj
 
@@ -268,9 +352,8 @@ class _Loader:
         category, kind = node.tag, node.attrs["type"]
         specs = specs_of(category)
         if kind not in specs:
-            hint = TYPE_HINTS.get((category, kind))
             fail(node, f"unsupported {category} type '{kind}' (supported: "
-                       f"{', '.join(specs)})" + (f"; {hint}" if hint else ""))
+                       f"{', '.join(specs)})")
         spec = specs[kind]
         plugin = Plugin(node, category, kind, {}, {}, {})
         for child in node.children:
@@ -320,8 +403,14 @@ class _Loader:
         return what
 
     def names_texture(self, node: Node) -> bool:
-        """A <ref> to a texture defined earlier."""
-        return node.tag == "ref" and self.objects.get(node.attrs.get("id"), ("",))[0] == "texture"
+        """A <ref> to a texture."""
+        return node.tag == "ref" and self.category_of(node.attrs.get("id")) == "texture"
+
+    def category_of(self, ident: str | None) -> str | None:
+        """The tag of the object an id (or an alias) names, built or not."""
+        ident = self.aliases.get(ident, ident)
+        node = self.declared.get(ident)
+        return None if node is None else node.tag
 
     def read_texture(self, node: Node, plugin: Plugin, spec: Spec):
         """A colour parameter given by a <texture> (or a <ref> to one), e.g. <texture
@@ -340,25 +429,29 @@ class _Loader:
             fail(node, f"PathLab cannot texture {name} of {what}: {can}; give a constant "
                        f"value instead")
         if node.tag == "ref":
-            _, obj = self.resolve_ref(node)
+            _, obj = self.resolve_ref(node, plugin.category)
         else:
             obj = self.build(node, plugin.category)
         plugin.values[name] = obj
         plugin.given[name] = node
 
     def read_nested(self, node: Node, plugin: Plugin, spec: Spec):
-        if node.tag == "ref":
-            category, obj = self.resolve_ref(node)
-            if category != "bsdf":           # an emitter belongs to exactly one shape
-                fail(node, f"'{node.attrs['id']}' is a <{category}>; only BSDFs can be "
-                           f"referenced")
-        else:
-            category, obj = node.tag, None
+        category = self.category_of(node.attrs.get("id")) if node.tag == "ref" else node.tag
         holder = f"<{plugin.category} type=\"{plugin.type}\">"
-        if category not in spec.nested:
+        if category in MEDIA_TAGS:
+            out_of_domain(node, category)
+        if category is not None and category not in spec.nested:
             allowed = ", ".join(f"<{c}>" for c in spec.nested)
-            fail(node, f"{holder} cannot contain a <{category}>" +
+            what = f"'{node.attrs['id']}', a <{category}>" if node.tag == "ref" else \
+                f"a <{category}>"
+            fail(node, f"{holder} cannot contain {what}" +
                  (f" (it may contain {allowed})" if allowed else " (it takes no nested objects)"))
+        if node.tag == "ref":
+            category, obj = self.resolve_ref(node, plugin.category)
+            if category == "emitter":
+                self.attach(node)
+        else:
+            obj = None
         items = plugin.nested.setdefault(category, [])
         if len(items) >= spec.nested[category]:
             most = spec.nested[category]
@@ -368,18 +461,40 @@ class _Loader:
             obj = self.build(node, plugin.category)
         items.append((node, obj))
 
-    def resolve_ref(self, node: Node) -> tuple[str, Any]:
+    def attach(self, ref: Node):
+        """An area emitter named by a shape's <ref>: it belongs to that shape alone."""
+        ident = self.aliases.get(ref.attrs["id"], ref.attrs["id"])
+        first = self.attached.setdefault(ident, ref)
+        if first is not ref:
+            fail(ref, f"the area emitter '{ident}' already belongs to the shape at "
+                      f"{_place(first, ref)}; an area emitter emits from one shape only")
+
+    def resolve_ref(self, node: Node, parent: str = "scene") -> tuple[str, Any]:
+        """The object a <ref id=...> inside a `parent` plugin names: built now if it is a
+        top-level object that nothing named before (or holds the id), wherever it stands."""
         check_attrs(node, {"id", "name"}, {"id"})
         no_children(node)
-        ident = node.attrs["id"]
+        ident = self.aliases.get(node.attrs["id"], node.attrs["id"])
+        if ident not in self.objects:
+            holder = self.owner.get(ident)
+            top = holder.attrs.get("id") if holder is not None else None
+            if top in self.building:
+                cycle = " -> ".join((*self.building[self.building.index(top):], ident))
+                fail(node, f"circular reference: {cycle}")
+            if top in self.pending:
+                self.building.append(top)
+                self.build(self.pending.pop(top), parent if top == ident else "scene")
+                self.building.pop()
         if ident in self.objects:
             category, _, obj = self.objects[ident]
             return category, obj
         if ident in self.declared:
-            fail(node, f"reference to '{ident}' before its definition at line "
-                       f"{self.declared[ident].line}; Mitsuba requires objects to be defined "
-                       f"before they are referenced")
-        known = ", ".join(sorted(self.objects)) or "none"
+            first = self.declared[ident]
+            fail(node, f"'{ident}' is defined inside the <{self.owner[ident].tag}> at "
+                       f"{_place(self.owner[ident], node)}, which is read after this "
+                       f"reference; define <{first.tag} id=\"{ident}\"> at the top level of "
+                       f"the scene to refer to it from anywhere")
+        known = ", ".join(sorted(self.declared)) or "none"
         fail(node, f"reference to unknown id '{ident}' (defined ids: {known})")
 
     # -- builders -----------------------------------------------------------------------
@@ -623,7 +738,11 @@ class _Loader:
 #: the first bytes of the image files an envmap may name besides .hdr: OpenEXR, PNG, JPEG
 ENVMAP_MAGIC = (b"\x76\x2f\x31\x01", b"\x89PNG\r\n\x1a\n", b"\xff\xd8\xff")
 
+#: the top-level objects built when a <ref> first names them (see _Loader.on_demand)
+ON_DEMAND = ("bsdf", "texture", "sampler", "film", "rfilter", *MEDIA_TAGS)
+
 BUILDERS: dict[str, Callable[[_Loader, Node, str], Any]] = {
+    **{tag: lambda self, node, parent: out_of_domain(node, node.tag) for tag in MEDIA_TAGS},
     "integrator": _Loader.build_integrator, "sensor": _Loader.build_sensor,
     "film": _Loader.build_film, "rfilter": _Loader.build_rfilter,
     "sampler": _Loader.build_sampler, "bsdf": _Loader.build_bsdf,

@@ -93,8 +93,8 @@ PROPERTY_TAGS = {"float", "integer", "boolean", "string", "rgb", "spectrum", "po
                  "transform"}
 OBJECT_TAGS = ("integrator", "sensor", "film", "rfilter", "sampler", "bsdf", "shape",
                "emitter", "texture")
-# Mitsuba tags PathLab does not implement (a clearer message than "unknown tag").
-UNSUPPORTED_TAGS = {"medium", "phase", "volume", "alias", "path"}
+#: Mitsuba's objects of participating media: outside PathLab's domain (see OUT_OF_DOMAIN)
+MEDIA_TAGS = ("medium", "phase", "volume")
 
 REQUIRED = object()                      # marks a parameter without a default
 
@@ -250,7 +250,40 @@ PLUGINS: dict[str, dict[str, Spec]] = {
     },
 }
 
-# Hints for plugin types Mitsuba has and PathLab lacks.
-TYPE_HINTS = {
-    ("shape", "serialized"): "convert the mesh to OBJ",
+# ====================================================== outside the domain ==
+
+_POLARIZED = ("polarized light (PathLab renders unpolarized RGB radiance)",
+              "use an unpolarized BSDF (plastic, roughplastic, conductor, ...) and the path "
+              "integrator")
+_MEDIA = ("participating media (PathLab renders surface light transport only)",
+          "remove the medium and its references (interior, exterior), or render this scene "
+          "with Mitsuba 3's volpath integrator")
+#: (category, type) -> (what it needs that PathLab does not model, what to do instead)
+OUT_OF_DOMAIN: dict[tuple[str, str], tuple[str, str]] = {
+    ("integrator", "stokes"): _POLARIZED,
+    ("bsdf", "polarizer"): _POLARIZED,
+    ("bsdf", "pplastic"): _POLARIZED,
+    ("bsdf", "measured_polarized"): _POLARIZED,
+    ("bsdf", "hair"): ("hair fibres", "give the shape a surface BSDF instead"),
+    ("shape", "bsplinecurve"): ("curves", "model the strands as meshes"),
+    ("shape", "linearcurve"): ("curves", "model the strands as meshes"),
+    ("shape", "sdfgrid"): ("signed distance fields",
+                           "convert the grid to a mesh (e.g. by marching cubes)"),
+    ("shape", "instance"): ("instancing", "put a copy of the shapes where each instance is"),
+    ("shape", "shapegroup"): ("instancing", "put a copy of the shapes where each instance is"),
+    ("integrator", "aov"): ("arbitrary output variables (PathLab renders radiance)",
+                            "use <integrator type=\"path\"> (or direct)"),
+    ("integrator", "volpath"): _MEDIA,
+    ("integrator", "volpathmis"): _MEDIA,
+    ("integrator", "prbvolpath"): _MEDIA,
+    **{(tag, ""): _MEDIA for tag in MEDIA_TAGS},
 }
+
+
+def out_of_domain(node: Node, category: str, kind: str = ""):
+    """Refuse a plugin outside PathLab's domain, if it is one (nothing if it is not)."""
+    reason = OUT_OF_DOMAIN.get((category, kind if category not in MEDIA_TAGS else ""))
+    if reason is None:
+        return
+    what = f"<{category} type=\"{kind}\">" if kind else f"<{category}>"
+    fail(node, f"{what} is outside PathLab's domain: it needs {reason[0]}; {reason[1]}")

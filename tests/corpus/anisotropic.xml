@@ -12,4 +12,5 @@
         <string name="distribution" value="ggx"/>
         <float name="alpha_u" value="0.1"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="roughplastic" id="m">
         <string name="distribution" value="phong"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="dielectric" id="glass">
         <float name="int_ior" value="-1.5"/>
     </bsdf>
+    <shape type="cube"><ref id="glass"/></shape>
 </scene>

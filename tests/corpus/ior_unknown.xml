@@ -11,4 +11,5 @@
     <bsdf type="dielectric" id="glass">
         <string name="int_ior" value="unobtainium"/>
     </bsdf>
+    <shape type="cube"><ref id="glass"/></shape>
 </scene>

@@ -12,4 +12,5 @@
         <string name="material" value="Cu"/>
         <rgb name="eta" value="0.2, 0.9, 1.1"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="conductor" id="m">
         <string name="material" value="Gold"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="diffuse" id="d">
         <float name="reflectance" value="-0.1"/>
     </bsdf>
+    <shape type="cube"><ref id="d"/></shape>
 </scene>

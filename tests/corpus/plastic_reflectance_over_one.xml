@@ -11,4 +11,5 @@
     <bsdf type="plastic" id="m">
         <rgb name="diffuse_reflectance" value="0.5, 1.2, 0.5"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

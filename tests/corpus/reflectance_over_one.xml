@@ -11,4 +11,5 @@
     <bsdf type="diffuse" id="d">
         <rgb name="reflectance" value="0.5, 1.5, 0.5"/>
     </bsdf>
+    <shape type="cube"><ref id="d"/></shape>
 </scene>

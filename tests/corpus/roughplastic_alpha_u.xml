@@ -12,4 +12,5 @@
         <float name="alpha_u" value="0.1"/>
         <float name="alpha_v" value="0.3"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

@@ -12,4 +12,5 @@
         <string name="distribution" value="ggx"/>
         <boolean name="sample_visible" value="false"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

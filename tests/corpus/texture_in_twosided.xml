@@ -16,4 +16,5 @@
             <rgb name="reflectance" value="0.2"/>
         </bsdf>
     </bsdf>
+    <shape type="cube"><ref id="paper"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="roughconductor" id="brushed">
         <texture type="checkerboard" name="alpha"/>
     </bsdf>
+    <shape type="cube"><ref id="brushed"/></shape>
 </scene>

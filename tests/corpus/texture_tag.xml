@@ -11,4 +11,5 @@
     <bsdf type="diffuse" id="noisy">
         <texture type="noise" name="reflectance"/>
     </bsdf>
+    <shape type="cube"><ref id="noisy"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="thindielectric" id="m">
         <float name="int_ior" value="0"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="twosided" id="t">
         <bsdf type="dielectric"/>
     </bsdf>
+    <shape type="cube"><ref id="t"/></shape>
 </scene>

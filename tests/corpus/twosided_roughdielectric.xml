@@ -11,4 +11,5 @@
     <bsdf type="twosided" id="m">
         <bsdf type="roughdielectric"/>
     </bsdf>
+    <shape type="cube"><ref id="m"/></shape>
 </scene>

@@ -11,4 +11,5 @@
     <bsdf type="diffuse" id="d">
         <float name="roughness" value="0.2"/>
     </bsdf>
+    <shape type="cube"><ref id="d"/></shape>
 </scene>

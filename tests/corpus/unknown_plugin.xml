@@ -9,4 +9,5 @@
         </film>
     </sensor>
     <bsdf type="principled" id="p"/>
+    <shape type="cube"><ref id="p"/></shape>
 </scene>

@@ -8,7 +8,7 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <shape type="serialized">
-        <string name="filename" value="bunny.serialized"/>
+    <shape type="nurbs">
+        <string name="filename" value="bunny.nurbs"/>
     </shape>
 </scene>

@@ -12,4 +12,5 @@
         <string name="distribution" value="ggx"/>
         <string name="alpha" value="0.1"/>
     </bsdf>
+    <shape type="cube"><ref id="metal"/></shape>
 </scene>

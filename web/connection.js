@@ -1,0 +1,180 @@
+// The connection to the server: one WebSocket (server/protocol.py), reconnected when it drops;
+// the messages the page sends for its panes, and what it does with those it receives.
+
+import { parseFrame } from "./frames.js";
+import { $, state, rt, runtime, paneById, selectedPane, classroom } from "./state.js";
+import { fillForm, setDepthPlaceholder } from "./form.js";
+import { updatePaneHead } from "./panes.js";
+import { layoutPanes } from "./layout.js";
+import { fit, scheduleDraw } from "./view.js";
+import { clearInspect, onInspect, showInspectError } from "./pointer.js";
+import { scheduleStats } from "./stats.js";
+import { applyClassState, publishClass } from "./lecture.js";
+
+const REFUSED_RETRY_MS = 10000;
+let ws = null;
+let reconnectDelay = 500;
+let refusal = null;        // the server's connection_limit message, shown until a connection is let in
+
+export function connect() {
+  const url = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`;
+  ws = new WebSocket(url);
+  ws.binaryType = "arraybuffer";
+  setConnection("connecting…", "");
+  ws.onopen = () => { reconnectDelay = 500; setConnection("connected", "ok"); };
+  ws.onmessage = (ev) => (typeof ev.data === "string" ? onJSON(JSON.parse(ev.data)) : onFrame(ev.data));
+  ws.onclose = () => {
+    for (const r of rt.values()) r.gen = -1;
+    if (refusal) {      // the server let us in no further: say why, and ask again slowly
+      setConnection(`refused: ${refusal} (retrying in ${REFUSED_RETRY_MS / 1000} s)`, "bad");
+      setTimeout(connect, REFUSED_RETRY_MS);
+      return;
+    }
+    setConnection("disconnected — retrying", "bad");
+    setTimeout(connect, reconnectDelay);
+    reconnectDelay = Math.min(reconnectDelay * 2, 5000);
+  };
+}
+
+export function send(msg) {
+  if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(msg));
+  // a page that leads a class tells it of every change of its renders
+  if (classroom.lead && ["set_pane", "remove_pane", "sync", "control"].includes(msg.type)) publishClass();
+}
+
+function setConnection(text, cls) {
+  const c = $("connection");
+  c.textContent = text;
+  c.className = `connection ${cls}`;
+}
+
+let noticeTimer = null;
+export function notice(text) {
+  setConnection(text, "bad");
+  clearTimeout(noticeTimer);
+  noticeTimer = setTimeout(() => setConnection(ws && ws.readyState === WebSocket.OPEN ? "connected" : "disconnected", ws && ws.readyState === WebSocket.OPEN ? "ok" : "bad"), 6000);
+}
+
+// -- what the page sends --------------------------------------------------------------------
+function paneMessage(p) {
+  const d = state.display;
+  const component = d.component === "bounce" ? `bounce${d.bounce}` : d.component;
+  const settings = { ...p.settings };
+  if (settings.max_depth === null) delete settings.max_depth;
+  const size = state.sceneSizes[state.scene];
+  if (state.scale > 1 && size) {
+    settings.width = Math.max(1, Math.floor(size[0] / state.scale));
+    settings.height = Math.max(1, Math.floor(size[1] / state.scale));
+  }
+  return { type: "set_pane", pane: p.id, scene: state.scene, settings, target_spp: p.target_spp,
+    view: { component, heatmap: d.heatmap }, paused: state.paused };
+}
+
+export const sendPane = (p) => state.scene && send(paneMessage(p));
+export const sendAll = () => state.panes.forEach(sendPane);
+export const sendSync = () => send({ type: "sync", mode: state.sync, target_seconds: state.sync === "time" ? state.timeBudget : null });
+
+export function control(action) {
+  if (action === "pause" || action === "step") state.paused = true;
+  if (action === "resume") state.paused = false;
+  send({ type: "control", action, pane: null });
+}
+
+// -- what the server sends ------------------------------------------------------------------
+function onJSON(msg) {
+  switch (msg.type) {
+    case "welcome": return onWelcome(msg);
+    case "pane": return onPaneAck(msg);
+    case "stats": return onStats(msg);
+    case "inspect": return onInspect(msg);
+    case "error": return onError(msg);
+    case "queue": return onQueue(msg);
+    default: return undefined;
+  }
+}
+
+function onWelcome(msg) {
+  state.welcome = msg;
+  refusal = null;
+  fillForm(msg);
+  sendSync();
+  sendAll();
+  if (classroom.pending) applyClassState(classroom.pending);
+}
+
+function onPaneAck(msg) {
+  const pane = paneById(msg.pane);
+  if (!pane) return;
+  const r = runtime(msg.pane);
+  state.sceneSizes[msg.scene] = [msg.scene_width, msg.scene_height];
+  const newSize = !r.info || r.info.width !== msg.width || r.info.height !== msg.height;
+  if (r.gen !== msg.gen) {
+    r.gen = msg.gen;
+    r.spp = 0;
+    r.history = [];
+    r.stats = null;
+    r.ahead = null;
+    r.display?.clear();
+    if (state.inspect && state.inspect.pane === msg.pane) clearInspect();
+  }
+  r.error = null;
+  r.info = msg;
+  // a reduced resolution needs the scene's size, known only now
+  if (state.scale > 1 && msg.width === msg.scene_width && msg.scene_width >= state.scale) sendPane(pane);
+  if (newSize) { layoutPanes(); if (state.view.fitted) requestAnimationFrame(fit); }
+  if (pane.id === selectedPane()?.id) setDepthPlaceholder(msg.scene_max_depth);
+  updatePaneHead(pane);
+  scheduleDraw(pane.id);
+  scheduleStats();
+}
+
+function onStats(msg) {
+  const r = rt.get(msg.pane);
+  if (!r || msg.gen !== r.gen) return;
+  if (msg.history_reset) r.history = [];
+  r.history.push(...msg.history);
+  r.stats = msg;
+  const pane = paneById(msg.pane);
+  if (pane) updatePaneHead(pane);
+  scheduleStats();
+}
+
+function onFrame(buf) {
+  const f = parseFrame(buf);
+  if (!f) return;
+  const r = rt.get(f.pane);
+  if (!r || f.gen !== r.gen || !r.display) return;       // a stale frame of a replaced render
+  r.display.setLayer(f.buffer, f);
+  if (!["reference", "stderr", "flip"].includes(f.buffer)) {
+    r.spp = f.spp; r.frames += 1; r.lastBuffer = f.buffer;
+    if (r.ahead !== null) { r.ahead = null; const pane = paneById(f.pane); if (pane) updatePaneHead(pane); }
+  }
+  scheduleDraw(f.pane);
+}
+
+/** Before its first frame a render waits for a worker: the server says how many go first. */
+function onQueue(msg) {
+  const r = rt.get(msg.pane);
+  if (!r || msg.gen !== r.gen || r.frames) return;
+  r.ahead = msg.ahead;
+  const pane = paneById(msg.pane);
+  if (pane) updatePaneHead(pane);
+  scheduleStats();
+}
+
+// a refusal or a freed render shows on its pane; other refusals on the connection line
+function onError(msg) {
+  if (msg.code === "connection_limit") { refusal = msg.message; setConnection(`refused: ${msg.message}`, "bad"); return; }
+  if (msg.pane !== undefined && (msg.code === "render_failed" || msg.code === "render_freed"
+      || msg.request === "set_pane" || msg.request === "control")) {
+    const r = runtime(msg.pane);
+    r.error = msg.message;
+    const pane = paneById(msg.pane);
+    if (pane) updatePaneHead(pane);
+  } else if (msg.request === "inspect" || msg.code?.startsWith("inspect")) {
+    showInspectError(msg);
+  } else {
+    notice(`server: ${msg.message}`);
+  }
+  console.warn("server error", msg);
+}

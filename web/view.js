@@ -1,0 +1,183 @@
+// What the panes show and how: the view (zoom and pan, shared by all panes), the exposure,
+// the part of the light shown, the heatmaps and their colour scale, and the drawing itself.
+
+import { $, state, rt, selectedPane } from "./state.js";
+import { toFloat } from "./frames.js";
+import { drawLegend } from "./plot.js";
+import { drawPaths } from "./inspector.js";
+import { COLORMAPS } from "./colormaps.js";
+import { sendAll } from "./connection.js";
+import { updatePaneHead } from "./panes.js";
+import { imageSize, layoutPanes } from "./layout.js";
+import { scheduleStats } from "./stats.js";
+
+const HEAT_TITLES = { stderr: "standard error", relstderr: "relative standard error σ / √(x² + 0.01)",
+  relerr: "relative error |x − ref| / √(ref² + 0.01)",
+  flip: "HDR-FLIP against the reference: 0 alike … 1 (perceived difference)" };
+const HEAT_DECADES = 3;
+
+// -- drawing ------------------------------------------------------------------------------
+const dirty = new Set();
+let drawQueued = false;
+export function scheduleDraw(id) {
+  dirty.add(id);
+  if (!drawQueued) { drawQueued = true; requestAnimationFrame(flushDraw); }
+}
+export function drawAll() { state.panes.forEach((p) => dirty.add(p.id)); flushDraw(); }
+
+function drawParams() {
+  const d = state.display;
+  return { exposure: d.exposure, component: d.component === "bounce" ? `bounce${d.bounce}` : d.component,
+    heatmap: d.heatmap, showReference: d.showReference, heatLo: d.heatMax - HEAT_DECADES, heatHi: d.heatMax,
+    lut: COLORMAPS[d.colormap], lutName: d.colormap, view: state.view };
+}
+
+function flushDraw() {
+  drawQueued = false;
+  const p = drawParams();
+  for (const id of dirty) {
+    const r = rt.get(id);
+    if (!r?.display) continue;
+    // a view that does not apply (its note says why) shows nothing rather than a black image
+    r.shown = r.display.draw(r.info?.note ? { ...p, component: "none", heatmap: "none", showReference: false } : p);
+    const pane = state.panes.find((q) => q.id === id);
+    if (pane) updatePaneHead(pane);
+  }
+  dirty.clear();
+  drawOverlays();
+}
+
+/** The paths of the pixel inspected over its pane, the heatmap's scale, the reference hint. */
+export function drawOverlays() {
+  for (const pane of state.panes) {
+    const r = rt.get(pane.id);
+    if (!r?.dom) continue;
+    const insp = state.inspect && state.inspect.pane === pane.id && !state.inspect.result.error ? state.inspect.result : null;
+    const w = r.dom.wrap.clientWidth, h = r.dom.wrap.clientHeight, v = state.view;
+    drawPaths(r.dom.svg, insp, ([x, y]) => [((x - v.cx) * v.zoom + w / 2).toFixed(1), ((y - v.cy) * v.zoom + h / 2).toFixed(1)]);
+  }
+  const d = state.display;
+  const legend = $("legend");
+  legend.hidden = !state.panes.some((p) => { const m = rt.get(p.id)?.shown?.mode; return m && m !== "color"; });
+  if (!legend.hidden) drawLegend(legend, COLORMAPS[d.colormap], d.heatMax - HEAT_DECADES, d.heatMax, HEAT_TITLES[d.heatmap]);
+  const anyRef = state.panes.some((p) => rt.get(p.id)?.display?.layers.reference);
+  const hint = $("ref-hint");
+  hint.hidden = !anyRef;
+  hint.textContent = d.showReference ? "showing the reference" : "hold Shift to see the reference";
+  hint.classList.toggle("active", d.showReference);
+}
+
+// -- zoom and pan -------------------------------------------------------------------------
+export function fit() {
+  const size = imageSize();
+  const wrap = rt.get(state.panes[0].id)?.dom?.wrap;
+  if (!size || !wrap) return;
+  const w = wrap.clientWidth, h = wrap.clientHeight;
+  if (!w || !h) return;
+  state.view = { zoom: Math.min(w / size[0], h / size[1]), cx: size[0] / 2, cy: size[1] / 2, fitted: true };
+  drawAll();
+}
+
+export function zoomBy(factor, anchor) {
+  const v = state.view;
+  const z = Math.max(0.05, Math.min(64, v.zoom * factor));
+  if (anchor) {
+    // keep the image point under the cursor in place
+    const [ix, iy, ox, oy] = anchor;
+    v.cx = ix - ox / z;
+    v.cy = iy - oy / z;
+  }
+  v.zoom = z;
+  v.fitted = false;
+  drawAll();
+}
+
+/** Image coordinates of a pointer event over a pane, and its offset from the pane's centre. */
+export function toImage(wrap, ev) {
+  const rect = wrap.getBoundingClientRect();
+  const ox = ev.clientX - rect.left - rect.width / 2, oy = ev.clientY - rect.top - rect.height / 2;
+  return [state.view.cx + ox / state.view.zoom, state.view.cy + oy / state.view.zoom, ox, oy];
+}
+
+export function panTo(cx, cy) {
+  state.view.cx = cx;
+  state.view.cy = cy;
+  state.view.fitted = false;
+  drawAll();
+}
+
+// -- exposure, reference, heatmap -----------------------------------------------------------
+export function setExposure(e) {
+  state.display.exposure = Math.max(-10, Math.min(10, Math.round(e * 10) / 10));
+  $("exposure").value = String(state.display.exposure);
+  $("exposure-value").textContent = state.display.exposure.toFixed(1);
+  drawAll();
+}
+
+/** N: the exposure that maps the 99th percentile of the selected pane's image to white (tev
+ * normalises to the maximum, which one firefly of a Monte Carlo image would darken). */
+export function normaliseExposure() {
+  const r = rt.get(selectedPane()?.id);
+  const layer = r?.display?.layers[r.shown?.mode === "color" ? r.shown.a : "mean"];
+  if (!layer) return;
+  const f = toFloat(layer), c = layer.channels, n = f.length / c;
+  const peak = new Float32Array(n);
+  for (let i = 0; i < n; i++) {
+    let m = 0;
+    for (let k = 0; k < c; k++) m = Math.max(m, f[i * c + k]);
+    peak[i] = m;
+  }
+  peak.sort();             // NaNs last
+  const p = peak[Math.min(n - 1, Math.floor(0.99 * n))];
+  if (p > 0 && Number.isFinite(p)) setExposure(-Math.log2(p));
+}
+
+export function setShowReference(on) {
+  if (state.display.showReference === on) return;
+  state.display.showReference = on;
+  drawAll();
+}
+
+export function setHeatmap(h) {
+  if (h !== "none") state.display.lastHeatmap = h;
+  state.display.heatmap = h;
+  $("heatmap").value = h;
+  sendAll();
+  drawAll();
+}
+
+export const toggleHeatmap = () => setHeatmap(state.display.heatmap === "none" ? state.display.lastHeatmap : "none");
+
+function updateBounceHint() {
+  const k = state.display.bounce;
+  $("bounce-value").textContent = String(k);
+  $("bounce-hint").textContent = k === 0 ? "bounce 0: emission seen directly (paths of one segment)"
+    : k === 1 ? "bounce 1: direct light (paths of two segments)"
+      : `bounce ${k}: light that arrives after ${k} reflections (paths of ${k + 1} segments)`;
+}
+
+export function wireView() {
+  $("exposure").addEventListener("input", () => setExposure(Number($("exposure").value)));
+  $("component").addEventListener("change", () => {
+    state.display.component = $("component").value;
+    const bounce = state.display.component === "bounce";
+    $("bounce-row").hidden = !bounce;
+    $("bounce-hint").hidden = !bounce;
+    updateBounceHint();
+    sendAll();
+    drawAll();
+  });
+  $("bounce").addEventListener("input", () => {
+    state.display.bounce = Number($("bounce").value);
+    updateBounceHint();
+  });
+  $("bounce").addEventListener("change", () => { sendAll(); drawAll(); });
+  $("heatmap").addEventListener("change", () => setHeatmap($("heatmap").value));
+  $("heat-max").addEventListener("input", () => {
+    state.display.heatMax = Number($("heat-max").value);
+    $("heat-max-value").textContent = String(state.display.heatMax);
+    drawAll();
+  });
+  $("colormap").addEventListener("change", () => { state.display.colormap = $("colormap").value; drawAll(); });
+  new ResizeObserver(() => { layoutPanes(); if (state.view.fitted) fit(); else drawAll(); scheduleStats(); }).observe($("panes"));
+}

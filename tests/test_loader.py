@@ -695,7 +695,7 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "nan_radiance.xml": ("'nan' is not a finite number", True),
     "inf_intensity.xml": ("too large", True),
     "negative_radiance.xml": ("must be >= 0", True),
-    "spectrum_pairs.xml": ("only a constant <spectrum>", True),
+    "spectrum_pairs.xml": ("wavelengths of a spectrum must increase", True),
     "anisotropic.xml": ("both alpha_u and alpha_v must be given", True),
     "material_unknown.xml": ("unknown conductor material 'Gold'", True),
     "material_and_eta.xml": ("either material or eta and k", True),

@@ -44,8 +44,8 @@ from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescriptio
 from ..errors import SceneError
 from .obj import read_obj
 from .ply import read_ply
-from .properties import property_value
-from .specs import (KIND_TAGS, MEDIA_TAGS, OBJECT_TAGS, PLUGINS, PROPERTY_TAGS, REQUIRED,
+from .properties import property_value, read_spectrum
+from .specs import (KIND_TAGS, MEDIA_TAGS, OBJECT_TAGS, PLUGINS, PROPERTY_TAGS, REQUIRED, UNIT,
                     Plugin, Spec, out_of_domain)
 from .xml import (Includes, Node, check_attrs, fail, no_children, parse_float, parse_xml,
                   read_include)
@@ -382,7 +382,11 @@ class _Loader:
         if node.tag not in tags:
             fail(node, f"parameter '{name}' of {what} must be given as "
                        f"{' or '.join(f'<{t}>' for t in tags)}, not <{node.tag}>")
-        value = p.convert(property_value(node), node)
+        if node.tag == "spectrum":               # RGB from the spectrum: spectra.py
+            value = read_spectrum(node, lambda name: self.resolve(node, name),
+                                  emitter=plugin.category == "emitter", bounded=p.check is UNIT)
+        else:
+            value = p.convert(property_value(node), node)
         problem = p.check(value) if p.check else None
         if problem:
             fail(node, f"{name} = {_shown(node)} is invalid: {problem}")

@@ -1,10 +1,14 @@
 """Property elements -> values: <float>, <integer>, <boolean>, <string>, <rgb>,
-<spectrum>, <point>/<vector> and <transform> (its translate, scale, rotate, matrix and
+<spectrum> (read_spectrum, which needs to know where it stands), <point>/<vector> and <transform> (its translate, scale, rotate, matrix and
 lookat children, composed in document order as Mitsuba does)."""
 from __future__ import annotations
 
+import math
+import os
+
 import numpy as np
 
+from . import spectra
 from . import transform as tf
 from .specs import gray
 from .xml import (Node, check_attrs, fail, no_children, parse_bool, parse_float, parse_floats,
@@ -24,9 +28,6 @@ def property_value(node: Node):
     no_children(node)
     if tag in ("point", "vector"):
         return read_xyz(node, default=None, extra={"name"})
-    if tag == "spectrum":
-        check_attrs(node, {"name", "value", "filename"}, {"name"})
-        return read_spectrum(node)
     check_attrs(node, {"name", "value"}, {"name", "value"})
     text = attrs["value"]
     if tag == "float":
@@ -40,17 +41,111 @@ def property_value(node: Node):
     return text                          # string
 
 
-def read_spectrum(node: Node) -> np.ndarray:
+#: spectrum files (.spd: "wavelength value" lines) are read up to this size
+MAX_SPECTRUM_FILE_BYTES = 1 << 20
+#: the parameters of each <spectrum type=...> (Mitsuba's spectra plugins) and their defaults
+SPECTRUM_TYPES = {"d65": {"scale": 1.0}, "uniform": {"value": 1.0},
+                  "blackbody": {"temperature": None}}
+
+
+def read_spectrum(node: Node, resolve, emitter: bool, bounded: bool) -> np.ndarray:
+    """A <spectrum> as a linear-sRGB triple (spectra.py says how): `value="v"`,
+    `value="λ:v, ..."`, `filename="x.spd"` (found by `resolve`), or `type="d65" | "uniform" |
+    "blackbody"` with its parameters as children. `emitter`: inside an emitter (integrated
+    without D65, unbounded); `bounded`: a reflectance clamped to [0, 1]."""
+    if "type" in node.attrs:
+        return _spectrum_plugin(node)
+    no_children(node)
+    check_attrs(node, {"name", "value", "filename"}, {"name"})
+    if ("value" in node.attrs) == ("filename" in node.attrs):
+        fail(node, "a <spectrum> needs either a value or a filename (not both)")
     if "filename" in node.attrs:
-        fail(node, "spectrum files are not supported (RGB mode); use <rgb>")
-    if "value" not in node.attrs:
-        fail(node, "missing attribute 'value'")
-    text = node.attrs["value"]
-    tokens = tokenize(text)
-    if len(tokens) != 1 or ":" in text:
-        fail(node, f"only a constant <spectrum> (a single number) is supported, not "
-                   f"'{text[:60]}'; use <rgb> for colours")
-    return gray(parse_float(tokens[0], node, "spectrum value"))
+        wavelengths, values = _spectrum_file(node, resolve(node.attrs["filename"]))
+    else:
+        text = node.attrs["value"]
+        tokens = tokenize(text)
+        if len(tokens) == 1 and ":" not in text:
+            v = parse_float(tokens[0], node, "spectrum value")
+            return spectra.flat_emitter(v) if emitter else gray(v)
+        pairs = []
+        for token in tokens:
+            parts = token.split(":")
+            if len(parts) != 2:
+                fail(node, f"spectrum entry '{token[:40]}' is not wavelength:value (e.g. "
+                           f"\"400:0.5, 500:0.7\")")
+            pairs.append((parse_float(parts[0], node, "wavelength"),
+                          parse_float(parts[1], node, "spectrum value")))
+        wavelengths, values = (np.array(c, np.float64) for c in zip(*pairs))
+    _check_wavelengths(node, wavelengths)
+    return spectra.list_to_srgb(wavelengths, values, reflectance=not emitter, bounded=bounded)
+
+
+def _check_wavelengths(node: Node, wavelengths: np.ndarray):
+    if len(wavelengths) < 2:
+        fail(node, "a spectrum list needs at least two wavelength:value entries")
+    if np.any(np.diff(wavelengths) <= 0):
+        k = int(np.flatnonzero(np.diff(wavelengths) <= 0)[0])
+        fail(node, f"the wavelengths of a spectrum must increase ({wavelengths[k]:g} is "
+                   f"followed by {wavelengths[k + 1]:g})")
+
+
+def _spectrum_file(node: Node, path: str) -> tuple[np.ndarray, np.ndarray]:
+    """The (wavelengths, values) of a spectrum file: lines of two numbers, '#' comments."""
+    name = node.attrs["filename"]
+    if not os.path.isfile(path):
+        fail(node, f"spectrum file '{name}' not found" if not os.path.exists(path) else
+             f"spectrum file '{name}' is a directory")
+    size = os.path.getsize(path)
+    if size > MAX_SPECTRUM_FILE_BYTES:
+        fail(node, f"spectrum file '{name}' is {size} bytes; spectrum files are limited to "
+                   f"{MAX_SPECTRUM_FILE_BYTES >> 20} MiB")
+    with open(path, "rb") as fh:
+        data = fh.read()
+    rows = []
+    for number, raw in enumerate(data.split(b"\n"), start=1):
+        line = raw.split(b"#", 1)[0].strip()
+        if not line:
+            continue
+        words = line.split()
+        try:
+            row = [float(w) for w in words]
+        except ValueError:
+            row = []
+        if len(row) != 2 or not all(math.isfinite(x) for x in row):
+            shown = line[:40].decode("utf-8", "replace")
+            fail(node, f"spectrum file '{name}', line {number}: '{shown}' is not two numbers "
+                       f"(a wavelength in nm and a value)")
+        rows.append(row)
+    if not rows:
+        fail(node, f"spectrum file '{name}' holds no wavelength value lines")
+    table = np.array(rows)
+    return table[:, 0], table[:, 1]
+
+
+def _spectrum_plugin(node: Node) -> np.ndarray:
+    """<spectrum type="d65" | "uniform" | "blackbody"> and its <float> parameters."""
+    check_attrs(node, {"name", "type"}, {"name", "type"})
+    kind = node.attrs["type"]
+    if kind not in SPECTRUM_TYPES:
+        fail(node, f"unsupported spectrum type '{kind}' (supported: "
+                   f"{', '.join(SPECTRUM_TYPES)}; or a value or filename)")
+    values = dict(SPECTRUM_TYPES[kind])
+    for child in node.children:
+        check_attrs(child, {"name", "value"}, {"name", "value"})
+        no_children(child)
+        name = child.attrs["name"]
+        if child.tag not in ("float", "integer") or name not in values:
+            accepted = ", ".join(f'<float name="{n}">' for n in values)
+            fail(child, f"<spectrum type=\"{kind}\"> takes only {accepted}")
+        values[name] = parse_float(child.attrs["value"], child, name)
+    if kind == "d65":
+        return gray(values["scale"])
+    if kind == "uniform":
+        return gray(values["value"])
+    t = values["temperature"]
+    if t is None or t <= 0:
+        fail(node, "a blackbody spectrum needs a positive <float name=\"temperature\"> (K)")
+    return spectra.blackbody(t)
 
 
 def read_xyz(node: Node, default: float | None, extra: set[str] = frozenset(),

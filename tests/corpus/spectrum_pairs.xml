@@ -9,6 +9,6 @@
         </film>
     </sensor>
     <emitter type="constant">
-        <spectrum name="radiance" value="400:0.1, 700:0.9"/>
+        <spectrum name="radiance" value="700:0.1, 400:0.9"/>
     </emitter>
 </scene>

@@ -1,19 +1,35 @@
-"""The perspective camera (Mitsuba's `perspective` sensor).
+"""The cameras (Mitsuba's sensors): `perspective` (a pinhole), `thinlens` (depth of field)
+and `orthographic`.
 
-Local frame: the camera looks along +z, the image's top is +y and its right is −x. `fov` is
-the full angle along fov_axis. A sample at film position (x, y) ∈ [0, W) × [0, H) (row 0 at
-the top) becomes the ray through the near plane; near_clip and far_clip bound it. The film's
-reconstruction filter (filters.py) places each sample of a pixel on the film.
+Local frame: the camera looks along +z, the image's top is +y and its right is −x. A sample
+at film position (x, y) ∈ [0, W) × [0, H) (row 0 at the top) becomes a ray; near_clip and
+far_clip bound it (measured along +z). The film's reconstruction filter (filters.py) places
+each sample of a pixel on the film. `make_camera` picks the class of a sensor's type.
+
+  perspective   fov is the full angle along fov_axis; the ray through the film point
+                leaves the pinhole at the origin: d ∝ (x_n·tan_x, y_n·tan_y, 1).
+  thinlens      a lens of radius `aperture_radius` focused at `focus_distance`: the point
+                F = d·(focus / d_z) on the plane of focus is where the pinhole ray meets it;
+                the ray leaves a point A uniform on the lens disk (sampling.
+                square_to_concentric_disk of the lens pair of random numbers, rng.LENS)
+                towards F: points on the plane of focus are sharp, the others blur.
+  orthographic  parallel rays along +z from the film point (x_n, y_n/aspect) of the square
+                [−1, 1] across the width, mapped by to_world (whose scale sets the extent).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .filters import make_filter
+from .sampling import square_to_concentric_disk
 from .scene.description import SensorDesc
 
 
 class Camera:
+    """The perspective (pinhole) camera; the base of the others."""
+    #: whether rays need the lens pair of random numbers (generate_rays' `lens`)
+    needs_lens = False
+
     def __init__(self, sensor: SensorDesc, width: int | None = None, height: int | None = None):
         self.width = int(width or sensor.width)
         self.height = int(height or sensor.height)
@@ -21,42 +37,55 @@ class Camera:
         self.origin = m[:3, 3].copy()
         # rigid by contract; normalise columns against round-off
         self.axes = m[:3, :3] / np.linalg.norm(m[:3, :3], axis=0, keepdims=True)
-        aspect = self.width / self.height
-        fov = sensor.fov
-        axis = sensor.fov_axis
+        self.aspect = self.width / self.height
+        self.tan_x, self.tan_y = self.tangents(sensor.fov, sensor.fov_axis, self.aspect)
+        self.near = sensor.near_clip
+        self.far = sensor.far_clip
+        self.filter = make_filter(sensor.rfilter, sensor.rfilter_stddev)
+        self.sample_border = sensor.sample_border
+
+    @staticmethod
+    def tangents(fov, axis, aspect):
+        """tan of the half angles along x and y for `fov` degrees along `axis`."""
+        if fov is None:
+            return 1.0, 1.0 / aspect
         if axis == "smaller":
             axis = "x" if aspect <= 1 else "y"
         elif axis == "larger":
             axis = "x" if aspect >= 1 else "y"
         t = np.tan(np.radians(fov) / 2)
         if axis == "x":
-            self.tan_x, self.tan_y = t, t / aspect
-        elif axis == "y":
-            self.tan_x, self.tan_y = t * aspect, t
-        else:  # diagonal
-            diag = np.sqrt(aspect * aspect + 1)
-            self.tan_x, self.tan_y = t * aspect / diag, t / diag
-        self.near = sensor.near_clip
-        self.far = sensor.far_clip
-        self.filter = make_filter(sensor.rfilter, sensor.rfilter_stddev)
-        self.sample_border = sensor.sample_border
+            return t, t / aspect
+        if axis == "y":
+            return t * aspect, t
+        diag = np.sqrt(aspect * aspect + 1)                    # diagonal
+        return t * aspect / diag, t / diag
 
-    def generate_rays(self, pixel, jx, jy):
+    def generate_rays(self, pixel, jx, jy, lens=None):
         """Rays for pixel indices (row-major, row 0 at the top), placed on the film by the
-        filter from (jx, jy) ∈ [0,1)² (the box filter: the jitter inside the pixel).
+        filter from (jx, jy) ∈ [0,1)² (the box filter: the jitter inside the pixel), and
+        for a thin lens the lens pair (u1, u2) ∈ [0,1)².
         Returns origins (3, N) float32, unit directions (3, N) float32, tfar (N,) float32."""
         px = self.filter.positions(pixel % self.width, jx, self.width, self.sample_border)
         py = self.filter.positions(pixel // self.width, jy, self.height, self.sample_border)
-        # local direction on the plane z = 1: right is −x, top is +y
-        x = -(2 * px / self.width - 1) * self.tan_x
-        y = -(2 * py / self.height - 1) * self.tan_y
-        inv = 1 / np.sqrt(x * x + y * y + 1)
-        local = np.stack((x * inv, y * inv, inv))
+        # normalised film coordinates: right is −x, top is +y
+        xn = -(2 * px / self.width - 1)
+        yn = -(2 * py / self.height - 1)
+        a, local = self.local_rays(xn, yn, lens)
         d = self.axes @ local
         # start on the near plane, end on the far plane (both measured along +z)
-        o = self.origin[:, None] + d * (self.near / inv)
-        tfar = (self.far - self.near) / inv
+        o = self.origin[:, None] + d * (self.near / local[2])
+        if a is not None:
+            o += self.axes @ a
+        tfar = (self.far - self.near) / local[2]
         return o.astype(np.float32), d.astype(np.float32), tfar.astype(np.float32)
+
+    def local_rays(self, xn, yn, lens):
+        """Camera-space origins on the plane z = 0 (None: all at the pinhole) and unit
+        directions of the rays through the normalised film points (xn, yn) ∈ [−1, 1]²."""
+        x, y = xn * self.tan_x, yn * self.tan_y
+        inv = 1 / np.sqrt(x * x + y * y + 1)
+        return None, np.stack((x * inv, y * inv, inv))
 
     def project(self, points):
         """World points (3, N) → film positions (x, y) and whether they lie in front."""
@@ -66,3 +95,58 @@ class Camera:
             x = (-(local[0] / z) / self.tan_x + 1) * self.width / 2
             y = (-(local[1] / z) / self.tan_y + 1) * self.height / 2
         return x, y, z > 0
+
+
+class ThinLensCamera(Camera):
+    """A thin lens of radius `aperture_radius`, in focus at `focus_distance` (along +z)."""
+    needs_lens = True
+
+    def __init__(self, sensor: SensorDesc, width: int | None = None, height: int | None = None):
+        super().__init__(sensor, width, height)
+        self.aperture_radius = sensor.aperture_radius
+        self.focus_distance = sensor.focus_distance
+
+    def local_rays(self, xn, yn, lens):
+        _, d = super().local_rays(xn, yn, None)
+        focus = d * (self.focus_distance / d[2])              # F: on the plane of focus
+        ax, ay = square_to_concentric_disk(*lens)             # A: uniform on the lens
+        a = np.stack((self.aperture_radius * np.asarray(ax, np.float64),
+                      self.aperture_radius * np.asarray(ay, np.float64), np.zeros(len(xn))))
+        d = focus - a
+        return a, d / np.linalg.norm(d, axis=0)
+
+
+class OrthographicCamera(Camera):
+    """Parallel rays along +z from the film's square [−1, 1] × [−1/aspect, 1/aspect] in the
+    camera's xy plane; to_world (which may scale) places it."""
+
+    def __init__(self, sensor: SensorDesc, width: int | None = None, height: int | None = None):
+        super().__init__(sensor, width, height)
+        m = np.asarray(sensor.to_world, np.float64)
+        self.linear = m[:3, :3]
+        self.axes = m[:3, :3]                # the plane's extent and the ray's length scale
+        self.forward = m[:3, 2] / np.linalg.norm(m[:3, 2])
+
+    def generate_rays(self, pixel, jx, jy, lens=None):
+        px = self.filter.positions(pixel % self.width, jx, self.width, self.sample_border)
+        py = self.filter.positions(pixel // self.width, jy, self.height, self.sample_border)
+        local = np.stack((-(2 * px / self.width - 1), -(2 * py / self.height - 1) / self.aspect,
+                          np.full(len(px), self.near)))
+        o = self.origin[:, None] + self.linear @ local
+        d = np.repeat(self.forward[:, None], len(px), axis=1)
+        tfar = np.full(len(px), self.far - self.near)
+        return o.astype(np.float32), d.astype(np.float32), tfar.astype(np.float32)
+
+    def project(self, points):
+        local = np.linalg.solve(self.linear, points - self.origin[:, None])
+        x = (-local[0] + 1) * self.width / 2
+        y = (-local[1] * self.aspect + 1) * self.height / 2
+        return x, y, local[2] > 0
+
+
+CAMERAS = {"perspective": Camera, "thinlens": ThinLensCamera,
+           "orthographic": OrthographicCamera}
+
+
+def make_camera(sensor: SensorDesc, width: int | None = None, height: int | None = None):
+    return CAMERAS[sensor.type](sensor, width, height)

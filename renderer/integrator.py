@@ -82,7 +82,8 @@ class PathTracer:
         n0 = len(keys)
         acc = Accumulator(n0, self.buffers)
         jx, jy = rng.uniform2(keys, rng.PIXEL)
-        o, d, tfar = self.camera.generate_rays(pixel, jx, jy)
+        lens = rng.uniform2(keys, rng.LENS) if self.camera.needs_lens else None
+        o, d, tfar = self.camera.generate_rays(pixel, jx, jy, lens)
         counters.camera_rays += n0
         P = Paths(sid=np.arange(n0, dtype=np.int32), key=keys, o=o, d=d,
                   beta=np.ones((3, n0), np.float32), pdf_prev=np.zeros(n0, np.float32),

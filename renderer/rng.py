@@ -7,6 +7,8 @@ batched, chunked or spread over threads. uniform() returns float32 in [0, 1).
 Which dimension serves what is one table: each entry is a uniform2 pair.
 
   dim                          pair used for
+  LENS = -1                    the point on a thin lens (numbered before the pixel's so
+                               that adding it left every other dimension as it was)
   PIXEL = 0                    the jitter inside the pixel
   then per bounce d, dimension 1 + DIMS_PER_BOUNCE·d + offset:
     LIGHT_SELECT = 0           which light (alias table: column, alias)
@@ -61,6 +63,7 @@ def pixel_sample_keys(seed: int, passes: np.ndarray, pixels: np.ndarray, n_pixel
     return sample_keys(seed, np.asarray(passes, np.int64) * n_pixels + np.asarray(pixels, np.int64))
 
 
+LENS = -1
 PIXEL = 0
 LIGHT_SELECT, LIGHT_POINT, BSDF_DIR, BSDF_LOBE_RR = range(4)
 DIMS_PER_BOUNCE = 4

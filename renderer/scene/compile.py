@@ -23,7 +23,7 @@ import numpy as np
 from . import shapes
 from .spheres import AnalyticSpheres
 from .. import vec
-from ..camera import Camera
+from ..camera import make_camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc
 from ..errors import SceneError
 from ..lights import (AreaLights, DirectionalLights, EnvironmentLight, EnvMapLight, PointLights,
@@ -515,5 +515,5 @@ class Scene:
             off = np.where(into, np.maximum(off, np.abs(inset)), off)
         return surf_p + np.copysign(off, cos) * ng
 
-    def camera(self, width=None, height=None) -> Camera:
-        return Camera(self.sensor, width, height)
+    def camera(self, width=None, height=None):
+        return make_camera(self.sensor, width, height)

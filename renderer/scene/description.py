@@ -108,14 +108,27 @@ class ShapeDesc:
 
 
 @dataclass
+class SamplerDesc:
+    """A <sampler>: Mitsuba's type ('independent', 'stratified', 'multijitter',
+    'orthogonal', 'ldsampler'), its sample_count (already rounded as Mitsuba rounds it for
+    that type) and its seed."""
+    type: str = "independent"
+    sample_count: int = 4
+    seed: int = 0
+
+
+@dataclass
 class SensorDesc:
-    """A perspective camera. fov in degrees along fov_axis ('x','y','diagonal','smaller',
-    'larger'); to_world is rigid (no scale). Film width x height, spp default; the film's
+    """A camera: `type` 'perspective', 'thinlens' or 'orthographic' (camera.py). fov in
+    degrees along fov_axis ('x','y','diagonal','smaller', 'larger'; None for orthographic);
+    to_world is rigid (no scale) but for orthographic, whose scale sets the extent. A thin
+    lens has `aperture_radius` and `focus_distance` (the distance along +z in focus).
+    Film width x height, spp default (the sampler's sample_count); the film's
     reconstruction filter `rfilter` 'box' | 'gaussian' (of standard deviation
     `rfilter_stddev` pixels), and whether samples also cover a border around the film
     (`sample_border`, Mitsuba's hdrfilm). A scene file without <rfilter> gets Mitsuba's
     default gaussian; records built in code keep the box."""
-    fov: float
+    fov: float | None
     fov_axis: str
     near_clip: float
     far_clip: float
@@ -127,14 +140,27 @@ class SensorDesc:
     rfilter: str = "box"
     rfilter_stddev: float = 0.5
     sample_border: bool = False
+    type: str = "perspective"
+    aperture_radius: float = 0.0
+    focus_distance: float | None = None
+    sampler: SamplerDesc = field(default_factory=SamplerDesc)
 
 
 @dataclass
 class IntegratorDesc:
-    """'path': max_depth (segments, -1 unlimited), rr_depth, hide_emitters."""
+    """'path': max_depth (segments, -1 unlimited), rr_depth, hide_emitters.
+
+    'direct' (Mitsuba's direct illumination integrator) keeps its emitter_samples and
+    bsdf_samples (light and BSDF samples per shading point; shading_samples sets both);
+    until an estimator takes those counts, it renders as the path integrator with
+    max_depth 2 (emission seen directly plus one bounce of direct light), which has the
+    same expected image where the loader allows it (see loader.build_integrator)."""
     max_depth: int = -1
     rr_depth: int = 5
     hide_emitters: bool = False
+    type: str = "path"
+    emitter_samples: int | None = None
+    bsdf_samples: int | None = None
 
 
 @dataclass

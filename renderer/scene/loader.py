@@ -39,8 +39,8 @@ from . import transform as tf
 # imported first; the registry is only read once a scene is loaded
 from .. import bsdfs, textures
 from .. import imageio
-from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, SceneDescription,
-                          SensorDesc, ShapeDesc, Source)
+from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, SamplerDesc,
+                          SceneDescription, SensorDesc, ShapeDesc, Source)
 from ..errors import SceneError
 from .obj import read_obj
 from .ply import read_ply
@@ -176,10 +176,13 @@ class _Loader:
         if sensor is None:
             fail(root, "the scene has no <sensor>; add <sensor type=\"perspective\"> with a "
                        "<film> to say what to render")
-        return SceneDescription(
+        d = SceneDescription(
             path=self.file, sensor=sensor[1],
             integrator=integrator[1] if integrator else IntegratorDesc(),
             shapes=shapes, emitters=emitters, warnings=self.warnings)
+        if d.integrator.type == "direct":
+            self.check_direct(d, integrator[0])
+        return d
 
     @staticmethod
     def on_demand(node: Node) -> bool:
@@ -503,9 +506,48 @@ class _Loader:
 
     # -- builders -----------------------------------------------------------------------
     def build_integrator(self, node: Node, parent: str) -> IntegratorDesc:
-        v = self.read_plugin(node).values
-        return IntegratorDesc(max_depth=v["max_depth"], rr_depth=v["rr_depth"],
-                              hide_emitters=v["hide_emitters"])
+        p = self.read_plugin(node)
+        v = p.values
+        if p.type == "path":
+            return IntegratorDesc(max_depth=v["max_depth"], rr_depth=v["rr_depth"],
+                                  hide_emitters=v["hide_emitters"])
+        shading = v["shading_samples"]
+        if shading is not None and (v["emitter_samples"] is not None or
+                                    v["bsdf_samples"] is not None):
+            fail(p.where("shading_samples"), "give either shading_samples or emitter_samples "
+                                             "and bsdf_samples, not both (as in Mitsuba)")
+        default = 1 if shading is None else shading
+        counts = [default if v[k] is None else v[k] for k in ("emitter_samples", "bsdf_samples")]
+        if counts == [0, 0]:
+            fail(node, "the direct integrator needs at least one emitter or BSDF sample")
+        # one light and one BSDF sample, combined by MIS, at the first vertex only
+        return IntegratorDesc(max_depth=2, rr_depth=5, hide_emitters=v["hide_emitters"],
+                              type="direct", emitter_samples=counts[0], bsdf_samples=counts[1])
+
+    def check_direct(self, d: SceneDescription, node: Node):
+        """The direct integrator renders as MIS at max_depth 2 (description.IntegratorDesc):
+        the same expected image as Mitsuba's whatever the sample counts, except where a
+        strategy with no samples is the only one that finds some light (Mitsuba then shows
+        none): refused there, and more noise per pass said where the counts exceed 1."""
+        n_light, n_bsdf = d.integrator.emitter_samples, d.integrator.bsdf_samples
+        delta_lights = [e for e in d.emitters if e.type in ("point", "spot", "directional")]
+        delta_bsdfs = [s.bsdf for s in d.shapes if _has_delta_lobe(s.bsdf)]
+        until = ("PathLab renders the direct integrator as one light and one BSDF sample for "
+                 "now (a multi-sample estimator is to come)")
+        if n_light == 0 and delta_lights:
+            fail(node, f"direct with emitter_samples=0 leaves the {delta_lights[0].type} light "
+                       f"at {_place(_source_node(delta_lights[0].source), node)} black in "
+                       f"Mitsuba, which only light sampling can reach; {until}: give "
+                       f"emitter_samples >= 1")
+        if n_bsdf == 0 and delta_bsdfs:
+            fail(node, f"direct with bsdf_samples=0 leaves the {delta_bsdfs[0].type} BSDF at "
+                       f"{_place(_source_node(delta_bsdfs[0].source), node)} without its "
+                       f"mirror or glass lobe in Mitsuba, which only BSDF sampling can reach; "
+                       f"{until}: give bsdf_samples >= 1")
+        if (n_light, n_bsdf) != (1, 1):
+            self.warn(node, f"direct with emitter_samples={n_light}, bsdf_samples={n_bsdf}: "
+                            f"{until}, which has the same expected image, with more noise per "
+                            f"pass than Mitsuba's")
 
     def build_sensor(self, node: Node, parent: str) -> SensorDesc:
         p = self.read_plugin(node)
@@ -515,21 +557,29 @@ class _Loader:
             film = _Film(768, 576, self.source(node))
             self.warn(node, "no <film>: using Mitsuba's default hdrfilm, 768x576 with the "
                             "gaussian filter")
-        spp = p.one("sampler") or 4
-        fov, axis = self.field_of_view(p, film.width / film.height)
+        sampler = p.one("sampler") or SamplerDesc()
+        fov, axis = (self.field_of_view(p, film.width / film.height)
+                     if p.type != "orthographic" else (None, "x"))
         if v["far_clip"] <= v["near_clip"]:
             fail(p.where("far_clip"), f"far_clip ({v['far_clip']:g}) must be greater than "
                                       f"near_clip ({v['near_clip']:g})")
         to_world = v["to_world"]
-        if not tf.is_rigid(to_world):
+        if p.type == "orthographic":          # its scale sets the extent of the view
+            if tf.is_singular(to_world) or not tf.is_affine(to_world):
+                fail(p.where("to_world"), "the orthographic camera's to_world must be an "
+                                          "invertible affine transform")
+        elif not tf.is_rigid(to_world):
             fail(p.where("to_world"), "the camera's to_world may only rotate and translate: "
                                       "Mitsuba rejects scale factors (and shear) in a camera "
                                       "transform")
+        focus = v["focus_distance"] if v["focus_distance"] is not None else v["far_clip"]
         return SensorDesc(fov=fov, fov_axis=axis, near_clip=v["near_clip"],
                           far_clip=v["far_clip"], to_world=to_world, width=film.width,
-                          height=film.height, spp=spp, source=self.source(node),
-                          rfilter=film.rfilter[0], rfilter_stddev=film.rfilter[1],
-                          sample_border=film.sample_border)
+                          height=film.height, spp=sampler.sample_count,
+                          source=self.source(node), rfilter=film.rfilter[0],
+                          rfilter_stddev=film.rfilter[1], sample_border=film.sample_border,
+                          type=p.type, aperture_radius=v.get("aperture_radius", 0.0),
+                          focus_distance=focus, sampler=sampler)
 
     @staticmethod
     def field_of_view(p: Plugin, aspect: float) -> tuple[float, str]:
@@ -567,8 +617,16 @@ class _Loader:
         p = self.read_plugin(node)
         return p.type, p.values.get("stddev", 0.5)
 
-    def build_sampler(self, node: Node, parent: str) -> int:
-        return self.read_plugin(node).values["sample_count"]
+    def build_sampler(self, node: Node, parent: str) -> SamplerDesc:
+        """A sampler and its sample count rounded as Mitsuba's sampler of that type does."""
+        p = self.read_plugin(node)
+        n = p.values["sample_count"]
+        rounded = SAMPLE_COUNT[p.type](n)
+        if rounded != n:
+            self.warn(p.where("sample_count"), f"the {p.type} sampler takes {rounded} samples "
+                                               f"per pixel for sample_count {n} (as Mitsuba "
+                                               f"rounds it)")
+        return SamplerDesc(p.type, rounded, p.values["seed"])
 
     def build_bsdf(self, node: Node, parent: str) -> BSDFDesc:
         p = self.read_plugin(node)
@@ -753,6 +811,34 @@ BUILDERS: dict[str, Callable[[_Loader, Node, str], Any]] = {
     "shape": _Loader.build_shape, "emitter": _Loader.build_emitter,
     "texture": _Loader.build_texture,
 }
+
+
+def _next_prime(n: int) -> int:
+    while any(n % k == 0 for k in range(2, math.isqrt(n) + 1)):
+        n += 1
+    return n
+
+
+#: the sample count Mitsuba's samplers take for a requested one (their constructors)
+SAMPLE_COUNT: dict[str, Callable[[int], int]] = {
+    "independent": lambda n: n,
+    "stratified": lambda n: math.ceil(math.sqrt(n)) ** 2,
+    "multijitter": lambda n: math.isqrt(n) * -(-n // math.isqrt(n)),
+    "orthogonal": lambda n: _next_prime(max(2, math.ceil(math.sqrt(n)))) ** 2,
+    "ldsampler": lambda n: 4 ** max(1, math.ceil(math.log(n, 4) - 1e-12)),
+}
+
+#: BSDFs with a Dirac lobe (smooth mirrors and glass, and smooth plastic's coating)
+DELTA_LOBES = ("conductor", "dielectric", "thindielectric", "plastic")
+
+
+def _has_delta_lobe(desc: BSDFDesc | None) -> bool:
+    return desc is not None and (desc.type in DELTA_LOBES or
+                                 any(_has_delta_lobe(d) for d in desc.nested))
+
+
+def _source_node(source: Source) -> Node:
+    return Node(source.element, {}, source.line, source.file)
 
 
 def _horizontal_fov(fov: float, axis: str, aspect: float) -> float:

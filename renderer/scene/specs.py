@@ -175,22 +175,39 @@ class Plugin:
 SHAPE_COMMON = {"to_world": P("transform", np.eye(4)), "flip_normals": P("boolean", False)}
 SHAPE_NESTED = {"bsdf": 1, "emitter": 1}
 
+#: the parameters of Mitsuba's perspective camera (the thin lens adds its aperture); the
+#: focus distance (default: far_clip) matters to the thin lens only
+PERSPECTIVE = {
+    "fov": P("float", None, in_range(0, 180, lo_open=True, hi_open=True)),
+    "fov_axis": P("string", None, None, ("x", "y", "diagonal", "smaller", "larger")),
+    "focal_length": P("string"),
+    "near_clip": P("float", 0.01, POSITIVE),
+    "far_clip": P("float", 10000.0, POSITIVE),
+    "focus_distance": P("float", None, POSITIVE),
+    "to_world": P("transform", np.eye(4)),
+}
+SENSOR_NESTED = {"film": 1, "sampler": 1}
+SAMPLER = {"sample_count": P("integer", 4, in_range(1, 2**31 - 1)),
+           "seed": P("integer", 0, in_range(0, 2**63 - 1))}
+
 #: every supported plugin but the BSDFs (each BSDF class holds its own Spec, in bsdfs/)
 PLUGINS: dict[str, dict[str, Spec]] = {
     "integrator": {
         "path": Spec({"max_depth": P("integer", -1, max_depth_check),
                       "rr_depth": P("integer", 5, in_range(1, 2**31 - 1)),
                       "hide_emitters": P("boolean", False)}),
+        "direct": Spec({"shading_samples": P("integer", None, in_range(0, 2**20)),
+                        "emitter_samples": P("integer", None, in_range(0, 2**20)),
+                        "bsdf_samples": P("integer", None, in_range(0, 2**20)),
+                        "hide_emitters": P("boolean", False)}),
     },
     "sensor": {
-        "perspective": Spec({
-            "fov": P("float", None, in_range(0, 180, lo_open=True, hi_open=True)),
-            "fov_axis": P("string", None, None, ("x", "y", "diagonal", "smaller", "larger")),
-            "focal_length": P("string"),
-            "near_clip": P("float", 0.01, POSITIVE),
-            "far_clip": P("float", 10000.0, POSITIVE),
-            "to_world": P("transform", np.eye(4)),
-        }, nested={"film": 1, "sampler": 1}),
+        "perspective": Spec(PERSPECTIVE, SENSOR_NESTED),
+        "thinlens": Spec({**PERSPECTIVE, "aperture_radius": P("float", REQUIRED, NONNEG)},
+                         SENSOR_NESTED),
+        "orthographic": Spec({key: PERSPECTIVE[key] for key in
+                              ("near_clip", "far_clip", "focus_distance", "to_world")},
+                             SENSOR_NESTED),
     },
     "film": {
         "hdrfilm": Spec({
@@ -209,8 +226,12 @@ PLUGINS: dict[str, dict[str, Spec]] = {
                 # (0, 100]: a wider filter (radius 4·stddev) would blur the whole image
                 "gaussian": Spec({"stddev": P("float", 0.5, in_range(0, 100, lo_open=True))})},
     "sampler": {
-        "independent": Spec({"sample_count": P("integer", 4, in_range(1, 2**31 - 1)),
-                             "seed": P("integer", 0)}),
+        "independent": Spec(SAMPLER),
+        "stratified": Spec({**SAMPLER, "jitter": P("boolean", True)}),
+        "multijitter": Spec({**SAMPLER, "jitter": P("boolean", True)}),
+        "orthogonal": Spec({**SAMPLER, "jitter": P("boolean", True),
+                            "strength": P("integer", 2, in_range(2, 2))}),
+        "ldsampler": Spec(SAMPLER),
     },
     "shape": {
         "rectangle": Spec(SHAPE_COMMON, SHAPE_NESTED),

@@ -13,10 +13,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from renderer import Render, Settings
 from renderer.imageio import atomic_path, save_json
 from renderer.metrics import relmse
-from renderer.render import Render
-from renderer.settings import Settings
 
 from . import mitsuba
 from .common import (BatchError, estimator_label, estimator_list, file_sha256, film_size,

@@ -16,11 +16,10 @@ try:
     import click
 
     import renderer
-    from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS, PathLabError
+    from renderer import BUFFERS, PathLabError
     from pathlab import batch
     from pathlab.common import column_label, estimator_list, positive_list
     from renderer.imageio import FORMATS
-    from renderer.settings import BUFFERS, MISTAKES
 except KeyboardInterrupt:
     sys.stderr.write("pathlab: interrupted\n")
     sys.exit(130)
@@ -85,27 +84,52 @@ def _estimators(ctx, param, value):
         raise click.BadParameter(str(e)) from None
 
 
-estimator_option = click.option(
-    "--estimator", type=click.Choice(ESTIMATORS), default="mis", show_default=True,
-    help="bsdf: plain path tracing; nee: light sampling for direct light; mis: both, weighted")
+#: how the command line spells a setting where it is not --NAME (flags: --on/--off)
+FLAGS = {"russian_roulette": ("--rr/--no-rr",), "hide_emitters": ("--hide-emitters/--show-emitters",),
+         "mistake": ("--mistake", "--bug")}
+#: the settings every command takes (the film size is --resolution, the buffers are render's)
+COMMON_SETTINGS = ("heuristic", "light_selection", "hemisphere", "max_depth", "rr_depth",
+                   "russian_roulette", "hide_emitters", "seed", "mistake", "threads")
 
-setting_options = [
-    click.option("--heuristic", type=click.Choice(HEURISTICS), default="balance", show_default=True,
-                 help="MIS weights"),
-    click.option("--light-selection", type=click.Choice(LIGHT_SELECTIONS), default="power", show_default=True,
-                 help="how a light is picked for light sampling: uniform, by power, or by "
-                      "importance at the shading point (tree, a light BVH)"),
-    click.option("--hemisphere", type=click.Choice(HEMISPHERES), default="cosine", show_default=True,
-                 help="how plain path tracing samples diffuse surfaces"),
-    click.option("--max-depth", type=int, default=None, help="longest path in segments (-1: unlimited); default: the scene's"),
-    click.option("--rr-depth", type=int, default=None, help="depth where Russian roulette starts; default: the scene's"),
-    click.option("--no-rr", is_flag=True, help="disable Russian roulette"),
-    click.option("--hide-emitters/--show-emitters", default=None,
-                 help="hide lights seen directly; default: the scene's"),
-    click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True),
-    click.option("--bug", type=click.Choice(tuple(MISTAKES)), default=None,
-                 help="introduce a deliberate mistake into the estimator (the image is wrong)"),
-    click.option("--threads", type=click.IntRange(1, 64), default=None, help="worker threads (default: all cores)"),
+
+def setting_option(name: str, **overrides):
+    """The click option of a renderer setting, from renderer.Settings.options(): its
+    choices or range, its default and its help."""
+    o = renderer.Settings.options()[name]
+    kw = {"default": o.default, "help": o.help}
+    if o.kind == "choice":
+        kw["type"] = click.Choice(o.choices)
+    elif o.kind == "int":
+        kw["type"] = int if o.special else click.IntRange(o.minimum, o.maximum)
+    meaning = [f"{k}: {v}" for k, v in o.special.items()]
+    if o.none is not None:
+        meaning.append(f"default: {o.none}")
+    elif o.kind != "bool":
+        kw["show_default"] = True
+    if o.kind == "bool" and o.default is not None:
+        meaning.append("default: " + ("on" if o.default else "off"))
+    if meaning:
+        kw["help"] += f" ({'; '.join(meaning)})"
+    if o.kind == "int" and o.special:
+        kw["callback"] = _checked(o)
+    kw.update(overrides)
+    return click.option(*FLAGS.get(name, ("--" + name.replace("_", "-"),)), name, **kw)
+
+
+def _checked(option):
+    """A callback refusing what the setting refuses, with the setting's own sentence."""
+    def callback(ctx, param, value):
+        try:
+            option.check(value)
+        except renderer.SettingsError as e:
+            raise click.BadParameter(str(e)) from None
+        return value
+    return callback
+
+
+estimator_option = setting_option("estimator")
+
+setting_options = [setting_option(name) for name in COMMON_SETTINGS] + [
     click.option("--resolution", default=None, help="override the film size, WxH"),
     click.option("-D", "defines", multiple=True, help="scene parameter NAME=VALUE (for $NAME)"),
 ]
@@ -118,23 +142,11 @@ def with_options(options):
     return deco
 
 
-def make_settings(estimator="mis", heuristic="balance", light_selection="power", hemisphere="cosine",
-                  max_depth=None, rr_depth=None, no_rr=False, seed=0, threads=None, width=None,
-                  height=None, buffers=(), hide_emitters=None, bug=None):
-    return renderer.Settings(estimator=estimator, heuristic=heuristic,
-                             light_selection=light_selection, hemisphere=hemisphere,
-                             max_depth=max_depth, rr_depth=rr_depth, russian_roulette=not no_rr,
-                             hide_emitters=hide_emitters, seed=seed, threads=threads,
-                             width=width, height=height, buffers=tuple(buffers), bug=bug)
-
-
 def _settings_from(opts, estimator="mis", buffers=()):
     """Settings and the film size from the shared options (consumes them from opts)."""
     width, height = parse_resolution(opts.pop("resolution"))
-    keys = ("heuristic", "light_selection", "hemisphere", "max_depth", "rr_depth", "no_rr",
-            "seed", "threads", "hide_emitters", "bug")
-    return make_settings(estimator=estimator, width=width, height=height, buffers=buffers,
-                         **{k: opts.pop(k) for k in keys})
+    return renderer.Settings(estimator=estimator, width=width, height=height, buffers=tuple(buffers),
+                             **{k: opts.pop(k) for k in COMMON_SETTINGS})
 
 
 def _progress(quiet):
@@ -157,7 +169,7 @@ def cli():
                                   ".png; may be given more than once")
 @click.option("--exposure", type=float, default=0.0, show_default=True, help="PNG exposure in stops (EV)")
 @click.option("--buffers", default="", callback=_buffers,
-              help="extra layers: emitted,direct,indirect,bounces,strategies")
+              help=renderer.Settings.options()["buffers"].help + "; comma-separated")
 @click.option("--reference", type=click.Path(path_type=Path), default=None,
               help="a reference image (.npy / .exr): report the relMSE")
 @click.option("--downsample-reference", is_flag=True,

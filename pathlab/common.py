@@ -8,15 +8,12 @@ import math
 import os
 import platform
 import tempfile
-from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
 
-from renderer import load_scene
-from renderer.errors import PathLabError
+from renderer import ESTIMATORS, MISTAKES, PathLabError, Settings, SettingsError, load_scene
 from renderer.imageio import FORMATS, read_exr
-from renderer.settings import ESTIMATORS, MISTAKES, Settings
 
 from . import __version__, resources
 
@@ -141,8 +138,11 @@ def parse_resolution(value) -> tuple[int | None, int | None]:
             w, h = (int(x) for x in value)
         except (TypeError, ValueError):
             raise BatchError(f"resolution {value!r} is not (width, height)") from None
-    if not (1 <= w <= 16384 and 1 <= h <= 16384):
-        raise BatchError(f"resolution {w}x{h}: width and height must be in 1..16384")
+    for side in ("width", "height"):
+        try:
+            Settings.options()[side].check(w if side == "width" else h)
+        except SettingsError as e:
+            raise BatchError(f"resolution {w}x{h}: {e}") from None
     return w, h
 
 
@@ -199,10 +199,10 @@ def prepare(scene, settings, defaults, resolution, setting_values):
     if w is not None:
         kw.update(width=w, height=h)
     if kw:
-        unknown = sorted(set(kw) - {f.name for f in fields(Settings)})
+        unknown = sorted(set(kw) - set(Settings.options()))
         if unknown:
             raise BatchError(f"unknown setting {unknown[0]!r}; settings are "
-                             + ", ".join(f.name for f in fields(Settings)))
+                             + ", ".join(Settings.options()))
         if "buffers" in kw:
             kw["buffers"] = tuple(kw["buffers"])
         st = st.replace(**kw)
@@ -211,16 +211,15 @@ def prepare(scene, settings, defaults, resolution, setting_values):
 
 def film_size(sc, st) -> tuple[int, int]:
     """(W, H) of a render: the settings' size, else the scene's film."""
-    return (st.width or sc.sensor.width, st.height or sc.sensor.height)
+    eff = st.resolved(sc)
+    return eff.width, eff.height
 
 
 def integrator_values(sc, st) -> dict:
     """The integrator values a render really uses (settings override the scene's)."""
-    return {"max_depth": st.max_depth if st.max_depth is not None else sc.integrator.max_depth,
-            "rr_depth": st.rr_depth if st.rr_depth is not None else sc.integrator.rr_depth,
-            "hide_emitters": (st.hide_emitters if st.hide_emitters is not None
-                              else sc.integrator.hide_emitters),
-            "russian_roulette": st.russian_roulette}
+    eff = st.resolved(sc)
+    return {"max_depth": eff.max_depth, "rr_depth": eff.rr_depth,
+            "hide_emitters": eff.hide_emitters, "russian_roulette": eff.russian_roulette}
 
 
 # -- labels and metadata ---------------------------------------------------------------------
@@ -232,16 +231,16 @@ def estimator_label(estimator: str, settings: Settings | None = None) -> str:
     label = ESTIMATOR_LABELS.get(estimator, estimator)
     if estimator == "mis" and settings is not None:
         label += f" ({settings.heuristic})"
-    if settings is not None and settings.bug:
-        label += f", WRONG: {settings.bug}"
+    if settings is not None and settings.mistake:
+        label += f", WRONG: {settings.mistake}"
     return label
 
 
 def mistake(settings: Settings) -> dict | None:
-    """What the sidecar says of a deliberately wrong estimator (Settings.bug), else None."""
-    if not settings.bug:
+    """What the sidecar says of a deliberately wrong estimator (Settings.mistake), else None."""
+    if not settings.mistake:
         return None
-    return {"name": settings.bug, "wrong": True, "rule": MISTAKES[settings.bug]}
+    return {"name": settings.mistake, "wrong": True, "rule": MISTAKES[settings.mistake]}
 
 
 def column_label(mode: str, column) -> str:

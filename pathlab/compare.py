@@ -9,10 +9,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from renderer import Render, Settings
 from renderer.imageio import atomic_path, save_json, tonemap
 from renderer.metrics import flip_evaluate, relmse
-from renderer.render import Render
-from renderer.settings import Settings
 
 from .common import (check_output, column_label, estimator_label, estimator_list, file_sha256,
                      film_size, integrator_values, load_reference, mistake, positive_list, prepare,
@@ -95,7 +94,7 @@ def compare(scene, estimators=("bsdf", "nee", "mis"), spp=(1, 4, 16), *,
         bar.close()
     fig = grid_figure(rows, columns, mode, cells, ref, exposure,
                       title=f"{path.name}  {size[0]}x{size[1]}  seed {st.seed}"
-                            + (f"  WRONG ESTIMATOR: mistake {st.bug}" if st.bug else ""),
+                            + (f"  WRONG ESTIMATOR: mistake {st.mistake}" if st.mistake else ""),
                       labels={e: estimator_label(e, st) for e in rows})
     meta = {**stamp(), "operation": "compare", "scene": str(path),
             "scene_sha256": file_sha256(path), "defines": dict(defaults or {}),

@@ -27,8 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from renderer import Settings
 from renderer.metrics import relmse
-from renderer.settings import Settings
 
 from .common import BatchError, film_size, integrator_values
 

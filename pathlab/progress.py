@@ -10,7 +10,7 @@ import sys
 import threading
 import time
 
-from renderer.render import Render
+from renderer import Render
 
 STEP_SECONDS = 0.25          # a step of passes lasts about this long (progress, Ctrl-C latency)
 BAR_DELAY = 0.5              # the bar appears once an operation lasts this long

@@ -9,10 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
+from renderer import Render, Settings
 from renderer.imageio import save_image, save_json
 from renderer.metrics import relmse
-from renderer.render import Render
-from renderer.settings import Settings
 
 from .common import (BatchError, check_output, file_sha256, film_size, integrator_values,
                      load_reference, mistake, prepare, stamp)

@@ -15,16 +15,12 @@ import itertools
 import json
 import os
 import time
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 
-from renderer import load_scene
-from renderer.errors import SettingsError
-from renderer.film import Film
+from renderer import BUFFERS, Film, Render, Settings, SettingsError, load_scene
 from renderer.imageio import FORMATS, atomic_path, save_json
 from renderer.metrics import relmse
-from renderer.render import Render
-from renderer.settings import BUFFERS, Settings
 
 from .common import (BatchError, file_sha256, film_size, integrator_values, load_reference,
                      make_output_dir, mistake, parse_resolution, positive_list, resolve_scene,
@@ -36,7 +32,7 @@ DEFAULT_CHUNK = 16           # passes per sweep chunk
 DASK_CONNECT_TIMEOUT = 15    # seconds to reach a Dask scheduler
 SPEC_KEYS = {"scenes", "spp", "seed", "chunk", "resolution", "formats", "exposure", "settings",
              "buffers", "defines", "references", "downsample_reference"}
-SWEEP_SETTINGS = {f.name for f in fields(Settings)} - {"seed", "width", "height", "threads", "buffers"}
+SWEEP_SETTINGS = set(Settings.options()) - {"seed", "width", "height", "threads", "buffers"}
 
 
 def chunk_seed(seed: int, index: int) -> int:

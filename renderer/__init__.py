@@ -5,14 +5,22 @@
     r = Render(scene, Settings(estimator="mis", seed=1))
     r.step(16)
     image, error = r.mean(), r.stderr()
+
+The public API is `__all__`: the server and the command-line tools use nothing else. Besides
+the names below it holds three sub-namespaces, each with its own `__all__`: `metrics` (the
+accuracy yardstick), `imageio` (writing and reading images) and `warptest` (the sampling lab).
 """
 from __future__ import annotations
 
 import importlib.metadata
 
+from . import imageio, metrics, warptest
 from .errors import PathLabError, SceneError, SettingsError
+from .film import Film
+from .inspect import inspect_pixel
 from .render import Render, buffer_names
-from .settings import Settings, ESTIMATORS, HEURISTICS, LIGHT_SELECTIONS, HEMISPHERES
+from .settings import (BUFFERS, ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS,
+                       MAX_BOUNCE_BUFFERS, MISTAKE_NEEDS, MISTAKES, Option, Settings)
 
 __version__ = importlib.metadata.version("pathlab")     # written once, in pathlab/__init__.py
 
@@ -23,5 +31,14 @@ def load_scene(path, defaults: dict | None = None):
     return Scene(load_description(path, defaults))
 
 
-__all__ = ["load_scene", "Render", "buffer_names", "Settings", "SceneError", "SettingsError", "PathLabError",
-           "ESTIMATORS", "HEURISTICS", "LIGHT_SELECTIONS", "HEMISPHERES", "__version__"]
+__all__ = [
+    # scenes, renders and what they are made of
+    "load_scene", "Render", "Settings", "Option", "Film", "buffer_names", "inspect_pixel",
+    # the settings' vocabularies
+    "ESTIMATORS", "HEURISTICS", "LIGHT_SELECTIONS", "HEMISPHERES", "BUFFERS",
+    "MAX_BOUNCE_BUFFERS", "MISTAKES", "MISTAKE_NEEDS",
+    # errors a user can act on
+    "PathLabError", "SceneError", "SettingsError",
+    # sub-namespaces
+    "metrics", "imageio", "warptest",
+    "__version__"]

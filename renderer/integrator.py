@@ -17,7 +17,7 @@ max_depth counts segments (Mitsuba): 1 shows emitters only, 2 adds direct light,
 Russian roulette from rr_depth survives with q = clamp(max(β)·η², 0.05, 0.95) and divides
 the survivors' throughput by q: unbiased, and no path is certain to die or to survive.
 
-Settings.bug switches on one deliberate mistake (settings.MISTAKES): each is a few lines
+Settings.mistake switches on one deliberate mistake (settings.MISTAKES): each is a few lines
 beside the correct ones, flagged by a MISTAKE comment that names it, and changes nothing
 when it is off.
 
@@ -49,11 +49,8 @@ class PathTracer:
     def __init__(self, scene, settings: Settings):
         self.scene = scene
         self.s = settings
-        integ = scene.integrator
-        self.max_depth = settings.max_depth if settings.max_depth is not None else integ.max_depth
-        self.rr_depth = settings.rr_depth if settings.rr_depth is not None else integ.rr_depth
-        self.hide_emitters = (settings.hide_emitters if settings.hide_emitters is not None
-                              else integ.hide_emitters)
+        eff = settings.resolved(scene)
+        self.max_depth, self.rr_depth, self.hide_emitters = eff.max_depth, eff.rr_depth, eff.hide_emitters
         self.camera = scene.camera(settings.width, settings.height)
         self.tangent_frames = scene.tangent_frames     # anisotropic BSDFs: s along dp/du
         self.bsdfs = [make_bsdf(d, settings.hemisphere) for d in scene.materials]
@@ -70,7 +67,7 @@ class PathTracer:
         self.emitter_radiance = np.array(scene.emitter_radiance, np.float32).reshape(-1, 3).T.copy()
         self.has_emitters = len(scene.emitter_radiance) > 0
         self.buffers = set(settings.buffers)
-        self.bug = settings.bug
+        self.mistake = settings.mistake
         self.rec = None
 
     # -- one chunk of samples -----------------------------------------------------------
@@ -175,7 +172,7 @@ class PathTracer:
         strategy's weight w_bsdf = h(pdf_bsdf, pdf_light), 1 after delta bounces."""
         if self.estimator == "bsdf":
             return np.ones(len(delta_prev))
-        if self.bug in ("double-count", "no-mis-weights"):
+        if self.mistake in ("double-count", "no-mis-weights"):
             # MISTAKE (double-count, no-mis-weights): the emission counts in full, though the
             # light sample already counted (nee) or weighted (mis) the same light
             return np.ones(len(delta_prev))
@@ -205,16 +202,16 @@ class PathTracer:
         wi_world = np.asarray(ls.wi, np.float32)
         wi = vec.to_local(wi_world, at.of(s), at.of(t), at.of(surf.ns))
         f, pdf_bsdf = self.materials.eval(at, wo, wi, surf.tint, with_pdf=self.mis)  # f·cosθ
-        if self.bug == "no-cosine":
+        if self.mistake == "no-cosine":
             f = self.without_cosine(f, wi)       # MISTAKE (no-cosine): f instead of f·cosθ
         w = None
         with np.errstate(divide="ignore", invalid="ignore"):
             pdf_light = ls.pdf
-            if self.bug == "no-selection-pdf":
+            if self.mistake == "no-selection-pdf":
                 pdf_light = ls.pdf / ls.select   # MISTAKE (no-selection-pdf): P(light) left out
             if self.mis:
                 w = np.where(ls.delta, 1.0, self.heuristic(LIGHT, (pdf_light, pdf_bsdf.astype(np.float64))))
-            if self.bug == "no-mis-weights":
+            if self.mistake == "no-mis-weights":
                 w = np.ones(at.n)             # MISTAKE (no-mis-weights): w_light = 1 as well
             scale = np.where(ls.valid, (1 if w is None else w) / pdf_light, 0).astype(np.float32)
         Ld = at.of(P.beta) * f * ls.Le * scale          # β · Ld = β · f·cosθ · Le · w / p
@@ -240,9 +237,9 @@ class PathTracer:
               if self.materials.needs_third_random else u1)
         bs = self.materials.sample(groups, wo, u1, u2, u3, surf.tint)
         weight = bs.weight                           # weight = f·cosθ / p
-        if self.bug == "no-cosine":
+        if self.mistake == "no-cosine":
             weight = np.where(bs.delta, weight, self.without_cosine(weight, bs.wi))
-        if self.bug == "wrong-pdf":
+        if self.mistake == "wrong-pdf":
             # MISTAKE (wrong-pdf): f·cosθ / (1/2π), as if the direction were uniform
             weight = np.where(bs.delta, weight, weight * (bs.pdf * TWO_PI)).astype(np.float32)
         P.beta *= weight
@@ -258,7 +255,7 @@ class PathTracer:
     def spawn(self, p, ng, mag, d, inset):
         """Origins of rays leaving the surface at p along d: just off it (scene.spawn), so
         that the ray cannot find the surface it starts on."""
-        if self.bug == "no-offset":
+        if self.mistake == "no-offset":
             return p          # MISTAKE (no-offset): the ray starts on the surface it leaves
         return self.scene.spawn(p, ng, mag, d, inset)
 
@@ -274,7 +271,7 @@ class PathTracer:
         _, u = rng.uniform2(P.key, rng.bounce_dim(depth, rng.BSDF_LOBE_RR))
         q = np.clip(vec.max_component(P.beta) * P.eta2, RR_MIN, RR_MAX).astype(np.float32, copy=False)
         survive = u < q
-        if self.bug != "rr-no-compensation":   # MISTAKE (rr-no-compensation): β left as it is
+        if self.mistake != "rr-no-compensation":   # MISTAKE (rr-no-compensation): β left as it is
             P.beta /= q
         if self.rec:
             self.rec.roulette(P.sid, q, survive)

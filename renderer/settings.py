@@ -1,7 +1,16 @@
-"""Render settings: which estimator of the chapter, and its options. Validated on creation."""
+"""Render settings: which estimator of the chapter, and its options. Validated on creation.
+
+This file is the one home of every setting: its default, its choices or range, what None
+means and a line of help (`Settings.options()`), the mistakes and what each needs to mean
+anything (MISTAKES, MISTAKE_NEEDS), and the bounce-buffer limit. The command line's options,
+the server's schema and the page's form are made from them; `Settings.resolved(scene)` gives
+the values a render of a scene really uses (the scene's integrator values where a setting
+says None)."""
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+import functools
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any
 
 from .errors import SettingsError
 
@@ -10,6 +19,8 @@ HEURISTICS = ("balance", "power")
 LIGHT_SELECTIONS = ("uniform", "power", "tree")
 HEMISPHERES = ("cosine", "uniform")
 BUFFERS = ("emitted", "direct", "indirect", "bounces", "strategies")
+#: 'bounces' keeps bounce0 .. bounce15: paths of 1 to 16 segments (longer ones count in the
+#: image and in 'indirect' only)
 MAX_BOUNCE_BUFFERS = 16
 
 #: Deliberately wrong variants of the estimator, for teaching: the rule each one breaks and
@@ -31,6 +42,77 @@ MISTAKES = {
     "no-offset": "Rays leave a surface slightly off it: here shadow and bounce rays start exactly "
                  "on it and hit it again. Look for speckled shadow acne and darkening.",
 }
+#: the settings a mistake needs to mean anything (setting -> the values it may take); with
+#: any other value the estimator does not have the step the mistake breaks
+MISTAKE_NEEDS = {"double-count": {"estimator": ("nee", "mis")},
+                 "no-selection-pdf": {"estimator": ("nee", "mis")},
+                 "no-mis-weights": {"estimator": ("mis",)},
+                 "wrong-pdf": {"hemisphere": ("cosine",)},
+                 "rr-no-compensation": {"russian_roulette": (True,)}}
+
+KINDS = ("choice", "int", "bool", "names")
+
+
+@dataclass(frozen=True)
+class Option:
+    """What one setting may be. kind: 'choice' (one of `choices`), 'int' (in minimum ..
+    maximum, or one of the `special` values), 'bool', or 'names' (a list of `choices`);
+    none: what None means (None: the setting cannot be None)."""
+    name: str
+    kind: str
+    default: Any
+    help: str
+    choices: tuple = ()
+    minimum: int | None = None
+    maximum: int | None = None
+    special: dict = field(default_factory=dict)     # e.g. max_depth {-1: 'unlimited'}
+    none: str | None = None
+
+    def range_text(self) -> str:
+        """'-1 (unlimited) or an integer ≥ 1', 'an integer in 1..64'."""
+        span = (f"an integer ≥ {self.minimum}" if self.maximum is None
+                else f"an integer in {self.minimum}..{self.maximum}")
+        return " or ".join([f"{k} ({v})" for k, v in self.special.items()] + [span])
+
+    def check(self, value):
+        """A SettingsError saying what is wrong with `value`, if anything."""
+        if value is None:
+            if self.none is None:
+                raise SettingsError(f"{self.name} must be given (it cannot be None)")
+            return
+        if self.kind == "choice":
+            _one_of(self.name, value, self.choices)
+        elif self.kind == "names":
+            if not isinstance(value, tuple):
+                raise SettingsError(f"{self.name} must be a tuple of names, not {value!r}")
+            for v in value:
+                _one_of(self.name.removesuffix("s"), v, self.choices)
+        elif self.kind == "bool":
+            if not isinstance(value, bool):
+                raise SettingsError(f"{self.name} must be true or false, not {value!r}")
+        elif (not isinstance(value, int) or isinstance(value, bool)
+              or not (value in self.special or self.minimum <= value
+                      and (self.maximum is None or value <= self.maximum))):
+            raise SettingsError(f"{self.name} must be {self.range_text()}, not {value!r}")
+
+    def narrowed(self, **bounds) -> "Option":
+        """The same setting with tighter bounds (a server's caps): maximum=64, ..."""
+        return replace(self, **bounds)
+
+    def to_json(self) -> dict:
+        """The option as a page reads it (JSON: the special values' keys are strings)."""
+        d = {"kind": self.kind, "default": list(self.default) if self.kind == "names" else self.default,
+             "help": self.help, "none": self.none}
+        if self.choices:
+            d["choices"] = list(self.choices)
+        if self.kind == "int":
+            d.update(minimum=self.minimum, maximum=self.maximum,
+                     special={str(k): v for k, v in self.special.items()})
+        return d
+
+
+def _setting(default, kind, help, **rest):
+    return field(default=default, metadata={"option": dict(kind=kind, help=help, **rest)})
 
 
 @dataclass(frozen=True)
@@ -38,61 +120,66 @@ class Settings:
     """estimator: 'bsdf' plain path tracing (emission collected where rays hit lights),
     'nee' direct illumination by light sampling + BSDF-sampled indirect light,
     'mis' one light and one BSDF sample per vertex, combined by `heuristic`.
-    light_selection: 'uniform', 'power' or 'tree' (importance at the shading point).
-    bug: None, or the name of a deliberate mistake (MISTAKES) to see what breaking a rule does.
-    max_depth / rr_depth / hide_emitters: None takes the scene's integrator values.
-    buffers: extra images to keep (see BUFFERS): 'bounces' keeps bounce0 .. bounce15 (paths
-    of 1 to 16 segments; longer paths count in the image and in 'indirect' only)."""
-    estimator: str = "mis"
-    heuristic: str = "balance"
-    light_selection: str = "power"
-    hemisphere: str = "cosine"
-    max_depth: int | None = None
-    rr_depth: int | None = None
-    russian_roulette: bool = True
-    hide_emitters: bool | None = None
-    seed: int = 0
-    width: int | None = None
-    height: int | None = None
-    buffers: tuple[str, ...] = field(default_factory=tuple)
-    threads: int | None = None
-    wave_size: int = 1 << 16
-    bug: str | None = None          # one of MISTAKES: a deliberately wrong estimator
+    Every field's choices or range, default and meaning: `Settings.options()`."""
+    estimator: str = _setting(
+        "mis", "choice", "bsdf: plain path tracing; nee: light sampling for direct light; "
+        "mis: both, weighted", choices=ESTIMATORS)
+    heuristic: str = _setting("balance", "choice", "MIS weights", choices=HEURISTICS)
+    light_selection: str = _setting(
+        "power", "choice", "how a light is picked for light sampling: uniform, by power, or by "
+        "importance at the shading point (tree, a light BVH)", choices=LIGHT_SELECTIONS)
+    hemisphere: str = _setting("cosine", "choice", "how plain path tracing samples diffuse surfaces",
+                               choices=HEMISPHERES)
+    max_depth: int | None = _setting(None, "int", "longest path in segments", minimum=1,
+                                     special={-1: "unlimited"}, none="the scene's")
+    rr_depth: int | None = _setting(None, "int", "depth where Russian roulette starts", minimum=1,
+                                    none="the scene's")
+    russian_roulette: bool = _setting(True, "bool", "Russian roulette ends paths without bias")
+    hide_emitters: bool | None = _setting(None, "bool", "hide lights seen directly", none="the scene's")
+    seed: int = _setting(0, "int", "the random numbers: an image is bit-identical for a seed",
+                         minimum=0)
+    width: int | None = _setting(None, "int", "film width in pixels", minimum=1, maximum=16384,
+                                 none="the scene's film")
+    height: int | None = _setting(None, "int", "film height in pixels", minimum=1, maximum=16384,
+                                  none="the scene's film")
+    buffers: tuple[str, ...] = _setting(
+        (), "names", f"extra images to keep: Le, Ld, Li ('emitted', 'direct', 'indirect'), "
+        f"paths of 1 to {MAX_BOUNCE_BUFFERS} segments ('bounces': bounce0 ..), each strategy's "
+        "part and MIS weight ('strategies')", choices=BUFFERS)
+    threads: int | None = _setting(None, "int", "chunks traced at once, in worker processes",
+                                   minimum=1, maximum=64, none="one a core, at most 8")
+    wave_size: int = _setting(1 << 16, "int", "paths in flight per chunk (memory, not the image)",
+                              minimum=256, maximum=1 << 22)
+    mistake: str | None = _setting(
+        None, "choice", "a deliberately wrong estimator, to see what breaking a rule does "
+        "(the image is wrong)", choices=tuple(MISTAKES), none="the correct estimator")
 
     def __post_init__(self):
-        _one_of("estimator", self.estimator, ESTIMATORS)
-        _one_of("heuristic", self.heuristic, HEURISTICS)
-        _one_of("light_selection", self.light_selection, LIGHT_SELECTIONS)
-        _one_of("hemisphere", self.hemisphere, HEMISPHERES)
-        if self.max_depth is not None and (not isinstance(self.max_depth, int) or
-                                           self.max_depth == 0 or self.max_depth < -1):
-            raise SettingsError(f"max_depth must be -1 (unlimited) or ≥ 1, not {self.max_depth!r}")
-        if self.rr_depth is not None and (not isinstance(self.rr_depth, int) or self.rr_depth < 1):
-            raise SettingsError(f"rr_depth must be ≥ 1, not {self.rr_depth!r}")
-        if not isinstance(self.seed, int) or self.seed < 0:
-            raise SettingsError(f"seed must be a non-negative integer, not {self.seed!r}")
-        for name in ("width", "height"):
-            v = getattr(self, name)
-            if v is not None and (not isinstance(v, int) or not 1 <= v <= 16384):
-                raise SettingsError(f"{name} must be an integer in 1..16384, not {v!r}")
-        for b in self.buffers:
-            _one_of("buffer", b, BUFFERS)
-        if self.threads is not None and (not isinstance(self.threads, int) or not 1 <= self.threads <= 64):
-            raise SettingsError(f"threads must be in 1..64, not {self.threads!r}")
-        if not isinstance(self.wave_size, int) or not 256 <= self.wave_size <= 1 << 22:
-            raise SettingsError(f"wave_size must be in 256..4194304, not {self.wave_size!r}")
+        if isinstance(self.buffers, list):          # a list from JSON or TOML: hashable as a tuple
+            object.__setattr__(self, "buffers", tuple(self.buffers))
+        for name, option in self.options().items():
+            option.check(getattr(self, name))
+        needs = MISTAKE_NEEDS.get(self.mistake, {})
+        for name, values in needs.items():
+            if getattr(self, name) not in values:
+                raise SettingsError(f"the mistake {self.mistake!r} means nothing with {name} "
+                                    f"{getattr(self, name)!r}; it needs {name} "
+                                    f"{' or '.join(map(str, values))}")
 
-        if self.bug is not None:
-            _one_of("mistake", self.bug, tuple(MISTAKES))
-            needs = {"double-count": ("estimator", ("nee", "mis")),
-                     "no-selection-pdf": ("estimator", ("nee", "mis")),
-                     "no-mis-weights": ("estimator", ("mis",)),
-                     "wrong-pdf": ("hemisphere", ("cosine",)),
-                     "rr-no-compensation": ("russian_roulette", (True,))}.get(self.bug)
-            if needs and getattr(self, needs[0]) not in needs[1]:
-                raise SettingsError(f"the mistake {self.bug!r} means nothing with {needs[0]} "
-                                    f"{getattr(self, needs[0])!r}; it needs {needs[0]} "
-                                    f"{' or '.join(map(str, needs[1]))}")
+    @classmethod
+    def options(cls) -> dict[str, Option]:
+        """Every setting: its kind, default, choices or range and what None means."""
+        return _options()
+
+    def resolved(self, scene) -> "Settings":
+        """The settings a render of `scene` really uses: where these say None, the scene's
+        integrator values (max_depth, rr_depth, hide_emitters) and its film size."""
+        integ, sensor = scene.integrator, scene.sensor
+        return self.replace(
+            max_depth=integ.max_depth if self.max_depth is None else self.max_depth,
+            rr_depth=integ.rr_depth if self.rr_depth is None else self.rr_depth,
+            hide_emitters=integ.hide_emitters if self.hide_emitters is None else self.hide_emitters,
+            width=self.width or sensor.width, height=self.height or sensor.height)
 
     def replace(self, **kw) -> "Settings":
         return replace(self, **kw)
@@ -106,3 +193,9 @@ class Settings:
 def _one_of(name, value, allowed):
     if value not in allowed:
         raise SettingsError(f"unknown {name} {value!r}; choose one of {', '.join(allowed)}")
+
+
+@functools.cache
+def _options() -> dict[str, Option]:
+    return {f.name: Option(f.name, default=f.default, **f.metadata["option"])
+            for f in fields(Settings)}

@@ -31,7 +31,7 @@ from fastapi.responses import FileResponse, JSONResponse
 from starlette.staticfiles import StaticFiles
 
 from pathlab import resources
-from renderer.settings import MISTAKES
+from renderer import MISTAKES
 
 from . import protocol as P
 from .follow import Classroom, FollowError
@@ -86,7 +86,9 @@ class ServerContext:
                            "max_messages_per_second": c.max_messages_per_second,
                            "max_connections_per_client": c.max_connections_per_client},
                 # the mistakes a pane may introduce, with the rule each breaks (the page's select)
-                "options": {"mistakes": MISTAKES}}
+                "options": {"mistakes": MISTAKES},
+                # the settings a pane may choose: the page's form (server.protocol.settings_schema)
+                "settings": P.settings_schema()}
 
     def status(self) -> dict:
         """The instructor's view: every connected viewer and every render held."""

@@ -89,7 +89,7 @@ def load_lecture(path: Path | str | None, scene_names, *, max_spp: int | None = 
                                f"{', '.join(sorted(names)) or 'none'}")
         for k, pane in enumerate(step.panes):
             try:
-                Settings(**pane.settings.model_dump(exclude_unset=True))
+                Settings(**P.renderer_values(pane.settings))
             except SettingsError as e:
                 raise LectureError(f"{where}, pane {'ABCDEF'[k]}: {e}") from None
             if max_spp is not None and pane.target_spp > max_spp and not builtin:

@@ -32,10 +32,9 @@ import struct
 from typing import Annotated, Literal, Union
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError, create_model
 
-from renderer import ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS
-from renderer.settings import MISTAKES
+from renderer import MAX_BOUNCE_BUFFERS, MISTAKE_NEEDS, MISTAKES, Settings
 
 PROTOCOL_VERSION = 1
 MAGIC = b"PLF1"
@@ -44,7 +43,7 @@ assert HEADER.size == 40
 DTYPE_FLOAT16, DTYPE_FLOAT32 = 1, 2
 MAX_MESSAGE_BYTES = 16 * 1024
 MAX_PANES = 6
-MAX_BOUNCES = 16
+MAX_BOUNCES = MAX_BOUNCE_BUFFERS
 
 # buffer name -> code in the frame header
 BUFFER_CODES = {"mean": 0, "stderr": 1, "reference": 2, "emitted": 3, "direct": 4, "indirect": 5,
@@ -77,19 +76,59 @@ SceneName = Annotated[str, Field(min_length=1, max_length=64, pattern=SCENE_NAME
 PaneId = Annotated[int, Field(ge=0, lt=MAX_PANES)]
 
 
-class RenderSettings(_Strict):
-    """The renderer's Settings that a page may choose (resolution and depth are bounded)."""
-    estimator: Literal[ESTIMATORS] = "mis"
-    heuristic: Literal[HEURISTICS] = "balance"
-    light_selection: Literal[LIGHT_SELECTIONS] = "power"
-    hemisphere: Literal[HEMISPHERES] = "cosine"
-    max_depth: Annotated[int, Field(ge=-1, le=64)] | None = None
-    rr_depth: Annotated[int, Field(ge=1, le=64)] | None = None
-    russian_roulette: bool = True
-    seed: Annotated[int, Field(ge=0, le=2**31 - 1)] = 0
-    width: Annotated[int, Field(ge=1, le=16384)] | None = None
-    height: Annotated[int, Field(ge=1, le=16384)] | None = None
-    bug: Literal[tuple(MISTAKES)] | None = None      # a deliberate mistake (renderer MISTAKES)
+#: the renderer's settings a page may choose, and the server's tighter bounds on some of them
+#: (a path of 64 segments is long enough to see; a seed stays a safe integer in JavaScript)
+PAGE_SETTINGS = ("estimator", "heuristic", "light_selection", "hemisphere", "max_depth", "rr_depth",
+                 "russian_roulette", "seed", "width", "height", "mistake")
+PAGE_BOUNDS = {"max_depth": {"maximum": 64}, "rr_depth": {"maximum": 64}, "seed": {"maximum": 2**31 - 1}}
+#: a setting's name in the messages, where it is not the renderer's
+WIRE_NAMES = {"mistake": "bug"}
+
+
+def page_options() -> dict:
+    """The settings a page may choose (renderer.Option each, the server's bounds applied),
+    by their names in the messages."""
+    options = Settings.options()
+    return {WIRE_NAMES.get(n, n): options[n].narrowed(**PAGE_BOUNDS.get(n, {})) for n in PAGE_SETTINGS}
+
+
+def _field(option):
+    """The pydantic type and default of a renderer setting."""
+    if option.kind == "choice":
+        kind = Literal[option.choices]
+    elif option.kind == "int":
+        kind = Annotated[int, Field(ge=min([option.minimum, *option.special]), le=option.maximum)]
+    else:
+        kind = bool
+    return (kind | None if option.none is not None else kind), option.default
+
+
+#: A pane's render settings as the page sends them, checked against renderer.Settings'
+#: options (a value the renderer refuses all the same, e.g. a mistake that means nothing
+#: with the estimator, is an invalid_settings error).
+RenderSettings = create_model("RenderSettings", __base__=_Strict,
+                              **{name: _field(o) for name, o in page_options().items()})
+
+
+def renderer_values(settings: BaseModel) -> dict:
+    """RenderSettings as renderer.Settings keywords."""
+    names = {wire: name for name, wire in WIRE_NAMES.items()}
+    return {names.get(k, k): v for k, v in settings.model_dump().items()}
+
+
+def page_values(settings: Settings) -> dict:
+    """What a page may choose of a renderer.Settings, by the messages' names."""
+    return {WIRE_NAMES.get(n, n): getattr(settings, n) for n in PAGE_SETTINGS}
+
+
+def settings_schema() -> dict:
+    """The form a page builds (the welcome message's ``settings``): each setting it may
+    choose with its kind, default, choices or range and help; the mistakes with the rule
+    each breaks and the settings it needs; the bounces a pane may show."""
+    return {"options": {name: o.to_json() for name, o in page_options().items()},
+            "mistakes": {name: {"rule": rule, "needs": {k: list(v) for k, v in MISTAKE_NEEDS.get(name, {}).items()}}
+                         for name, rule in MISTAKES.items()},
+            "max_bounces": MAX_BOUNCES}
 
 
 class View(_Strict):

@@ -25,8 +25,7 @@ from dataclasses import dataclass, field
 
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
-from renderer import SceneError, Settings, SettingsError
-from renderer.inspect import inspect_pixel
+from renderer import SceneError, Settings, SettingsError, inspect_pixel
 
 from . import protocol as P
 from .hub import RenderLimit, Subscriber, next_milestone
@@ -269,11 +268,8 @@ class Session:
         # layers from the same render, never a new render
         buffers = P.ALL_BUFFERS
         try:
-            settings = Settings(estimator=s.estimator, heuristic=s.heuristic,
-                                light_selection=s.light_selection, hemisphere=s.hemisphere,
-                                max_depth=s.max_depth, rr_depth=s.rr_depth,
-                                russian_roulette=s.russian_roulette, seed=s.seed, bug=s.bug, width=width,
-                                height=height, buffers=buffers, threads=cfg.render_threads)
+            settings = Settings(**{**P.renderer_values(s), "width": width, "height": height},
+                                buffers=buffers, threads=cfg.render_threads)
         except SettingsError as e:
             raise P.ProtocolError("invalid_settings", str(e)) from None
         key = (entry.name, settings.replace(buffers=()))
@@ -293,9 +289,8 @@ class Session:
             self._update_gates()
             return
 
-        max_depth = settings.max_depth if settings.max_depth is not None else scene.integrator.max_depth
         reference = None
-        if entry.has_reference and max_depth == scene.integrator.max_depth:
+        if entry.has_reference and settings.resolved(scene).max_depth == scene.integrator.max_depth:
             reference = await asyncio.to_thread(entry.reference, width, height)
         self.ctx.gen += 1
         sub = Subscriber(pane=msg.pane, gen=self.ctx.gen, target_spp=msg.target_spp,
@@ -303,7 +298,7 @@ class Session:
         try:
             job = self.ctx.hub.swap(old.sub if old else None, sub, key, scene, settings, reference,
                                     candidates=restart, label=f"{entry.name}/{settings.estimator}"
-                                    + (f" WRONG: {settings.bug}" if settings.bug else ""))
+                                    + (f" WRONG: {settings.mistake}" if settings.mistake else ""))
         except RenderLimit as e:
             raise P.ProtocolError("render_limit", str(e)) from None
         pane = Pane(spec=msg, key=key, settings=settings, gen=sub.gen, sub=sub, width=width,
@@ -386,7 +381,7 @@ class Session:
                 "width": pane.width, "height": pane.height, "target_spp": pane.spec.target_spp,
                 "paused": pane.spec.paused, "has_reference": pane.reference is not None,
                 "view": pane.spec.view.model_dump(), "note": self._view_note(pane), "viewers": pane.sub.job.viewers() if pane.sub.job else 0,
-                "settings": {k: v for k, v in s.to_dict().items() if k not in ("threads", "wave_size", "hide_emitters")},
+                "settings": P.page_values(s),
                 **pane.info}
 
     def _view_note(self, pane: Pane) -> str | None:

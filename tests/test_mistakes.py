@@ -1,4 +1,4 @@
-"""The mistakes you can switch on (Settings.bug): each is caught as biased by the same test
+"""The mistakes you can switch on (Settings.mistake): each is caught as biased by the same test
 that the correct estimator passes.
 
 The test: render the Cornell box at 64×64, 64 spp, seed 1, and z-score the masked image mean
@@ -14,9 +14,7 @@ import re
 import numpy as np
 import pytest
 
-from renderer import Render, Settings, metrics
-from renderer.errors import SettingsError
-from renderer.settings import MISTAKES
+from renderer import MISTAKES, Render, Settings, SettingsError, metrics
 
 from common import REFERENCES, ROOT, builtin_scene
 
@@ -34,9 +32,9 @@ def downsampled_reference():
     return ref.mean(axis=(1, 3)), np.sqrt((se * se).sum(axis=(1, 3))) / (k * k)
 
 
-def max_abs_z(bug, estimator=None):
+def max_abs_z(mistake, estimator=None):
     ref, ref_se = downsampled_reference()
-    st = Settings(estimator=estimator or ESTIMATOR.get(bug, "mis"), bug=bug, seed=SEED,
+    st = Settings(estimator=estimator or ESTIMATOR.get(mistake, "mis"), mistake=mistake, seed=SEED,
                   width=SIZE, height=SIZE)
     with Render(builtin_scene("cbox"), st) as r:
         r.step(SPP)
@@ -49,16 +47,16 @@ def test_the_correct_estimator_passes_the_bias_test(estimator):
     assert max_abs_z(None, estimator) < Z_MAX
 
 
-@pytest.mark.parametrize("bug", list(MISTAKES))
-def test_every_mistake_is_caught_as_biased(bug):
-    z = max_abs_z(bug)
-    assert z >= Z_MAX, f"{bug}: max |z| = {z:.2f}, not caught"
+@pytest.mark.parametrize("mistake", list(MISTAKES))
+def test_every_mistake_is_caught_as_biased(mistake):
+    z = max_abs_z(mistake)
+    assert z >= Z_MAX, f"{mistake}: max |z| = {z:.2f}, not caught"
 
 
-def test_no_bug_is_the_default_and_changes_nothing():
+def test_no_mistake_is_the_default_and_changes_nothing():
     sc = builtin_scene("cbox")
     images = []
-    for st in (Settings(seed=3, width=16, height=16), Settings(seed=3, width=16, height=16, bug=None)):
+    for st in (Settings(seed=3, width=16, height=16), Settings(seed=3, width=16, height=16, mistake=None)):
         with Render(sc, st) as r:
             r.step(2)
             images.append(r.mean())
@@ -66,12 +64,12 @@ def test_no_bug_is_the_default_and_changes_nothing():
 
 
 @pytest.mark.parametrize("kw", [
-    {"bug": "double-count", "estimator": "bsdf"},
-    {"bug": "no-selection-pdf", "estimator": "bsdf"},
-    {"bug": "no-mis-weights", "estimator": "nee"},
-    {"bug": "wrong-pdf", "hemisphere": "uniform"},
-    {"bug": "rr-no-compensation", "russian_roulette": False},
-    {"bug": "no-such-mistake"},
+    {"mistake": "double-count", "estimator": "bsdf"},
+    {"mistake": "no-selection-pdf", "estimator": "bsdf"},
+    {"mistake": "no-mis-weights", "estimator": "nee"},
+    {"mistake": "wrong-pdf", "hemisphere": "uniform"},
+    {"mistake": "rr-no-compensation", "russian_roulette": False},
+    {"mistake": "no-such-mistake"},
 ])
 def test_a_mistake_that_means_nothing_is_refused(kw):
     with pytest.raises(SettingsError):
@@ -88,7 +86,9 @@ def test_every_mistake_sits_beside_the_correct_code_flagged():
         assert text.count(".") >= 2 and "Look for" in text   # the rule, and what to look for
 
 
-def test_the_command_line_and_its_sidecar_say_the_image_is_wrong(tmp_path):
+@pytest.mark.parametrize("flag", ["--mistake", "--bug"])
+def test_the_command_line_and_its_sidecar_say_the_image_is_wrong(tmp_path, flag):
+    """--mistake NAME, or its older spelling --bug NAME."""
     import json
 
     from click.testing import CliRunner
@@ -96,11 +96,11 @@ def test_the_command_line_and_its_sidecar_say_the_image_is_wrong(tmp_path):
     from pathlab.cli import cli
     out = tmp_path / "wrong.npy"
     res = CliRunner().invoke(cli, ["render", "cbox", "--spp", "1", "--resolution", "8x8", "-q",
-                                   "--bug", "no-cosine", "--out", str(out)])
+                                   flag, "no-cosine", "--out", str(out)])
     assert res.exit_code == 0, res.output
     meta = json.loads(out.with_suffix(".json").read_text())
-    assert meta["settings"]["bug"] == "no-cosine"
+    assert meta["settings"]["mistake"] == "no-cosine" and "bug" not in meta["settings"]
     assert meta["mistake"]["wrong"] and meta["mistake"]["rule"] == MISTAKES["no-cosine"]
-    res = CliRunner().invoke(cli, ["render", "cbox", "--estimator", "bsdf", "--bug",
+    res = CliRunner().invoke(cli, ["render", "cbox", "--estimator", "bsdf", flag,
                                    "double-count", "--out", str(out)])
     assert res.exit_code != 0 and "means nothing" in res.output + str(res.exception)

@@ -14,6 +14,7 @@ from starlette.testclient import TestClient
 from renderer import Render
 from server.app import create_app
 from server.hub import THREAD_PREFIX, next_milestone
+from server import protocol as P
 from server.protocol import HEADER, MAGIC, MAX_MESSAGE_BYTES, decode_frame
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
@@ -154,6 +155,7 @@ def test_welcome_lists_scenes_and_limits(page):
     assert w["limits"]["max_resolution"] == 256 and w["limits"]["max_spp"] == 4096
     assert set(w["options"]) == {"mistakes"}
     assert "double-count" in w["options"]["mistakes"] and "no-offset" in w["options"]["mistakes"]
+    assert w["settings"] == json.loads(json.dumps(P.settings_schema()))     # the page's form
 
 
 def test_frames_have_valid_headers_and_spp_grows(page):

@@ -727,6 +727,14 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "ply_bad_format.xml": ("unknown format line", True, "bad_format.ply:2"),
     "ply_no_faces.xml": ("needs a 'vertex' and a 'face' element", True, "no_faces.ply"),
     "ply_huge_count.xml": ("reads at most", True, "huge_count.ply"),
+    "serialized_truncated.xml": ("truncated", True, "truncated.serialized"),
+    "serialized_bomb.xml": ("decompression bomb", True, "bomb.serialized"),
+    "serialized_not_serialized.xml": ("not a Mitsuba serialized mesh", True,
+                                      "not_serialized.serialized"),
+    "serialized_version9.xml": ("version 9 is not supported", True, "version9.serialized"),
+    "serialized_bad_index.xml": ("refers to vertex 99", True, "bad_index.serialized"),
+    "serialized_shape_index.xml": ("shape_index 5 is out of range", True, "two.serialized"),
+    "cylinder_degenerate.xml": ("p0 and p1 of a cylinder coincide", True),
 }
 
 

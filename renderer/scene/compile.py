@@ -245,7 +245,7 @@ class Scene:
                 v, f = shapes.disk()
             elif shape.type == "cube":
                 v, f = shapes.cube()
-            elif shape.type in ("obj", "ply"):
+            elif shape.mesh is not None:              # a mesh file, or a cylinder
                 v, f = shape.mesh.vertices, shape.mesh.faces
             else:
                 raise SceneError(f"unsupported shape type {shape.type!r}", shape.source.file,
@@ -253,7 +253,7 @@ class Scene:
             m = np.asarray(shape.to_world, np.float64)
             v = v @ m[:3, :3].T + m[:3, 3]
         vn = None
-        mesh = shape.type in ("obj", "ply")
+        mesh = shape.mesh is not None
         if mesh:
             if shape.mesh.normals is not None and not shape.face_normals:
                 inv_t = np.linalg.inv(m[:3, :3]).T

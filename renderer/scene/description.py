@@ -76,11 +76,15 @@ class EmitterDesc:
 
 @dataclass
 class MeshData:
-    """An indexed triangle mesh in object space (from an OBJ or PLY file)."""
+    """An indexed triangle mesh in object space (from an OBJ, PLY or serialized file, or a
+    tessellated shape)."""
     vertices: np.ndarray                    # (V, 3) float64, all finite
     faces: np.ndarray                       # (F, 3) int64, every index in [0, V)
     normals: np.ndarray | None = None       # (V, 3) per-vertex shading normals, or None
     uv: np.ndarray | None = None            # (V, 2) float64 texture coordinates, or None
+    #: Mitsuba's mesh attributes by name: 'vertex_NAME' (V, k) or 'face_NAME' (F, k) float32
+    #: (k = 1 or 3; a face's row for each of its triangles), e.g. vertex_color, face_color
+    attributes: dict = field(default_factory=dict)
 
 
 @dataclass

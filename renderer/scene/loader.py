@@ -39,11 +39,13 @@ from . import transform as tf
 # imported first; the registry is only read once a scene is loaded
 from .. import bsdfs, textures
 from .. import imageio
-from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, SamplerDesc,
+from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData, SamplerDesc,
                           SceneDescription, SensorDesc, ShapeDesc, Source)
 from ..errors import SceneError
 from .obj import read_obj
 from .ply import read_ply
+from .serialized import read_serialized
+from . import shapes
 from .properties import property_value, read_spectrum
 from .specs import (KIND_TAGS, MEDIA_TAGS, OBJECT_TAGS, PLUGINS, PROPERTY_TAGS, REQUIRED, UNIT,
                     Plugin, Spec, out_of_domain)
@@ -664,9 +666,38 @@ class _Loader:
                           id=node.attrs.get("id"), flip_normals=v["flip_normals"])
         if p.type == "sphere":
             self.fold_sphere(p, shape)
-        elif p.type in ("obj", "ply"):
+        elif p.type in ("obj", "ply", "serialized"):
             self.attach_mesh(p, shape)
+        elif p.type == "cylinder":
+            self.fold_cylinder(p, shape)
         return shape
+
+    @staticmethod
+    def fold_cylinder(p: Plugin, shape: ShapeDesc):
+        """Mitsuba's cylinder: the unit cylinder (radius 1, z in [0, 1], no caps) mapped by
+        to_world · translate(p0) · frame(p1 − p0) · scale(radius, radius, |p1 − p0|),
+        tessellated finely (shapes.cylinder) with its exact normals at the vertices."""
+        v = p.values
+        axis = v["p1"] - v["p0"]
+        length = float(np.linalg.norm(axis))
+        if not length > 0:
+            fail(p.where("p1"), "p0 and p1 of a cylinder coincide (it has no length)")
+        s, t = tf.coordinate_system(axis / length)
+        frame = np.eye(4)
+        frame[:3, 0], frame[:3, 1], frame[:3, 2] = s, t, axis / length
+        m = (v["to_world"] @ tf.translate(v["p0"]) @ frame
+             @ tf.scale([v["radius"], v["radius"], length]))
+        g = m[:3, :3].T @ m[:3, :3]            # the columns' lengths² and dot products
+        tol = 1e-5 * np.sqrt(g[0, 0] * g[2, 2])
+        if not (abs(g[0, 0] - g[1, 1]) <= 1e-5 * g[0, 0] and abs(g[0, 1]) <= 1e-5 * g[0, 0]
+                and abs(g[0, 2]) <= tol and abs(g[1, 2]) <= tol):
+            fail(p.where("to_world"), "a cylinder's to_world may only rotate, translate and "
+                                      "scale its cross-section uniformly (Mitsuba keeps it "
+                                      "circular)")
+        vertices, faces, normals, uv = shapes.cylinder(
+            rings=shapes.cylinder_rings(np.sqrt(g[0, 0]), np.sqrt(g[2, 2])))
+        shape.to_world = m
+        shape.mesh = MeshData(vertices=vertices, faces=faces, normals=normals, uv=uv)
 
     @staticmethod
     def fold_sphere(p: Plugin, shape: ShapeDesc):
@@ -693,7 +724,7 @@ class _Loader:
             fail(p.where("filename"), "filename is empty")
         path = self.resolve(p.where("filename"), name)
         kind = p.type
-        if not name.lower().endswith("." + kind):
+        if kind != "serialized" and not name.lower().endswith("." + kind):
             self.warn(p.where("filename"), f"'{name}' does not end in .{kind}; reading it as "
                                            f"{kind.upper()}")
         where = Source(p.where("filename").file, p.where("filename").line, "shape")
@@ -701,8 +732,10 @@ class _Loader:
             mesh = read_obj(path, where)
             if mesh.uv is not None and v["flip_tex_coords"]:
                 mesh.uv[:, 1] = 1 - mesh.uv[:, 1]       # Mitsuba's default: v' = 1 − v
-        else:
+        elif kind == "ply":
             mesh = read_ply(path, where)
+        else:
+            mesh = read_serialized(path, v["shape_index"], where)
         shape.face_normals = v["face_normals"]
         if shape.face_normals:
             mesh.normals = None                       # flat shading: drop the file's normals

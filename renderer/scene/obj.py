@@ -27,6 +27,7 @@ import re
 import numpy as np
 
 from .description import MeshData, Source
+from .meshfile import MeshReader, read_mesh_file
 from ..errors import SceneError
 
 # Statements we read over (texture coordinates, grouping, materials, free-form geometry).
@@ -43,12 +44,11 @@ def _show(token: bytes) -> str:
     return token[:40].decode("utf-8", errors="replace")
 
 
-class _Reader:
+class _Reader(MeshReader):
     """One OBJ file: tokens, per-line token ranges and statement kinds."""
 
     def __init__(self, path: str, source: Source | None, data: bytes):
-        self.path = path
-        self.source = source
+        super().__init__(path, source)
         data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
         if data[:1] in (b" ", b"\t") or b"\n " in data or b"\n\t" in data:   # indented lines
             data = _LEADING_BLANKS.sub(b"", data)
@@ -80,10 +80,7 @@ class _Reader:
 
     # -- errors -------------------------------------------------------------------------
     def fail(self, message: str, line_index: int | None = None):
-        if self.source is not None:
-            message += f" (mesh of the <shape> at {self.source.file}:{self.source.line})"
-        line = None if line_index is None else int(line_index) + 1
-        raise SceneError(message, file=self.path, line=line)
+        super().fail(message, None if line_index is None else int(line_index) + 1)
 
     def line_text(self, i: int) -> bytes:
         start = self.starts[i]
@@ -299,28 +296,10 @@ def _fan(counts: np.ndarray, starts: np.ndarray) -> np.ndarray:
     return np.stack([base, base + k, base + k + 1], axis=1)
 
 
-def _read_bytes(path: str, source: Source | None) -> bytes:
-    where = {} if source is None else dict(file=source.file, line=source.line,
-                                            element=source.element)
-    if not os.path.exists(path):
-        raise SceneError(f"OBJ file '{path}' not found", **where)
-    if os.path.isdir(path):
-        raise SceneError(f"OBJ file '{path}' is a directory, not a file", **where)
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read()
-    except OSError as e:
-        raise SceneError(f"cannot read OBJ file '{path}': {e.strerror or e}", **where) from None
-    if b"\0" in data:
-        raise SceneError(f"OBJ file '{path}' is binary (it contains NUL bytes), not a "
-                         f"Wavefront OBJ text file", **where)
-    return data
-
-
 def read_obj(path: str | os.PathLike, source: Source | None = None) -> MeshData:
     """Read a Wavefront OBJ file into a MeshData (object space). `source` is the scene
     element that references the file: errors about the file as a whole (missing,
     unreadable) point at it; errors inside the file point at the OBJ line and mention it."""
     path = os.fspath(path)
-    reader = _Reader(path, source, _read_bytes(path, source))
+    reader = _Reader(path, source, read_mesh_file(path, source, "OBJ", text=True))
     return reader.build()

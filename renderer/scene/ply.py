@@ -7,8 +7,11 @@ in the header's order, as text (`format ascii 1.0`) or packed binary
 
   vertex  x y z (required), nx ny nz (shading normals), and texture coordinates named
           u v, s t, texture_u texture_v or texture_s texture_t (as written: no v flip);
-          any other property (colours, confidence, ...) is read over;
-  face    the list vertex_indices (or vertex_index). Mitsuba accepts triangles only;
+          other properties are kept as Mitsuba's mesh attributes (see `_attributes`:
+          NAME_0 NAME_1 NAME_2 → vertex_NAME, r g b → vertex_color), for mesh_attribute
+          textures;
+  face    the list vertex_indices (or vertex_index), and attributes as the vertices'
+          (face_NAME, face_color: one row per triangle). Mitsuba accepts triangles only;
           PathLab also splits polygons into the fan (c0, ci, ci+1), like its OBJ reader.
 
 Other elements are read over. Errors (a bad header, a file shorter than its header says,
@@ -27,12 +30,11 @@ import struct
 import numpy as np
 
 from .description import MeshData, Source
-from ..errors import SceneError
+from .meshfile import MeshReader, read_mesh_file
 
 MAX_HEADER_BYTES = 1 << 16
 MAX_VERTICES = 1 << 26
 MAX_FACES = 1 << 26
-MAX_FILE_BYTES = 512 << 20
 #: polygons of more corners than this are not meshes
 MAX_CORNERS = 255
 
@@ -54,14 +56,10 @@ class _Element:
         return all(item is None for _, _, item in self.props)
 
 
-class _Reader:
+class _Reader(MeshReader):
     def __init__(self, path: str, source: Source | None, data: bytes):
-        self.path, self.source, self.data = path, source, data
-
-    def fail(self, message: str, line: int | None = None):
-        if self.source is not None:
-            message += f" (mesh of the <shape> at {self.source.file}:{self.source.line})"
-        raise SceneError(message, file=self.path, line=line)
+        super().__init__(path, source)
+        self.data = data
 
     # -- header -------------------------------------------------------------------------
     def header(self):
@@ -327,19 +325,27 @@ class _Reader:
             if a in v and b in v:
                 uv = self.finite(np.stack([v[a], v[b]], 1), "texture coordinate", vertex)
                 break
-        faces = self.triangles(values["face"], index_name, len(positions), face)
-        return MeshData(vertices=positions, faces=faces, normals=normals, uv=uv)
+        faces, of_face = self.triangles(values["face"], index_name, len(positions), face)
+        attributes = _attributes("vertex", v, VERTEX_PROPERTIES)
+        for name, a in _attributes("face", values["face"], (index_name,)).items():
+            attributes[name] = a[of_face]          # each triangle of a polygon has its values
+        for name, a in attributes.items():
+            self.finite(a, f"'{name}' value", vertex if name.startswith("vertex") else face,
+                        what_row=name.split("_")[0])
+        return MeshData(vertices=positions, faces=faces, normals=normals, uv=uv,
+                        attributes=attributes)
 
-    def finite(self, a, what: str, el: _Element) -> np.ndarray:
+    def finite(self, a, what: str, el: _Element, what_row: str = "vertex") -> np.ndarray:
         a = np.asarray(a, np.float64)
         bad = ~np.isfinite(a).all(axis=1)
         if bad.any():
-            self.fail(f"vertex {int(np.flatnonzero(bad)[0])} has a non-finite {what}; NaN and "
-                      f"infinity are not allowed", el.line)
+            self.fail(f"{what_row} {int(np.flatnonzero(bad)[0])} has a non-finite {what}; NaN "
+                      f"and infinity are not allowed", el.line)
         return a
 
-    def triangles(self, f: dict, index_name: str, n_vertices: int, el: _Element) -> np.ndarray:
-        """(T, 3) int64 corner indices: each polygon as the fan (c0, ci, ci+1)."""
+    def triangles(self, f: dict, index_name: str, n_vertices: int, el: _Element):
+        """(T, 3) int64 corner indices, each polygon as the fan (c0, ci, ci+1), and the face
+        of each triangle."""
         idx = np.asarray(f[index_name])
         counts = f.get(index_name + "#")
         if counts is None:
@@ -362,11 +368,42 @@ class _Reader:
             self.fail(f"face {k} refers to vertex {value}; the file has {n_vertices} vertices "
                       f"(indices 0 to {n_vertices - 1})", el.line)
         if idx.shape[1] == 3:
-            return idx
+            return idx, np.arange(len(idx))
         ntri = counts - 2
         face = np.repeat(np.arange(len(idx)), ntri)
         i = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri) + 1
-        return np.stack((idx[face, 0], idx[face, i], idx[face, i + 1]), axis=1)
+        return np.stack((idx[face, 0], idx[face, i], idx[face, i + 1]), axis=1), face
+
+
+#: the vertex properties that are the mesh itself (not attributes)
+VERTEX_PROPERTIES = ("x", "y", "z", "nx", "ny", "nz", *(n for pair in UV_NAMES for n in pair))
+#: single-channel properties that Mitsuba groups into a colour
+COLOR_NAMES = (("r", "g", "b"), ("red", "green", "blue"))
+
+
+def _attributes(element: str, values: dict, skip) -> dict[str, np.ndarray]:
+    """Mitsuba's mesh attributes of an element: the properties NAME_0, NAME_1, ... (one or
+    three of them) become the attribute ELEMENT_NAME, (n, channels) float32, and r g b (or
+    red green blue) ELEMENT_color, both as written (Mitsuba does not rescale integers);
+    other properties are not kept (Mitsuba ignores them too)."""
+    groups: dict[str, list] = {}
+    for rgb in COLOR_NAMES:
+        if all(c in values for c in rgb):
+            groups["color"] = [values[c] for c in rgb]
+            break
+    names = [n for n in values if not n.endswith("#") and n not in skip]
+    for name in names:
+        head, _, index = name.rpartition("_")
+        if head and index == "0":
+            channels = []
+            while f"{head}_{len(channels)}" in values:
+                channels.append(values[f"{head}_{len(channels)}"])
+            if len(channels) in (1, 3):
+                groups.setdefault(head, channels)
+    return {f"{element}_{name}": np.stack([np.asarray(c, np.float64) for c in channels],
+                                          axis=1).astype(np.float32)
+            for name, channels in groups.items()
+            if all(np.ndim(c) == 1 for c in channels)}
 
 
 def _columns(cols: dict[str, list]) -> dict:
@@ -389,19 +426,4 @@ def read_ply(path: str | os.PathLike, source: Source | None = None) -> MeshData:
     """Read a PLY file into a MeshData (object space). `source` is the scene element that
     references the file: errors about the file as a whole point at it."""
     path = os.fspath(path)
-    where = {} if source is None else dict(file=source.file, line=source.line,
-                                            element=source.element)
-    if not os.path.exists(path):
-        raise SceneError(f"PLY file '{path}' not found", **where)
-    if os.path.isdir(path):
-        raise SceneError(f"PLY file '{path}' is a directory, not a file", **where)
-    size = os.path.getsize(path)
-    if size > MAX_FILE_BYTES:
-        raise SceneError(f"PLY file '{path}' is {size / 2**20:.0f} MiB; meshes are limited to "
-                         f"{MAX_FILE_BYTES // 2**20} MiB", **where)
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read()
-    except OSError as e:
-        raise SceneError(f"cannot read PLY file '{path}': {e.strerror or e}", **where) from None
-    return _Reader(path, source, data).build()
+    return _Reader(path, source, read_mesh_file(path, source, "PLY")).build()

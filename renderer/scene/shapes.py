@@ -1,4 +1,4 @@
-"""Shapes as triangles: Mitsuba's rectangle, disk, cube and sphere in object space.
+"""Shapes as triangles: Mitsuba's rectangle, disk, cube, sphere and cylinder in object space.
 
 Each function returns (vertices (V, 3) float64, faces (F, 3) int64) with counter-clockwise
 winding seen from the side the normal points to, so cross(v1 − v0, v2 − v0) is the normal.
@@ -139,6 +139,42 @@ def icosphere(level: int = 5):
         f = np.concatenate((np.stack((a, m[:, 0], m[:, 2]), 1), np.stack((b, m[:, 1], m[:, 0]), 1),
                             np.stack((c, m[:, 2], m[:, 1]), 1), m))
     return v, f
+
+
+#: the sides of a tessellated cylinder: its facets lie within 1.9e-5·r of the surface
+CYLINDER_SEGMENTS = 512
+#: the longest side of its triangles over the shortest, at most: Embree's barycentrics of a
+#: needle-thin triangle lose precision along it (a cylinder of one ring of 512 facets
+#: slid its hits by 2e-4 of its length along the surface)
+CYLINDER_ASPECT = 8
+
+
+def cylinder(segments: int = CYLINDER_SEGMENTS, rings: int = 1):
+    """Mitsuba's cylinder in object space, radius 1 around +z, z in [0, 1], no caps, normals
+    outward, as `rings` bands of `segments` facets: (vertices, faces, normals, uv), its uv
+    Mitsuba's (u, v) = (φ/2π, z) with a seam of duplicated vertices at φ = 0. As the disk's,
+    the radius is stretched so that the prism has the cylinder's exact area 2π (its emitted
+    power is exact); the normals are the cylinder's own at the vertices."""
+    theta = 2 * np.pi / segments
+    r = theta / (2 * np.sin(theta / 2))
+    phi = theta * np.arange(segments + 1)
+    ring = np.stack((np.cos(phi), np.sin(phi)), 1)
+    z = np.repeat(np.linspace(0.0, 1.0, rings + 1), segments + 1)
+    u = np.tile(phi / (2 * np.pi), rings + 1)
+    u[segments::segments + 1] = 1.0                        # the seam's far side: u = 1 exactly
+    v = np.column_stack((r * np.tile(ring, (rings + 1, 1)), z))
+    n = np.column_stack((np.tile(ring, (rings + 1, 1)), np.zeros(len(z))))
+    i, k = np.meshgrid(np.arange(segments), np.arange(rings))
+    b0 = (k * (segments + 1) + i).ravel()
+    b1, t0, t1 = b0 + 1, b0 + segments + 1, b0 + segments + 2
+    f = np.concatenate((np.stack((b0, b1, t1), 1), np.stack((b0, t1, t0), 1)))
+    return v, f, n, np.column_stack((u, z))
+
+
+def cylinder_rings(radius: float, length: float, segments: int = CYLINDER_SEGMENTS) -> int:
+    """How many bands keep the facets of a cylinder within CYLINDER_ASPECT."""
+    width = 2 * np.pi * radius / segments
+    return int(min(4096, max(1, np.ceil(length / (CYLINDER_ASPECT * width)))))
 
 
 def vertex_normals(v, f):

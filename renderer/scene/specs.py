@@ -244,6 +244,12 @@ PLUGINS: dict[str, dict[str, Spec]] = {
                      "flip_tex_coords": P("boolean", True)}, SHAPE_NESTED),
         "ply": Spec({**SHAPE_COMMON, "filename": P("string", REQUIRED),
                      "face_normals": P("boolean", False)}, SHAPE_NESTED),
+        "serialized": Spec({**SHAPE_COMMON, "filename": P("string", REQUIRED),
+                            "shape_index": P("integer", 0, in_range(0, 2**31 - 1)),
+                            "face_normals": P("boolean", False)}, SHAPE_NESTED),
+        "cylinder": Spec({**SHAPE_COMMON, "radius": P("float", 1.0, POSITIVE),
+                          "p0": P("point", np.zeros(3)), "p1": P("point", np.array([0, 0, 1.0]))},
+                         SHAPE_NESTED),
     },
     # a texture gives a colour parameter of a BSDF (renderer/textures.py)
     "texture": {

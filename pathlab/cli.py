@@ -334,9 +334,9 @@ def sweep(spec, out, workers, scheduler, quiet):
 def serve(host, port, scene, scene_dirs, lecture, **limits):
     """Start the web viewer (open http://HOST:PORT in a browser; add ?instructor=1 for the
     panel of connected viewers and renders)."""
-    from server.run import serve as run_server
-    run_server(host=host, port=port, scene=scene, scene_dirs=list(scene_dirs) or None, lecture=lecture,
-               **limits)
+    import server
+    server.serve(host=host, port=port, scene=scene, scene_dirs=list(scene_dirs) or None, lecture=lecture,
+                 **limits)
 
 
 def _fail(message, code=2):

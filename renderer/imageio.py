@@ -20,6 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
+__all__ = ["FORMATS", "atomic_path", "tonemap", "save_image", "read_exr", "save_json", "is_rgbe",
+           "read_rgbe"]
+
 FORMATS = (".npy", ".exr", ".png")
 
 

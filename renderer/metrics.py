@@ -29,6 +29,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+__all__ = ["relmse", "relmse_map", "rel_stderr", "relmse_estimate", "mean_mask", "masked_mean",
+           "stderr_of_mean", "mean_difference", "bias_z", "flip_evaluate", "flip_map", "flip",
+           "Check", "check", "RELMSE_EPSILON", "EMITTER_THRESHOLD", "MEAN_TOLERANCE", "RATIO_TOLERANCE"]
+
 RELMSE_EPSILON = 1e-2
 EMITTER_THRESHOLD = 1.0
 MEAN_TOLERANCE = 0.005

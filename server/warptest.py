@@ -1,4 +1,5 @@
-"""The sampling lab's endpoints (renderer.warptest; the page is web/warptest.html).
+"""The sampling lab's endpoints (renderer.warptest; the page is web/warptest.html), with the
+page's limits and the JSON it reads.
 
 ``GET /api/warptest/routines``  the routines, their wrong pdfs, the scenes and the limits
 ``GET /api/warptest?routine=R&n=N&seed=S&mistake=0|1[&scene=NAME&policy=power|uniform]``
@@ -11,15 +12,19 @@ from __future__ import annotations
 
 import asyncio
 
+import numpy as np
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 
-from renderer import warptest as W
-from renderer.errors import SceneError
+from renderer import SceneError, warptest as W
 
 POLICIES = ("power", "uniform")
 #: lab computations running at once (the rest wait their turn)
 MAX_RUNNING = 2
+#: the most samples a query may ask for
+MAX_N = 1_000_000
+#: scatter points sent to the page
+MAX_POINTS = 2000
 
 
 class BadQuery(ValueError):
@@ -58,7 +63,7 @@ def router(catalog) -> APIRouter:
         listing.append({"name": W.LIGHT_SELECTION, "title": "Light selection of a scene",
                         "mistake": "the other policy's pmf (power judged as uniform, or the reverse)"})
         return {"routines": listing, "scenes": catalog.names(), "policies": list(POLICIES),
-                "default_n": W.DEFAULT_N, "max_n": W.MAX_N, "alpha": W.LAB_ALPHA}
+                "default_n": W.DEFAULT_N, "max_n": MAX_N, "alpha": W.LAB_ALPHA}
 
     @api.get("/api/warptest")
     async def warptest(request: Request):
@@ -72,9 +77,22 @@ def router(catalog) -> APIRouter:
                 result = await asyncio.to_thread(job)
             except ValueError as e:           # e.g. a scene without lights, a scene error
                 return JSONResponse({"detail": str(e)}, status_code=422)
-        return result.to_json()
+        return lab_json(result)
 
     return api
+
+
+def lab_json(lab: W.LabResult) -> dict:
+    """A lab run as the page reads it: the verdict, the counts on the bins, the points."""
+    r = lab.result
+    return {"routine": lab.routine, "title": lab.title, "n": lab.n, "seed": lab.seed,
+            "mistake": lab.mistake, "pdf": lab.pdf_label,
+            "statistic": r.statistic, "dof": r.dof, "p_value": r.p_value,
+            "alpha": r.alpha, "passed": r.passed,
+            "pooled_cells": r.pooled_cells, "remainder": list(r.remainder),
+            "labels": list(r.labels), "bounds": [list(b) for b in r.bounds] if r.bounds else None,
+            "observed": r.observed.tolist(), "expected": r.expected.tolist(),
+            "points": np.round(lab.points, 4).tolist(), "notes": lab.notes}
 
 
 def parse(params, catalog):
@@ -85,11 +103,11 @@ def parse(params, catalog):
         raise BadQuery(f"routine is required, one of: {', '.join(W.ROUTINE_NAMES)}")
     if name not in W.ROUTINE_NAMES:
         raise BadQuery(f"unknown routine {name!r}; one of: {', '.join(W.ROUTINE_NAMES)}")
-    n = integer(params, "n", W.DEFAULT_N, 1, W.MAX_N)
+    n = integer(params, "n", W.DEFAULT_N, 1, MAX_N)
     seed = integer(params, "seed", 1, 0, 2**31 - 1)
     mistake = flag(params, "mistake")
     if name != W.LIGHT_SELECTION:
-        return lambda: W.run_routine(name, n, seed, mistake)
+        return lambda: W.run_routine(name, n, seed, mistake, points=MAX_POINTS)
     scene = params.get("scene") or ""
     entry = catalog.get(scene)
     if entry is None:

@@ -1,7 +1,7 @@
 """Statistical helpers for the sampling and rendering tests.
 
 χ² goodness of fit of 2-D sample distributions (after Nori's warptest) lives in
-renderer/warptest.py, which the viewer's sampling lab shares; it is re-exported here
+renderer/chi2.py, which the viewer's sampling lab shares; it is re-exported here
 (Domain and its charts, integrate, chi2_counts, chi2_test_2d, uniforms).
 
 Mean tests (z / t) compare Monte Carlo estimates against closed forms; `image_test` does so
@@ -18,10 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats as sps
 
-from renderer.warptest import (Domain, chi2_counts, chi2_test_2d, cone_domain,  # noqa: F401
-                               disk_domain, domain_density, ggx_domain, halfvector_domain,
-                               hemisphere_domain, integrate, sphere_domain, triangle_domain,
-                               uniforms)
+from renderer.chi2 import (Domain, chi2_counts, chi2_test_2d, cone_domain,  # noqa: F401
+                           disk_domain, domain_density, ggx_domain, halfvector_domain,
+                           hemisphere_domain, integrate, sphere_domain, triangle_domain,
+                           uniforms)
 
 #: the level of the sampling modules (test_warps, test_bsdf_sampling, test_lights): each χ²
 #: or mean test runs at α / n_tests, n_tests an upper bound on the statistical tests of one

@@ -1,5 +1,5 @@
-"""The sampling lab (renderer/warptest.py, server/warptest.py): the χ² survival function
-against scipy's, every routine passing with its pdf and rejected with its wrong pdf at the
+"""The sampling lab (renderer/warptest.py, its χ² test in renderer/chi2.py, and
+server/warptest.py): the χ² survival function against scipy's, every routine passing with its pdf and rejected with its wrong pdf at the
 lab's default sample count and seed, and the endpoint's answers and refusals."""
 from __future__ import annotations
 
@@ -10,8 +10,9 @@ import pytest
 from fastapi.testclient import TestClient
 from scipy import stats as sps
 
-from renderer import warptest as W
+from renderer import chi2, warptest as W
 from server.app import create_app
+from server.warptest import MAX_N, MAX_POINTS
 
 ROUTINES = [name for name in W.ROUTINE_NAMES if name != W.LIGHT_SELECTION]
 
@@ -20,20 +21,21 @@ ROUTINES = [name for name in W.ROUTINE_NAMES if name != W.LIGHT_SELECTION]
 def test_chi2_sf_matches_scipy(dof):
     xs = np.concatenate((np.linspace(0.0, 4 * dof + 60, 300), [1e-8, 10.0 * dof + 500]))
     for x in xs:
-        ours, ref = W.chi2_sf(float(x), dof), float(sps.chi2.sf(x, dof))
+        ours, ref = chi2.chi2_sf(float(x), dof), float(sps.chi2.sf(x, dof))
         assert 0.0 <= ours <= 1.0
         if ref > 1e-250:
             assert abs(ours - ref) <= 1e-11 + 1e-9 * ref, (x, dof, ours, ref)
-    assert W.chi2_sf(0.0, dof) == 1.0 and W.chi2_sf(float("inf"), dof) == 0.0
+    assert chi2.chi2_sf(0.0, dof) == 1.0 and chi2.chi2_sf(float("inf"), dof) == 0.0
 
 
 @pytest.mark.parametrize("name", ROUTINES)
 def test_routine_passes_with_its_pdf_and_fails_with_the_mistake(name):
-    right = W.run_routine(name)
+    right = W.run_routine(name, points=MAX_POINTS)
     assert right.result.p_value > W.LAB_ALPHA, right.result.summary()
     wrong = W.run_routine(name, mistake=True)
     assert wrong.result.p_value < W.LAB_ALPHA, wrong.result.summary()
-    assert right.n == W.DEFAULT_N and right.points.shape == (2, W.MAX_POINTS)
+    assert right.n == W.DEFAULT_N and right.points.shape == (2, MAX_POINTS)
+    assert wrong.points.shape == (2, W.DEFAULT_N)              # every sample unless told
     assert np.all(np.abs(right.points) <= 1 + 1e-6)
     # the same seed gives the same samples and the same statistic
     again = W.run_routine(name)
@@ -43,9 +45,9 @@ def test_routine_passes_with_its_pdf_and_fails_with_the_mistake(name):
 def test_chi2_discrete_alias_table():
     from renderer.lights.selection import AliasTable
     t = AliasTable([1.0, 2.0, 3.0, 0.5])
-    us = W.uniforms(200_000, 2, seed=3)
-    assert W.chi2_discrete(t.sample(*us), t.pmf).p_value > W.LAB_ALPHA
-    assert W.chi2_discrete(t.sample(*us), np.full(4, 0.25)).p_value < W.LAB_ALPHA
+    us = chi2.uniforms(200_000, 2, seed=3)
+    assert chi2.chi2_discrete(t.sample(*us), t.pmf).p_value > W.LAB_ALPHA
+    assert chi2.chi2_discrete(t.sample(*us), np.full(4, 0.25)).p_value < W.LAB_ALPHA
 
 
 def test_light_selection_of_a_scene():
@@ -70,7 +72,7 @@ def test_endpoint_routines(client):
     assert r.status_code == 200
     body = r.json()
     assert [x["name"] for x in body["routines"]] == list(W.ROUTINE_NAMES)
-    assert "veach_mis" in body["scenes"] and body["max_n"] == W.MAX_N
+    assert "veach_mis" in body["scenes"] and body["max_n"] == MAX_N
 
 
 def test_endpoint_runs_a_routine(client):
@@ -79,7 +81,7 @@ def test_endpoint_runs_a_routine(client):
     body = r.json()
     assert body["passed"] and body["n"] == 20000 and not body["mistake"]
     assert np.shape(body["observed"]) == np.shape(body["expected"]) == (10, 20)
-    assert len(body["points"]) == 2 and len(body["points"][0]) == W.MAX_POINTS
+    assert len(body["points"]) == 2 and len(body["points"][0]) == MAX_POINTS
     wrong = client.get("/api/warptest", params={"routine": "cosine_hemisphere", "n": 20000,
                                                  "mistake": 1}).json()
     assert not wrong["passed"] and wrong["p_value"] < W.LAB_ALPHA
@@ -96,7 +98,7 @@ def test_endpoint_light_selection(client):
     ({"routine": "nope"}, "unknown routine"),
     ({"routine": "uniform_sphere", "n": "many"}, "n must be an integer"),
     ({"routine": "uniform_sphere", "n": 0}, "n must be between"),
-    ({"routine": "uniform_sphere", "n": W.MAX_N + 1}, "n must be between"),
+    ({"routine": "uniform_sphere", "n": MAX_N + 1}, "n must be between"),
     ({"routine": "uniform_sphere", "seed": -1}, "seed must be between"),
     ({"routine": "uniform_sphere", "mistake": "maybe"}, "mistake must be 0 or 1"),
     ({"routine": "light_selection", "scene": "../etc"}, "unknown scene"),
@@ -121,7 +123,7 @@ def test_endpoint_does_not_block_the_event_loop():
             done = {}
 
             async def long():
-                r = await c.get("/api/warptest", params={"routine": "ggx_visible", "n": W.MAX_N})
+                r = await c.get("/api/warptest", params={"routine": "ggx_visible", "n": MAX_N})
                 done["lab"] = time.monotonic()
                 return r
 

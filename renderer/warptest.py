@@ -15,9 +15,13 @@ import numpy as np
 
 from .chi2 import Chi2Result, Domain, chi2_discrete, chi2_of_samples, draw, ggx_domain, uniforms
 from .chi2 import cone_domain, hemisphere_domain, sphere_domain, triangle_domain
+from . import rng
+from .samplers import SAMPLERS, make_sampler
+from .samplers.discrepancy import star_discrepancy
 
 __all__ = ["Routine", "LabResult", "build_routines", "routine", "run_routine", "run_light_selection",
-           "ROUTINE_NAMES", "LIGHT_SELECTION", "DEFAULT_N", "LAB_ALPHA"]
+           "ROUTINE_NAMES", "LIGHT_SELECTION", "DEFAULT_N", "LAB_ALPHA",
+           "SAMPLERS", "SAMPLER_DIMS", "PointSet", "sampler_point_sets"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -244,3 +248,45 @@ def run_light_selection(lights, n: int = DEFAULT_N, seed: int = 1, mistake: bool
     return LabResult(LIGHT_SELECTION, f"Light selection ({policy}) of {scene_name or 'the scene'}",
                      n, seed, mistake, f"the {other} pmf" if mistake else f"the {policy} pmf",
                      res, np.zeros((2, 0)), notes)
+
+
+# --------------------------------------------------------------------------------------------
+# The samplers: where the passes of one pixel put the numbers of one dimension pair
+# --------------------------------------------------------------------------------------------
+#: the pairs of rng's table the lab offers: name -> (title, dimension)
+SAMPLER_DIMS = {
+    "pixel": ("the jitter inside the pixel", rng.PIXEL),
+    "light_select": ("first bounce: which light", rng.bounce_dim(0, rng.LIGHT_SELECT)),
+    "light_point": ("first bounce: the point on the light", rng.bounce_dim(0, rng.LIGHT_POINT)),
+    "bsdf_dir": ("first bounce: the BSDF direction", rng.bounce_dim(0, rng.BSDF_DIR)),
+    "lobe_rr": ("first bounce: the lobe and Russian roulette", rng.bounce_dim(0, rng.BSDF_LOBE_RR)),
+    "bsdf_dir_3": ("fourth bounce: the BSDF direction", rng.bounce_dim(3, rng.BSDF_DIR)),
+}
+
+
+@dataclass
+class PointSet:
+    """The first n passes of one pixel in one pair, by one sampler: points (n, 2) in [0, 1)²,
+    their star discrepancy, and the grid of 2^⌊m/2⌋ × 2^⌈m/2⌉ cells (2^m ≤ n) with how
+    many of its cells no point falls in."""
+    sampler: str
+    points: np.ndarray
+    discrepancy: float
+    grid: tuple
+    empty_cells: int
+
+
+def sampler_point_sets(n: int, seed: int = 0, pixel: int = 0, dim: str = "pixel") -> list[PointSet]:
+    """What each sampler gives the first n passes of pixel `pixel` in pair `dim`."""
+    if dim not in SAMPLER_DIMS:
+        raise ValueError(f"unknown dimension {dim!r}; one of {', '.join(SAMPLER_DIMS)}")
+    m = max(0, int(np.log2(n)))
+    gx, gy = 1 << (m // 2), 1 << (m - m // 2)
+    out = []
+    for name in SAMPLERS:
+        u = make_sampler(name).samples(seed, np.arange(n), np.full(n, pixel), pixel + 1)
+        pts = np.stack(u.uniform2(None, SAMPLER_DIMS[dim][1]), axis=1).astype(np.float64)
+        cell = np.minimum((pts[:, 0] * gx).astype(int), gx - 1) * gy + np.minimum((pts[:, 1] * gy).astype(int), gy - 1)
+        empty = gx * gy - len(np.unique(cell))
+        out.append(PointSet(name, pts, star_discrepancy(pts), (gx, gy), int(empty)))
+    return out

@@ -2,11 +2,15 @@
 page's limits and the JSON it reads.
 
 ``GET /api/warptest/routines``  the routines, their wrong pdfs, the scenes and the limits
+    (and the samplers and the dimension pairs of the point sets)
 ``GET /api/warptest?routine=R&n=N&seed=S&mistake=0|1[&scene=NAME&policy=power|uniform]``
     draws N samples of routine R (seed S), bins them, and tests them against the routine's
     pdf (or its wrong pdf if mistake=1) with the χ² test of the suite; the light selection
-    takes a scene of the listing and a selection policy. A bad parameter is a 400 with a
-    sentence saying why. The computation runs in a worker thread, a few at a time.
+    takes a scene of the listing and a selection policy.
+``GET /api/warptest/samplers?n=N&seed=S&pixel=P&dim=D``
+    the first N passes of pixel P in dimension pair D under each sampler: the points, their
+    star discrepancy and the empty cells of the grid of about N cells.
+A bad parameter is a 400 with a sentence saying why. The computation runs in a worker thread, a few at a time.
 """
 from __future__ import annotations
 
@@ -19,6 +23,9 @@ from fastapi.responses import JSONResponse
 from renderer import SceneError, warptest as W
 
 POLICIES = ("power", "uniform")
+#: the point sets of the samplers: their default and largest size (the star discrepancy is
+#: O(n²), about a second for 4096 points)
+SAMPLER_DEFAULT_N, SAMPLER_MAX_N = 256, 4096
 #: lab computations running at once (the rest wait their turn)
 MAX_RUNNING = 2
 #: the most samples a query may ask for
@@ -63,7 +70,28 @@ def router(catalog) -> APIRouter:
         listing.append({"name": W.LIGHT_SELECTION, "title": "Light selection of a scene",
                         "mistake": "the other policy's pmf (power judged as uniform, or the reverse)"})
         return {"routines": listing, "scenes": catalog.names(), "policies": list(POLICIES),
-                "default_n": W.DEFAULT_N, "max_n": MAX_N, "alpha": W.LAB_ALPHA}
+                "default_n": W.DEFAULT_N, "max_n": MAX_N, "alpha": W.LAB_ALPHA,
+                "samplers": list(W.SAMPLERS), "sampler_dims": {k: v[0] for k, v in W.SAMPLER_DIMS.items()},
+                "sampler_default_n": SAMPLER_DEFAULT_N, "sampler_max_n": SAMPLER_MAX_N}
+
+    @api.get("/api/warptest/samplers")
+    async def samplers(request: Request):
+        params = request.query_params
+        try:
+            n = integer(params, "n", SAMPLER_DEFAULT_N, 1, SAMPLER_MAX_N)
+            seed = integer(params, "seed", 0, 0, 2**31 - 1)
+            pixel = integer(params, "pixel", 0, 0, 2**24)
+            dim = params.get("dim") or "pixel"
+            if dim not in W.SAMPLER_DIMS:
+                raise BadQuery(f"unknown dim {dim!r}; one of: {', '.join(W.SAMPLER_DIMS)}")
+        except BadQuery as e:
+            return JSONResponse({"detail": str(e)}, status_code=400)
+        async with running:
+            sets = await asyncio.to_thread(W.sampler_point_sets, n, seed, pixel, dim)
+        return {"n": n, "seed": seed, "pixel": pixel, "dim": dim, "title": W.SAMPLER_DIMS[dim][0],
+                "sets": [{"sampler": p.sampler, "points": np.round(p.points.T, 5).tolist(),
+                          "discrepancy": p.discrepancy, "grid": list(p.grid), "empty_cells": p.empty_cells}
+                         for p in sets]}
 
     @api.get("/api/warptest")
     async def warptest(request: Request):

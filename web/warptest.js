@@ -1,6 +1,7 @@
 // The sampling lab: pick a routine, draw N samples on the server (GET /api/warptest), and
 // show the points, the observed histogram beside the expected counts N·∫_bin pdf, and the
-// χ² test's p-value. The same routines and the same test as tests/test_sampling.py.
+// χ² test's p-value. The same routines and the same test as tests/test_warptest.py. Below,
+// the samplers' point sets (GET /api/warptest/samplers): one pixel's passes in one pair.
 import { COLORMAPS } from "./colormaps.js";
 
 const $ = (id) => document.getElementById(id);
@@ -37,6 +38,66 @@ function drawPoints(canvas, points, triangle) {
   for (let i = 0; i < xs.length; i++) {
     const [px, py] = at(xs[i], ys[i]);
     ctx.fillRect(px - 1, py - 1, 2, 2);
+  }
+}
+
+/** A point set in [0, 1)² with the grid of its cells (y up). */
+function drawUnitPoints(canvas, [xs, ys], [gx, gy]) {
+  const ctx = clear(canvas);
+  const W = canvas.width, H = canvas.height;
+  ctx.strokeStyle = "#2c3036";
+  ctx.lineWidth = 1;
+  if (gx * gy <= 4096) {
+    ctx.beginPath();
+    for (let i = 1; i < gx; i++) { const x = Math.round(W * i / gx) + 0.5; ctx.moveTo(x, 0); ctx.lineTo(x, H); }
+    for (let j = 1; j < gy; j++) { const y = Math.round(H * j / gy) + 0.5; ctx.moveTo(0, y); ctx.lineTo(W, y); }
+    ctx.stroke();
+  }
+  ctx.fillStyle = "#56b4e9";
+  const r = xs.length > 1024 ? 1 : 1.5;
+  for (let i = 0; i < xs.length; i++) ctx.fillRect(W * xs[i] - r, H * (1 - ys[i]) - r, 2 * r, 2 * r);
+}
+
+function showSamplers(body) {
+  $("sampler-verdict").textContent = `${body.title}: passes 0 … ${body.n - 1} of pixel ${body.pixel}, seed ${body.seed}`;
+  const plots = $("sampler-plots");
+  plots.replaceChildren(...body.sets.map((set) => {
+    const fig = document.createElement("figure");
+    fig.dataset.sampler = set.sampler;
+    fig.dataset.discrepancy = String(set.discrepancy);
+    fig.dataset.empty = String(set.empty_cells);
+    const canvas = document.createElement("canvas");
+    canvas.width = canvas.height = 320;
+    canvas.id = `points-${set.sampler}`;
+    canvas.setAttribute("aria-label", `${set.sampler} points`);
+    const cap = document.createElement("figcaption");
+    const d = document.createElement("b");
+    d.textContent = `D* = ${set.discrepancy.toFixed(4)}`;
+    cap.append(`${set.sampler}: `, d, `, ${set.empty_cells} of ${set.grid[0] * set.grid[1]} cells empty`);
+    fig.append(canvas, cap);
+    drawUnitPoints(canvas, set.points, set.grid);
+    return fig;
+  }));
+}
+
+async function runSamplers(event) {
+  if (event) event.preventDefault();
+  const q = new URLSearchParams({ dim: $("sampler-dim").value, n: $("sampler-n").value,
+    pixel: $("sampler-pixel").value, seed: $("sampler-seed").value });
+  $("sampler-run").disabled = true;
+  $("sampler-verdict").textContent = "drawing…";
+  try {
+    const res = await fetch(`/api/warptest/samplers?${q}`);
+    const body = await res.json();
+    if (!res.ok) throw new Error(body.detail || res.statusText);
+    $("sampler-error").hidden = true;
+    showSamplers(body);
+  } catch (e) {
+    $("sampler-error").textContent = String(e.message || e);
+    $("sampler-error").hidden = false;
+    $("sampler-verdict").textContent = "no point sets";
+  } finally {
+    $("sampler-run").disabled = false;
   }
 }
 
@@ -159,7 +220,12 @@ async function init() {
   if (routines.some((r) => r.name === wanted)) $("routine").value = wanted;
   $("routine").addEventListener("change", updateForm);
   $("lab-form").addEventListener("submit", run);
+  options($("sampler-dim"), Object.keys(info.sampler_dims), (k) => info.sampler_dims[k]);
+  $("sampler-n").max = info.sampler_max_n;
+  $("sampler-n").value = info.sampler_default_n;
+  $("sampler-form").addEventListener("submit", runSamplers);
   updateForm();
+  await runSamplers();
   document.body.dataset.ready = "1";
 }
 

@@ -24,7 +24,7 @@ import pytest
 from common import REFERENCES, ROOT, SCENES, builtin_scene  # noqa: F401 (re-exported)
 
 TIMED = {"test_reliability_server.py", "test_reliability_cli.py", "test_server.py", "e2e"}
-SPREAD = {"test_anisotropic.py", "test_bsdfs_extra.py", "test_closed_forms.py",
+SPREAD = {"test_anisotropic.py", "test_bsdfs_against_mitsuba.py", "test_closed_forms.py",
           "test_reliability_numerics.py", "test_robustness.py", "test_warps.py",
           "test_bsdf_sampling.py", "test_fresnel.py", "test_lights.py", "test_samplers.py"}
 

@@ -30,7 +30,7 @@ try:
     from . import stats
 except ImportError:            # tests/ is not a package: pytest puts it on sys.path
     import stats
-from test_bsdfs_extra import SCENE, mitsuba_eval_pdf, ours, random_dirs, theirs
+from test_bsdfs_against_mitsuba import SCENE, mitsuba_eval_pdf, ours, random_dirs, theirs
 
 ALPHA = 0.01
 N_TESTS = 40

@@ -20,12 +20,13 @@ DIELECTRIC_PARAMS = {"int_ior": P("ior", IOR_TABLE["bk7"], POSITIVE),
                      "specular_transmittance": P("color", gray(1), UNIT)}
 
 
-@register("dielectric")
-class Dielectric(BSDF):
+class DielectricInterface(BSDF):
+    """What the dielectric interfaces (smooth, thin, rough) share: the relative IOR
+    η = int_ior / ext_ior, the reflected and transmitted colours R and T, two sides, and a
+    third random number that chooses between reflection and transmission."""
     params = Spec(dict(DIELECTRIC_PARAMS))
     texturable = ("specular_reflectance", "specular_transmittance")
-    is_delta = True
-    needs_third_random = True           # u3 < F chooses reflection over refraction
+    needs_third_random = True           # u3 chooses reflection or transmission
     one_sided = False                   # the side is read from the sign of cosθo
 
     def __init__(self, int_ior, ext_ior, specular_reflectance, specular_transmittance):
@@ -35,6 +36,11 @@ class Dielectric(BSDF):
     def set_colours(self, specular_reflectance, specular_transmittance):
         self.R = rgb(specular_reflectance)
         self.T = rgb(specular_transmittance)
+
+
+@register("dielectric")
+class Dielectric(DielectricInterface):
+    is_delta = True
 
     def sample(self, wo, u1, u2, u3):
         F, cos_t, eta_it, eta_ti = fresnel_dielectric(wo[2], self.eta)

@@ -184,6 +184,17 @@ class GGX(Distribution):
         return self.G1(w, m)
 
 
+def beckmann_g1(s2, v, m, vm, c2):
+    """Smith's G1 of Beckmann from s2 = α² sin²θv (1 at normal incidence, s2 = 0), on v's
+    side of m (computed in s2)."""
+    normal = s2 == 0                                     # normal incidence: no masking
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = np.sqrt(np.divide(c2, s2, out=s2), out=s2)   # 1 / (α tanθv)
+        g = smith_beckmann(a)
+    np.copyto(g, 1, where=normal)
+    return on_its_side(g, v, m, vm, c2)
+
+
 def smith_beckmann(a):
     """The rational fit of the Beckmann G1 at a = 1 / (α tanθv), in a's array:
     (3.535a + 2.181a²) / (1 + 2.276a + 2.577a²), 1 for a ≥ 1.6."""
@@ -225,14 +236,7 @@ class Beckmann(Distribution):
     def G1(self, v, m, vm=None):
         s2 = v[0] * v[0]
         s2 += v[1] * v[1]
-        c2 = v[2] * v[2]
-        normal = s2 == 0                                 # normal incidence: no masking
-        with np.errstate(divide="ignore", invalid="ignore"):
-            a = np.multiply(self.a2, s2, out=s2)
-            np.sqrt(np.divide(c2, a, out=a), out=a)      # 1 / (α tanθv)
-            g = smith_beckmann(a)
-        np.copyto(g, 1, where=normal)
-        return on_its_side(g, v, m, vm, c2)
+        return beckmann_g1(np.multiply(self.a2, s2, out=s2), v, m, vm, v[2] * v[2])
 
     def sample(self, v, u1, u2):
         """m ~ D(m) cosθm: the slope (tanθ cos φ, tanθ sin φ) with tan²θ = −α² ln(1 − u1)."""
@@ -268,17 +272,33 @@ def slopes_normal(rx, ry, u2):
     return normalized(m).astype(np.float32, copy=False)
 
 
-class AnisotropicGGX(GGX):
-    """GGX of roughness α_u along local x and α_v along local y."""
+class Anisotropic:
+    """The roughness of an anisotropic distribution, α_u along local x and α_v along local y
+    (each clamped to ALPHA_MIN), and the two sums its formulas share."""
 
     def __init__(self, alpha_u: float, alpha_v: float):
         self.au = np.float32(max(alpha_u, ALPHA_MIN))
         self.av = np.float32(max(alpha_v, ALPHA_MIN))
 
-    def D(self, m):
-        # q = mx²/α_u² + my²/α_v² + mz²,  D = 1 / (π α_u α_v q²)
+    def slopes2(self, m):
+        """mx²/α_u² + my²/α_v²: m's slope in units of the roughness, squared, times cos²θm."""
         q = np.square(m[0] / self.au)
         q += np.square(m[1] / self.av)
+        return q
+
+    def projected2(self, v):
+        """α_u² vx² + α_v² vy² = α(φv)² sin²θv."""
+        t = np.square(self.au * v[0])
+        t += np.square(self.av * v[1])
+        return t
+
+
+class AnisotropicGGX(Anisotropic, GGX):
+    """GGX of roughness α_u along local x and α_v along local y."""
+
+    def D(self, m):
+        # q = mx²/α_u² + my²/α_v² + mz²,  D = 1 / (π α_u α_v q²)
+        q = self.slopes2(m)
         q += m[2] * m[2]
         ok = (m[2] > 0) & (q > 0)
         d = q * (PI * self.au * self.av)
@@ -290,8 +310,7 @@ class AnisotropicGGX(GGX):
     def G1(self, v, m, vm=None):
         c2 = v[2] * v[2]
         # t = α(φ)² tan²θv = (α_u² vx² + α_v² vy²) / vz²
-        t = np.square(self.au * v[0])
-        t += np.square(self.av * v[1])
+        t = self.projected2(v)
         with np.errstate(divide="ignore", invalid="ignore"):
             t /= c2
         return ggx_g1(t, v, m, vm, c2)
@@ -309,18 +328,13 @@ class AnisotropicGGX(GGX):
         return normalized(nh).astype(np.float32, copy=False)
 
 
-class AnisotropicBeckmann(Beckmann):
+class AnisotropicBeckmann(Anisotropic, Beckmann):
     """Beckmann of roughness α_u along local x and α_v along local y."""
-
-    def __init__(self, alpha_u: float, alpha_v: float):
-        self.au = np.float32(max(alpha_u, ALPHA_MIN))
-        self.av = np.float32(max(alpha_v, ALPHA_MIN))
 
     def D(self, m):
         c2 = m[2] * m[2]
         # D = exp(−tan²) / (π α_u α_v cos⁴θm),  tan² = (mx²/α_u² + my²/α_v²) / cos²θm
-        d = np.square(m[0] / self.au)
-        d += np.square(m[1] / self.av)
+        d = self.slopes2(m)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             d /= c2
             np.exp(np.negative(d, out=d), out=d)
@@ -330,15 +344,7 @@ class AnisotropicBeckmann(Beckmann):
         return keep(d, (m[2] > 0) & np.isfinite(d)).astype(np.float32, copy=False)
 
     def G1(self, v, m, vm=None):
-        s2 = np.square(self.au * v[0])                   # α(φ)² sin²θv
-        s2 += np.square(self.av * v[1])
-        c2 = v[2] * v[2]
-        normal = s2 == 0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            a = np.sqrt(np.divide(c2, s2, out=s2), out=s2)   # 1 / (α(φ) tanθv)
-            g = smith_beckmann(a)
-        np.copyto(g, 1, where=normal)
-        return on_its_side(g, v, m, vm, c2)
+        return beckmann_g1(self.projected2(v), v, m, vm, v[2] * v[2])   # α(φ)² sin²θv
 
     def sample(self, v, u1, u2):
         """m ~ D(m) cosθm: the slopes (α_u r cos φ, α_v r sin φ), r² = −ln(1 − u1)."""

@@ -19,8 +19,8 @@ import numpy as np
 from ..scene.specs import Spec
 from ..vec import dot
 from .arrays import keep, normalized
-from .base import BSDF, BSDFSample, register, rgb
-from .dielectric import DIELECTRIC_PARAMS
+from .base import BSDFSample, register
+from .dielectric import DIELECTRIC_PARAMS, DielectricInterface
 from .fresnel import fresnel_dielectric
 from .microfacet import ROUGH_PARAMS, make_distribution, roughness
 
@@ -31,11 +31,8 @@ def up(w):
 
 
 @register("roughdielectric")
-class RoughDielectric(BSDF):
+class RoughDielectric(DielectricInterface):
     params = Spec({**ROUGH_PARAMS, **DIELECTRIC_PARAMS})
-    texturable = ("specular_reflectance", "specular_transmittance")
-    needs_third_random = True           # u3 < F(wo·m) chooses reflection over refraction
-    one_sided = False
 
     @classmethod
     def from_params(cls, plugin):
@@ -45,12 +42,7 @@ class RoughDielectric(BSDF):
     def __init__(self, alpha, int_ior, ext_ior, specular_reflectance, specular_transmittance,
                  distribution="beckmann", alpha_v=None):
         self.dist = make_distribution(distribution, alpha, alpha_v)
-        self.eta = np.float32(int_ior / ext_ior)
-        self.set_colours(specular_reflectance, specular_transmittance)
-
-    def set_colours(self, specular_reflectance, specular_transmittance):
-        self.R = rgb(specular_reflectance)
-        self.T = rgb(specular_transmittance)
+        super().__init__(int_ior, ext_ior, specular_reflectance, specular_transmittance)
 
     def sample(self, wo, u1, u2, u3):
         wo_up = up(wo)

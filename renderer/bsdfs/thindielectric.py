@@ -9,27 +9,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scene.specs import Spec
-from .base import BSDF, BSDFSample, register, rgb
-from .dielectric import DIELECTRIC_PARAMS
+from .base import BSDFSample, register
+from .dielectric import DielectricInterface
 from .fresnel import fresnel_dielectric
 
 
 @register("thindielectric")
-class ThinDielectric(BSDF):
-    params = Spec(dict(DIELECTRIC_PARAMS))
-    texturable = ("specular_reflectance", "specular_transmittance")
+class ThinDielectric(DielectricInterface):
     is_delta = True
-    needs_third_random = True           # u3 < R' chooses reflection over transmission
-    one_sided = False
-
-    def __init__(self, int_ior, ext_ior, specular_reflectance, specular_transmittance):
-        self.eta = np.float32(int_ior / ext_ior)
-        self.set_colours(specular_reflectance, specular_transmittance)
-
-    def set_colours(self, specular_reflectance, specular_transmittance):
-        self.R = rgb(specular_reflectance)
-        self.T = rgb(specular_transmittance)
 
     def sample(self, wo, u1, u2, u3):
         R = fresnel_dielectric(np.abs(wo[2]), self.eta)[0]

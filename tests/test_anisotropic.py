@@ -30,7 +30,8 @@ try:
     from . import stats
 except ImportError:            # tests/ is not a package: pytest puts it on sys.path
     import stats
-from test_bsdfs_against_mitsuba import SCENE, mitsuba_eval_pdf, ours, random_dirs, theirs
+from test_bsdfs_against_mitsuba import (SCENE, eval_pdf_match_mitsuba, mitsuba_eval_pdf, ours,
+                                        random_dirs, theirs)
 
 ALPHA = 0.01
 N_TESTS = 40
@@ -150,20 +151,9 @@ CASES = {f"{kind.__name__}_{dist}_{au}_{av}": (kind, dist, au, av)
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_eval_and_pdf_match_mitsuba(name, tmp_path):
     kind, dist, au, av = CASES[name]
-    xml = kind(dist, au, av)
-    mi, theirs_ = theirs(xml)
-    mine = ours(xml, tmp_path)
+    mine = eval_pdf_match_mitsuba(kind(dist, au, av), tmp_path, (11, 12), kind is dielectric,
+                                  pdf=dist == "ggx")
     assert isinstance(mine.dist, (AnisotropicGGX, AnisotropicBeckmann))
-    n = 400
-    two = kind is dielectric
-    wo, wi = random_dirs(n, 11, lower=two), random_dirs(n, 12, lower=two)
-    f_m, p_m = mitsuba_eval_pdf(mi, theirs_, wo, wi)
-    f, p = mine.eval_pdf(wo, wi)
-    keep = (np.abs(wo[2]) > 0.05) & (np.abs(wi[2]) > 0.05) & (f_m.max(0) < 1e3)
-    assert keep.sum() > n // 2
-    np.testing.assert_allclose(f[:, keep], f_m[:, keep], rtol=2e-3, atol=1e-5)
-    if dist == "ggx":
-        np.testing.assert_allclose(p[keep], p_m[keep], rtol=2e-3, atol=1e-5)
 
 
 def test_a_few_directions_against_mitsuba(tmp_path):

@@ -110,23 +110,30 @@ def mitsuba_eval_pdf(mi, bsdf, wo, wi):
     return f, p
 
 
+def eval_pdf_match_mitsuba(xml, tmp_path, seeds, two_sided, rtol=2e-3, pdf=True):
+    """Our f·cosθ (and pdf) against Mitsuba 3's for the same <bsdf> element on 400 random
+    pairs, away from grazing angles and from the sharpest lobe peaks (float32 on both
+    sides); returns our BSDF."""
+    mi, theirs_ = theirs(xml)
+    mine = ours(xml, tmp_path)
+    n = 400
+    wo, wi = random_dirs(n, seeds[0], lower=two_sided), random_dirs(n, seeds[1], lower=two_sided)
+    f_m, p_m = mitsuba_eval_pdf(mi, theirs_, wo, wi)
+    f, p = mine.eval_pdf(wo, wi)
+    keep = (np.abs(wo[2]) > 0.05) & (np.abs(wi[2]) > 0.05) & (f_m.max(0) < 1e3)
+    assert keep.sum() > n // 2
+    np.testing.assert_allclose(f[:, keep], f_m[:, keep], rtol=rtol, atol=1e-5)
+    if pdf:
+        np.testing.assert_allclose(p[keep], p_m[keep], rtol=2e-3, atol=1e-5)
+    return mine
+
+
 # ============================================================= against Mitsuba 3 ==
 
 @pytest.mark.parametrize("name", sorted(BSDFS))
 def test_eval_and_pdf_match_mitsuba(name, tmp_path):
-    mi, theirs_ = theirs(BSDFS[name])
-    mine = ours(BSDFS[name], tmp_path)
-    n = 400
-    two = name in TWO_SIDED
-    wo, wi = random_dirs(n, 1, lower=two), random_dirs(n, 2, lower=two)
-    f_m, p_m = mitsuba_eval_pdf(mi, theirs_, wo, wi)
-    f, p = mine.eval_pdf(wo, wi)
-    # away from grazing angles and from the sharpest lobe peaks (float32 on both sides)
-    keep = (np.abs(wo[2]) > 0.05) & (np.abs(wi[2]) > 0.05) & (f_m.max(0) < 1e3)
-    assert keep.sum() > n // 2
-    np.testing.assert_allclose(f[:, keep], f_m[:, keep], rtol=RTOL.get(name, 2e-3), atol=1e-5)
-    if name not in OWN_PDF:
-        np.testing.assert_allclose(p[keep], p_m[keep], rtol=2e-3, atol=1e-5)
+    eval_pdf_match_mitsuba(BSDFS[name], tmp_path, (1, 2), name in TWO_SIDED,
+                           rtol=RTOL.get(name, 2e-3), pdf=name not in OWN_PDF)
 
 
 @pytest.mark.parametrize("name", sorted(DELTA))

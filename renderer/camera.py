@@ -41,7 +41,7 @@ class Camera:
         self.tan_x, self.tan_y = self.tangents(sensor.fov, sensor.fov_axis, self.aspect)
         self.near = sensor.near_clip
         self.far = sensor.far_clip
-        self.filter = make_filter(sensor.rfilter, sensor.rfilter_stddev)
+        self.filter = make_filter(sensor.rfilter, sensor.rfilter_stddev, **sensor.rfilter_params)
         self.sample_border = sensor.sample_border
 
     @staticmethod

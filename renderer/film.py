@@ -118,9 +118,10 @@ class Film:
         return flat.T.reshape(self.height, self.width, 3)
 
     def _ratio(self, numerator):
-        """numerator / ΣD per pixel (0 where no sample weighted the pixel)."""
+        """numerator / ΣD per pixel (0 where no sample weighted the pixel; with a filter's
+        negative lobes ΣD may be negative: Mitsuba's hdrfilm divides then too)."""
         return np.divide(numerator, self.weight, out=np.zeros_like(numerator),
-                         where=self.weight > 0)
+                         where=self.weight != 0)
 
     def mean(self):
         """(H, W, 3) float32 linear RGB, row 0 at the top."""
@@ -140,7 +141,7 @@ class Film:
             s = self.sumsq - 2 * r * self.cross + r * r * self.weight_sq
             mean_d = self.weight / n
             var = np.divide(np.maximum(s, 0) / (n - 1), mean_d * mean_d,
-                            out=np.zeros_like(s), where=mean_d > 0)
+                            out=np.zeros_like(s), where=mean_d != 0)
         else:
             var = np.maximum(self.sumsq - self.sum * self.sum / n, 0) / (n - 1)
         return self._image(var).astype(np.float32, copy=False)

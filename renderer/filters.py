@@ -16,11 +16,21 @@ film coordinate along that axis, `eval(t)` is the weight at offset t from a pixe
 
   box:       w = 1 on the pixel: x = index + u (the uniform jitter), no splatting.
   gaussian:  w(t) = max(0, exp(−t²/(2σ²)) − exp(−r²/(2σ²))), r = 4σ, σ = stddev
-             (Mitsuba's src/rfilters/gaussian.cpp). Mitsuba's scalar variants weight
-             samples with a table of it, 31 values v_k = w(k·r/31) each held constant on
-             |t| ∈ [k·r/31, (k+1)·r/31) (ReconstructionFilter::eval_discretized); that
-             step function is the weight used here, and the density that sample_border
-             samples, exactly, by inverting its piecewise-linear CDF.
+             (Mitsuba's src/rfilters/gaussian.cpp).
+  tent:      w(t) = max(0, 1 − |t|/r), r = radius (default 1).
+  mitchell:  Mitchell and Netravali's cubic of parameters B, C (default 1/3, 1/3), r = 2:
+             6w = (12 − 9B − 6C)|t|³ + (−18 + 12B + 6C)t² + (6 − 2B)            for |t| < 1,
+                  (−B − 6C)|t|³ + (6B + 30C)t² + (−12B − 48C)|t| + (8B + 24C)   for |t| < 2.
+  catmullrom: the same cubic with B = 0, C = ½.
+  lanczos:   w(t) = sinc(πt)·sinc(πt/a) for |t| < a, a = lobes (default 3), r = a.
+The last three have negative lobes: a pixel's filtered value Σ w L / Σ w may leave the range
+of the samples, and Mitsuba's hdrfilm divides by Σ w whatever its sign (only a zero sum gives
+0), as Film does. Mitsuba's scalar variants weight samples with a table of the filter, 31
+values v_k = w(k·r/31) each held constant on |t| ∈ [k·r/31, (k+1)·r/31)
+(ReconstructionFilter::eval_discretized); that step function is the weight used here (and,
+for the gaussian, the density that sample_border samples, exactly, by inverting its
+piecewise-linear CDF; a filter with negative lobes is no density and takes no sample_border).
+Mitsuba's JIT variants (llvm_ad_rgb) evaluate w itself: a slightly different image.
 """
 from __future__ import annotations
 
@@ -45,25 +55,28 @@ class BoxFilter:
         return 1.0
 
 
-class GaussianFilter:
-    """Mitsuba's windowed Gaussian of standard deviation `stddev` pixels, radius 4·stddev,
-    as the step function of its scalar variants' table (see the module docstring)."""
-    name = "gaussian"
+class TabulatedFilter:
+    """A splatting filter as Mitsuba's scalar variants weight samples: the step function of
+    its table of RESOLUTION values over [0, radius] (see the module docstring). Subclasses
+    give `profile(k)`, the filter at k·radius/RESOLUTION for the integers k."""
+    name = ""
     splats = True
+    #: whether the filter has negative lobes (then it is no density: no sample_border)
+    negative = False
 
-    def __init__(self, stddev: float = 0.5):
-        self.stddev = float(stddev)
-        self.radius = 4 * self.stddev
+    def __init__(self, radius: float):
+        self.radius = float(radius)
         h = self.radius / RESOLUTION                       # the width of one step
-        # v_k = w(k h): with r = 4σ, (k h)² / (2σ²) = (4k / 31)² / 2, whatever σ
-        k = np.arange(RESOLUTION)
-        v = np.maximum(0.0, np.exp(-0.5 * (4.0 * k / RESOLUTION) ** 2) - np.exp(-8.0))
-        #: the 2·31 steps of the density over [−r, r], left to right, normalised
+        v = self.profile(np.arange(RESOLUTION))
+        #: the 2·31 steps of the filter over [−r, r], left to right, normalised to ∫ = 1
         self.steps = np.concatenate((v[::-1], v)) / (2 * v.sum() * h)
         self.edges = -self.radius + h * np.arange(2 * RESOLUTION + 1)
-        # the CDF at the edges, computed without h so that any σ > 0 stays finite
+        # the CDF at the edges, computed without h so that any radius > 0 stays finite
         self.cdf = np.concatenate(([0.0], np.cumsum(np.concatenate((v[::-1], v)))))
         self.cdf /= self.cdf[-1]
+
+    def profile(self, k):
+        raise NotImplementedError
 
     def eval(self, t):
         """The normalised step density at offsets t from the pixel centre (0 outside r)."""
@@ -118,10 +131,73 @@ class GaussianFilter:
         return int(np.ceil(self.radius + 0.5)) - 1
 
 
-def make_filter(name: str, stddev: float = 0.5):
-    """The filter of a scene's <rfilter type=name>. Mitsuba treats any filter of radius
-    exactly ½ pixel as the box (ReconstructionFilter::is_box_filter): a gaussian with
-    stddev 0.125 (in single precision) is one."""
-    if name == "box" or float(np.float32(stddev)) * 4 == 0.5:
+class GaussianFilter(TabulatedFilter):
+    """Mitsuba's windowed Gaussian of standard deviation `stddev` pixels, radius 4·stddev."""
+    name = "gaussian"
+
+    def __init__(self, stddev: float = 0.5):
+        self.stddev = float(stddev)
+        super().__init__(4 * self.stddev)
+
+    def profile(self, k):
+        # v_k = w(k h): with r = 4σ, (k h)² / (2σ²) = (4k / 31)² / 2, whatever σ
+        return np.maximum(0.0, np.exp(-0.5 * (4.0 * k / RESOLUTION) ** 2) - np.exp(-8.0))
+
+
+class TentFilter(TabulatedFilter):
+    name = "tent"
+
+    def __init__(self, radius: float = 1.0):
+        super().__init__(radius)
+
+    def profile(self, k):
+        return np.maximum(0.0, 1.0 - k / RESOLUTION)
+
+
+class MitchellFilter(TabulatedFilter):
+    """Mitchell–Netravali's cubic (B, C), radius 2; Catmull–Rom is B = 0, C = ½."""
+    name = "mitchell"
+    negative = True
+
+    def __init__(self, B: float = 1 / 3, C: float = 1 / 3):
+        self.B, self.C = float(B), float(C)
+        super().__init__(2.0)
+
+    def profile(self, k):
+        x = 2.0 * k / RESOLUTION
+        B, C = self.B, self.C
+        inner = (12 - 9 * B - 6 * C) * x ** 3 + (-18 + 12 * B + 6 * C) * x ** 2 + (6 - 2 * B)
+        outer = ((-B - 6 * C) * x ** 3 + (6 * B + 30 * C) * x ** 2 + (-12 * B - 48 * C) * x
+                 + (8 * B + 24 * C))
+        return np.where(x < 1, inner, np.where(x < 2, outer, 0.0)) / 6
+
+
+class LanczosFilter(TabulatedFilter):
+    """The Lanczos windowed sinc of `lobes` lobes, radius = lobes."""
+    name = "lanczos"
+    negative = True
+
+    def __init__(self, lobes: int = 3):
+        self.lobes = int(lobes)
+        super().__init__(float(self.lobes))
+
+    def profile(self, k):
+        x = self.radius * k / RESOLUTION
+        return np.sinc(x) * np.sinc(x / self.lobes)          # np.sinc(x) = sin(πx)/(πx)
+
+
+FILTERS = {"gaussian": GaussianFilter, "tent": TentFilter, "mitchell": MitchellFilter,
+           "catmullrom": lambda: MitchellFilter(0.0, 0.5), "lanczos": LanczosFilter}
+
+
+def make_filter(name: str, stddev: float = 0.5, **params):
+    """The filter of a scene's <rfilter type=name> (the gaussian's stddev, the others'
+    radius, B, C or lobes in params). Mitsuba treats any filter of radius exactly ½ pixel as
+    the box (ReconstructionFilter::is_box_filter): a gaussian with stddev 0.125 (in single
+    precision) is one, and so is a tent of radius ½."""
+    if name == "box" or (name == "gaussian" and float(np.float32(stddev)) * 4 == 0.5):
         return BoxFilter()
-    return GaussianFilter(stddev)
+    if name == "gaussian":
+        return GaussianFilter(stddev)
+    f = FILTERS[name](**params)
+    return BoxFilter() if float(np.float32(f.radius)) == 0.5 else f

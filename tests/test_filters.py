@@ -1,5 +1,7 @@
 """The film's reconstruction filters (renderer/filters.py) and the splatting film
-(renderer/film.py): Mitsuba 3's gaussian, its default.
+(renderer/film.py): Mitsuba 3's gaussian, its default, and its tent, mitchell, catmullrom and
+lanczos (their tables against Mitsuba's, χ² of the tent's sample_border with a negative
+control, scenes/tests/filters.xml under each against its reference).
 
 * χ² tests that with sample_border the camera's film positions of a pixel follow the whole
   normalised filter, and a negative control (the uniform jitter); without it they are the
@@ -181,8 +183,9 @@ def test_bad_stddev_is_a_clear_error(tmp_path, value, message):
 
 
 def test_unsupported_rfilter_names_the_supported_ones(tmp_path):
-    with pytest.raises(SceneError, match="supported: box, gaussian"):
-        load_description(scene_with_film(tmp_path, '<rfilter type="lanczos"/>'))
+    with pytest.raises(SceneError, match="supported: box, gaussian, tent, mitchell, catmullrom, "
+                                         "lanczos"):
+        load_description(scene_with_film(tmp_path, '<rfilter type="blackman"/>'))
 
 
 # ==================================================================== the splat film ==
@@ -337,3 +340,76 @@ def test_gaussian_filter_matches_mitsuba():
 def test_box_filter_fails_the_same_test():
     image, _ = render_edges("box")
     assert not edges_check(image).passed
+
+
+# ============================================== tent, mitchell, catmullrom, lanczos ==
+
+NEW_FILTERS = [("tent", {}), ("tent", {"radius": 1.5}), ("mitchell", {}),
+               ("mitchell", {"B": 0.5, "C": 0.25}), ("catmullrom", {}), ("lanczos", {}),
+               ("lanczos", {"lobes": 2})]
+
+
+@pytest.mark.parametrize("name, params", NEW_FILTERS)
+def test_filter_tables_are_mitsubas(name, params):
+    """The weight of a sample at every offset is Mitsuba's eval_discretized (up to the
+    normalisation, which the film's ratio cancels)."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    ours = make_filter(name, **params)
+    theirs = mi.load_dict({"type": name, **params})
+    assert ours.radius == theirs.radius()
+    t = np.linspace(-1.1 * ours.radius, 1.1 * ours.radius, 2001)
+    scale = 2 * ours.profile(np.arange(31)).sum() * ours.radius / 31
+    np.testing.assert_allclose(ours.eval(t) * scale,
+                               [theirs.eval_discretized(float(x)) for x in t], atol=1e-6)
+    assert ours.negative == (name != "tent") and ours.negative == bool((ours.steps < 0).any())
+
+
+@pytest.mark.parametrize("radius, seed", [(1.0, 4), (1.5, 5)])
+def test_tent_sample_border_follows_the_filter(radius, seed):
+    filt = make_filter("tent", radius=radius)
+    stats.check(chi2_pixel(filt, 11, 12, name=f"tent {radius} sample_border", seed=seed))
+
+
+def test_negative_control_tent_against_the_gaussian():
+    """Positions drawn from the tent judged against the gaussian of the same radius."""
+    tent = make_filter("tent", radius=2.0)
+    r = chi2_pixel(GaussianFilter(0.5), 11, 12, sampler=pixel_sampler(tent, 11, 12),
+                   name="NEGATIVE CONTROL tent positions vs the gaussian")
+    stats.check_rejects(r)
+
+
+def test_a_tent_of_half_a_pixel_is_the_box():
+    assert isinstance(make_filter("tent", radius=0.5), BoxFilter)
+
+
+@pytest.mark.parametrize("body, message", [
+    ('<rfilter type="tent"><float name="radius" value="0"/></rfilter>', "radius = 0 is invalid"),
+    ('<rfilter type="lanczos"><integer name="lobes" value="0"/></rfilter>', "lobes = 0 is invalid"),
+    ('<boolean name="sample_border" value="true"/><rfilter type="mitchell"/>',
+     "sample_border with the mitchell filter is not supported"),
+])
+def test_bad_new_filters(tmp_path, body, message):
+    path = tmp_path / "f.xml"
+    path.write_text(f'<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm">'
+                    f'{body}</film></sensor></scene>')
+    with pytest.raises(SceneError, match=message):
+        load_description(path)
+
+
+@pytest.mark.parametrize("name", ["tent", "mitchell", "lanczos"])
+def test_new_filters_match_mitsuba(name):
+    """scenes/tests/filters.xml (the edges of filter_edges.xml under another filter) at 64
+    spp against its Mitsuba 3 reference: the image mean unbiased (a z-test with the film's
+    standard error, its filter's variance inflation) and relMSE within 1.5x Mitsuba's."""
+    d = load_description(SCENE_DIR / "filters.xml", {"rfilter": name})
+    with Render(Scene(d), Settings(estimator="mis", light_selection="uniform", seed=7)) as r:
+        r.step(SPP)
+        image, stderr = r.mean(), r.stderr()
+        inflation = r.tracer.camera.filter.variance_inflation()
+    ref = np.load(SCENE_DIR / "references" / f"filters_{name}.npy")
+    meta = json.loads((SCENE_DIR / "references" / f"filters_{name}.json").read_text())
+    res = metrics.check(image, ref, mitsuba_relmse=meta["mitsuba_relmse"][str(SPP)])
+    print(res.report())
+    assert np.all(np.abs(metrics.bias_z(image, stderr, ref, inflation=inflation)) < 4), res.report()
+    assert res.ratio is not None and res.ratio <= 1.5, res.report()

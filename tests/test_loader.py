@@ -675,7 +675,7 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "negative_spp.xml": ("sample_count = -4 is invalid", True),
     "near_after_far.xml": ("greater than near_clip", True),
     "rfilter_gaussian.xml": ("stddev = 0 is invalid", True),
-    "rfilter_lanczos.xml": ("unsupported rfilter type 'lanczos'", True),
+    "rfilter_unknown.xml": ("unsupported rfilter type 'blackman'", True),
     "include_cycle.xml": ("include cycle: include_cycle.xml -> include_cycle.xml", True),
     "include_missing.xml": ("included file 'parts/does_not_exist.xml' not found", True),
     "camera_scale.xml": ("rejects scale factors", True),

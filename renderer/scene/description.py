@@ -129,7 +129,8 @@ class SensorDesc:
     lens has `aperture_radius` and `focus_distance` (the distance along +z in focus).
     Film width x height, spp default (the sampler's sample_count); the film's
     reconstruction filter `rfilter` 'box' | 'gaussian' (of standard deviation
-    `rfilter_stddev` pixels), and whether samples also cover a border around the film
+    `rfilter_stddev` pixels) | 'tent' | 'mitchell' | 'catmullrom' | 'lanczos' (their
+    parameters in `rfilter_params`), and whether samples also cover a border around the film
     (`sample_border`, Mitsuba's hdrfilm). A scene file without <rfilter> gets Mitsuba's
     default gaussian; records built in code keep the box."""
     fov: float | None
@@ -143,6 +144,8 @@ class SensorDesc:
     source: Source
     rfilter: str = "box"
     rfilter_stddev: float = 0.5
+    #: the other filters' parameters: tent radius, mitchell B and C, lanczos lobes
+    rfilter_params: dict = field(default_factory=dict)
     sample_border: bool = False
     type: str = "perspective"
     aperture_radius: float = 0.0

@@ -65,7 +65,7 @@ class _Film:
     width: int
     height: int
     source: Source
-    rfilter: tuple[str, float] = ("gaussian", 0.5)     # Mitsuba's default filter
+    rfilter: tuple[str, float, dict] = ("gaussian", 0.5, {})   # Mitsuba's default filter
     sample_border: bool = False
 
 
@@ -579,7 +579,8 @@ class _Loader:
                           far_clip=v["far_clip"], to_world=to_world, width=film.width,
                           height=film.height, spp=sampler.sample_count,
                           source=self.source(node), rfilter=film.rfilter[0],
-                          rfilter_stddev=film.rfilter[1], sample_border=film.sample_border,
+                          rfilter_stddev=film.rfilter[1], rfilter_params=film.rfilter[2],
+                          sample_border=film.sample_border,
                           type=p.type, aperture_radius=v.get("aperture_radius", 0.0),
                           focus_distance=focus, sampler=sampler)
 
@@ -612,12 +613,19 @@ class _Loader:
     def build_film(self, node: Node, parent: str) -> _Film:
         p = self.read_plugin(node)
         rfilter = p.one("rfilter") or _Film.rfilter    # none given: Mitsuba's gaussian
+        if p.values["sample_border"] and rfilter[0] in NEGATIVE_LOBES:
+            fail(p.where("sample_border"), f"sample_border with the {rfilter[0]} filter is not "
+                                           f"supported: PathLab samples the border from the "
+                                           f"filter, which its negative lobes keep from being "
+                                           f"a density; use the gaussian or tent filter")
         return _Film(p.values["width"], p.values["height"], self.source(node), rfilter,
                      p.values["sample_border"])
 
-    def build_rfilter(self, node: Node, parent: str) -> tuple[str, float]:
+    def build_rfilter(self, node: Node, parent: str) -> tuple[str, float, dict]:
+        """(type, the gaussian's stddev, the other filters' parameters)."""
         p = self.read_plugin(node)
-        return p.type, p.values.get("stddev", 0.5)
+        params = {k: v for k, v in p.values.items() if k != "stddev"}
+        return p.type, p.values.get("stddev", 0.5), params
 
     def build_sampler(self, node: Node, parent: str) -> SamplerDesc:
         """A sampler and its sample count rounded as Mitsuba's sampler of that type does."""
@@ -860,6 +868,9 @@ SAMPLE_COUNT: dict[str, Callable[[int], int]] = {
     "orthogonal": lambda n: _next_prime(max(2, math.ceil(math.sqrt(n)))) ** 2,
     "ldsampler": lambda n: 4 ** max(1, math.ceil(math.log(n, 4) - 1e-12)),
 }
+
+#: the filters with negative lobes (filters.py)
+NEGATIVE_LOBES = ("mitchell", "catmullrom", "lanczos")
 
 #: BSDFs with a Dirac lobe (smooth mirrors and glass, and smooth plastic's coating)
 DELTA_LOBES = ("conductor", "dielectric", "thindielectric", "plastic")

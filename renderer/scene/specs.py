@@ -224,7 +224,11 @@ PLUGINS: dict[str, dict[str, Spec]] = {
     },
     "rfilter": {"box": Spec({}),
                 # (0, 100]: a wider filter (radius 4·stddev) would blur the whole image
-                "gaussian": Spec({"stddev": P("float", 0.5, in_range(0, 100, lo_open=True))})},
+                "gaussian": Spec({"stddev": P("float", 0.5, in_range(0, 100, lo_open=True))}),
+                "tent": Spec({"radius": P("float", 1.0, in_range(0, 100, lo_open=True))}),
+                "mitchell": Spec({"B": P("float", 1 / 3), "C": P("float", 1 / 3)}),
+                "catmullrom": Spec({}),
+                "lanczos": Spec({"lobes": P("integer", 3, in_range(1, 32))})},
     "sampler": {
         "independent": Spec(SAMPLER),
         "stratified": Spec({**SAMPLER, "jitter": P("boolean", True)}),

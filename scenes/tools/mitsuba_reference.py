@@ -1,6 +1,7 @@
 """Render the converged Mitsuba 3 reference of a test scene (scalar_rgb, independent passes).
 
     python scenes/tools/mitsuba_reference.py scenes/tests/materials.xml [--spp 8192] [--passes 16]
+    python scenes/tools/mitsuba_reference.py scenes/tests/filters.xml -D rfilter=tent --name filters_tent
 
 Writes, beside the scene in references/: NAME.npy (the mean of the passes), NAME.stderr.npy
 (the per-pixel standard error of that mean, from the spread of the passes) and NAME.json
@@ -26,11 +27,15 @@ def main(argv=None):
     ap.add_argument("scene")
     ap.add_argument("--spp", type=int, default=8192)
     ap.add_argument("--passes", type=int, default=16)
+    ap.add_argument("-D", dest="defines", action="append", default=[],
+                    help="scene parameter NAME=VALUE (for $NAME)")
+    ap.add_argument("--name", help="the references' name (default: the scene's)")
     a = ap.parse_args(argv)
+    params = dict(d.split("=", 1) for d in a.defines)
     import mitsuba as mi
     mi.set_variant("scalar_rgb")
     scene_path = Path(a.scene)
-    scene = mi.load_file(str(scene_path))
+    scene = mi.load_file(str(scene_path), **params)
     per_pass = a.spp // a.passes
     start = time.perf_counter()
     passes = [np.array(mi.render(scene, spp=per_pass, seed=SEED0 + i), np.float64)[..., :3]
@@ -41,7 +46,7 @@ def main(argv=None):
     stderr = stack.std(0, ddof=1) / np.sqrt(a.passes)
     out = scene_path.parent / "references"
     out.mkdir(exist_ok=True)
-    name = scene_path.stem
+    name = a.name or scene_path.stem
     np.save(out / f"{name}.npy", mean.astype(np.float32))
     np.save(out / f"{name}.stderr.npy", stderr.astype(np.float32))
     relmse = {}
@@ -55,7 +60,8 @@ def main(argv=None):
             "median_relative_stderr": float(np.median(stderr / np.maximum(mean, 1e-6))),
             "mitsuba_relmse": relmse,
             "command": f"python scenes/tools/mitsuba_reference.py {a.scene} --spp {a.spp} "
-                       f"--passes {a.passes}"}
+                       f"--passes {a.passes}" + "".join(f" -D {d}" for d in a.defines)
+                       + (f" --name {a.name}" if a.name else "")}
     (out / f"{name}.json").write_text(json.dumps(meta, indent=1) + "\n")
     print(json.dumps(meta, indent=1))
 

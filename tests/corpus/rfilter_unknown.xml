@@ -2,7 +2,7 @@
 <scene version="3.0.0">
     <sensor type="perspective">
         <film type="hdrfilm">
-            <rfilter type="lanczos"/>
+            <rfilter type="blackman"/>
         </film>
     </sensor>
 </scene>

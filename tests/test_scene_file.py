@@ -172,3 +172,13 @@ def test_out_of_domain_plugins_are_refused_with_what_to_do(tmp_path, body, plugi
     message = str(e.value)
     assert "main.xml:2" in message and plugin in message, message
     assert "outside PathLab's domain: it needs" in message and "; " in message.split("needs")[1]
+
+
+# ====================================================== the README's plugin list ==
+
+def test_the_readmes_plugin_list_is_current():
+    from renderer.scene import readme as specs
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text(encoding="utf-8")
+    assert specs.readme_section() in readme, \
+        "the README's list of plugins is stale: run python -m renderer.scene.readme README.md"
+    assert "`serialized`" in specs.plugin_list() and "`thinlens`" in specs.plugin_list()

@@ -318,3 +318,4 @@ def out_of_domain(node: Node, category: str, kind: str = ""):
         return
     what = f"<{category} type=\"{kind}\">" if kind else f"<{category}>"
     fail(node, f"{what} is outside PathLab's domain: it needs {reason[0]}; {reason[1]}")
+

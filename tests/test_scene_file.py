@@ -182,3 +182,14 @@ def test_the_readmes_plugin_list_is_current():
     assert specs.readme_section() in readme, \
         "the README's list of plugins is stale: run python -m renderer.scene.readme README.md"
     assert "`serialized`" in specs.plugin_list() and "`thinlens`" in specs.plugin_list()
+
+
+def test_a_missing_mesh_says_where_it_was_looked_for(tmp_path):
+    (tmp_path / "extra").mkdir()
+    main = write(tmp_path / "main.xml", scene(
+        '<path value="extra"/><shape type="serialized"><string name="filename" '
+        'value="meshes/m.serialized"/></shape>'))
+    with pytest.raises(SceneError, match=r"serialized file 'meshes/m.serialized' not found "
+                                         r"\(looked in .*extra, .*\)") as e:
+        load_description(main)
+    assert "main.xml:2" in str(e.value)

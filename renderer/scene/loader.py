@@ -732,6 +732,10 @@ class _Loader:
             fail(p.where("filename"), "filename is empty")
         path = self.resolve(p.where("filename"), name)
         kind = p.type
+        if not os.path.exists(path):
+            folders = self.search_folders(p.where("filename").file)
+            fail(p.where("filename"), f"{kind} file '{name}' not found (looked in "
+                                      f"{', '.join(dict.fromkeys(folders))})")
         if kind != "serialized" and not name.lower().endswith("." + kind):
             self.warn(p.where("filename"), f"'{name}' does not end in .{kind}; reading it as "
                                            f"{kind.upper()}")

@@ -291,7 +291,9 @@ _MEDIA = ("participating media (PathLab renders surface light transport only)",
           "with Mitsuba 3's volpath integrator")
 #: (category, type) -> (what it needs that PathLab does not model, what to do instead)
 OUT_OF_DOMAIN: dict[tuple[str, str], tuple[str, str]] = {
-    ("integrator", "stokes"): _POLARIZED,
+    ("integrator", "stokes"): ("polarized light (PathLab renders unpolarized RGB radiance)",
+                               "render with the integrator it wraps (e.g. <integrator "
+                               "type=\"path\">) and unpolarized BSDFs"),
     ("bsdf", "polarizer"): _POLARIZED,
     ("bsdf", "pplastic"): _POLARIZED,
     ("bsdf", "measured_polarized"): _POLARIZED,

@@ -31,7 +31,6 @@ from fastapi.responses import FileResponse, JSONResponse
 from starlette.staticfiles import StaticFiles
 
 from pathlab import resources
-from renderer import MISTAKES
 
 from . import protocol as P
 from .follow import Classroom, FollowError
@@ -85,9 +84,8 @@ class ServerContext:
                            "max_memory_mib": c.max_memory_mib,
                            "max_messages_per_second": c.max_messages_per_second,
                            "max_connections_per_client": c.max_connections_per_client},
-                # the mistakes a pane may introduce, with the rule each breaks (the page's select)
-                "options": {"mistakes": MISTAKES},
-                # the settings a pane may choose: the page's form (server.protocol.settings_schema)
+                # what a pane may choose, the page's form: every setting with its default,
+                # choices or range and help, the mistakes with their rules and needs
                 "settings": P.settings_schema()}
 
     def status(self) -> dict:

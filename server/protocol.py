@@ -81,15 +81,12 @@ PaneId = Annotated[int, Field(ge=0, lt=MAX_PANES)]
 PAGE_SETTINGS = ("estimator", "heuristic", "light_selection", "hemisphere", "max_depth", "rr_depth",
                  "russian_roulette", "seed", "width", "height", "mistake")
 PAGE_BOUNDS = {"max_depth": {"maximum": 64}, "rr_depth": {"maximum": 64}, "seed": {"maximum": 2**31 - 1}}
-#: a setting's name in the messages, where it is not the renderer's
-WIRE_NAMES = {"mistake": "bug"}
 
 
 def page_options() -> dict:
-    """The settings a page may choose (renderer.Option each, the server's bounds applied),
-    by their names in the messages."""
+    """The settings a page may choose: renderer.Option each, the server's bounds applied."""
     options = Settings.options()
-    return {WIRE_NAMES.get(n, n): options[n].narrowed(**PAGE_BOUNDS.get(n, {})) for n in PAGE_SETTINGS}
+    return {n: options[n].narrowed(**PAGE_BOUNDS.get(n, {})) for n in PAGE_SETTINGS}
 
 
 def _field(option):
@@ -112,13 +109,12 @@ RenderSettings = create_model("RenderSettings", __base__=_Strict,
 
 def renderer_values(settings: BaseModel) -> dict:
     """RenderSettings as renderer.Settings keywords."""
-    names = {wire: name for name, wire in WIRE_NAMES.items()}
-    return {names.get(k, k): v for k, v in settings.model_dump().items()}
+    return settings.model_dump()
 
 
 def page_values(settings: Settings) -> dict:
-    """What a page may choose of a renderer.Settings, by the messages' names."""
-    return {WIRE_NAMES.get(n, n): getattr(settings, n) for n in PAGE_SETTINGS}
+    """What a page may choose of a renderer.Settings (the pane message's settings)."""
+    return {n: getattr(settings, n) for n in PAGE_SETTINGS}
 
 
 def settings_schema() -> dict:

@@ -153,9 +153,9 @@ def test_welcome_lists_scenes_and_limits(page):
     assert "cbox" in names and "veach_mis" in names
     assert w["default_scene"] == "cbox"
     assert w["limits"]["max_resolution"] == 256 and w["limits"]["max_spp"] == 4096
-    assert set(w["options"]) == {"mistakes"}
-    assert "double-count" in w["options"]["mistakes"] and "no-offset" in w["options"]["mistakes"]
     assert w["settings"] == json.loads(json.dumps(P.settings_schema()))     # the page's form
+    assert "double-count" in w["settings"]["mistakes"] and "no-offset" in w["settings"]["mistakes"]
+    assert "bug" not in w["settings"]["options"] and "options" not in w
 
 
 def test_frames_have_valid_headers_and_spp_grows(page):

@@ -103,16 +103,15 @@ def test_the_servers_schema_is_the_settings_options_within_the_servers_bounds():
     fields = P.RenderSettings.model_fields
     options = P.page_options()
     assert list(fields) == list(options)
-    for wire, o in options.items():
-        name = {v: k for k, v in P.WIRE_NAMES.items()}.get(wire, wire)
-        assert fields[wire].default == OPTIONS[name].default == o.default
+    for name, o in options.items():
+        assert fields[name].default == OPTIONS[name].default == o.default
         assert o.maximum == P.PAGE_BOUNDS.get(name, {}).get("maximum", OPTIONS[name].maximum)
         if o.kind == "int":          # the bounds are the validator's: one past each is refused
             low = min([o.minimum, *o.special])
-            P.RenderSettings(**{wire: low})
+            P.RenderSettings(**{name: low})
             for v in ([low - 1] + ([o.maximum + 1] if o.maximum is not None else [])):
                 with pytest.raises(ValidationError):
-                    P.RenderSettings(**{wire: v})
+                    P.RenderSettings(**{name: v})
     schema = P.settings_schema()
     assert schema["max_bounces"] == MAX_BOUNCE_BUFFERS
     assert set(schema["mistakes"]) == set(MISTAKES)

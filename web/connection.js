@@ -59,8 +59,8 @@ export function notice(text) {
 function paneMessage(p) {
   const d = state.display;
   const component = d.component === "bounce" ? `bounce${d.bounce}` : d.component;
-  const settings = { ...p.settings };
-  if (settings.max_depth === null) delete settings.max_depth;
+  // a setting left at null takes the server's default (the scene's depth, the correct estimator)
+  const settings = Object.fromEntries(Object.entries(p.settings).filter(([, v]) => v !== null));
   const size = state.sceneSizes[state.scene];
   if (state.scale > 1 && size) {
     settings.width = Math.max(1, Math.floor(size[0] / state.scale));

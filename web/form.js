@@ -1,8 +1,11 @@
 // The form: the scene, the comparison and the estimator settings of the selected pane. Every
-// form control that says what is rendered is filled, read and wired here.
+// form control that says what is rendered is filled, read and wired here. The settings' choices,
+// ranges, defaults and help, and what each mistake needs, come from the server's welcome
+// message (its `settings`: server/protocol.py's settings_schema, made from renderer.Settings).
 
-import { $, state, rt, query, selectedPane } from "./state.js";
+import { $, state, rt, query, selectedPane, defaults } from "./state.js";
 import { sendAll, sendPane, sendSync } from "./connection.js";
+import { setBounceBuffers } from "./frames.js";
 import { updatePaneHead, setPaneCount } from "./panes.js";
 import { PRESETS, applyPreset } from "./presets.js";
 import { clearInspect } from "./pointer.js";
@@ -11,13 +14,64 @@ import { scheduleStats } from "./stats.js";
 const SCENE_TITLES = { cbox: "Cornell box", veach_mis: "Veach MIS plates", many_lights: "Many lights",
   cbox_spheres: "Cornell box with spheres" };
 
-// where a mistake means something (as renderer/settings.py refuses the rest)
-const MISTAKE_NEEDS = { "double-count": (s) => s.estimator !== "bsdf", "no-selection-pdf": (s) => s.estimator !== "bsdf",
-  "no-mis-weights": (s) => s.estimator === "mis", "wrong-pdf": (s) => s.hemisphere === "cosine",
-  "rr-no-compensation": (s) => s.russian_roulette };
-const mistakeAllowed = (bug, s) => !bug || !MISTAKE_NEEDS[bug] || MISTAKE_NEEDS[bug](s);
+// the words the form shows for some choices (any other choice shows as its name)
+const CHOICE_LABELS = { light_selection: { power: "by power", uniform: "uniform", tree: "by importance here (light tree)" },
+  hemisphere: { cosine: "cosine-weighted", uniform: "uniform" } };
+// the settings shown as a select of their choices, and the select
+const SELECTS = { heuristic: "heuristic", light_selection: "light-selection", hemisphere: "hemisphere" };
+// set by other controls than the settings form (the resolution select)
+const NOT_IN_FORM = new Set(["width", "height"]);
 
-/** The choices the server offers (its welcome message): scenes, mistakes, presets, limits. */
+const schema = () => state.welcome?.settings;
+const option = (name) => schema()?.options[name];
+
+/** A mistake means something for the settings s where what it needs holds (as renderer.Settings refuses the rest). */
+const mistakeAllowed = (name, s) => !name
+  || Object.entries(schema()?.mistakes[name]?.needs ?? {}).every(([k, values]) => values.includes(s[k]));
+
+/** The lowest value an integer setting takes: its minimum, or a special value below it (-1: unlimited). */
+const lowest = (o) => Math.min(o.minimum, ...Object.keys(o.special).map(Number));
+
+/** An integer setting from the text of its field, within the setting's range (fallback if no number). */
+function readInt(text, o, fallback) {
+  const v = Number.parseInt(text, 10);
+  if (!Number.isFinite(v)) return fallback;
+  const c = Math.max(lowest(o), o.maximum === null ? v : Math.min(o.maximum, v));
+  return String(c) in o.special || c >= o.minimum ? c : o.minimum;
+}
+
+function numberField(id, o) {
+  const el = $(id);
+  el.min = lowest(o);
+  if (o.maximum !== null) el.max = o.maximum;
+  const special = Object.entries(o.special).map(([v, meaning]) => `${v}: ${meaning}`);
+  el.title = o.help + (special.length ? ` (${special.join("; ")})` : "");
+}
+
+/** The settings' controls from the server's schema: choices, ranges, help, the mistakes. */
+function fillSettings(sc) {
+  for (const [name, o] of Object.entries(sc.options)) if (!NOT_IN_FORM.has(name)) defaults[name] = o.default;
+  for (const p of state.panes) p.settings = { ...defaults, ...p.settings };
+  for (const [name, id] of Object.entries(SELECTS)) {
+    const o = sc.options[name];
+    $(id).replaceChildren(...o.choices.map((c) => new Option(CHOICE_LABELS[name]?.[c] ?? c, c)));
+    $(id).title = o.help;
+  }
+  numberField("max-depth", sc.options.max_depth);
+  numberField("seed", sc.options.seed);
+  $("rr").title = sc.options.russian_roulette.help;
+  const none = sc.options.mistake.none;
+  $("mistake").replaceChildren(new Option(`none: ${none}`, ""), ...Object.entries(sc.mistakes).map(([m, { rule }]) => {
+    const opt = new Option(m, m);
+    opt.title = rule;           // the rule it breaks and what to look for
+    return opt;
+  }));
+  $("mistake").title = sc.options.mistake.help;
+  $("bounce").max = sc.max_bounces - 1;
+  setBounceBuffers(sc.max_bounces);
+}
+
+/** The choices the server offers (its welcome message): scenes, settings, mistakes, presets, limits. */
 export function fillForm(msg) {
   const names = msg.scenes.map((s) => s.name);
   if (!names.includes(state.scene)) state.scene = query.get("scene") && names.includes(query.get("scene")) ? query.get("scene") : msg.default_scene;
@@ -26,19 +80,16 @@ export function fillForm(msg) {
   sel.value = state.scene;
   sel.title = "◆ = a converged reference image exists";
   $("target-spp").max = msg.limits.max_spp;
-  const mistakes = msg.options.mistakes || {};
-  $("bug").replaceChildren(new Option("none: the correct estimator", ""), ...Object.entries(mistakes).map(([m, rule]) => {
-    const opt = new Option(m, m);
-    opt.title = rule;           // the rule it breaks and what to look for
-    return opt;
-  }));
+  fillSettings(msg.settings);
   const presetSel = $("preset");
   presetSel.replaceChildren(new Option("— choose a comparison —", ""),
     ...PRESETS.filter((p) => names.includes(p.scene)).map((p) => new Option(p.label, p.id)));
+  loadForm(selectedPane());
 }
 
-/** Show the settings of a pane in the form. */
+/** Show the settings of a pane in the form (once the server said what they may be). */
 export function loadForm(pane) {
+  if (!schema()) return;
   const s = pane.settings;
   $("direct").checked = s.estimator !== "bsdf";
   $("mis").checked = s.estimator === "mis" || (s.estimator === "bsdf" && pane.misWanted !== false);
@@ -52,9 +103,9 @@ export function loadForm(pane) {
   $("rr").checked = s.russian_roulette;
   $("target-spp").value = pane.target_spp;
   $("seed").value = s.seed;
-  $("bug").value = s.bug ?? "";
-  for (const opt of $("bug").options) opt.disabled = !mistakeAllowed(opt.value, s);
-  $("bug-hint").textContent = s.bug ? state.welcome?.options.mistakes?.[s.bug] ?? "" : "the correct estimator";
+  $("mistake").value = s.mistake ?? "";
+  for (const opt of $("mistake").options) opt.disabled = !mistakeAllowed(opt.value, s);
+  $("mistake-hint").textContent = s.mistake ? schema().mistakes[s.mistake]?.rule ?? "" : option("mistake").none;
   const info = rt.get(pane.id)?.info;
   $("max-depth").placeholder = info ? `scene: ${info.scene_max_depth}` : "scene";
   $("direct-hint").textContent = s.estimator === "bsdf" ? "off: plain path tracing, light found only by BSDF-sampled rays that hit it"
@@ -79,6 +130,7 @@ function intOr(value, fallback, lo, hi) {
 }
 
 function formChanged() {
+  if (!schema()) return;
   const pane = selectedPane();
   const s = pane.settings;
   pane.misWanted = $("mis").checked;
@@ -87,11 +139,11 @@ function formChanged() {
   s.light_selection = $("light-selection").value;
   s.hemisphere = $("hemisphere").value;
   const md = $("max-depth").value.trim();
-  s.max_depth = md === "" ? null : (() => { const v = intOr(md, null, -1, 64); return v === 0 ? 1 : v; })();
+  s.max_depth = md === "" ? null : readInt(md, option("max_depth"), null);
   s.russian_roulette = $("rr").checked;
-  s.seed = intOr($("seed").value, 0, 0, 2 ** 31 - 1);
-  s.bug = $("bug").value || null;
-  if (!mistakeAllowed(s.bug, s)) s.bug = null;           // e.g. no-mis-weights once MIS is off
+  s.seed = readInt($("seed").value, option("seed"), option("seed").default);
+  s.mistake = $("mistake").value || null;
+  if (!mistakeAllowed(s.mistake, s)) s.mistake = null;   // e.g. no-mis-weights once MIS is off
   pane.target_spp = intOr($("target-spp").value, 64, 1, state.welcome?.limits.max_spp ?? 65536);
   state.paused = false;
   loadForm(pane);
@@ -106,7 +158,7 @@ export function syncChanged() {
 }
 
 export function wireForm() {
-  for (const id of ["direct", "mis", "heuristic", "light-selection", "hemisphere", "max-depth", "rr", "target-spp", "seed", "bug"])
+  for (const id of ["direct", "mis", "heuristic", "light-selection", "hemisphere", "max-depth", "rr", "target-spp", "seed", "mistake"])
     $(id).addEventListener("change", formChanged);
   $("scene").addEventListener("change", () => {
     state.scene = $("scene").value;

@@ -4,7 +4,12 @@
 export const HEADER_BYTES = 40;
 const BUFFER_NAMES = { 0: "mean", 1: "stderr", 2: "reference", 3: "emitted", 4: "direct", 5: "indirect",
   6: "strategy_light", 7: "strategy_bsdf", 8: "weight_light", 9: "weight_bsdf", 10: "flip" };
-for (let k = 0; k < 16; k++) BUFFER_NAMES[16 + k] = `bounce${k}`;
+const BOUNCE_CODES = 16;      // bounce k is code 16 + k
+
+/** The bounces a frame may hold: bounce0 .. bounce(n − 1) (the welcome message's max_bounces). */
+export function setBounceBuffers(n) {
+  for (let k = 0; k < n; k++) BUFFER_NAMES[BOUNCE_CODES + k] = `bounce${k}`;
+}
 
 /** Parse a frame; returns null when it is not one. pixels: Uint16Array (float16 bits) or Float32Array. */
 export function parseFrame(buf) {

@@ -11,11 +11,12 @@ import { attachPointer, clearInspect } from "./pointer.js";
 
 /** A pane's settings in a few words. */
 export function describe(s) {
+  if (!s.estimator) return "";             // the server has not said the defaults yet
   const parts = [];
   if (s.estimator === "bsdf") parts.push("DI off: BSDF sampling");
   else if (s.estimator === "nee") parts.push("DI on: light sampling");
   else parts.push(`MIS (${s.heuristic})`);
-  if (s.bug) parts.unshift(`WRONG (mistake ${s.bug})`);
+  if (s.mistake) parts.unshift(`WRONG (mistake ${s.mistake})`);
   if (s.estimator !== "bsdf" && s.light_selection === "uniform") parts.push("uniform lights");
   if (s.estimator !== "bsdf" && s.light_selection === "tree") parts.push("light tree");
   if (s.hemisphere === "uniform") parts.push("uniform hemisphere");
@@ -82,7 +83,7 @@ export function updatePaneHead(pane) {
   const r = rt.get(pane.id);
   if (!r || !r.dom) return;
   r.dom.desc.textContent = describe(pane.settings);
-  r.dom.desc.style.color = pane.settings.bug ? "#d55e00" : "";
+  r.dom.desc.style.color = pane.settings.mistake ? "#d55e00" : "";
   const st = r.stats;
   r.dom.spp.textContent = `${st ? st.spp : r.spp} / ${pane.target_spp} spp`;
   r.dom.err.textContent = r.error || "";

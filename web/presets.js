@@ -27,7 +27,7 @@ export const PRESETS = [
   // pane B takes the mistake chosen in the page ("Introduce a mistake"), no-cosine if none is
   { id: "mistake", label: "Spot the mistake: correct (A) vs the mistake chosen for B", scene: "cbox", sync: "spp",
     mistakeFromPage: true,
-    panes: [{ settings: { estimator: "mis" }, target_spp: 256 }, { settings: { estimator: "mis", bug: "no-cosine" }, target_spp: 256 }] },
+    panes: [{ settings: { estimator: "mis" }, target_spp: 256 }, { settings: { estimator: "mis", mistake: "no-cosine" }, target_spp: 256 }] },
 ];
 
 export function applyPreset(id) {
@@ -44,8 +44,8 @@ export function applyPreset(id) {
   state.selected = 0;
   if (preset.mistakeFromPage) {
     const s = state.panes[1].settings;
-    s.bug = $("bug").value || s.bug;
-    if (s.bug === "double-count") s.estimator = "nee";      // double counting is NEE's rule
+    s.mistake = $("mistake").value || s.mistake;
+    if (s.mistake === "double-count") s.estimator = "nee";  // double counting is NEE's rule
     state.selected = 1;
   }
   clearInspect();

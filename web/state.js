@@ -9,11 +9,11 @@ export const query = new URLSearchParams(location.search);
 export const PANE_NAMES = "ABCDEF";
 export const PANE_COLORS = ["#e69f00", "#56b4e9", "#009e73", "#cc79a7", "#f0e442", "#d55e00"];   // Okabe–Ito
 
-export const DEFAULT_SETTINGS = { estimator: "mis", heuristic: "balance", light_selection: "power", hemisphere: "cosine",
-  max_depth: null, russian_roulette: true, seed: 0, bug: null };
+// every setting's default, from the server's welcome message (form.js fills it)
+export const defaults = {};
 
 // a pane's id is its place on the page (0 … 5), as the server knows it
-export const newPane = (id, from = {}) => ({ id, settings: { ...DEFAULT_SETTINGS, ...(from.settings || {}) },
+export const newPane = (id, from = {}) => ({ id, settings: { ...defaults, ...(from.settings || {}) },
   target_spp: from.target_spp ?? 64 });
 
 export const state = {

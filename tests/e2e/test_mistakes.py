@@ -1,5 +1,5 @@
 """Mistakes you can switch on and the light-selection presets, in a real Chromium: the
-"Introduce a mistake" select lists every mistake of renderer.settings.MISTAKES with the rule it
+"Introduce a mistake" select lists every mistake of renderer.MISTAKES with the rule it
 breaks, refuses those that mean nothing for the pane's estimator, renders the one chosen (the
 pane title and the server's list of renders say WRONG); a biased mistake's relMSE stops
 falling while the correct estimator's keeps falling; "Spot the mistake" puts the correct
@@ -15,12 +15,12 @@ import urllib.request
 
 from PIL import Image
 
-from renderer.settings import MISTAKES
+from renderer import MISTAKES
 
 from .test_page import SMALL, open_viewer, pane, wait_pane
 from .test_screens import shot_path
 
-OPTIONS = "() => [...document.querySelectorAll('#bug option')].map((o) => [o.value, o.title, o.disabled])"
+OPTIONS = "() => [...document.querySelectorAll('#mistake option')].map((o) => [o.value, o.title, o.disabled])"
 SETTINGS = "(i) => window.pathlab.rt.get(i).info.settings"
 # the screenshots for the docs at half the scenes' size and the preset's 256 spp, the tests
 # at a quarter and 128 spp
@@ -54,35 +54,35 @@ def relmse_at(points, spp):
 
 def test_the_select_lists_every_mistake_and_renders_the_one_chosen(page, live_server):
     first = open_viewer(page, live_server)
-    assert page.locator("label[for='bug']").inner_text() == "Introduce a mistake"
+    assert page.locator("label[for='mistake']").inner_text() == "Introduce a mistake"
     options = page.evaluate(OPTIONS)
     assert options[0][0] == "" and [o[0] for o in options[1:]] == list(MISTAKES)
     assert [o[1] for o in options[1:]] == list(MISTAKES.values())     # each with its sentence
     assert not disabled(page)                                          # MIS, cosine, RR: all mean something
-    assert page.locator("#bug-hint").inner_text() == "the correct estimator"
-    page.select_option("#bug", "no-cosine")
+    assert page.locator("#mistake-hint").inner_text() == "the correct estimator"
+    page.select_option("#mistake", "no-cosine")
     wrong = wait_pane(page, 0, f"r.gen > {first['gen']}")
-    assert page.evaluate(SETTINGS, 0)["bug"] == "no-cosine"            # the render's own settings
+    assert page.evaluate(SETTINGS, 0)["mistake"] == "no-cosine"            # the render's own settings
     assert page.locator(".pane .desc").first.inner_text().startswith("WRONG (mistake no-cosine)")
-    assert page.locator("#bug-hint").inner_text() == MISTAKES["no-cosine"]
+    assert page.locator("#mistake-hint").inner_text() == MISTAKES["no-cosine"]
     assert "cbox/mis WRONG: no-cosine" in renders(live_server)
     # back to the correct estimator: a render without the mistake, titled without WRONG
-    page.select_option("#bug", "")
+    page.select_option("#mistake", "")
     wait_pane(page, 0, f"r.gen > {wrong['gen']}")
-    assert page.evaluate(SETTINGS, 0)["bug"] is None
+    assert page.evaluate(SETTINGS, 0)["mistake"] is None
     assert "WRONG" not in page.locator(".pane .desc").first.inner_text()
     assert not page.errors
 
 
 def test_mistakes_that_mean_nothing_for_the_estimator_are_disabled(page, live_server):
     start = open_viewer(page, live_server)
-    page.select_option("#bug", "no-mis-weights")
+    page.select_option("#mistake", "no-mis-weights")
     wait_pane(page, 0, f"r.gen > {start['gen']}")
     # MIS off: no MIS weights to leave out, so the mistake goes and the pane renders NEE
     page.locator("#mis").uncheck()
     nee = wait_pane(page, 0, "r.estimator === 'nee'")
-    assert page.evaluate(SETTINGS, 0)["bug"] is None
-    assert page.locator("#bug").input_value() == ""
+    assert page.evaluate(SETTINGS, 0)["mistake"] is None
+    assert page.locator("#mistake").input_value() == ""
     assert disabled(page) == {"no-mis-weights"}
     page.locator("#direct").uncheck()                 # plain path tracing: no light samples
     wait_pane(page, 0, f"r.gen > {nee['gen']} && r.estimator === 'bsdf'")
@@ -91,8 +91,8 @@ def test_mistakes_that_mean_nothing_for_the_estimator_are_disabled(page, live_se
     page.locator("#rr").uncheck()                     # no roulette to compensate
     assert disabled(page) == {"no-mis-weights", "double-count", "no-selection-pdf", "wrong-pdf",
                               "rr-no-compensation"}
-    page.select_option("#bug", "no-offset")           # what is left is allowed
-    page.wait_for_function(f"() => ({SETTINGS})(0).bug === 'no-offset'")
+    page.select_option("#mistake", "no-offset")           # what is left is allowed
+    page.wait_for_function(f"() => ({SETTINGS})(0).mistake === 'no-offset'")
     assert not page.errors
 
 
@@ -101,7 +101,7 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     B's relMSE against the reference stops falling (the bias stays), A's keeps falling as
     1/N. Saved as the lecture's screenshot of the mistakes."""
     open_viewer(page, live_server, SHOTS)
-    page.select_option("#bug", "no-selection-pdf")
+    page.select_option("#mistake", "no-selection-pdf")
     page.select_option("#preset", "mistake")
     assert page.locator(".pane").count() == 2
     for i in (0, 1):
@@ -111,12 +111,12 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     a = wait_pane(page, 0, "r.state === 'done'", timeout=90_000)      # a hang guard
     wait_pane(page, 1, "r.state === 'done'", timeout=90_000)
     right, wrong = page.evaluate(SETTINGS, 0), page.evaluate(SETTINGS, 1)
-    assert right["bug"] is None and right["estimator"] == "mis"
-    assert wrong["bug"] == "no-selection-pdf" and wrong["estimator"] == "mis"
+    assert right["mistake"] is None and right["estimator"] == "mis"
+    assert wrong["mistake"] == "no-selection-pdf" and wrong["estimator"] == "mis"
     heads = page.locator(".pane .desc")
     assert "WRONG" not in heads.nth(0).inner_text()
     assert "WRONG (mistake no-selection-pdf)" in heads.nth(1).inner_text()
-    assert page.locator("#bug").input_value() == "no-selection-pdf"      # B's settings are shown
+    assert page.locator("#mistake").input_value() == "no-selection-pdf"      # B's settings are shown
     # the error plot's signature: at 16 times the samples, about 1/16 of the correct
     # estimator's error, and nearly the same error for the mistake
     spp = a["spp"]
@@ -130,22 +130,22 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
     screenshot(page, shot_path(tmp_path, "lecture-mistake"))
     # another mistake for B after the preset: B renders it, A keeps its render
     b = pane(page, 1)
-    page.select_option("#bug", "rr-no-compensation")
+    page.select_option("#mistake", "rr-no-compensation")
     wait_pane(page, 1, f"r.gen > {b['gen']}")
-    assert page.evaluate(SETTINGS, 1)["bug"] == "rr-no-compensation"
+    assert page.evaluate(SETTINGS, 1)["mistake"] == "rr-no-compensation"
     assert pane(page, 0)["gen"] == a["gen"]
     # double counting is NEE's rule: the preset shows it in a pane of light sampling
-    page.select_option("#bug", "double-count")
+    page.select_option("#mistake", "double-count")
     page.select_option("#preset", "mistake")
-    # choosing the bug re-renders B with it under MIS first; the preset then switches B to
-    # NEE: wait for that render, not for the first one that shows the bug
-    page.wait_for_function(f"() => {{ const s = ({SETTINGS})(1); return s && s.bug === "
+    # choosing the mistake re-renders B with it under MIS first; the preset then switches B to
+    # NEE: wait for that render, not for the first one that shows the mistake
+    page.wait_for_function(f"() => {{ const s = ({SETTINGS})(1); return s && s.mistake === "
                            f"'double-count' && s.estimator === 'nee'; }}")
     # without a chosen mistake, the preset shows no-cosine
-    page.select_option("#bug", "")
+    page.select_option("#mistake", "")
     page.select_option("#preset", "mistake")
-    page.wait_for_function(f"() => ({SETTINGS})(1) && ({SETTINGS})(1).bug === 'no-cosine'")
-    assert page.evaluate(SETTINGS, 0)["bug"] is None
+    page.wait_for_function(f"() => ({SETTINGS})(1) && ({SETTINGS})(1).mistake === 'no-cosine'")
+    assert page.evaluate(SETTINGS, 0)["mistake"] is None
     assert not page.errors
 
 

@@ -97,6 +97,47 @@ def test_direct_illumination_and_mis_toggles_change_the_stream(page, live_server
     assert not page.errors
 
 
+def test_the_settings_form_is_built_from_the_welcome_messages_schema(page, live_server, monkeypatch):
+    """The form's choices, ranges, defaults, mistakes and what each needs are those of the
+    server's schema (server.protocol.settings_schema): a server that says otherwise gets
+    another form (the heuristic by default power, max depth up to 8, no-offset only with MIS,
+    another rule for no-cosine)."""
+    import copy
+
+    from server import protocol as P
+    real = P.settings_schema()
+    told = copy.deepcopy(real)
+    told["options"]["heuristic"]["default"] = "power"
+    told["options"]["max_depth"]["maximum"] = 8
+    told["mistakes"]["no-offset"]["needs"] = {"estimator": ["mis"]}
+    told["mistakes"]["no-cosine"]["rule"] = "The rule as this server tells it."
+    monkeypatch.setattr(P, "settings_schema", lambda: copy.deepcopy(told))
+    first = open_viewer(page, live_server)
+    assert first["heuristic"] == "power" and page.locator("#heuristic").input_value() == "power"
+    values = "(sel) => [...document.querySelectorAll(sel + ' option')].map((o) => o.value)"
+    for name, sel in [("heuristic", "#heuristic"), ("light_selection", "#light-selection"),
+                      ("hemisphere", "#hemisphere")]:
+        assert page.evaluate(values, sel) == real["options"][name]["choices"]
+    assert page.evaluate(values, "#mistake") == ["", *real["mistakes"]]
+    assert page.locator("#mistake option[value='no-cosine']").get_attribute("title") == "The rule as this server tells it."
+    field = {a: page.get_attribute("#max-depth", a) for a in ("min", "max", "title")}
+    assert field["min"] == "-1" and field["max"] == "8" and "-1: unlimited" in field["title"]
+    assert page.get_attribute("#seed", "max") == str(real["options"]["seed"]["maximum"])
+    assert page.get_attribute("#bounce", "max") == str(real["max_bounces"] - 1)
+    depth = "window.pathlab.rt.get(0).info.settings.max_depth"
+    page.fill("#max-depth", "50")                         # held to the schema's range
+    page.locator("#max-depth").dispatch_event("change")
+    page.wait_for_function(f"() => {depth} === 8")
+    page.fill("#max-depth", "0")                          # neither -1 (unlimited) nor ≥ 1
+    page.locator("#max-depth").dispatch_event("change")
+    page.wait_for_function(f"() => {depth} === 1")
+    page.locator("#mis").uncheck()                        # the needs the server said
+    disabled = "() => [...document.querySelectorAll('#mistake option')].filter((o) => o.disabled).map((o) => o.value)"
+    page.wait_for_function(f"() => ({disabled})().includes('no-offset')")
+    assert set(page.evaluate(disabled)) == {"no-mis-weights", "no-offset"}
+    assert not page.errors
+
+
 def test_exposure_changes_the_canvas(page, live_server):
     open_viewer(page, live_server)
     page.fill("#target-spp", "2")

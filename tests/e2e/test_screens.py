@@ -276,11 +276,11 @@ def test_a_lecture_file_is_served(tmp_path):
     good.write_text(json.dumps({"title": "Two steps", "steps": [
         {"title": "one", "scene": "cbox", "panes": [{"settings": {"estimator": "nee"}, "target_spp": 8}]},
         {"title": "two", "scene": "veach_mis", "sync": "spp",
-         "panes": [{"settings": {"estimator": "mis", "bug": "no-mis-weights"}}, {}]}]}))
+         "panes": [{"settings": {"estimator": "mis", "mistake": "no-mis-weights"}}, {}]}]}))
     with TestClient(create_app(lecture=good)) as client:
         lecture = client.get("/api/lecture").json()
     assert lecture["title"] == "Two steps" and [s["title"] for s in lecture["steps"]] == ["one", "two"]
-    assert lecture["steps"][1]["panes"][0]["settings"]["bug"] == "no-mis-weights"
+    assert lecture["steps"][1]["panes"][0]["settings"]["mistake"] == "no-mis-weights"
     with TestClient(create_app()) as client:         # the built-in lecture: the chapter's demos
         builtin = client.get("/api/lecture").json()
     assert len(builtin["steps"]) >= 6 and builtin["steps"][0]["scene"] == "cbox"

@@ -171,7 +171,7 @@ def cli():
 @click.option("--buffers", default="", callback=_buffers,
               help=renderer.Settings.options()["buffers"].help + "; comma-separated")
 @click.option("--reference", type=click.Path(path_type=Path), default=None,
-              help="a reference image (.npy / .exr): report the relMSE")
+              help="a reference image (.npy / .exr), or a built-in scene's name: report the relMSE")
 @click.option("--downsample-reference", is_flag=True,
               help="box-filter a larger reference (an integer multiple) down to the render size")
 @click.option("--quiet", "-q", is_flag=True, help="no progress bar")
@@ -213,7 +213,8 @@ def render(scene, spp, time_budget, outs, exposure, buffers, reference, downsamp
 @click.option("--equal-time", default=None, callback=_list_of(float, "--equal-time"),
               help="the columns are time budgets instead of --spp: seconds, comma-separated")
 @click.option("--reference", type=click.Path(path_type=Path), default=None,
-              help="reference image (.npy / .exr): relMSE and HDR-FLIP under each cell")
+              help="reference image (.npy / .exr), or a built-in scene's name: relMSE and HDR-FLIP "
+                   "under each cell")
 @click.option("--downsample-reference", is_flag=True,
               help="box-filter a larger reference (an integer multiple) down to the render size")
 @click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True,
@@ -248,7 +249,7 @@ def compare(scene, estimators, spp_list, equal_time, reference, downsample_refer
 @cli.command()
 @click.argument("scene")
 @click.option("--reference", type=click.Path(path_type=Path), required=True,
-              help="reference image (.npy / .exr) of the same size")
+              help="reference image (.npy / .exr) of the same size, or a built-in scene's name")
 @click.option("--downsample-reference", is_flag=True,
               help="box-filter a larger reference (an integer multiple) down to the render size")
 @click.option("--estimators", default="bsdf,nee,mis", show_default=True, callback=_estimators,

@@ -43,13 +43,26 @@ def file_sha256(path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+def resolve_reference(reference) -> Path:
+    """A reference file, or the name of a built-in scene: its converged reference."""
+    p = Path(reference)
+    if p.is_file():
+        return p
+    name = str(reference)
+    builtin = resources.reference(name) if resources.builtin_scene(name) is not None else None
+    if builtin is not None:
+        return builtin
+    known = ", ".join(n for n in resources.builtin_scenes() if resources.reference(n) is not None)
+    raise BatchError(f"no reference file {name!r} (and no built-in scene of that name with a reference"
+                     + (f"; those with one: {known})" if known else ")"))
+
+
 def load_reference(path, size: tuple[int, int] | None = None, downsample: bool = False):
-    """A reference image (H, W, 3) float32 from .npy or .exr. With `size` = (W, H) it must
-    match the render; `downsample` box-filters a reference whose size is an integer multiple
-    (exact for the box pixel filter: a big pixel is the mean of the small ones)."""
-    p = Path(path)
-    if not p.is_file():
-        raise BatchError(f"no reference file {str(path)!r}")
+    """A reference image (H, W, 3) float32 from .npy or .exr, or a built-in scene's (by its
+    name). With `size` = (W, H) it must match the render; `downsample` box-filters a
+    reference whose size is an integer multiple (exact for the box pixel filter: a big pixel
+    is the mean of the small ones)."""
+    p = resolve_reference(path)
     try:
         if p.suffix.lower() == ".npy":
             ref = np.load(p, allow_pickle=False)

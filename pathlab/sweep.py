@@ -151,8 +151,9 @@ def plan_sweep(spec, base: Path = Path(".")) -> dict:
             size = film_size(s["scene"], st)
             ref = None
             if s["name"] in refs:
-                rp = Path(refs[s["name"]])
-                rp = rp if rp.is_absolute() else base / rp
+                rp = Path(refs[s["name"]])        # a file (relative to the spec) or a built-in name
+                if not rp.is_absolute() and (rp.suffix or (base / rp).is_file()):
+                    rp = base / rp
                 ref = load_reference(rp, size, bool(spec.get("downsample_reference", False)))
             for n in spps:
                 parts = [s["name"]] + [f"{k}-{_slug(combo.get(k))}" for k in varying] + [f"{n}spp"]

@@ -143,6 +143,22 @@ def test_reference_size_checks(tmp_path, ref16):
     assert np.array_equal(batch.load_reference(exr), big)
 
 
+def test_a_builtin_scenes_name_is_its_reference(tmp_path, monkeypatch):
+    """From any folder: --reference cbox is the reference the package carries; a file of that
+    name in the folder comes first; a name without a reference is refused with the ones there are."""
+    monkeypatch.chdir(tmp_path)
+    assert np.array_equal(batch.load_reference("cbox", (256, 256)), np.load(REF))
+    res = batch.render("cbox", spp=1, resolution="16x16", reference="cbox", downsample_reference=True)
+    assert res.relmse == batch.render("cbox", spp=1, resolution="16x16", reference=REF,
+                                      downsample_reference=True).relmse
+    (tmp_path / "cbox").write_text("not an image")         # a file of that name is that file
+    with pytest.raises(BatchError, match="reference cbox: use a .npy or .exr file"):
+        batch.load_reference("cbox")
+    for name in ("textured_room_nope", "../cbox", "scenes/references/cbox.npy"):
+        with pytest.raises(BatchError, match="no reference file .*those with one: .*cbox"):
+            batch.load_reference(name)
+
+
 def test_compare_cells_are_renders_with_one_seed(tmp_path, ref16, ref16_file):
     res = batch.compare("cbox", ("bsdf", "mis"), (1, 3), reference=ref16_file,
                         resolution="16x16", seed=9, out=tmp_path / "g.png", progress=False)

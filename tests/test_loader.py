@@ -792,7 +792,15 @@ SNIPPETS = ['"', "<", ">", "/>", "$x", "nan", "-1", "0", "1e999", ",", "&", "&am
             '<transform name="to_world"><scale value="0"/></transform>', "\u00e9",
             '<bsdf type="twosided"/>', '<emitter type="area"/>', '<shape type="sphere"/>',
             '<lookat origin="0,0,0" target="0,0,0"/>', '<rotate x="1e308" angle="1"/>',
-            '<default name="x" value="1"/>', '<matrix value="1 2 3 4 5 6 7 8 9"/>']
+            '<default name="x" value="1"/>', '<matrix value="1 2 3 4 5 6 7 8 9"/>',
+            '<spectrum name="reflectance" value="400:0.5, 500:0.7"/>', ':', '400:',
+            '<spectrum name="radiance" type="blackbody"><float name="temperature" value="-1"/>'
+            '</spectrum>', '<path value="."/>', '<path value="nowhere"/>',
+            '<shape type="cylinder"><point name="p1" value="0"/></shape>',
+            '<shape type="serialized"><string name="filename" value="x.serialized"/></shape>',
+            '<sensor type="thinlens"/>', '<rfilter type="lanczos"/>', '<alias id="white" as="w"/>',
+            '<integrator type="direct"><integer name="bsdf_samples" value="0"/></integrator>',
+            '<sampler type="ldsampler" id="s"/>', '<ref id="s"/>']
 
 
 def test_mutated_scenes_never_raise_anything_but_scene_error(tmp_path):

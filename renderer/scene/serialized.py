@@ -159,22 +159,23 @@ class _Reader(MeshReader):
         real = np.dtype("<f8" if flags & DOUBLE else "<f4")
         pos = 0
 
-        def take(k: int, dtype=real) -> np.ndarray:
+        def take(k: int, dtype=real, count=nv) -> np.ndarray:
             nonlocal pos
-            a = np.frombuffer(buf, dtype, nv * k if dtype is real else nf * 3, pos)
+            a = np.frombuffer(buf, dtype, count * k, pos)
             pos += a.nbytes
-            return a.astype(np.float64 if dtype is real else np.int64).reshape(-1, k)
+            return a.reshape(-1, k)
 
         vertices = self.finite(take(3), "position")
         normals = self.finite(take(3), "normal") if flags & HAS_NORMALS else None
         uv = self.finite(take(2), "texture coordinate") if flags & HAS_UV else None
-        colors = self.finite(take(3), "colour") if flags & HAS_COLORS else None
-        faces = take(3, np.dtype("<u8" if nv > 0xFFFFFFFF else "<u4"))
-        bad = faces >= nv
+        colors = self.finite(take(3), "colour", np.float32) if flags & HAS_COLORS else None
+        faces = take(3, np.dtype("<u8" if nv > 0xFFFFFFFF else "<u4"), nf)
+        bad = faces >= nv                     # (unsigned: no index can be negative)
         if bad.any():
             k = int(np.flatnonzero(bad.any(axis=1))[0])
             self.fail(f"triangle {k} of mesh {shape_index} refers to vertex "
                       f"{int(faces[k][bad[k]][0])}; the mesh has {nv} vertices")
+        faces = faces.astype(np.int64)
         if normals is not None:
             length = np.linalg.norm(normals, axis=1)
             zero = length == 0
@@ -182,11 +183,13 @@ class _Reader(MeshReader):
                 self.fail(f"vertex {int(np.flatnonzero(zero)[0])} of mesh {shape_index} has a "
                           f"zero-length normal")
             normals = normals / length[:, None]
-        attributes = {} if colors is None else {"vertex_color": colors.astype(np.float32)}
+        attributes = {} if colors is None else {"vertex_color": colors}
         return MeshData(vertices=vertices, faces=faces, normals=normals, uv=uv,
                         attributes=attributes)
 
-    def finite(self, a: np.ndarray, what: str) -> np.ndarray:
+    def finite(self, a: np.ndarray, what: str, dtype=np.float64) -> np.ndarray:
+        with np.errstate(invalid="ignore", over="ignore"):    # (NaNs and overflow: below)
+            a = a.astype(dtype)
         bad = ~np.isfinite(a).all(axis=1)
         if bad.any():
             self.fail(f"vertex {int(np.flatnonzero(bad)[0])} has a non-finite {what}; NaN and "

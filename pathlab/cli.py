@@ -142,11 +142,14 @@ def with_options(options):
     return deco
 
 
-def _settings_from(opts, estimator="mis", buffers=()):
-    """Settings and the film size from the shared options (consumes them from opts)."""
+def _settings_from(opts, estimator=None, buffers=()):
+    """Settings and the film size from the shared options (consumes them from opts); the
+    estimator of render's --estimator (compare and bench take theirs from --estimators)."""
     width, height = parse_resolution(opts.pop("resolution"))
-    return renderer.Settings(estimator=estimator, width=width, height=height, buffers=tuple(buffers),
-                             **{k: opts.pop(k) for k in COMMON_SETTINGS})
+    chosen = {k: opts.pop(k) for k in COMMON_SETTINGS}
+    if estimator is not None:
+        chosen["estimator"] = estimator
+    return renderer.Settings(width=width, height=height, buffers=tuple(buffers), **chosen)
 
 
 def _progress(quiet):

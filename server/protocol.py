@@ -166,10 +166,10 @@ class Sync(_Strict):
 class Inspect(_Strict):
     type: Literal["inspect"]
     pane: PaneId
-    x: Annotated[int, Field(ge=0, le=16383)]
-    y: Annotated[int, Field(ge=0, le=16383)]
+    x: Annotated[int, Field(ge=0, lt=Settings.options()["width"].maximum)]
+    y: Annotated[int, Field(ge=0, lt=Settings.options()["height"].maximum)]
     n_paths: Annotated[int, Field(ge=1, le=16)] = 4
-    seed: Annotated[int, Field(ge=0, le=2**31 - 1)] = 0
+    seed: Annotated[int, Field(ge=0, le=PAGE_BOUNDS["seed"]["maximum"])] = 0
 
 
 class Ping(_Strict):

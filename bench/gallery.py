@@ -21,8 +21,9 @@ FOLDER/NAME.xml). For every scene:
                the reference's; relMSE = mean((x − r)² / (r² + 0.01)) at most --ratio-tol ×
                Mitsuba's at equal spp
 
-The table says for each scene whether it loads, the masked mean error (the worst channel),
-the relMSE ratio, the verdict and why (the error a scene fails with). Scenes of
+The table says for each scene whether it loads, the masked mean error (the worst channel)
+beside Mitsuba's own at equal spp (the noise of that measure: where it is near the bar, a
+DIFFERS may be noise), the relMSE ratio, the verdict and why (the error a scene fails with). Scenes of
 --refused-file must be refused: the table says so, with PathLab's one-line message.
 """
 from __future__ import annotations
@@ -167,6 +168,7 @@ def judge(folder, name, a, mi, tmp):
         row.update(verdict="FAIL", why=f"image {image.shape} != reference {ref.shape}")
         return row
     mean = masked_mean_error(image, ref)
+    own_mean = masked_mean_error(own, ref)        # the same measure's noise at equal spp
     ours, theirs = rel_mse(image, ref), rel_mse(own, ref)
     worst = float(mean[np.argmax(np.abs(mean))])
     ratio = ours / theirs if theirs > 0 else float("inf")
@@ -179,6 +181,7 @@ def judge(folder, name, a, mi, tmp):
     if message:
         why.append(message[:160])
     row.update(mean=worst, mean_rgb=mean.tolist(), relmse=ours, mitsuba_relmse=theirs,
+               mitsuba_mean=float(own_mean[np.argmax(np.abs(own_mean))]),
                ratio=ratio, verdict="MATCH" if mean_ok and ratio_ok else "DIFFERS",
                why="; ".join(why), reference_seconds=round(ref_seconds, 1),
                finite=bool(np.isfinite(image).all()))
@@ -195,13 +198,14 @@ def refused(folder, name, a, tmp):
 
 
 def table(rows, refusals) -> str:
-    out = ["| scene | loads | mean (worst channel) | relMSE / Mitsuba's | verdict | why |",
-           "|---|---|---|---|---|---|"]
+    out = ["| scene | loads | mean (worst channel) | Mitsuba's own at equal spp | "
+           "relMSE / Mitsuba's | verdict | why |", "|---|---|---|---|---|---|---|"]
     for r in rows:
         mean = f"{100 * r['mean']:+.2f} %" if "mean" in r else ""
+        own = f"{100 * r['mitsuba_mean']:+.2f} %" if "mitsuba_mean" in r else ""
         ratio = f"{r['ratio']:.2f}" if "ratio" in r else ""
-        out.append(f"| {r['scene']} | {'yes' if r['loads'] else 'no'} | {mean} | {ratio} | "
-                   f"{r['verdict']} | {r.get('why', '').replace('|', '/')} |")
+        out.append(f"| {r['scene']} | {'yes' if r['loads'] else 'no'} | {mean} | {own} | "
+                   f"{ratio} | {r['verdict']} | {r.get('why', '').replace('|', '/')} |")
     counts = {v: sum(r["verdict"] == v for r in rows) for v in ("MATCH", "DIFFERS", "FAIL", "NO REF")}
     out.append("")
     out.append(f"{len(rows)} scenes: {sum(r['loads'] for r in rows)} load, "

@@ -10,6 +10,7 @@ import platform
 import resource
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -63,14 +64,19 @@ def _worker_pids() -> list[int]:
     return w.running_pids() if w is not None else []
 
 
-def _vm_hwm_mb(pid="self") -> float:
+def _proc_mb(pid, file, key, missing=float("nan")) -> float:
+    """The figure `key` (in kB) of /proc/PID/FILE, in MB."""
     try:
-        for line in open(f"/proc/{pid}/status"):
-            if line.startswith("VmHWM:"):
+        for line in open(f"/proc/{pid}/{file}"):
+            if line.startswith(key):
                 return int(line.split()[1]) / 1024
     except OSError:
         pass
-    return float("nan")
+    return missing
+
+
+def _vm_hwm_mb(pid="self") -> float:
+    return _proc_mb(pid, "status", "VmHWM:")
 
 
 def peak_rss_mb() -> float:
@@ -80,6 +86,45 @@ def peak_rss_mb() -> float:
     if own != own:
         own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return own + sum(x for x in map(_vm_hwm_mb, _worker_pids()) if x == x)
+
+
+def _pss_mb(pid) -> float:
+    """Proportional set size of a process, MB: its private pages plus its share of the pages
+    it shares (a page that n processes map counts 1/n in each), from smaps_rollup."""
+    return _proc_mb(pid, "smaps_rollup", "Pss:", 0.0)
+
+
+class TreeMemory:
+    """The peak memory of this process and its render workers together, as the sum of their
+    proportional set sizes sampled every `interval` s in a thread (with forked workers the
+    scene's pages are shared: a sum of the processes' RSS would count them once per worker);
+    and the sum of their peak RSS (VmHWM), which counts shared pages in every process."""
+
+    def __init__(self, interval=0.05):
+        self.interval = interval
+        self.peak_pss_mb = 0.0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True, name="bench-memory")
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+        self.sample()
+
+    def sample(self):
+        total = _pss_mb("self") + sum(_pss_mb(p) for p in _worker_pids())
+        self.peak_pss_mb = max(self.peak_pss_mb, total)
+
+    def _run(self):
+        while not self._stop.wait(self.interval):
+            self.sample()
+
+    def report(self) -> dict:
+        return {"peak_pss_mb": self.peak_pss_mb, "peak_rss_sum_mb": peak_rss_mb()}
 
 
 def machine_busy_seconds() -> float:

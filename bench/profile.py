@@ -34,8 +34,16 @@ def available() -> bool:
     return shutil.which("py-spy") is not None
 
 
+def scene_path(name) -> str:
+    """A bench scene's file: the built-in ones, and 'cairn', bench/cairn.py's (generated)."""
+    if name == "cairn":
+        from bench import cairn
+        return str(cairn.ensure())
+    return str(SCENE_FILES[name])
+
+
 def record(spp=16, threads=1, rate=200, scene="cbox", selection="power"):
-    job = {"kind": "cost", "scene": str(SCENE_FILES[scene]), "spp": spp, "warmup": 1, "time_embree": False,
+    job = {"kind": "cost", "scene": scene_path(scene), "spp": spp, "warmup": 1, "time_embree": False,
            "settings": {"estimator": "mis", "threads": threads, "light_selection": selection}}
     with tempfile.TemporaryDirectory() as d:
         raw = os.path.join(d, "profile.txt")
@@ -91,7 +99,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--spp", type=int, default=16)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--scene", default="cbox", choices=sorted(SCENE_FILES))
+    ap.add_argument("--scene", default="cbox", choices=sorted(SCENE_FILES) + ["cairn"])
     ap.add_argument("--selection", default="power", choices=("uniform", "power", "tree"))
     a = ap.parse_args(argv)
     if not available():

@@ -33,7 +33,7 @@ from pathlab.common import BatchError                                   # noqa: 
 
 #: the bare section's (scene, light selection) pairs: those of the efficiency targets
 BARE_RUNS = (("cbox", "power"), ("veach_mis", "power"), ("veach_mis", "uniform"))
-SECTIONS = ("scenes", "scaling", "threads", "bare", "interactive", "memory", "profile")
+SECTIONS = ("scenes", "scaling", "threads", "bare", "interactive", "memory", "heavy", "profile")
 
 
 CONFIG = {
@@ -57,6 +57,7 @@ CONFIG = {
         "lights": [10, 100, 1_000, 10_000], "lights_spp": 8,
         "threads_spp": 32, "threads_order": [1, 2, "2 threads", 1, 2, "2 threads"],
         "bare_spp": 32, "bare_repeats": 2, "interactive_repeats": 15, "memory_size": 2048, "memory_spp": 1, "profile_spp": 16,
+        "heavy_schedule": [8, 16], "heavy_repeats": 3, "startup_spp": 16, "profile_heavy_spp": 4,
     },
     "quick": {
         "scenes": {
@@ -75,6 +76,7 @@ CONFIG = {
         "lights": [10, 10_000], "lights_spp": 2,
         "threads_spp": 4, "threads_order": [1, 2, "2 threads"],
         "bare_spp": 4, "bare_repeats": 1, "interactive_repeats": 5, "memory_size": 2048, "memory_spp": 1, "profile_spp": 2,
+        "heavy_schedule": [1, 2], "heavy_repeats": 1, "startup_spp": 2, "profile_heavy_spp": 1,
     },
 }
 
@@ -292,17 +294,25 @@ class Bench:
                                             "scene": str(SCENE_FILES["cbox"]), "spp": self.cfg["memory_spp"],
                                             "settings": {"estimator": "mis", "width": n, "height": n}})
 
+    def heavy(self):
+        """bench/heavy.py: the cairn's load, start-up, render and memory beside Mitsuba 3's,
+        the viewer's first frame, and every bench scene's start-up."""
+        self.log("heavy")
+        from bench import heavy
+        self.data["heavy"] = heavy.section(self, self.cfg, SCENE_FILES)
+
     def profile(self):
         self.log("profile")
         if not _profile.available():
             self.data["profile"] = {"error": "py-spy not installed (pip install py-spy)"}
             return
         self.data["profile"] = {}
-        for scene in ("cbox", "veach_mis"):
+        for scene in ("cbox", "veach_mis", "cairn"):
             self.quiet()
             l0 = loadavg()
             t0 = time.perf_counter()
-            r = _profile.record(spp=self.cfg["profile_spp"], threads=1, scene=scene)
+            spp = self.cfg["profile_heavy_spp" if scene == "cairn" else "profile_spp"]
+            r = _profile.record(spp=spp, threads=1, scene=scene)
             r["load_before"], r["load_after"] = l0, loadavg()
             self.log(f"  [{time.perf_counter() - t0:6.1f} s] py-spy of {scene} mis: {r.get('samples', r.get('error'))}")
             self.data["profile"][scene] = r

@@ -76,7 +76,7 @@ def warm(r):
     they start, and the timed render pays for that once)."""
     if r.parallel == "processes":
         from renderer import workers
-        workers.shared_pool().start(r.threads, wait_ready=120)
+        workers.shared_pool().start(r.threads, wait_ready=120, scene=r.scene)
     return r
 
 

@@ -72,7 +72,7 @@ class Render:
         self._pool = (ThreadPoolExecutor(self.threads)
                       if self.threads > 1 and self.parallel == "threads" else None)
         if self.parallel == "processes":
-            workers.shared_pool().start(self.threads)
+            workers.shared_pool().start(self.threads, scene=scene)
         self._cancel = threading.Event()
         #: held while passes are added to the film, so that a reader never sees half a round
         self._film_lock = threading.Lock()

@@ -2,11 +2,15 @@
 
 Threads of one process share its GIL: numpy's many short steps per bounce queue behind each
 other, and two threads trace only about 1.3× what one does. Worker processes do not share
-it. Each worker keeps a copy of the scenes it was sent (pickled once per scene; the Embree
-BVH is rebuilt from the same triangles) and a PathTracer per (scene, settings), and traces
-the chunks it is sent, from the same random keys, with the same code. A chunk's result is
-therefore the same bit for bit whichever process traced it, and the image the same as with
-threads or with one thread.
+it. On Linux a worker is a fork of the render's process (fork_worker), started when a render
+needs a worker for a scene that the free ones lack: it inherits every scene the process
+holds, with its Embree BVH, as pages shared copy-on-write (tracing only reads them), so a
+scene reaches each worker once, is never pickled, sent or built again, and costs the workers
+only what they write. Elsewhere (no safe fork) a worker is a fresh interpreter sent a pickle
+of each scene once (its BVH rebuilt there). A worker keeps a PathTracer per (scene,
+settings) and traces the chunks it is sent, from the same random keys, with the same code.
+A chunk's result is therefore the same bit for bit whichever process traced it, and the
+image the same as with threads or with one thread.
 
     results = shared_pool().run(scene, settings, 2, W * H, jobs, cancel)
     # jobs: [(a, b, first_pass, n_passes)], results: [(Counters, Accumulator)]
@@ -28,184 +32,54 @@ import functools
 import itertools
 import os
 import pickle
-import signal
 import socket
-import struct
 import subprocess
 import sys
 import threading
 import time
-import traceback
 import weakref
 from collections import OrderedDict
 from multiprocessing.connection import wait
 
-import numpy as np
+from .worker import MALLOC, Channel, fork_worker, trace_chunk, tune_allocator  # noqa: F401 (render.py, tests)
 
-from . import rng
-from .wavefront import Counters
-
-#: scenes a worker keeps (least recently used dropped), and PathTracers
+#: workers are forks of the render's process where fork is safe with numpy and Embree: Linux
+#: (macOS's system libraries are not fork-safe; Windows has no fork)
+FORK = hasattr(os, "fork") and sys.platform.startswith("linux")
+#: scenes a (spawned) worker keeps (least recently used dropped)
 SCENES_KEPT = 4
-TRACERS_KEPT = 8
-#: glibc's allocator in the workers: keep freed memory for the next bounce's arrays instead
-#: of returning it to the system and faulting it in again (Cornell box 256², one pass: 3,981
-#: page faults → 232, about 4 % less CPU time): environment variable → (mallopt() parameter
-#: of the same setting, value)
-MALLOC = {"MALLOC_MMAP_THRESHOLD_": (-3, 32 << 20), "MALLOC_TRIM_THRESHOLD_": (-1, 128 << 20),
-          "MALLOC_TOP_PAD_": (-2, 16 << 20)}
-_TUNED = False
-
-
-def tune_allocator():
-    """The workers' allocator settings (MALLOC) in this process too, through glibc's
-    mallopt(), once: for renders traced here (one thread, or threads). Settings the user
-    gave in the environment are left alone; nothing happens without glibc."""
-    global _TUNED
-    if _TUNED:
-        return
-    _TUNED = True
-    try:
-        import ctypes
-        mallopt = ctypes.CDLL(None).mallopt
-    except (OSError, AttributeError):
-        return
-    for name, (param, value) in MALLOC.items():
-        if name not in os.environ:
-            mallopt(param, value)
-
-
-class Channel:
-    """Messages over one end of a socket pair: pickled with protocol 5, numpy arrays sent
-    out of band, straight from their memory and received straight into theirs (a 786 KB
-    result took 3.4 ms through multiprocessing's Connection, 0.5 ms this way)."""
-
-    def __init__(self, sock: socket.socket):
-        self.sock = sock
-
-    def fileno(self):
-        return self.sock.fileno()
-
-    def send(self, obj):
-        buffers = []
-        head = pickle.dumps(obj, protocol=5, buffer_callback=buffers.append)
-        raws = [b.raw() for b in buffers]
-        sizes = [len(head)] + [r.nbytes for r in raws]
-        self.sock.sendall(struct.pack(f"<I{len(sizes)}Q", len(sizes), *sizes) + head)
-        for r in raws:
-            self.sock.sendall(r)
-
-    def recv(self):
-        n, = struct.unpack("<I", self._read(4))
-        sizes = struct.unpack(f"<{n}Q", self._read(8 * n))
-        head = self._read(sizes[0])
-        return pickle.loads(head, buffers=[self._read(size) for size in sizes[1:]])
-
-    def _read(self, size) -> bytearray:
-        buf = bytearray(size)
-        view, got = memoryview(buf), 0
-        while got < size:
-            k = self.sock.recv_into(view[got:], size - got)
-            if k == 0:
-                raise EOFError("the other end has closed")
-            got += k
-        return buf
-
-    def close(self):
-        self.sock.close()
-
-
-def trace_chunk(tracer, seed, width_height, a, b, first_pass, n_passes):
-    """Trace pixels [a, b) of a W·H image for passes first_pass .. first_pass + n_passes − 1.
-    Returns (counters, accumulator). The same in this process and in a worker."""
-    P = width_height
-    pix = np.arange(a, b, dtype=np.int64)
-    passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), b - a)
-    pixel = np.tile(pix, n_passes)
-    keys = rng.pixel_sample_keys(seed, passes, pixel, P)
-    counters = Counters()
-    t0 = time.perf_counter()
-    acc = tracer.trace(keys, pixel, counters)
-    counters.trace_seconds = time.perf_counter() - t0
-    counters.samples = len(keys)
-    return counters, acc
-
-
-# -- the worker's side ------------------------------------------------------------------------
-def main(fd: int):
-    """A worker process: `python -c "from renderer.workers import main; main(fd)"`, fd one end
-    of a socket pair. It says ('ready',) once imported, then answers messages: ('scene',
-    token, blob), ('forget', token), ('chunk', token, settings, P, job) → ('ok', counters,
-    acc) or ('error', exception, text), ('stop',)."""
-    global IN_WORKER
-    IN_WORKER = True
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from .integrator import PathTracer
-    conn = Channel(socket.socket(fileno=fd))
-    conn.send(("ready",))
-    scenes: dict = {}
-    tracers: OrderedDict = OrderedDict()
-    while True:
-        try:
-            msg = conn.recv()
-        except (EOFError, OSError):
-            return                                  # the render's process has gone
-        kind = msg[0]
-        if kind == "stop":
-            return
-        if kind == "scene":
-            scenes[msg[1]] = pickle.loads(msg[2])
-        elif kind == "forget":
-            scenes.pop(msg[1], None)
-            for key in [k for k in tracers if k[0] == msg[1]]:
-                del tracers[key]
-        elif kind == "chunk":
-            token, settings, P, job = msg[1:]
-            try:
-                key = (token, settings.replace(seed=0))   # (the seed comes with the job)
-                tracer = tracers.pop(key, None) or PathTracer(scenes[token], settings)
-                tracers[key] = tracer
-                while len(tracers) > TRACERS_KEPT:
-                    tracers.popitem(last=False)
-                reply = ("ok",) + trace_chunk(tracer, settings.seed, P, *job)
-            except BaseException as e:        # sent back, raised by the render that asked
-                reply = ("error", _picklable(e), traceback.format_exc())
-            conn.send(reply)
-
-
 #: True inside a worker process (whose renders never start workers of their own)
 IN_WORKER = False
-
-
-def _picklable(e):
-    try:
-        pickle.dumps(e)
-        return e
-    except Exception:
-        return RuntimeError(f"{type(e).__name__}: {e}")
-
-
-# -- the render's side ------------------------------------------------------------------------
 class _Worker:
-    """One worker process: a fresh interpreter that imports this same renderer package (its
-    folder first on sys.path), joined to this process by a socket pair."""
+    """One worker process, joined to this process by a socket pair: a fork of this process
+    holding the scenes it has (fork_worker; `scenes`: token → Scene), or without fork a fresh
+    interpreter that imports this same renderer package (its folder first on sys.path), to
+    which scenes are sent pickled."""
 
-    def __init__(self):
+    def __init__(self, scenes: dict | None = None):
         ours, theirs = socket.socketpair()
-        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-        code = (f"import sys; sys.path.insert(0, {root!r}); "
-                f"from renderer.workers import main; main({theirs.fileno()})")
-        env = {**{name: str(value) for name, (_, value) in MALLOC.items()},
-               **os.environ}                           # (a user's own settings win)
-        # (stdout closed: nothing a worker prints can mix into the output of a command that
-        # writes its result there; its errors still reach stderr)
-        self.process = subprocess.Popen([sys.executable, "-c", code], pass_fds=(theirs.fileno(),),
-                                        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, env=env)
+        #: forked: it holds the scenes of self.scenes since its start and is sent none
+        self.forked = scenes is not None
+        if self.forked:
+            self.process = fork_worker(theirs, scenes)
+            self.scenes = set(scenes)
+        else:
+            root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+            code = (f"import sys; sys.path.insert(0, {root!r}); "
+                    f"from renderer.worker import main; main({theirs.fileno()})")
+            env = {**{name: str(value) for name, (_, value) in MALLOC.items()},
+                   **os.environ}                           # (a user's own settings win)
+            # (stdout closed: nothing a worker prints can mix into the output of a command
+            # that writes its result there; its errors still reach stderr)
+            self.process = subprocess.Popen([sys.executable, "-c", code], pass_fds=(theirs.fileno(),),
+                                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                            env=env)
+            self.scenes: OrderedDict = OrderedDict()     # tokens sent to it, oldest first
         theirs.close()
         self.conn = Channel(ours)
-        self.scenes: OrderedDict = OrderedDict()     # tokens this worker holds, oldest first
         #: it has imported the renderer and said so ('ready'); until then it is not sent work
-        self.ready = False
+        #: (a fork is ready at once)
+        self.ready = self.forked
 
     def send(self, msg):
         self.conn.send(msg)
@@ -230,9 +104,12 @@ class WorkerPool:
     leases the free workers it asks for (at least one, waiting for one if all are leased), so
     renders running at once in threads of this process trace side by side."""
 
-    def __init__(self, size: int = 1):
+    def __init__(self, size: int = 1, fork: bool | None = None):
         #: workers kept at least (more if a render asks for more)
         self.size = size
+        #: workers are forks of this process (default where os.fork is safe: Linux), else
+        #: fresh interpreters sent the scenes pickled
+        self.fork = FORK if fork is None else fork
         self._workers: list[_Worker] = []
         self._free: list[_Worker] = []
         self._cond = threading.Condition()
@@ -257,10 +134,12 @@ class WorkerPool:
             from .integrator import PathTracer
             tracer = functools.cache(lambda: PathTracer(scene, settings))
             local = lambda job: trace_chunk(tracer(), settings.seed, P, *job)     # noqa: E731
-        lease = self._lease(n_workers)
+        with self._cond:
+            token = self._token(scene)
+        lease = self._lease(n_workers, token)
         busy: dict = {}                      # connection → (lease index, job index)
         try:
-            yield from self._stream(lease, busy, scene, settings, P, jobs, cancel, local,
+            yield from self._stream(lease, busy, scene, token, settings, P, jobs, cancel, local,
                                     window or len(jobs))
         finally:
             # Ctrl-C, a failure between messages, or a caller that stopped reading: the
@@ -270,9 +149,15 @@ class WorkerPool:
                 lease[k] = self._replace(lease[k])
             self._release(lease)
 
-    def _stream(self, lease, busy, scene, settings, P, jobs, cancel, local, window):
+    def _stream(self, lease, busy, scene, token, settings, P, jobs, cancel, local, window):
         with self._cond:
-            token = self._token(scene)
+            live = set(self._tokens.values())
+        for k, w in enumerate(lease):
+            # a forked worker is never sent a scene: one that lacks this one is replaced by a
+            # new fork, which has it; so is one that holds scenes this process has dropped
+            # (it would keep their memory)
+            if w.forked and (token not in w.scenes or not w.scenes <= live):
+                lease[k] = self._replace(w)
         blob = []                                     # the scene's pickle, made once if needed
         results = [None] * len(jobs)
         todo = list(range(len(jobs)))[::-1]           # the jobs not yet sent, next one last
@@ -350,7 +235,7 @@ class WorkerPool:
         """Send a message, and first the scene if this worker lacks it. False if the worker
         has gone."""
         try:
-            if token not in w.scenes:
+            if not w.forked and token not in w.scenes:
                 if not blob:
                     blob.append(pickle.dumps(scene, protocol=pickle.HIGHEST_PROTOCOL))
                 w.send(("scene", token, pickle.PickleBuffer(blob[0])))   # (out of band)
@@ -358,26 +243,29 @@ class WorkerPool:
                 while len(w.scenes) > SCENES_KEPT:
                     old, _ = w.scenes.popitem(last=False)
                     w.send(("forget", old))
-            w.scenes.move_to_end(token)
+            if not w.forked:
+                w.scenes.move_to_end(token)
             w.send(msg)
             return True
         except (OSError, ValueError):
             return False
 
     def _token(self, scene):
+        """The scene's number in this pool (under self._cond)."""
         token = self._tokens.get(scene)
         if token is None:
             token = self._tokens[scene] = next(self._count)
         return token
 
     # -- the workers: started, leased, released, replaced -----------------------------------
-    def _lease(self, n) -> list[_Worker]:
+    def _lease(self, n, token=None) -> list[_Worker]:
         with self._cond:
             self._grow(n)
             while not self._free:
                 self._cond.wait()
-            # ready workers first; then those still starting
-            self._free.sort(key=lambda w: not w.ready)
+            # ready workers that hold the scene first, then the other ready ones; then those
+            # still starting
+            self._free.sort(key=lambda w: (not w.ready, token not in w.scenes))
             lease, self._free = self._free[:n], self._free[n:]
             return lease
 
@@ -391,7 +279,7 @@ class WorkerPool:
         for w in dead:
             self._swap(w)
         while len(self._workers) < max(n, self.size):
-            w = _Worker()
+            w = self._new_worker()
             self._workers.append(w)
             self._free.append(w)
 
@@ -401,8 +289,14 @@ class WorkerPool:
         with self._cond:
             return self._swap(w, into_free=False)
 
+    def _new_worker(self) -> _Worker:
+        """A worker (under self._cond): a fork holds every scene that has a token now."""
+        if not self.fork:
+            return _Worker()
+        return _Worker({token: scene for scene, token in self._tokens.items()})
+
     def _swap(self, w, into_free=True):
-        new = _Worker()
+        new = self._new_worker()
         self._workers = [new if x is w else x for x in self._workers]
         if w in self._free:
             self._free.remove(w)
@@ -410,11 +304,20 @@ class WorkerPool:
             self._free.append(new)
         return new
 
-    def start(self, n, wait_ready: float = 0.0):
-        """Start workers up to n now (they import the renderer while the scene is prepared);
-        with wait_ready > 0, wait up to that many seconds for n of them to be ready."""
+    def start(self, n, wait_ready: float = 0.0, scene=None):
+        """Start workers up to n now (spawned ones import the renderer while the scene is
+        prepared); forked ones for `scene`: free forks that lack it are replaced by new ones
+        (which lose nothing: a fork holds every scene this process holds), until n hold it.
+        With wait_ready > 0, wait up to that many seconds for n of them to be ready."""
         with self._cond:
+            token = None if scene is None else self._token(scene)
             self._grow(n)
+            if token is not None and self.fork:
+                holding = sum(token in w.scenes for w in self._workers)
+                lacking = [w for w in self._free if w.forked and token not in w.scenes]
+                for w in lacking[:max(0, n - holding)]:
+                    w.stop(timeout=0)
+                    self._swap(w)
         if wait_ready <= 0:
             return
         lease = self._lease(n)

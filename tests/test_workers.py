@@ -66,18 +66,19 @@ def test_a_dead_worker_costs_only_time(monkeypatch):
     pool.start(2, wait_ready=60)
     with Render(scene, s) as r:
         r.step(1)
-        victim = pool.pids[0]
         before = pool.recovered
-        send, sent = pool._send, []
+        send, sent, victim = pool._send, [], []
 
         def send_then_kill(w, *args):
             # killed right after it was sent its third chunk of the step: it dies holding it
-            # (a kill that landed between two chunks would only fail the next send)
+            # (a kill that landed between two chunks would only fail the next send); the
+            # victim is the first worker sent a chunk (the pool may hold more than it leases)
             ok = send(w, *args)
-            if w.process.pid == victim:
+            victim[:] = victim or [w.process.pid]
+            if w.process.pid == victim[0]:
                 sent.append(1)
                 if len(sent) == 3:
-                    os.kill(victim, signal.SIGKILL)
+                    os.kill(victim[0], signal.SIGKILL)
             return ok
         monkeypatch.setattr(pool, "_send", send_then_kill)
         r.step(23)
@@ -85,7 +86,7 @@ def test_a_dead_worker_costs_only_time(monkeypatch):
         assert len(sent) >= 3, "the victim was not sent three chunks"
         assert np.array_equal(r.mean(), expected)
     assert pool.recovered > before
-    assert victim not in pool.pids and len(pool.pids) >= 2
+    assert victim[0] not in pool.pids and len(pool.pids) >= 2
     assert np.array_equal(image(scene, s, steps=(24,))[0], expected)     # the pool still works
 
 
@@ -138,7 +139,7 @@ def test_one_thread_in_a_worker_process():
     with Render(scene, s) as r:
         assert r.parallel == "threads"
     pool = shared_pool()
-    pool.start(2, wait_ready=60)
+    pool.start(2, wait_ready=60, scene=scene)
     recovered, pids = pool.recovered, pool.pids
     a = image(scene, s, "threads", steps=(8,))
     b = image(scene, s, "processes", steps=(8,))
@@ -252,3 +253,106 @@ def test_a_render_traced_here_reuses_its_memory():
                          timeout=120, env=env, cwd=str(SCENE_DIR.parent))
     assert out.returncode == 0, out.stderr
     assert float(out.stdout) < 1000, f"{out.stdout.strip()} page faults a pass"
+
+
+# -- forked workers (Linux): the scene is inherited, not sent -------------------------------------
+forked_only = pytest.mark.skipif(not workers.FORK, reason="workers are forks only where os.fork is safe (Linux)")
+
+
+def big_scene(n=400):
+    """The Cornell box with a wavy grid of 2·(n − 1)² triangles (smooth normals) in it."""
+    from renderer.scene import Scene, load_description
+    from renderer.scene.description import MeshData, ShapeDesc, Source
+    desc = load_description(str(SCENE_DIR / "cbox.xml"))
+    x, z = (a.ravel() for a in np.meshgrid(np.linspace(-0.5, 0.5, n), np.linspace(-0.5, 0.5, n)))
+    v = np.stack([x, 0.1 * np.sin(20 * x) * np.cos(20 * z) + 0.3, z], 1)
+    i = np.arange((n - 1) ** 2)
+    a = (i // (n - 1)) * n + i % (n - 1)
+    f = np.concatenate([np.stack([a, a + 1, a + n], 1), np.stack([a + 1, a + n + 1, a + n], 1)])
+    desc.shapes.append(ShapeDesc("obj", np.eye(4), Source("test", 0, "shape"), bsdf=desc.shapes[0].bsdf,
+                                 mesh=MeshData(v, f), smooth_normals=True))
+    return Scene(desc)
+
+
+def memory_mb(pid) -> dict:
+    out = {}
+    for line in open(f"/proc/{pid}/smaps_rollup"):
+        key, *value = line.split()
+        if value and value[0].isdigit():
+            out[key.rstrip(":")] = int(value[0]) / 1024
+    return out
+
+
+@forked_only
+def test_a_forked_worker_shares_the_scene_and_is_sent_none(monkeypatch):
+    """A fork holds the scene it was started for: no scene message goes to it, the image is
+    one thread's, and the scene's arrays (and BVH) stay pages shared with this process: the
+    worker's own memory after a render is a fraction of them."""
+    scene = big_scene()
+    arrays = sum(a.nbytes for a in vars(scene).values() if isinstance(a, np.ndarray)) / 2**20
+    s = Settings(seed=5, width=96, height=96, threads=1)      # (≥ MIN_PARALLEL_PATHS a pass)
+    sent = []
+    send = workers._Worker.send
+    monkeypatch.setattr(workers._Worker, "send", lambda w, msg: (sent.append(msg[0]), send(w, msg))[1])
+    with Render(scene, s, parallel="processes") as r:
+        r.step(3)
+        pool_pids = shared_pool().pids
+        got = r.mean()
+    assert "scene" not in sent and "chunk" in sent
+    assert np.array_equal(got, image(scene, s, "threads", steps=(3,))[0])
+    own = [memory_mb(p)["Private_Dirty"] + memory_mb(p)["Private_Clean"] for p in pool_pids]
+    assert arrays > 90 and max(own) < 0.3 * arrays, (own, arrays)
+
+
+@forked_only
+def test_a_forked_worker_keeps_only_its_socket():
+    """The fork closes this process's other files: the parent's ends of the other workers'
+    sockets (else a worker would not see its parent end), and any a server holds."""
+    pool = shared_pool()
+    pool.start(2, wait_ready=60)
+    for pid in pool.pids:
+        fds = os.listdir(f"/proc/{pid}/fd")
+        kinds = sorted(os.readlink(f"/proc/{pid}/fd/{fd}").split(":")[0] for fd in fds if int(fd) > 2)
+        assert kinds == ["socket"], (pid, kinds)
+
+
+@forked_only
+def test_workers_that_hold_a_dropped_scene_are_replaced():
+    """A fork keeps the scenes it inherited alive in its memory: once this process drops a
+    scene, the workers that hold it are replaced (by forks without it) when next leased."""
+    import gc
+    pool = shared_pool()
+    old = load_scene(str(SCENE_DIR / "cbox.xml"))
+    n = max(2, len(pool.pids))
+    pool.start(n, wait_ready=60, scene=old)
+    s = Settings(seed=2, width=32, height=32, threads=n)
+    with Render(old, s, parallel="processes") as r:
+        r.step(1)
+    held = set(pool.pids)
+    del old, r
+    gc.collect()
+    new = load_scene(str(SCENE_DIR / "veach_mis.xml"))
+    with Render(new, s, parallel="processes") as r:
+        r.step(1)
+    assert held and not held & set(pool.pids)
+
+
+def test_spawned_workers_are_sent_the_scene_and_trace_the_same(monkeypatch):
+    """Without fork (macOS, Windows) workers are fresh interpreters sent the pickled scene
+    once each: the same chunks bit for bit, all traced by them."""
+    scene = load_scene(str(TEST_SCENE_DIR / "filter_edges.xml"))
+    s = Settings(seed=9, width=32, height=32, threads=2)
+    jobs = [(a, a + 256, k, 2) for k in (0, 2) for a in range(0, 1024, 256)]
+    expected = shared_pool().run(scene, s, 2, 1024, jobs, threading.Event())
+    pool = workers.WorkerPool(size=2, fork=False)
+    sent = []
+    send = workers._Worker.send
+    monkeypatch.setattr(workers._Worker, "send", lambda w, msg: (sent.append(msg[0]), send(w, msg))[1])
+    try:
+        pool.start(2, wait_ready=60)
+        assert len(pool.pids) == 2 and all(w.ready and not w.forked for w in pool._workers)
+        got = pool.run(scene, s, 2, 1024, jobs, threading.Event())
+    finally:
+        pool.close()
+    assert sent.count("scene") == 2 and sent.count("chunk") == len(jobs) and pool.recovered == 0
+    assert all(np.array_equal(a[1].L, b[1].L) for a, b in zip(expected, got))

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import numpy as np
 
+#: the size of the bands of rows that Film.splat works on at once (about a core's L2 cache)
+SPLAT_BAND_BYTES = 1 << 19
 #: the names under which sums() hands a splatting film's weight sums to another film
 WEIGHT_PLANES = ("film.weight", "film.weight_sq", "film.cross")
 
@@ -60,20 +62,27 @@ class Film:
     def splat(self, radiance, jx, jy, extra: dict | None = None):
         """Add one whole pass of a splatting film: radiance (3, W·H) of the samples of all
         pixels in pixel order, at film positions (col + jx, row + jy). Each sample adds
-        w(dx)·w(dy)·L to every pixel within the filter's reach (offsets in a fixed order)."""
+        w(dx)·w(dy)·L to every pixel within the filter's reach, the offsets (dy, dx) in a
+        fixed order: each pixel sums the same products in the same order however the image is
+        cut into the bands of splat_band (which keep the work in the processor's cache)."""
         H, W, R = self.height, self.width, self.rfilter.reach
         names = list(extra or {})
         planes = [radiance] + [extra[k] for k in names]
-        v = np.concatenate([np.asarray(p, np.float64) for p in planes]
-                           + [np.ones((1, H * W))]).reshape(-1, H, W)
+        v = np.concatenate([np.asarray(p, np.float64) for p in planes] + [np.ones((1, H * W))])
+        # a plane of zeros splats to zeros, and a plane equal to another to the same sums: only
+        # the distinct ones are splatted (the buffers repeat planes: bounce0 is the emitted
+        # light, a weight's three channels are one, the bounces past max_depth are empty)
+        keep, source = distinct_planes(v)
+        v = v[keep].reshape(-1, H, W)
         wx = self.rfilter.splat_weights(jx).reshape(-1, H, W)
         wy = self.rfilter.splat_weights(jy).reshape(-1, H, W)
-        acc = np.zeros((len(v), H + 2 * R, W + 2 * R))
-        for oy in range(2 * R + 1):
-            vy = v * wy[oy]
-            for ox in range(2 * R + 1):
-                acc[:, oy:oy + H, ox:ox + W] += vy * wx[ox]
-        acc = acc[:, R:R + H, R:R + W].reshape(len(v), H * W)
+        acc = np.empty((len(v) + 1, H * W))
+        acc[-1] = 0
+        out = acc[:-1].reshape(len(v), H, W)
+        rows = max(1, SPLAT_BAND_BYTES // (8 * len(v) * (W + 2 * R)) - 2 * R)
+        for r0 in range(0, H, rows):
+            out[:, r0:r0 + rows] = splat_band(v, wx, wy, R, r0, min(H, r0 + rows))
+        acc = np.take(acc, source, axis=0)         # every plane, from its distinct one (or 0)
         N, D = acc[:3], acc[-1]
         self.sum += N
         self.sumsq += N * N
@@ -155,3 +164,45 @@ class Film:
         if self.splats:
             return self._image(self._ratio(self.buffers[name])).astype(np.float32, copy=False)
         return self._image(self.buffers[name] / max(self.spp, 1)).astype(np.float32, copy=False)
+
+
+def distinct_planes(v):
+    """The rows of v (C, n) to splat, and for each row the index among them of the one it
+    equals bit for bit (len(kept) for a row of +0.0 only)."""
+    keep, source, seen = [], np.empty(len(v), np.intp), {}
+    bits = v.view(np.int64)
+    step = max(1, v.shape[1] // 61)
+    for i, row in enumerate(bits):
+        if not row.any():
+            source[i] = -1
+            continue
+        same = seen.setdefault(row[::step].tobytes(), [])     # (a fingerprint, then compared)
+        j = next((j for j in same if np.array_equal(bits[keep[j]], row)), None)
+        if j is None:
+            j = len(keep)
+            same.append(j)
+            keep.append(i)
+        source[i] = j
+    source[source < 0] = len(keep)
+    return keep, source
+
+
+def splat_band(v, wx, wy, R, r0, r1):
+    """Rows r0 .. r1 − 1 of a splatted pass: Σ over the offsets (oy, ox) ∈ [0, 2R]², in that
+    order, of v·wy[oy]·wx[ox] from the sample R − oy rows above and R − ox columns left
+    of each pixel (v, wx, wy (·, H, W): the planes and the weights of each sample)."""
+    C, H, W = v.shape
+    band = np.zeros((C, r1 - r0, W + 2 * R))
+    tmp = np.empty((C, r1 - r0, W))
+    for oy in range(2 * R + 1):
+        s0, s1 = max(0, r0 + R - oy), min(H, r1 + R - oy)      # the sample rows that reach
+        if s1 <= s0:
+            continue
+        n, at = s1 - s0, s0 - (r0 + R - oy)
+        vy = v[:, s0:s1] * wy[oy, s0:s1]
+        t = tmp[:, :n]
+        for ox in range(2 * R + 1):
+            np.multiply(vy, wx[ox, s0:s1], out=t)
+            dest = band[:, at:at + n, ox:ox + W]
+            np.add(dest, t, out=dest)
+    return band[:, :, R:R + W]

@@ -13,6 +13,8 @@ u3 chooses which one to sample, P(specular) ∝ (1 − t(cosθo)) w_s, and the p
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .. import sampling, vec
@@ -54,6 +56,18 @@ def albedos(dist, mu, eta):
     return R, T
 
 
+@functools.lru_cache(maxsize=64)
+def coating(distribution: str, alpha: float, eta: float):
+    """The rough coating's tables: t(μ) on TABLE_SIZE values of μ (float32, read-only) and
+    R_int. Made once per (distribution, α, η) in a process (about 0.3 s each), and inherited
+    by the render's forked workers (renderer/workers.py)."""
+    dist = DISTRIBUTIONS[distribution](alpha)
+    mu = np.maximum(1e-6, np.linspace(0, 1, TABLE_SIZE))
+    t = albedos(dist, mu, eta)[1].astype(np.float32)
+    t.flags.writeable = False
+    return t, 2 * float(np.mean(albedos(dist, mu, 1 / eta)[0] * mu))
+
+
 def lerp_table(table, mu):
     """The table's value at μ ∈ [0, 1], linearly interpolated between its nodes."""
     x = np.clip(mu, 0, 1) * np.float32(len(table) - 1)
@@ -77,10 +91,7 @@ class RoughPlastic(Coated):
     def __init__(self, alpha, diffuse_reflectance, specular_reflectance, int_ior, ext_ior,
                  nonlinear, distribution="beckmann"):
         self.dist = DISTRIBUTIONS[distribution](alpha)
-        eta = int_ior / ext_ior
-        mu = np.maximum(1e-6, np.linspace(0, 1, TABLE_SIZE))
-        self.t = albedos(self.dist, mu, eta)[1].astype(np.float32)
-        internal = 2 * float(np.mean(albedos(self.dist, mu, 1 / eta)[0] * mu))
+        self.t, internal = coating(distribution, float(alpha), float(int_ior / ext_ior))
         super().__init__(diffuse_reflectance, specular_reflectance, int_ior, ext_ior, nonlinear,
                          internal)
 

@@ -131,7 +131,12 @@ def mitsuba_renders(mi, path: Path, width: int, height: int, spp: int, ref_spp: 
     ref_file, own_file = cache / f"{path.stem}-{key}.npy", cache / f"{path.stem}-{key}-{spp}spp.npy"
     if ref_file.exists() and own_file.exists():
         return np.load(ref_file), np.load(own_file), 0.0
-    scene = mi.load_file(str(path), spp=str(spp))
+    try:
+        scene = mi.load_file(str(path), spp=str(spp))
+    except RuntimeError as e:              # Mitsuba refuses a parameter the scene never uses
+        if "unused parameters" not in str(e):
+            raise
+        scene = mi.load_file(str(path))
     sensor, n = film_sensor(mi, scene, path, width, height, spp)
     t0 = time.perf_counter()
     per_pass = max(1, ref_spp // passes)

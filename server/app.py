@@ -58,6 +58,7 @@ class ServerConfig:
     max_memory_mib: int = 2048
     max_messages_per_second: float = 20.0
     max_connections_per_client: int = 16
+    max_scene_memory_mib: int = 2048
 
 
 @dataclass
@@ -96,6 +97,8 @@ class ServerContext:
                 "most_running": hub.scheduler.most_running,
                 "memory_mib": round(hub.memory() / 2**20, 3),
                 "max_memory_mib": self.config.max_memory_mib, "freed": hub.evictions,
+                "scene_memory_mib": round(self.catalog.cache.bytes / 2**20, 3),
+                "scene_loads": self.catalog.cache.loads,
                 "refused_connections": self.refused_connections,
                 "viewers": [s.describe() for s in list(self.sessions)], "jobs": hub.describe()}
 
@@ -104,17 +107,20 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
                *, default_scene: str | None = None, render_threads: int | None = None,
                max_memory_mib: int = 2048, max_messages_per_second: float = 20.0,
                max_connections_per_client: int = 16, render_factory=None,
-               preload: bool = False, lecture=None) -> FastAPI:
+               preload: bool = False, lecture=None, max_scene_memory_mib: int = 2048) -> FastAPI:
     """The viewer app. scene_dirs: folders of *.xml scenes (None: the built-in scenes); the
     caps bound the renders held (count and MiB), pixels per side, target spp, messages a
     second per connection and connections per client address. render_threads (default 1)
     is each render's Settings.threads; the renders share cores // render_threads worker
     threads. render_factory replaces renderer.Render (for tests). lecture: the path of a
-    lecture file (None: the built-in one; server.lecture), checked now: a LectureError if bad."""
+    lecture file (None: the built-in one; server.lecture), checked now: a LectureError if bad.
+    max_scene_memory_mib bounds the compiled scenes kept for the next render (server.scenes:
+    a scene is parsed once while its files are unchanged)."""
     threads = render_threads or 1
     config = ServerConfig(max_renders, max_resolution, max_spp, threads, default_scene,
-                          max_memory_mib, max_messages_per_second, max_connections_per_client)
-    catalog = SceneCatalog(scene_dirs)
+                          max_memory_mib, max_messages_per_second, max_connections_per_client,
+                          max_scene_memory_mib)
+    catalog = SceneCatalog(scene_dirs, max_scene_memory_mib << 20)
     hub = Hub(max_renders, render_factory, workers=max(1, cpu_cores() // threads),
               max_memory=max_memory_mib << 20)
     ctx = ServerContext(config, catalog, hub)

@@ -3,17 +3,27 @@
 A page names a scene; only names in the listing are accepted, so no path from a page ever
 reaches the filesystem. References (converged images) are looked up beside the scenes
 (``references/NAME.npy``); the built-in scenes and theirs are where pathlab.resources says.
+
+Compiled scenes are kept in a SceneCache, keyed by what they were made from (the scene
+file's bytes, the defaults, and the size and modification time of each file it names), so
+that a scene is parsed once however many renders show it, and parsed again when its files
+change; the cache holds at most max_bytes of scenes (the least recently used go first).
 """
 from __future__ import annotations
 
+import hashlib
+import os
+import re
 import threading
+import weakref
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from pathlab import resources
-from renderer import load_scene
+from renderer import Render, Settings, load_scene
 
 from .protocol import SCENE_NAME
 
@@ -21,16 +31,132 @@ BUILTIN_SCENES = resources.scenes_dir()
 MAX_DOWNSAMPLED = 8         # box-filtered references kept per scene (the oldest goes first)
 
 
+MAX_SCENE_BYTES = 2 << 30      # the scenes a server's cache keeps, at most (and at least one)
+#: what the Embree BVH of a triangle takes beside the scene's arrays, about (measured on the
+#: cairn of bench/cairn.py: 237 MB for 1.97 M triangles)
+BVH_BYTES_PER_TRIANGLE = 128
+#: the values of a scene file's attributes that may name a file it reads
+_NAMED = re.compile(rb'(?:value|filename)\s*=\s*"([^"]+)"')
+
+
+def scene_key(path, defaults=None) -> str:
+    """What a compiled scene depends on: the bytes of its file, the defaults, and the size
+    and modification time of every file that an attribute of it names (its meshes, images,
+    included files), relative to its folder or absolute."""
+    path = Path(path)
+    data = path.read_bytes()
+    h = hashlib.sha256(data)
+    h.update(repr(sorted((str(k), str(v)) for k, v in (defaults or {}).items())).encode())
+    for name in sorted(set(_NAMED.findall(data))):
+        try:
+            st = (path.parent / os.fsdecode(name)).stat()
+        except (OSError, ValueError):
+            continue
+        h.update(b"\0%s\0%d\0%d" % (name, st.st_size, st.st_mtime_ns))
+    return h.hexdigest()
+
+
+def scene_bytes(scene) -> int:
+    """The memory a compiled scene holds, about: its numpy arrays (found through its
+    attributes, two levels down) and its BVH."""
+    seen, total = set(), 0
+
+    def walk(x, depth):
+        nonlocal total
+        if id(x) in seen:
+            return
+        seen.add(id(x))
+        if isinstance(x, np.ndarray):
+            total += x.nbytes
+        elif depth < 3 and isinstance(x, (list, tuple)):
+            for y in x:
+                walk(y, depth + 1)
+        elif depth < 3 and isinstance(x, dict):
+            for y in x.values():
+                walk(y, depth + 1)
+        elif depth < 3 and hasattr(x, "__dict__") and not isinstance(x, type):
+            for y in vars(x).values():
+                walk(y, depth + 1)
+    walk(scene, 0)
+    return total + BVH_BYTES_PER_TRIANGLE * int(getattr(scene, "n_triangles", 0))
+
+
+def prepare(scene):
+    """Make the renderer's tables of the scene's materials now, while the scene loads, not in
+    the first slice of its first render (a rough plastic's coating tables take about 0.3 s;
+    they are made once per process, and the render workers, forks of it, inherit them)."""
+    with Render(scene, Settings(width=1, height=1, threads=1), parallel="threads"):
+        pass
+
+
+class SceneCache:
+    """Compiled scenes by scene_key: a scene is loaded once (one load at a time per key; a
+    SceneError is raised to every caller and not kept) and kept while the cache holds at
+    most max_bytes of scenes, the least recently used dropped first (the last one loaded is
+    always kept). A dropped scene that a render still holds is found again without a load."""
+
+    def __init__(self, max_bytes: int = MAX_SCENE_BYTES):
+        self.max_bytes = max_bytes
+        self.loads = 0                  # scenes compiled, for the status and the tests
+        self._kept: OrderedDict = OrderedDict()          # key -> (scene, bytes)
+        self._alive = weakref.WeakValueDictionary()      # key -> scene, while anyone holds it
+        self._lock = threading.Lock()
+        self._loading: dict = {}                         # key -> lock of the load under way
+
+    def get(self, path, defaults=None):
+        key = scene_key(path, defaults)
+        with self._lock:
+            scene = self._hit(key)
+            if scene is not None:
+                return scene
+            lock = self._loading.setdefault(key, threading.Lock())
+        with lock:
+            with self._lock:
+                scene = self._hit(key)
+            if scene is None:
+                try:
+                    scene = load_scene(str(path), dict(defaults) if defaults else None)
+                    prepare(scene)
+                finally:
+                    with self._lock:
+                        self._loading.pop(key, None)
+                size = scene_bytes(scene)
+                with self._lock:
+                    self.loads += 1
+                    self._keep(key, scene, size)
+            return scene
+
+    def _hit(self, key):
+        if key in self._kept:
+            self._kept.move_to_end(key)
+            return self._kept[key][0]
+        scene = self._alive.get(key)
+        if scene is not None:                   # dropped, but a render still holds it
+            self._keep(key, scene, scene_bytes(scene))
+        return scene
+
+    def _keep(self, key, scene, size):
+        self._kept[key] = (scene, size)
+        self._kept.move_to_end(key)
+        self._alive[key] = scene
+        while len(self._kept) > 1 and sum(b for _, b in self._kept.values()) > self.max_bytes:
+            self._kept.popitem(last=False)
+
+    @property
+    def bytes(self) -> int:
+        with self._lock:
+            return sum(b for _, b in self._kept.values())
+
+
 @dataclass
 class SceneEntry:
     name: str
     path: Path
     reference_paths: tuple[Path, ...]
-    _scene: object = None
+    cache: SceneCache = field(default_factory=SceneCache)
     _reference: np.ndarray | None = None
     _reference_loaded: bool = False
     _downsampled: dict = field(default_factory=dict)
-    _scene_lock: threading.Lock = field(default_factory=threading.Lock)
     _reference_lock: threading.Lock = field(default_factory=threading.Lock)
 
     @property
@@ -38,11 +164,9 @@ class SceneEntry:
         return any(p.is_file() for p in self.reference_paths)
 
     def scene(self):
-        """The compiled scene (loaded once; raises SceneError)."""
-        with self._scene_lock:
-            if self._scene is None:
-                self._scene = load_scene(str(self.path))
-            return self._scene
+        """The compiled scene (from the catalog's cache: loaded once while its files are
+        unchanged; raises SceneError)."""
+        return self.cache.get(self.path)
 
     def reference(self, width: int, height: int) -> np.ndarray | None:
         """The converged image at width x height, box-filtered down from the stored one when
@@ -87,7 +211,8 @@ def downsample(ref: np.ndarray, width: int, height: int) -> np.ndarray | None:
 
 
 class SceneCatalog:
-    def __init__(self, scene_dirs=None):
+    def __init__(self, scene_dirs=None, max_scene_bytes: int = MAX_SCENE_BYTES):
+        self.cache = SceneCache(max_scene_bytes)
         builtin = scene_dirs is None
         dirs = [BUILTIN_SCENES] if builtin else [Path(d) for d in scene_dirs]
         self.dirs = [d.resolve() for d in dirs]
@@ -100,7 +225,7 @@ class SceneCatalog:
                 if not SCENE_NAME.match(name) or name in self.entries or not path.is_file():
                     continue
                 refs = (d / "references" / f"{name}.npy",)
-                self.entries[name] = SceneEntry(name, path, refs)
+                self.entries[name] = SceneEntry(name, path, refs, self.cache)
 
     def names(self) -> list[str]:
         return list(self.entries)

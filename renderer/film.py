@@ -45,6 +45,7 @@ class Film:
         self.rfilter = rfilter
         self.splats = rfilter is not None or WEIGHT_PLANES[0] in buffers
         self.buffers = {name: np.zeros((3, n)) for name in buffers if name not in WEIGHT_PLANES}
+        self._pending = None                   # a pass's buffers not splatted yet (flush)
         if self.splats:
             self.weight = np.zeros(n)          # ΣD
             self.weight_sq = np.zeros(n)       # ΣD²
@@ -64,37 +65,56 @@ class Film:
         pixels in pixel order, at film positions (col + jx, row + jy). Each sample adds
         w(dx)·w(dy)·L to every pixel within the filter's reach, the offsets (dy, dx) in a
         fixed order: each pixel sums the same products in the same order however the image is
-        cut into the bands of splat_band (which keep the work in the processor's cache)."""
-        H, W, R = self.height, self.width, self.rfilter.reach
-        names = list(extra or {})
-        planes = [radiance] + [extra[k] for k in names]
-        v = np.concatenate([np.asarray(p, np.float64) for p in planes] + [np.ones((1, H * W))])
-        # a plane of zeros splats to zeros, and a plane equal to another to the same sums: only
-        # the distinct ones are splatted (the buffers repeat planes: bounce0 is the emitted
-        # light, a weight's three channels are one, the bounces past max_depth are empty)
-        keep, source = distinct_planes(v)
-        v = v[keep].reshape(-1, H, W)
+        cut into the bands of splat_band (which keep the work in the processor's cache).
+
+        The buffers of the pass (extra) are splatted later, before anything reads them or the
+        next pass is added (flush): a render's last pass is shown (mean, variance) without
+        waiting for them, the viewer's 25 buffers being up to ten times the image's work."""
+        self.flush()
+        H, W = self.height, self.width
         wx = self.rfilter.splat_weights(jx).reshape(-1, H, W)
         wy = self.rfilter.splat_weights(jy).reshape(-1, H, W)
-        acc = np.empty((len(v) + 1, H * W))
-        acc[-1] = 0
-        out = acc[:-1].reshape(len(v), H, W)
-        rows = max(1, SPLAT_BAND_BYTES // (8 * len(v) * (W + 2 * R)) - 2 * R)
-        for r0 in range(0, H, rows):
-            out[:, r0:r0 + rows] = splat_band(v, wx, wy, R, r0, min(H, r0 + rows))
-        acc = np.take(acc, source, axis=0)         # every plane, from its distinct one (or 0)
+        acc = self._splat_planes([radiance, np.ones((1, H * W))], wx, wy)
         N, D = acc[:3], acc[-1]
         self.sum += N
         self.sumsq += N * N
         self.weight += D
         self.weight_sq += D * D
         self.cross += N * D
-        for i, name in enumerate(names):
-            self.buffers[name] += acc[3 + 3 * i:6 + 3 * i]
+        if extra:
+            self._pending = (dict(extra), wx, wy)
+
+    def flush(self):
+        """Splat the buffers of the last pass splatted (Film.splat), if any are waiting."""
+        pending, self._pending = self._pending, None
+        if pending is not None:
+            extra, wx, wy = pending
+            names = list(extra)
+            acc = self._splat_planes([extra[k] for k in names], wx, wy)
+            for i, name in enumerate(names):
+                self.buffers[name] += acc[3 * i:3 * i + 3]
+
+    def _splat_planes(self, planes, wx, wy):
+        """The splat of each plane (rows of planes, each (k, W·H)): (Σk, W·H)."""
+        H, W, R = self.height, self.width, self.rfilter.reach
+        v = np.concatenate([np.asarray(p, np.float64) for p in planes])
+        # a plane of zeros splats to zeros, and a plane equal to another to the same sums: only
+        # the distinct ones are splatted (the buffers repeat planes: bounce0 is the emitted
+        # light, a weight's three channels are one, the bounces past max_depth are empty)
+        keep, source = distinct_planes(v)
+        v = v[keep].reshape(-1, H, W)
+        acc = np.empty((len(v) + 1, H * W))
+        acc[-1] = 0
+        out = acc[:-1].reshape(len(v), H, W)
+        rows = max(1, SPLAT_BAND_BYTES // (8 * max(1, len(v)) * (W + 2 * R)) - 2 * R)
+        for r0 in range(0, H, rows):
+            out[:, r0:r0 + rows] = splat_band(v, wx, wy, R, r0, min(H, r0 + rows))
+        return np.take(acc, source, axis=0)       # every plane, from its distinct one (or 0)
 
     def sums(self):
         """(sum, sum of squares, {buffer: sum}, spp), for add_sums of another film; a
         splatting film's weight sums travel among the buffers, as WEIGHT_PLANES."""
+        self.flush()
         buffers = {k: v.copy() for k, v in self.buffers.items()}
         if self.splats:
             w = self.weight[None, :]
@@ -110,6 +130,7 @@ class Film:
         if self.splats != (WEIGHT_PLANES[0] in buffers):
             raise ValueError("cannot merge the sums of a splatting (gaussian) film with those "
                              "of a one-sample-per-pixel (box) film")
+        self.flush()
         self.sum += total
         self.sumsq += total_sq
         for name, value in buffers.items():
@@ -161,6 +182,7 @@ class Film:
 
     def buffer(self, name):
         """The mean of a named buffer, (H, W, 3) float32."""
+        self.flush()
         if self.splats:
             return self._image(self._ratio(self.buffers[name])).astype(np.float32, copy=False)
         return self._image(self.buffers[name] / max(self.spp, 1)).astype(np.float32, copy=False)

@@ -71,6 +71,10 @@ class Render:
         self.parallel = "threads" if workers.IN_WORKER else parallel
         self._pool = (ThreadPoolExecutor(self.threads)
                       if self.threads > 1 and self.parallel == "threads" else None)
+        #: how many worker processes a step may lease, at most (at least one; 'processes'):
+        #: Settings.threads by default; a server may raise it while a render runs alone, to
+        #: trace its passes on the idle cores too (the image does not depend on it)
+        self.workers = self.threads
         if self.parallel == "processes":
             workers.shared_pool().start(self.threads, scene=scene)
         self._cancel = threading.Event()
@@ -267,7 +271,7 @@ class Render:
         chunks ahead of the one read), the thread pool or this thread."""
         paths = sum((b - a) * n for a, b, _, n in jobs)
         if self.parallel == "processes" and paths >= MIN_PARALLEL_PATHS:
-            return workers.shared_pool().imap(self.scene, self.settings, self.threads,
+            return workers.shared_pool().imap(self.scene, self.settings, max(1, self.workers),
                                               self.width * self.height, jobs, self._cancel,
                                               local=lambda job: self._chunk(*job), window=window)
         if self._pool is not None and len(jobs) > 1:

@@ -13,8 +13,10 @@ while the slice runs: worker_render), one slice (about SLICE_SECONDS) at a time.
 that have no frame yet go first, in the order they came; the others by the render time they
 have had, least first, so that every render progresses at the same rate of CPU time however
 many there are. A job that wakes up after idling starts at the least time of the others, not
-at its own (it cannot claim the time it did not use). Images do not depend on any of this:
-a render's passes are bit-identical however they are grouped into slices.
+at its own (it cannot claim the time it did not use). A render that runs alone (no other
+running or waiting) traces its slice on as many worker processes as there are cores
+(Scheduler.lease_for). Images do not depend on any of this: a render's passes are
+bit-identical however they are grouped into slices and whichever processes trace them.
 
 Memory: a render holds its film (3 float64 sums per pixel for the mean, the squares and each
 extra buffer) and one snapshot (float16 layers): render_bytes(). The Hub holds at most
@@ -301,6 +303,7 @@ class RenderJob:
             if self.cancelled:
                 return self._close()
             if n:
+                r.workers = self.hub.scheduler.lease_for(self)
                 t0 = time.perf_counter()
                 done = r.step(n)
                 dt = time.perf_counter() - t0
@@ -429,6 +432,14 @@ class Scheduler:
                 threading.Thread(target=self._work, name=f"{THREAD_PREFIX}{next(self._names)}",
                                  daemon=True).start()
             self.cond.notify()
+
+    def lease_for(self, job: RenderJob) -> int:
+        """How many worker processes a slice of `job` may lease: its own threads, or every
+        core while no other render runs or waits (a lone render, a first frame above all,
+        then traces on the idle cores too; its image does not depend on it)."""
+        with self.cond:
+            alone = self.running <= {job} and not self.ready
+        return max(job.settings.threads or 1, cpu_cores() if alone else 1)
 
     def ahead(self, job: RenderJob) -> int | None:
         """How many queued renders get a slice before this one, which has no frame yet."""

@@ -1,6 +1,7 @@
 """The splatting film's bands (renderer/film.py): Film.splat works on bands of rows that fit
 in the processor's cache; every pixel sums the same products in the same order whatever the
-bands, so the film is bit-identical to the whole-image splat."""
+bands, so the film is bit-identical to the whole-image splat; a pass's buffers are splatted
+when read or when the next pass comes, to the same sums."""
 from __future__ import annotations
 
 import numpy as np
@@ -44,4 +45,5 @@ def test_the_splat_is_the_same_whatever_the_bands(monkeypatch, W, H, stddev, ban
         sums[3] += D
         sums[4:] += acc[3:6]
     assert np.array_equal(film.sum, sums[:3]) and np.array_equal(film.weight, sums[3])
+    film.flush()                              # (the last pass's buffers wait until read)
     assert np.array_equal(film.buffers["direct"], sums[4:])

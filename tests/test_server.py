@@ -13,7 +13,7 @@ from starlette.testclient import TestClient
 
 from renderer import Render
 from server.app import create_app
-from server.hub import THREAD_PREFIX, next_milestone
+from server.hub import THREAD_PREFIX, cpu_cores, next_milestone
 from server import protocol as P
 from server.protocol import HEADER, MAGIC, MAX_MESSAGE_BYTES, decode_frame
 
@@ -393,10 +393,30 @@ def test_renders_trace_in_worker_processes():
                       60, "8 spp")
             job = app.state.hub.jobs[0]
             assert job.render.parallel == "processes" and job.render.threads == 1
+            # alone, it leases a worker a core (the image does not depend on it)
+            assert job.render.workers == cpu_cores()
             assert workers.running_pids()
             with Render(job.scene, job.settings.replace(threads=1), parallel="threads") as r:
                 r.step(job.render.spp)
                 assert np.array_equal(r.mean(), job.render.mean())
+
+
+def test_a_render_alone_leases_a_worker_a_core_and_shares_them_otherwise():
+    """Scheduler.lease_for: every core for a slice of the only render running or waiting,
+    its own threads as soon as another runs or waits."""
+    from server.hub import Scheduler
+    from renderer import Settings
+
+    class Job:
+        settings = Settings(threads=1)
+    a, b = Job(), Job()
+    s = Scheduler(2)
+    s.running = {a}
+    assert s.lease_for(a) == cpu_cores()
+    s.running = {a, b}
+    assert s.lease_for(a) == 1
+    s.running, s.ready = {a}, [b]
+    assert s.lease_for(a) == 1
 
 
 def test_render_thread_pool_is_closed():

@@ -286,10 +286,11 @@ def memory_mb(pid) -> dict:
 @forked_only
 def test_a_forked_worker_shares_the_scene_and_is_sent_none(monkeypatch):
     """A fork holds the scene it was started for: no scene message goes to it, the image is
-    one thread's, and the scene's arrays (and BVH) stay pages shared with this process: the
-    worker's own memory after a render is a fraction of them."""
-    scene = big_scene()
-    arrays = sum(a.nbytes for a in vars(scene).values() if isinstance(a, np.ndarray)) / 2**20
+    one thread's, and the scene's arrays and BVH (about 128 bytes a triangle) stay pages
+    shared with this process: the worker's own memory after a render is a fraction of them."""
+    scene = big_scene(500)
+    arrays = (sum(a.nbytes for a in vars(scene).values() if isinstance(a, np.ndarray))
+              + 128 * scene.n_triangles) / 2**20
     s = Settings(seed=5, width=96, height=96, threads=1)      # (≥ MIN_PARALLEL_PATHS a pass)
     sent = []
     send = workers._Worker.send
@@ -301,7 +302,7 @@ def test_a_forked_worker_shares_the_scene_and_is_sent_none(monkeypatch):
     assert "scene" not in sent and "chunk" in sent
     assert np.array_equal(got, image(scene, s, "threads", steps=(3,))[0])
     own = [memory_mb(p)["Private_Dirty"] + memory_mb(p)["Private_Clean"] for p in pool_pids]
-    assert arrays > 90 and max(own) < 0.3 * arrays, (own, arrays)
+    assert arrays > 120 and max(own) < 0.3 * arrays, (own, arrays)
 
 
 @forked_only

@@ -92,11 +92,9 @@ class Scene:
             ids, first = np.unique(self.tri_sphere, return_index=True)
             self.sphere_prim = first[ids >= 0].astype(np.int32)
         self._compile_lights(desc)
-        #: (9, T) float64 v0, e1, e2 and (4, T) float32 unit normal, offset scale
-        self.tri_geom = np.ascontiguousarray(self.tri_f[0:9])
-        self.tri_nmag = self.tri_f[9:13].astype(np.float32, copy=False)
-        #: (2, T) int32: material and emitter, gathered at every hit
-        self.tri_i = np.vstack((self.tri_material, self.tri_emitter)).astype(np.int32)
+        #: (4, T) float32 unit normal, offset scale (tri_geom: (9, T) float64 v0, e1, e2)
+        self.tri_nmag = np.vstack((self._ng, self._mag[None, :])).astype(np.float32)
+        del self._ng, self._mag                       # (float64, needed by the lights only)
         self._build_bvh()
         self.build_seconds = time.perf_counter() - t0
 
@@ -123,7 +121,7 @@ class Scene:
 
     # -- geometry ----------------------------------------------------------------------
     def _compile_shapes(self, shape_descs: list[ShapeDesc]):
-        tris, mats, emitters, spheres_of_tri, vnormals = [], [], [], [], []
+        meshes, mats, emitters, spheres_of_tri = [], [], [], []
         sph_c, sph_r, sph_mat, sph_em, sph_flip = [], [], [], [], []
         #: anisotropic roughness is oriented by dp/du: such scenes shade in Mitsuba's frame
         #: (vec.tangent_frame), the others keep vec.onb's
@@ -155,58 +153,75 @@ class Scene:
                 sph_id = len(sph_c) - 1
             else:
                 sph_id = -1
-            p = v[f]                                         # (F, 3, 3)
-            tris.append(p)
+            meshes.append((v, f, vn))
             mats.append(np.full(len(f), mat, np.int32))
             emitters.append(np.full(len(f), em, np.int32))
             spheres_of_tri.append(np.full(len(f), sph_id, np.int32))
-            vnormals.append(vn[f] if vn is not None else None)
-        self.n_triangles = int(sum(len(t) for t in tris))
-        T = self.n_triangles
+        self.n_triangles = T = int(sum(len(f) for _, f, _ in meshes))
+        self._triangle_tables(meshes)
+        #: (2, T) int32: material and emitter, gathered at every hit
+        self.tri_i = np.empty((2, T), np.int32)
+        self.tri_material, self.tri_emitter = self.tri_i        # (views of its rows)
         if T:
-            P = np.concatenate(tris)
-        else:
-            P = np.zeros((0, 3, 3))
-        self.world_triangles = P
-        v0, e1, e2 = P[:, 0].T, (P[:, 1] - P[:, 0]).T, (P[:, 2] - P[:, 0]).T
-        n = vec.cross(e1, e2)
-        ln = vec.length(n)
-        self.tri_area = 0.5 * ln
-        ng = n / np.where(ln > 0, ln, 1)
-        mag = np.abs(P).reshape(T, 9).max(axis=1) if T else np.zeros(0)
-        #: (13, T) float64: v0, e1, e2, ng, offset scale — gathered together each bounce
-        self.tri_f = np.vstack((v0, e1, e2, ng, mag[None, :])) if T else np.zeros((13, 0))
-        self.tri_material = np.concatenate(mats) if T else np.zeros(0, np.int32)
-        self.tri_emitter = np.concatenate(emitters) if T else np.zeros(0, np.int32)
+            np.concatenate(mats, out=self.tri_material)
+            np.concatenate(emitters, out=self.tri_emitter)
         self.tri_sphere = np.concatenate(spheres_of_tri) if T else np.zeros(0, np.int32)
-        # smooth shading normals, where a mesh has them
-        self.tri_smooth = None
-        if any(x is not None for x in vnormals):
-            sn = np.zeros((T, 3, 3), np.float32)
-            smooth = np.zeros(T, bool)
-            start = 0
-            for tri, x in zip(tris, vnormals):
-                if x is not None:
-                    sn[start:start + len(tri)] = x
-                    smooth[start:start + len(tri)] = True
-                start += len(tri)
-            self.tri_smooth = smooth
-            self.tri_sn = sn.reshape(T, 9).T.copy()          # (9, T): n0, n1, n2
         self.sph_center = np.array(sph_c, np.float64).reshape(-1, 3).T
         self.sph_radius = np.array(sph_r, np.float64)
         self.sph_material = np.array(sph_mat, np.int32)
         self.sph_emitter = np.array(sph_em, np.int32)
         #: +1 for outward normals, −1 for flip_normals (inward: seen and lit from inside)
         self.sph_sign = np.where(np.array(sph_flip, bool), -1.0, 1.0)
-        if T:
-            lo, hi = P.reshape(-1, 3).min(0), P.reshape(-1, 3).max(0)
-        else:
-            lo = hi = np.zeros(3)
-        self.bbox = (lo, hi)
         used = np.unique(self.tri_material) if T else np.zeros(0, int)
         self.used_materials = [int(m) for m in used]
         if self.needs_uv:
             self._compile_uv(corner_uvs, uv_map_of_tri, uv_maps)
+
+    def _triangle_tables(self, meshes):
+        """The per-triangle tables from the shapes' world-space (vertices, faces, vertex
+        normals or None), filled shape by shape: tri_geom (9, T) float64 v0, e1 = v1 − v0,
+        e2 = v2 − v0; the float64 unit geometric normal and offset scale max|v| (_ng, _mag,
+        for the lights; float32 in tri_nmag), tri_area; tri_sn (9, T) float32 corner normals
+        and tri_smooth where a mesh has them; the bounding box; and for Embree one indexed
+        mesh of float32 vertices (bvh_vertices, bvh_faces)."""
+        T = self.n_triangles
+        self.tri_geom = np.empty((9, T))
+        self._ng, self._mag, self.tri_area = np.empty((3, T)), np.empty(T), np.empty(T)
+        self.bvh_vertices = np.empty((sum(len(v) for v, _, _ in meshes), 3), np.float32)
+        self.bvh_faces = np.empty((T, 3), np.int32)
+        smooth = any(vn is not None for _, _, vn in meshes)
+        self.tri_smooth = np.zeros(T, bool) if smooth else None
+        if smooth:
+            self.tri_sn = np.zeros((9, T), np.float32)         # n0, n1, n2
+        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+        start = first_vertex = 0
+        for v, f, vn in meshes:
+            end, part = start + len(f), slice(start, start + len(f))
+            corners = [v[f[:, k]] for k in range(3)]                   # (F, 3) each
+            g = self.tri_geom[:, part]
+            g[0:3] = corners[0].T
+            g[3:6] = (corners[1] - corners[0]).T
+            g[6:9] = (corners[2] - corners[0]).T
+            n = vec.cross(g[3:6], g[6:9])
+            ln = vec.length(n)
+            self.tri_area[part] = 0.5 * ln
+            self._ng[:, part] = n / np.where(ln > 0, ln, 1)
+            mag = np.abs(corners[0][:, 0])
+            for c in corners:
+                for axis in range(3):
+                    np.maximum(mag, np.abs(c[:, axis]), out=mag)
+            self._mag[part] = mag
+            if len(f):
+                lo = np.minimum(lo, np.min([c.min(0) for c in corners], axis=0))
+                hi = np.maximum(hi, np.max([c.max(0) for c in corners], axis=0))
+            if vn is not None:
+                self.tri_smooth[part] = True
+                for k in range(3):
+                    self.tri_sn[3 * k:3 * k + 3, part] = vn[f[:, k]].T
+            self.bvh_vertices[first_vertex:first_vertex + len(v)] = v
+            self.bvh_faces[part] = f + first_vertex
+            start, first_vertex = end, first_vertex + len(v)
+        self.bbox = (lo, hi) if T else (np.zeros(3), np.zeros(3))
 
     def _compile_uv(self, corner_uvs, uv_map_of_tri, uv_maps):
         """Per triangle: (6, T) uv0, uv1 − uv0, uv2 − uv0 for the interpolation
@@ -217,7 +232,7 @@ class Scene:
         C = np.concatenate(corner_uvs) if T else np.zeros((0, 3, 2))
         uv0, d1, d2 = C[:, 0].T, (C[:, 1] - C[:, 0]).T, (C[:, 2] - C[:, 0]).T
         self.tri_uv = np.vstack((uv0, d1, d2)).astype(np.float32)
-        dp1, dp2 = self.tri_f[3:6], self.tri_f[6:9]
+        dp1, dp2 = self.tri_geom[3:6], self.tri_geom[6:9]
         det = d1[0] * d2[1] - d1[1] * d2[0]
         ok = det != 0
         inv = np.divide(1.0, det, out=np.zeros_like(det), where=ok)
@@ -285,16 +300,16 @@ class Scene:
         if self.tri_sphere.size:
             em_tris = em_tris[self.tri_sphere[em_tris] < 0]
         em_tris = em_tris[self.tri_area[em_tris] > 0]
-        F = self.tri_f
+        F, ng, mag = self.tri_geom, self._ng, self._mag
         of_triangle = np.full(self.n_triangles, -1, np.int32)
         of_triangle[em_tris] = np.arange(len(em_tris), dtype=np.int32)
         rad = np.array(self.emitter_radiance).reshape(-1, 3).T
         em_of = self.tri_emitter[em_tris]
         area = AreaLights(
             of_triangle=of_triangle, v0=F[0:3, em_tris], e1=F[3:6, em_tris], e2=F[6:9, em_tris],
-            n=F[9:12, em_tris], area=self.tri_area[em_tris],
+            n=ng[:, em_tris], area=self.tri_area[em_tris],
             radiance=rad[:, em_of] if len(em_tris) else np.zeros((3, 0)),
-            emitter=em_of, mag=F[12, em_tris], offset_scale=OFFSET_SCALE)
+            emitter=em_of, mag=mag[em_tris], offset_scale=OFFSET_SCALE)
         sph_em = self.sph_emitter
         sph_lit = np.flatnonzero(sph_em >= 0)
         of_sphere = np.full(len(sph_em), -1, np.int32)
@@ -346,17 +361,17 @@ class Scene:
         self.bvh_prim then maps Embree's primID to the triangle index (and −1 to −1)."""
         self.embree = None
         self.bvh_prim = None
-        triangles = self.world_triangles
+        faces = self.bvh_faces
         if self.analytic_spheres is not None:
             kept = np.flatnonzero(self.tri_sphere < 0)
             self.bvh_prim = np.append(kept, -1).astype(np.int32)
-            triangles = triangles[kept]
-        if len(triangles) == 0:
+            faces = faces[kept]
+        if len(faces) == 0:
             return
         from embreex import rtcore_scene
         from embreex.mesh_construction import TriangleMesh
         self.embree = rtcore_scene.EmbreeScene()
-        TriangleMesh(self.embree, np.ascontiguousarray(triangles, np.float32))
+        TriangleMesh(self.embree, self.bvh_vertices, np.ascontiguousarray(faces))
         # build now (not on the first render call), from one thread
         self.embree.run(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32))
 

@@ -40,7 +40,8 @@ MISTAKES = {
     "no-selection-pdf": "p_light includes the probability of picking the light: here it is left "
                         "out, as if each light were the only one. Look for direct light too dark.",
     "no-offset": "Rays leave a surface slightly off it: here shadow and bounce rays start exactly "
-                 "on it and hit it again. Look for speckled shadow acne and darkening.",
+                 "on it, and most hit it again at once. Look for surfaces gone black but for a "
+                 "few speckles (the Cornell box keeps little more than its lamp).",
 }
 #: the settings a mistake needs to mean anything (setting -> the values it may take); with
 #: any other value the estimator does not have the step the mistake breaks

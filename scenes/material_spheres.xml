@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- Material spheres under the sky: smooth plastic, rough plastic (GGX), rough glass and
+<!-- Material spheres: under the sky, smooth plastic, rough plastic (GGX), rough glass and
      rough gold (a named conductor) on a ground plane, lit by an importance-sampled
      environment map: sky.exr, 256x128, made by tools/make_sky.py (a blue sky, and a sun
      30 degrees above the horizon at azimuth 290, to the left: 5 degrees wide, radiance 144). -->

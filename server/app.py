@@ -6,7 +6,8 @@
 
 Routes: ``/`` the page, ``/static/...`` its files (from ``web/``), ``/api/scenes`` the scene
 listing, ``/api/status`` the connected viewers and the renders (the instructor's panel, ``/?instructor=1``,
-shows it), ``/api/lecture`` the lecture (server.lecture), ``/api/class...`` and ``/ws/follow/ID``
+shows it), ``/api/lecture`` the lecture (server.lecture), ``/api/download/TOKEN`` a pane saved as OpenEXR
+(the answer to a ``save`` message, server.downloads), ``/api/class...`` and ``/ws/follow/ID``
 a class that follows the instructor's page (server.follow), ``/ws`` the WebSocket (see
 server.protocol).
 
@@ -27,13 +28,14 @@ from dataclasses import dataclass, field
 from urllib.parse import urlsplit
 
 from fastapi import FastAPI, Request, WebSocket
-from fastapi.responses import FileResponse, JSONResponse
+from fastapi.responses import FileResponse, JSONResponse, Response
 from starlette.staticfiles import StaticFiles
 
 from pathlab import resources
 
 from . import protocol as P
 from .follow import Classroom, FollowError
+from .downloads import Downloads
 from .hub import THREAD_PREFIX, Hub, cpu_cores
 from .lecture import load_lecture
 from .scenes import SceneCatalog
@@ -71,6 +73,7 @@ class ServerContext:
     sessions: set = field(default_factory=set)
     connections: dict = field(default_factory=dict)     # client address -> open connections
     refused_connections: int = 0
+    downloads: Downloads = field(default_factory=Downloads)     # a pane's render saved as EXR
 
     def welcome(self) -> dict:
         c = self.config
@@ -165,6 +168,15 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
     @app.get("/api/lecture")
     async def lecture_listing():
         return lecture_steps
+
+    @app.get("/api/download/{token}")
+    async def download(token: str):
+        f = ctx.downloads.get(token)
+        if f is None:
+            return JSONResponse({"detail": "no such file: save the pane again"}, status_code=404)
+        name, media_type, data = f
+        return Response(data, media_type=media_type,
+                        headers={"Content-Disposition": f'attachment; filename="{name}"'})
 
     @app.post("/api/class")
     async def new_class():

@@ -6,8 +6,9 @@ mirror it.
     WS   /ws/follow/{id}                                 each follower: the latest state, then every new one
 
 A state is the part of a page a class shares (ClassState): the scene, the resolution, how
-the panes advance, each pane's estimator settings and target spp, the lecture step, and
-whether the renders are paused (a paused class costs no rendering). Zoom,
+the panes advance, each pane's estimator settings and target spp, the lecture step,
+whether the renders are paused (a paused class costs no rendering), and whether a mistake
+shown is still hidden (the followers reveal it with the instructor). Zoom,
 exposure, what a pane shows and the inspector stay each student's own. A follower sends the
 same set_pane messages as the instructor's page, so the server's render sharing serves the
 whole class from the instructor's renders.
@@ -39,6 +40,7 @@ class ClassState(StrictModel):
     panes: Annotated[list[LecturePane], Field(min_length=1, max_length=P.MAX_PANES)]
     step: Annotated[int, Field(ge=0, lt=1000)] | None = None
     paused: bool = False
+    mistake_hidden: bool = False     # "spot the mistake" before the instructor reveals it
 
 
 class FollowError(Exception):

@@ -4,7 +4,8 @@ Page -> server: JSON text messages, one of the models below (``type`` picks the 
 unknown fields, wrong types and out-of-range values are rejected).
 
 Server -> page: JSON text messages (``welcome``, ``pane``, ``stats``, ``queue`` (before a
-pane's first frame: ``ahead``, the renders queued before it), ``inspect``, ``error``, ``pong``)
+pane's first frame: ``ahead``, the renders queued before it), ``inspect``, ``download`` (the
+answer to ``save``), ``error``, ``pong``)
 and binary frames. A binary frame is a 40-byte little-endian header followed by
 ``height * width * channels`` floats, row 0 at the top, channels interleaved:
 
@@ -172,11 +173,18 @@ class Inspect(_Strict):
     seed: Annotated[int, Field(ge=0, le=PAGE_BOUNDS["seed"]["maximum"])] = 0
 
 
+class Save(_Strict):
+    """The pane's render as OpenEXR (linear RGB and its standard error): the server answers
+    with a ``download`` message, the address to fetch it from."""
+    type: Literal["save"]
+    pane: PaneId
+
+
 class Ping(_Strict):
     type: Literal["ping"]
 
 
-ClientMessage = TypeAdapter(Annotated[Union[SetPane, RemovePane, Control, Sync, Inspect, Ping],
+ClientMessage = TypeAdapter(Annotated[Union[SetPane, RemovePane, Control, Sync, Inspect, Save, Ping],
                                       Field(discriminator="type")])
 
 
@@ -200,7 +208,7 @@ def parse_message(text: str):
         raise ProtocolError("invalid_message", describe(errors)) from None
 
 
-_TAGS = {"set_pane", "remove_pane", "control", "sync", "inspect", "ping"}
+_TAGS = {"set_pane", "remove_pane", "control", "sync", "inspect", "save", "ping"}
 
 
 def describe(errors) -> str:

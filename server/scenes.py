@@ -29,6 +29,8 @@ from .protocol import SCENE_NAME
 
 BUILTIN_SCENES = resources.scenes_dir()
 MAX_DOWNSAMPLED = 8         # box-filtered references kept per scene (the oldest goes first)
+# a scene's title: the start of the comment that opens its file, up to a colon ("Cornell box: ...")
+TITLE = re.compile(r"<!--\s*([^:\n<>]{1,60}?)\s*:")
 
 
 MAX_SCENE_BYTES = 2 << 30      # the scenes a server's cache keeps, at most (and at least one)
@@ -160,6 +162,17 @@ class SceneEntry:
     _reference_lock: threading.Lock = field(default_factory=threading.Lock)
 
     @property
+    def title(self) -> str:
+        """What the page calls the scene: its file's title, else its name in words."""
+        try:
+            with open(self.path, encoding="utf-8", errors="replace") as f:
+                head = f.read(4096)
+        except OSError:
+            head = ""
+        m = TITLE.search(head[:head.find("<scene") if "<scene" in head else len(head)])
+        return m.group(1) if m else self.name.replace("_", " ").capitalize()
+
+    @property
     def has_reference(self) -> bool:
         return any(p.is_file() for p in self.reference_paths)
 
@@ -236,4 +249,4 @@ class SceneCatalog:
         return self.entries.get(name)
 
     def listing(self) -> list[dict]:
-        return [{"name": e.name, "has_reference": e.has_reference} for e in self.entries.values()]
+        return [{"name": e.name, "title": e.title, "has_reference": e.has_reference} for e in self.entries.values()]

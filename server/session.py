@@ -28,6 +28,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 from renderer import SceneError, Settings, SettingsError, inspect_pixel
 
 from . import protocol as P
+from .downloads import exr_bytes
 from .hub import RenderLimit, Subscriber, next_milestone
 
 log = logging.getLogger("pathlab.server")
@@ -63,6 +64,10 @@ class Pane:
 
 def layers_for(view: P.View) -> frozenset:
     names = {"mean" if view.component == "total" else view.component}
+    if view.component.startswith("weight_"):
+        # the page shows a strategy's MIS weight as its part of the light: both parts, which
+        # add to one (web/display.js)
+        names = {"strategy_light", "strategy_bsdf"}
     if view.heatmap in HEATMAP_LAYERS:
         names.add(HEATMAP_LAYERS[view.heatmap])
     return frozenset(names)
@@ -368,6 +373,21 @@ class Session:
                 raise P.ProtocolError("inspect_failed", f"{type(e).__name__}: {e}"[:300]) from None
         self.send({"type": "inspect", "pane": msg.pane, "gen": pane.gen, "x": msg.x, "y": msg.y,
                    "width": pane.width, "height": pane.height, "paths": P.clean_json(paths)})
+
+    async def on_save(self, msg: P.Save):
+        pane = self._pane(msg.pane)
+        render = pane.sub.job.render if pane.sub.job is not None else None
+        if render is None:
+            raise P.ProtocolError("save_failed", "this pane has no render to save yet (or it was "
+                                  "freed): save it once it shows an image")
+        mean, stderr = await asyncio.to_thread(lambda: (render.mean(), render.stderr()))
+        spp = int(render.spp)
+        data = await asyncio.to_thread(exr_bytes, mean, stderr)
+        s = pane.settings
+        name = f"{pane.key[0]}-{'ABCDEF'[msg.pane]}-{s.estimator}{'-' + s.mistake if s.mistake else ''}-{spp}spp.exr"
+        token = self.ctx.downloads.put(name, "image/x-exr", data)
+        self.send({"type": "download", "pane": msg.pane, "gen": pane.gen, "spp": spp,
+                   "url": f"/api/download/{token}", "filename": name})
 
     def _pane(self, pane_id: int) -> Pane:
         pane = self.panes.get(pane_id)

@@ -104,3 +104,37 @@ def test_the_command_line_and_its_sidecar_say_the_image_is_wrong(tmp_path, flag)
     res = CliRunner().invoke(cli, ["render", "cbox", "--estimator", "bsdf", flag,
                                    "double-count", "--out", str(out)])
     assert res.exit_code != 0 and "means nothing" in res.output + str(res.exception)
+
+
+# the built-in lecture's "spot the mistake" steps, each at its own spp, at an eighth of the
+# scenes' size: the wrong pane's relMSE against the reference must stand clear of the correct
+# one's (measured at 32²: no-cosine 4·10⁴ times, no-mis-weights 190, rr-no-compensation 9)
+LECTURE_SCALE, LECTURE_FACTOR = 8, 4.0
+
+
+def lecture_mistake_steps():
+    from server.lecture import load_lecture
+    from server.scenes import SceneCatalog
+    catalog = SceneCatalog()
+    steps = [s for s in load_lecture(None, catalog.names())["steps"]
+             if any(p["settings"].get("mistake") for p in s["panes"])]
+    return catalog, steps
+
+
+def test_every_lecture_mistake_step_shows_its_bias_in_the_error_curve():
+    catalog, steps = lecture_mistake_steps()
+    assert {p["settings"]["mistake"] for s in steps for p in s["panes"] if p["settings"].get("mistake")} \
+        >= {"no-cosine", "no-mis-weights", "rr-no-compensation"}
+    for step in steps:
+        entry = catalog.get(step["scene"])
+        scene = entry.scene()
+        w, h = int(scene.sensor.width) // LECTURE_SCALE, int(scene.sensor.height) // LECTURE_SCALE
+        ref = entry.reference(w, h)
+        errors = {}
+        for pane in step["panes"]:
+            with Render(scene, Settings(**pane["settings"], width=w, height=h, threads=1)) as r:
+                r.step(pane["target_spp"])
+                errors[pane["settings"].get("mistake")] = metrics.relmse(r.mean(), ref)
+        right = errors.pop(None)
+        for bug, wrong in errors.items():
+            assert wrong > LECTURE_FACTOR * right, (step["title"], bug, wrong, right)

@@ -986,7 +986,7 @@ def test_switching_the_view_keeps_the_render_and_its_spp(client, app, page):
         page.set_pane(target_spp=4096, estimator="mis", view=view)
         ack = page.wait_json("pane", view={"heatmap": "none", **view})
         assert ack["gen"] == gen and ack["note"] is None
-        name = "mean" if view["component"] == "total" else view["component"]
+        name = {"total": "mean", "weight_bsdf": "strategy_bsdf"}.get(view["component"], view["component"])
         _, h, px = page.wait_frame(buffer=name, gen=gen)
         assert h["spp"] >= last and px.shape == (64, 64, 3), (view, h["spp"], last)
         if "heatmap" in view:

@@ -8,6 +8,7 @@
 //   layout.js      the pane grid, phones          view.js     zoom, exposure, views, drawing
 //   pointer.js     pan, zoom, hover, inspect      stats.js    the statistics and the plot
 //   keys.js        the keys                       lecture.js  presentation, lecture, class link
+//   compare.js     the panes compared: A − B, A / B   save.js   PNG, EXR, CSV of a pane
 //   instructor.js  the instructor's panel
 
 import { query } from "./state.js";
@@ -19,12 +20,14 @@ import { wireStats } from "./stats.js";
 import { wireKeys } from "./keys.js";
 import { wireScreens } from "./lecture.js";
 import { startInstructorPanel } from "./instructor.js";
+import { wireSave } from "./save.js";
 
 if (query.get("instructor") === "1") startInstructorPanel();
 wireForm();
 wireView();
 wireStats();
 wireKeys();
+wireSave();
 wireScreens();
 buildPanes();
 connect();

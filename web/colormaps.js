@@ -1,6 +1,8 @@
 // Perceptually uniform, colour-blind-safe colour maps (256 entries, sRGB bytes).
 // viridis: Stéfan van der Walt and Nathaniel Smith (CC0); cividis: Jamie R. Nuñez,
-// Christopher R. Anderton and Ryan S. Renslow (CC0). Values as published with matplotlib.
+// Christopher R. Anderton and Ryan S. Renslow (CC0); berlin, a diverging map dark at its middle
+// for signed differences: Fabio Crameri's Scientific colour maps (MIT). Values as published
+// with matplotlib.
 
 const VIRIDIS_HEX =
   "44015444025645045745055946075a46085c460a5d460b5e470d60470e61471063471164471365481467481668481769" +
@@ -36,6 +38,23 @@ const CIVIDIS_HEX =
   "cdbb63cebc63cfbd62d0be62d1bf61d2c060d3c05fd4c15fd5c25ed6c35dd7c45cd9c55cdac65bdbc75adcc859ddc858" +
   "dec958dfca57e0cb56e1cc55e2cd54e4ce53e5cf52e6d051e7d150e8d24fe9d34eead34cebd44bedd54aeed649efd748" +
   "f0d846f1d945f2da44f3db42f5dc41f6dd3ff7de3ef8df3cf9e03afbe138fce236fde334fee434fee535fee636fee838";
+const BERLIN_HEX =
+  "9eb0ff9cb0fe9ab0fd98affc95affb93affa91aef98eaef78caef68aaef587adf485adf382adf280acf17eacf07bacee" +
+  "79abed76abec74aaeb71aae96fa9e86ca9e66aa8e567a8e365a7e262a6e060a5df5da5dd5ba4db58a3d956a2d754a0d5" +
+  "519fd34f9ed14d9dcf4b9bcd489aca4698c84497c64395c34194c13f92be3e90bc3c8eb93b8db7398bb43889b23787af" +
+  "3685ad3584aa3382a83280a6327ea3317ca1307a9e2f789c2e76992d75972c73942c71922b6f8f2a6d8d296b8b296988" +
+  "28688627668327648126627f25607c245e7a245d78235b7522597322577121556e20546c20526a1f50681e4e651e4d63" +
+  "1d4b611c495f1c475c1b465a1a44581a4256194153193f51183d4f173c4d173a4b163849163747153544153342143240" +
+  "14303e132f3c132d3a122c38122a3612293411273211263011242e11232c11212a112028101f26101d25101c23111b21" +
+  "111a2011191e11181c11161b111519111418111317121215121214131112141011140f10150e0e160e0d170d0b180c0a" +
+  "190c091a0c081b0b071c0b061d0b051e0b04200b04210b03220c02230c02240c02250c01260d01270d01280d012a0e01" +
+  "2b0e012c0e002d0e002f0e00300f00310f00330f00340f003510003710003810003911003b11003c11013e12013f1201" +
+  "4112014213014413014514014714014815024a15024b16024d16024f1703501803521804541905561a05571b06591c07" +
+  "5b1d085d1e095f1f0a61200b63210c65230e68240f6a25106c27116e2813702a14732b16752d17772f1979301b7b321c" +
+  "7d341e803620823722843924863b26883d288a3f2a8c402c8e422e904430924632944834964a36984c399a4d3b9c4f3d" +
+  "9e513fa05341a25544a45746a65948a85a4aaa5c4cac5e4fae6051b06253b26455b46658b6685ab86a5cba6b5fbc6d61" +
+  "be6f63c07165c27368c4756ac6776cc8796fca7b71cc7d73ce7f76d08178d2837ad5857dd7877fd98982db8b84dd8d86" +
+  "df8f89e1918be3938ee59590e79792ea9995ec9b97ee9d9af09f9cf2a19ff4a3a1f6a5a3f9a7a6fba9a8fdababffadad";
 
 function decode(hex) {
   const lut = new Uint8Array(hex.length / 2);
@@ -45,3 +64,6 @@ function decode(hex) {
 
 /** name -> Uint8Array(256 * 3) of sRGB bytes. */
 export const COLORMAPS = { viridis: decode(VIRIDIS_HEX), cividis: decode(CIVIDIS_HEX) };
+
+/** The diverging map of the comparisons (A − B, A / B): 0 (or a ratio of 1) at its dark middle. */
+export const DIVERGING = decode(BERLIN_HEX);

@@ -4,12 +4,13 @@
 import { parseFrame } from "./frames.js";
 import { $, state, rt, runtime, paneById, selectedPane, classroom } from "./state.js";
 import { fillForm, setDepthPlaceholder } from "./form.js";
-import { updatePaneHead } from "./panes.js";
+import { updateHeads, updatePaneHead } from "./panes.js";
 import { layoutPanes } from "./layout.js";
 import { fit, scheduleDraw } from "./view.js";
 import { clearInspect, onInspect, showInspectError } from "./pointer.js";
 import { scheduleStats } from "./stats.js";
 import { applyClassState, publishClass } from "./lecture.js";
+import { onDownload } from "./save.js";
 
 const REFUSED_RETRY_MS = 10000;
 let ws = null;
@@ -89,6 +90,7 @@ function onJSON(msg) {
     case "inspect": return onInspect(msg);
     case "error": return onError(msg);
     case "queue": return onQueue(msg);
+    case "download": return onDownload(msg);
     default: return undefined;
   }
 }
@@ -123,7 +125,8 @@ function onPaneAck(msg) {
   if (state.scale > 1 && msg.width === msg.scene_width && msg.scene_width >= state.scale) sendPane(pane);
   if (newSize) { layoutPanes(); if (state.view.fitted) requestAnimationFrame(fit); }
   if (pane.id === selectedPane()?.id) setDepthPlaceholder(msg.scene_max_depth);
-  updatePaneHead(pane);
+  updateHeads();          // the scene's depth may name a pane's
+
   scheduleDraw(pane.id);
   scheduleStats();
 }

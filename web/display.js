@@ -5,7 +5,7 @@
 
 import { toFloat } from "./frames.js";
 
-const MODES = { color: 0, stderr: 1, relstderr: 2, relerr: 3, flip: 4 };
+const MODES = { color: 0, stderr: 1, relstderr: 2, relerr: 3, flip: 4, share: 5, diff: 6, ratio: 7 };
 const BACKGROUND = [18, 20, 23];
 
 const VERT = `#version 300 es
@@ -15,12 +15,13 @@ void main() { gl_Position = vec4(p, 0.0, 1.0); }`;
 const FRAG = `#version 300 es
 precision highp float;
 uniform highp sampler2D u_a;      // the image shown, or the mean for the heatmaps
-uniform highp sampler2D u_b;      // the standard error or the reference (FLIP: its map, from the server)
+uniform highp sampler2D u_b;      // the standard error, the reference (FLIP: its map, from the server),
+                                  // the other strategy's part (share) or the pane compared with
 uniform sampler2D u_lut;
 uniform int u_mode;
 uniform float u_gain;             // 2^exposure
 uniform vec2 u_canvas, u_center, u_size;
-uniform float u_zoom, u_lo, u_hi;
+uniform float u_zoom, u_lo, u_hi;   // the heatmaps' decades; a comparison's range is u_hi
 out vec4 o;
 float srgb(float x) { x = clamp(x, 0.0, 1.0); return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055; }
 void main() {
@@ -33,20 +34,40 @@ void main() {
   vec3 a = texelFetch(u_a, ij, 0).rgb;
   if (u_mode == 0) { vec3 c = a * u_gain; o = vec4(srgb(c.r), srgb(c.g), srgb(c.b), 1.0); return; }
   vec3 b = texelFetch(u_b, ij, 0).rgb;
-  float v;
-  if (u_mode == 1) v = (b.r + b.g + b.b) / 3.0;
-  else if (u_mode == 2) v = dot(b / sqrt(a * a + 0.01), vec3(1.0 / 3.0));
-  else if (u_mode == 4) v = b.r;
-  else { vec3 d = a - b; v = sqrt(dot(d * d / (b * b + 0.01), vec3(1.0 / 3.0))); }
-  float t = clamp((log(max(v, 1e-30)) / log(10.0) - u_lo) / (u_hi - u_lo), 0.0, 1.0);
-  if (isnan(v)) t = 1.0;
+  float t;
+  float ma = dot(a, vec3(1.0 / 3.0)), mb = dot(b, vec3(1.0 / 3.0));
+  if (u_mode >= 5) {
+    // share: a's part of a + b (0 … 1); diff: a − b over ±u_hi; ratio: log2(a / b) over ±u_hi stops
+    if (u_mode != 6 && ma <= 0.0 && mb <= 0.0) {
+      o = vec4(${BACKGROUND.map((c) => (c / 255).toFixed(4)).join(", ")}, 1.0); return;
+    }
+    if (u_mode == 5) t = ma / (ma + mb);
+    else if (u_mode == 6) t = 0.5 + 0.5 * clamp((ma - mb) / u_hi, -1.0, 1.0);
+    else t = mb <= 0.0 ? 1.0 : ma <= 0.0 ? 0.0 : 0.5 + 0.5 * clamp(log2(ma / mb) / u_hi, -1.0, 1.0);
+  } else {
+    float v;
+    if (u_mode == 1) v = (b.r + b.g + b.b) / 3.0;
+    else if (u_mode == 2) v = dot(b / sqrt(a * a + 0.01), vec3(1.0 / 3.0));
+    else if (u_mode == 4) v = b.r;
+    else { vec3 d = a - b; v = sqrt(dot(d * d / (b * b + 0.01), vec3(1.0 / 3.0))); }
+    t = clamp((log(max(v, 1e-30)) / log(10.0) - u_lo) / (u_hi - u_lo), 0.0, 1.0);
+    if (isnan(v)) t = 1.0;
+  }
   o = vec4(texture(u_lut, vec2(t * 255.0 / 256.0 + 0.5 / 256.0, 0.5)).rgb, 1.0);
 }`;
 
-/** What a pane shows given its layers: which layers feed the shader, and in which mode. */
+/** What a pane shows given its layers: which layers feed the shader, and in which mode.
+ * p.compare ({ mode: "diff" | "ratio" }) compares with the layer "compare", another pane's. */
 export function choose(layers, p) {
   const main = p.component === "total" ? "mean" : p.component;
   if (p.showReference && p.component === "total" && layers.reference) return { mode: "color", a: "reference" };
+  // an MIS weight: the part of the light that the strategy's samples carry (the two add to one)
+  const weight = /^weight_(light|bsdf)$/.exec(p.component);
+  if (weight) {
+    const [mine, other] = weight[1] === "light" ? ["strategy_light", "strategy_bsdf"] : ["strategy_bsdf", "strategy_light"];
+    return layers[mine] && layers[other] ? { mode: "share", a: mine, b: other } : null;
+  }
+  if (p.compare && layers[main] && layers.compare) return { mode: p.compare.mode, a: main, b: "compare", diverging: true };
   // the heatmaps are of the whole image (its statistics), not of a part of it
   if (p.heatmap === "stderr" && layers.stderr && p.component === "total") return { mode: "stderr", a: "stderr", b: "stderr" };
   if (p.heatmap === "relstderr" && layers.stderr && layers.mean && p.component === "total")
@@ -56,6 +77,16 @@ export function choose(layers, p) {
   if (p.heatmap === "flip" && layers.flip && layers.mean && p.component === "total")
     return { mode: "flip", a: "mean", b: "flip" };
   return layers[main] ? { mode: "color", a: main } : null;
+}
+
+/** The colour-map position (0 … 1) of a share, difference or ratio of the means a and b
+ * (null: no light in either), as the shader computes it. */
+export function signedPosition(mode, ma, mb, range) {
+  if (mode !== "diff" && ma <= 0 && mb <= 0) return null;
+  const clamp = (x) => Math.max(-1, Math.min(1, x));
+  if (mode === "share") return ma / (ma + mb);
+  if (mode === "diff") return 0.5 + 0.5 * clamp((ma - mb) / range);
+  return mb <= 0 ? 1 : ma <= 0 ? 0 : 0.5 + 0.5 * clamp(Math.log2(ma / mb) / range);
 }
 
 export function createDisplay(canvas, { allowWebGL = true } = {}) {
@@ -165,7 +196,7 @@ class GLDisplay extends BaseDisplay {
       gl.clear(gl.COLOR_BUFFER_BIT);
       return null;
     }
-    this._lut(p.lut);
+    this._lut(c.diverging ? p.divergingLut : p.lut);
     const a = this.layers[c.a];
     gl.useProgram(this.prog);
     gl.bindVertexArray(this.vao);
@@ -180,10 +211,20 @@ class GLDisplay extends BaseDisplay {
     gl.uniform2f(this.u.u_size, a.width, a.height);
     gl.uniform1f(this.u.u_zoom, p.view.zoom * dpr);
     gl.uniform1f(this.u.u_lo, p.heatLo);
-    gl.uniform1f(this.u.u_hi, p.heatHi);
+    gl.uniform1f(this.u.u_hi, c.diverging ? p.compare.range : p.heatHi);
     gl.drawArrays(gl.TRIANGLES, 0, 3);
     return c;
   }
+}
+
+/** The image that draw(p) shows, at the image's own resolution, as a canvas (null: none). */
+export function imageCanvas(layers, p) {
+  const d = new CanvasDisplay(document.createElement("canvas"));
+  for (const [name, layer] of Object.entries(layers)) d.setLayer(name, layer);
+  const c = choose(d.layers, p);
+  if (!c) return null;
+  d._image(c, p);
+  return d.off;
 }
 
 function srgb8(x) {
@@ -202,7 +243,8 @@ class CanvasDisplay extends BaseDisplay {
 
   _image(c, p) {
     const a = this.layers[c.a], b = this.layers[c.b || c.a];
-    const key = [this.version, c.mode, c.a, c.b, p.exposure, p.heatLo, p.heatHi, p.lut && p.lut.length, p.lutName].join("|");
+    const key = [this.version, c.mode, c.a, c.b, p.exposure, p.heatLo, p.heatHi, p.lut && p.lut.length, p.lutName,
+      p.compare?.range].join("|");
     if (key === this.cacheKey) return;
     this.cacheKey = key;
     const W = a.width, H = a.height, n = W * H;
@@ -219,6 +261,15 @@ class CanvasDisplay extends BaseDisplay {
           const v = fa[3 * i + k] * g;
           out[4 * i + k] = v <= 0 ? 0 : v >= 1 ? 255 : (v < 0.01 ? srgb8(v) : table[(v * 4096) | 0]);
         }
+        out[4 * i + 3] = 255;
+      }
+    } else if (MODES[c.mode] >= MODES.share) {
+      const lut = c.diverging ? p.divergingLut : p.lut, range = c.diverging ? p.compare.range : 1;
+      for (let i = 0; i < n; i++) {
+        const j = 3 * i;
+        const t = signedPosition(c.mode, (fa[j] + fa[j + 1] + fa[j + 2]) / 3, (fb[j] + fb[j + 1] + fb[j + 2]) / 3, range);
+        const li = t === null ? -1 : Math.round(t * 255) * 3;
+        for (let k = 0; k < 3; k++) out[4 * i + k] = li < 0 ? BACKGROUND[k] : lut[li + k];
         out[4 * i + 3] = 255;
       }
     } else {

@@ -45,8 +45,9 @@ export function publisher(cls, onError) {
   };
 }
 
-/** Follow class id: onState(state) for every state, onStatus(text, ok) for the connection.
- * Returns stop(). A lost connection is retried; a class that is gone is not. */
+/** Follow class id: onState(state) for every state, onStatus(text, ok, gone) for the connection
+ * (gone: the server has no such class, or it ended). Returns stop(). A lost connection is
+ * retried; a class that is gone is not. */
 export function follow(id, onState, onStatus) {
   let ws = null, stopped = false, delay = 500;
   const open = () => {
@@ -55,7 +56,7 @@ export function follow(id, onState, onStatus) {
     ws.onmessage = (ev) => {
       const msg = JSON.parse(ev.data);
       if (msg.type === "class_state") onState(msg);
-      else if (msg.type === "error") { stopped = true; onStatus(`not following: ${msg.message}`, false); }
+      else if (msg.type === "error") { stopped = true; onStatus(`class link: ${msg.message}`, false, true); }
     };
     ws.onclose = () => {
       if (stopped) return;

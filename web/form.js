@@ -6,16 +6,13 @@
 import { $, state, rt, query, selectedPane, defaults } from "./state.js";
 import { sendAll, sendPane, sendSync } from "./connection.js";
 import { setBounceBuffers } from "./frames.js";
-import { updatePaneHead, setPaneCount } from "./panes.js";
+import { updateHeads, setPaneCount } from "./panes.js";
 import { PRESETS, applyPreset } from "./presets.js";
 import { clearInspect } from "./pointer.js";
 import { scheduleStats } from "./stats.js";
 
-const SCENE_TITLES = { cbox: "Cornell box", veach_mis: "Veach MIS plates", many_lights: "Many lights",
-  cbox_spheres: "Cornell box with spheres" };
-
 // the words the form shows for some choices (any other choice shows as its name)
-const CHOICE_LABELS = { light_selection: { power: "by power", uniform: "uniform", tree: "by importance here (light tree)" },
+const CHOICE_LABELS = { light_selection: { power: "by power", uniform: "uniform", tree: "light tree" },
   hemisphere: { cosine: "cosine-weighted", uniform: "uniform" } };
 // the settings shown as a select of their choices, and the select
 const SELECTS = { heuristic: "heuristic", light_selection: "light-selection", hemisphere: "hemisphere" };
@@ -76,7 +73,7 @@ export function fillForm(msg) {
   const names = msg.scenes.map((s) => s.name);
   if (!names.includes(state.scene)) state.scene = query.get("scene") && names.includes(query.get("scene")) ? query.get("scene") : msg.default_scene;
   const sel = $("scene");
-  sel.replaceChildren(...msg.scenes.map((s) => new Option(`${SCENE_TITLES[s.name] || s.name}${s.has_reference ? "  ◆" : ""}`, s.name)));
+  sel.replaceChildren(...msg.scenes.map((s) => new Option(`${s.title || s.name}${s.has_reference ? "  ◆" : ""}`, s.name)));
   sel.value = state.scene;
   sel.title = "◆ = a converged reference image exists";
   $("target-spp").max = msg.limits.max_spp;
@@ -103,15 +100,37 @@ export function loadForm(pane) {
   $("rr").checked = s.russian_roulette;
   $("target-spp").value = pane.target_spp;
   $("seed").value = s.seed;
-  $("mistake").value = s.mistake ?? "";
-  for (const opt of $("mistake").options) opt.disabled = !mistakeAllowed(opt.value, s);
-  $("mistake-hint").textContent = s.mistake ? schema().mistakes[s.mistake]?.rule ?? "" : option("mistake").none;
+  loadMistake(s);
   const info = rt.get(pane.id)?.info;
   $("max-depth").placeholder = info ? `scene: ${info.scene_max_depth}` : "scene";
   $("direct-hint").textContent = s.estimator === "bsdf" ? "off: plain path tracing, light found only by BSDF-sampled rays that hit it"
     : "on: a light sample at every vertex (next-event estimation)";
   $("mis-hint").textContent = s.estimator === "mis" ? "light and BSDF samples, weighted by the heuristic"
     : s.estimator === "nee" ? "off: direct light from light samples only" : "needs direct illumination";
+}
+
+// "spot the mistake": while it is hidden, every pane's select says so (the correct panes' too)
+const HIDDEN = "?";
+
+function loadMistake(s) {
+  const select = $("mistake");
+  const hidden = [...select.options].find((o) => o.value === HIDDEN);
+  if (state.mistakeHidden && !hidden) select.append(new Option("hidden: which pane is wrong?", HIDDEN));
+  if (!state.mistakeHidden && hidden) hidden.remove();
+  select.disabled = state.mistakeHidden;
+  select.value = state.mistakeHidden ? HIDDEN : s.mistake ?? "";
+  for (const opt of select.options) opt.disabled = opt.value !== HIDDEN && !mistakeAllowed(opt.value, s);
+  $("mistake-hint").textContent = state.mistakeHidden
+    ? "One pane has a mistake: which one, and which rule does it break? Compare with the reference (Shift) and watch the error plot."
+    : s.mistake ? schema().mistakes[s.mistake]?.rule ?? "" : option("mistake").none;
+  $("reveal").hidden = !state.mistakeHidden;
+}
+
+/** The mistake chosen in the form for a comparison (the one hidden now if it is hidden). */
+export function chosenMistake() {
+  const v = $("mistake").value;
+  if (v && v !== HIDDEN) return v;
+  return state.mistakeHidden ? state.panes.find((p) => p.settings.mistake)?.settings.mistake ?? null : null;
 }
 
 /** The scene's own max depth, once the server said it, as the depth field's placeholder. */
@@ -142,12 +161,13 @@ function formChanged() {
   s.max_depth = md === "" ? null : readInt(md, option("max_depth"), null);
   s.russian_roulette = $("rr").checked;
   s.seed = readInt($("seed").value, option("seed"), option("seed").default);
-  s.mistake = $("mistake").value || null;
+  if (!state.mistakeHidden) s.mistake = $("mistake").value || null;    // a hidden mistake stays
   if (!mistakeAllowed(s.mistake, s)) s.mistake = null;   // e.g. no-mis-weights once MIS is off
+  if (!state.panes.some((p) => p.settings.mistake)) state.mistakeHidden = false;
   pane.target_spp = intOr($("target-spp").value, 64, 1, state.welcome?.limits.max_spp ?? 65536);
   state.paused = false;
   loadForm(pane);
-  updatePaneHead(pane);
+  updateHeads();          // a title names the settings in which the panes differ
   sendPane(pane);
 }
 

@@ -5,7 +5,7 @@ import { $, state, classroom } from "./state.js";
 import { control } from "./connection.js";
 import { selectPane } from "./panes.js";
 import { fit, normaliseExposure, setExposure, setShowReference, toggleHeatmap, zoomBy } from "./view.js";
-import { goStep, presenting, setPresenting } from "./lecture.js";
+import { goStep, presenting, revealMistake, setPresenting } from "./lecture.js";
 
 function toggleHelp(show) {
   const help = $("help");
@@ -17,6 +17,19 @@ function toggleHelp(show) {
 function typing(target) {
   return target instanceof HTMLSelectElement || target instanceof HTMLTextAreaElement ||
     (target instanceof HTMLInputElement && !["checkbox", "range", "button"].includes(target.type));
+}
+
+// A select hands the keys back once a choice is made (the page ignores keys while a form
+// control has the focus), except while the keyboard steps through its options.
+const SELECT_KEYS = /^(Arrow|Page|Home$|End$)|^.$/;
+let selectKeyAt = -Infinity;
+
+function onSelectKey(ev) {
+  if (ev.target instanceof HTMLSelectElement && SELECT_KEYS.test(ev.key)) selectKeyAt = ev.timeStamp;
+}
+
+function onChoice(ev) {
+  if (ev.target instanceof HTMLSelectElement && ev.timeStamp - selectKeyAt > 500) ev.target.blur();
 }
 
 const nextStep = () => goStep(classroom.step === null ? 0 : classroom.step + 1);
@@ -43,13 +56,16 @@ function onKey(ev) {
   else if (k === " ") control(state.paused ? "resume" : "pause");
   else if (k === "s" || k === "S") control("step");
   else if (k === "h" || k === "H") toggleHeatmap();
+  else if (k === "m" || k === "M") revealMistake();
   else if (/^[1-6]$/.test(k) && Number(k) <= state.panes.length) selectPane(Number(k) - 1);
   else handled = false;
   if (handled) ev.preventDefault();
 }
 
 export function wireKeys() {
+  document.addEventListener("keydown", onSelectKey, true);
   document.addEventListener("keydown", onKey);
+  document.addEventListener("change", onChoice);
   document.addEventListener("keyup", (ev) => { if (ev.key === "Shift") setShowReference(false); });
   window.addEventListener("blur", () => setShowReference(false));
   $("help-button").addEventListener("click", () => toggleHelp());

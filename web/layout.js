@@ -18,7 +18,7 @@ export function layoutPanes() {
   const n = state.panes.length, host = $("panes");
   const [iw, ih] = imageSize() || [1, 1];
   if (NARROW.matches) return layoutNarrow(host, n, iw, ih);
-  if (host.style.height) host.style.height = "";
+  host.classList.remove("many");
   const W = host.clientWidth || 800, H = host.clientHeight || 600;
   let best = 1, bestZoom = -1;
   for (let cols = 1; cols <= n; cols++) {
@@ -33,16 +33,13 @@ export function layoutPanes() {
 }
 
 /** Narrow screens: the images at the page's full width (stacked; four in two columns, six in
- * rows of three), the pane grid as tall as they need. */
+ * rows of three), each as tall as its width makes it, under a title that wraps. */
 function layoutNarrow(host, n, iw, ih) {
   const cols = n <= 3 ? 1 : n === 4 ? 2 : 3;
-  const rows = Math.ceil(n / cols);
-  const W = host.clientWidth || window.innerWidth;
-  const cell = (W - 8 - 4 * (cols - 1)) / cols;             // .panes: 4 px padding and gaps
-  const height = rows * (cell * ih / iw + 28) + 4 * (rows - 1) + 8;
   const template = `repeat(${cols}, minmax(0, 1fr))`;
   if (host.style.gridTemplateColumns !== template) host.style.gridTemplateColumns = template;
-  if (host.style.height !== `${Math.ceil(height)}px`) host.style.height = `${Math.ceil(height)}px`;
+  host.style.setProperty("--aspect", `${iw} / ${ih}`);
+  host.classList.toggle("many", cols > 1);
 }
 
 /** The sections of the controls and the statistics fold on narrow screens (statistics and

@@ -1,11 +1,11 @@
 // The lecture and the class: presentation mode (P) and the lecture's steps (← →), a class link
 // that makes other pages follow this one, and the following page's side (server/follow.py).
 
-import { $, state, query, newPane, classroom } from "./state.js";
+import { $, state, query, newPane, classroom, PANE_NAMES } from "./state.js";
 import { openClass, classLink, publisher, follow, hasKeptClass } from "./follow.js";
 import { notice, send, sendAll, sendSync } from "./connection.js";
 import { syncChanged } from "./form.js";
-import { buildPanes, selectPane, updatePaneHead } from "./panes.js";
+import { buildPanes, selectPane, updateHeads } from "./panes.js";
 import { setupFolding } from "./layout.js";
 import { clearInspect } from "./pointer.js";
 import { scheduleStats } from "./stats.js";
@@ -46,13 +46,33 @@ function showSetup(setup) {
   syncChanged();
   state.paused = Boolean(setup.paused);
   state.panes = panes;
+  // a step with a mistake hides it until revealed; a class says whether its instructor has
+  state.mistakeHidden = setup.mistake_hidden ?? panes.some((p) => p.settings.mistake);
   if (state.selected >= panes.length) state.selected = 0;
   if (newImage) { clearInspect(); state.view.fitted = true; }
   $("pane-count").value = String(panes.length);
   if (rebuild) buildPanes();
-  else { panes.forEach(updatePaneHead); selectPane(state.selected); }
+  else { updateHeads(); selectPane(state.selected); }
   sendSync();
   sendAll();
+  scheduleStats();
+}
+
+/** Show which pane is wrong and which mistake it makes; a class follows its instructor. */
+export function revealMistake() {
+  if (!state.mistakeHidden || classroom.following) return;
+  state.mistakeHidden = false;
+  updateHeads();
+  selectPane(state.selected);
+  scheduleStats();
+  updateLectureBar();
+  publishClass();
+}
+
+/** "pane B: no-cosine" for every pane with a mistake, once revealed. */
+function mistakesShown() {
+  if (state.mistakeHidden) return "";
+  return state.panes.map((p, i) => (p.settings.mistake ? `pane ${PANE_NAMES[i]}: ${p.settings.mistake}` : null)).filter(Boolean).join(", ");
 }
 
 // -- the lecture ------------------------------------------------------------------------------
@@ -82,8 +102,16 @@ function updateLectureBar() {
   $("lecture-step").textContent = !n ? "no lecture on this server"
     : step === null ? `${lecture.title} — → starts (${n} steps)`
       : `${step + 1} / ${n} · ${lecture.steps[step]?.title ?? ""}`;
+  const shown = step !== null && lecture.steps[step]?.panes.some((p) => p.settings?.mistake) ? mistakesShown() : "";
+  if (shown) $("lecture-step").textContent += ` — the mistake: ${shown}`;
   $("lecture-prev").disabled = !n || step === null || step === 0;
   $("lecture-next").disabled = !n || step === n - 1;
+  for (const id of ["lecture-reveal", "reveal"]) {
+    const b = $(id);
+    b.disabled = Boolean(classroom.following);
+    b.title = classroom.following ? "The instructor reveals it" : "Show which pane is wrong and which rule it breaks (M)";
+  }
+  $("lecture-reveal").hidden = !state.mistakeHidden;
 }
 
 // -- leading a class --------------------------------------------------------------------------
@@ -93,7 +121,7 @@ function classState() {
     seconds: state.sync === "time" ? state.timeBudget : undefined,
     panes: state.panes.map((p) => ({ settings: Object.fromEntries(Object.entries(p.settings).filter(([, v]) => v !== null)),
       target_spp: p.target_spp })),
-    step: classroom.step ?? undefined, paused: state.paused };
+    step: classroom.step ?? undefined, paused: state.paused, mistake_hidden: state.mistakeHidden };
 }
 
 export function publishClass() {
@@ -128,17 +156,24 @@ export function applyClassState(msg) {
   updateLectureBar();
 }
 
-function setFollowStatus(text, ok) {
+function setFollowStatus(text, ok, gone = false) {
   $("follow-status").textContent = text;
   $("follow-bar").classList.toggle("off", !ok);
+  if (gone) {             // a link to no class: only the error, nothing to leave or follow again
+    classroom.following = null;
+    $("follow-toggle").hidden = true;
+    updateLectureBar();
+  }
 }
 
 function startFollowing(id) {
   classroom.following = { id, stop: follow(id, applyClassState, setFollowStatus) };
   $("follow-bar").hidden = false;
+  $("follow-toggle").hidden = false;
   $("follow-toggle").textContent = "Leave";
   $("follow-toggle").title = "Leave follow mode and experiment on your own";
   $("class-link").hidden = true;
+  updateLectureBar();
 }
 
 function stopFollowing(reason) {
@@ -148,6 +183,7 @@ function stopFollowing(reason) {
   setFollowStatus(reason ? `on your own: ${reason}` : "on your own", false);
   $("follow-toggle").textContent = "Follow again";
   $("follow-toggle").title = "Show the instructor's page again";
+  updateLectureBar();
 }
 
 export function wireScreens() {
@@ -157,6 +193,7 @@ export function wireScreens() {
   $("lecture-prev").addEventListener("click", () => goStep((classroom.step ?? 1) - 1));
   $("lecture-next").addEventListener("click", () => goStep(classroom.step === null ? 0 : classroom.step + 1));
   $("class-link").addEventListener("click", startLeading);
+  for (const id of ["lecture-reveal", "reveal"]) $(id).addEventListener("click", revealMistake);
   $("class-url").addEventListener("focus", () => $("class-url").select());
   $("follow-toggle").addEventListener("click", () => (classroom.following ? stopFollowing() : startFollowing(followId)));
   // a follower who changes what is rendered goes on alone (its own listeners ran first)
@@ -168,5 +205,5 @@ export function wireScreens() {
   if (followId) startFollowing(followId);
   else if (hasKeptClass()) startLeading();
   window.pathlab.screens = { step: () => classroom.step, following: () => Boolean(classroom.following),
-    lecture: () => classroom.lecture, leading: () => Boolean(classroom.lead) };
+    lecture: () => classroom.lecture, leading: () => Boolean(classroom.lead), go: goStep };
 }

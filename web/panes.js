@@ -1,29 +1,43 @@
 // The panes: up to six images of one scene side by side, each with a head that names its
 // estimator and counts its samples; the one selected is the one the form edits.
 
-import { $, state, rt, runtime, query, newPane, PANE_NAMES, PANE_COLORS } from "./state.js";
+import { $, state, rt, runtime, query, newPane, defaults, PANE_NAMES, PANE_COLORS } from "./state.js";
 import { createDisplay } from "./display.js";
 import { send, sendPane } from "./connection.js";
 import { loadForm } from "./form.js";
 import { layoutPanes } from "./layout.js";
-import { drawAll, fit } from "./view.js";
+import { drawAll, fit, viewExplanation } from "./view.js";
+import { refreshCompareChoices } from "./compare.js";
 import { attachPointer, clearInspect } from "./pointer.js";
 
-/** A pane's settings in a few words. */
-export function describe(s) {
-  if (!s.estimator) return "";             // the server has not said the defaults yet
-  const parts = [];
-  if (s.estimator === "bsdf") parts.push("DI off: BSDF sampling");
-  else if (s.estimator === "nee") parts.push("DI on: light sampling");
-  else parts.push(`MIS (${s.heuristic})`);
-  if (s.mistake) parts.unshift(`WRONG (mistake ${s.mistake})`);
-  if (s.estimator !== "bsdf" && s.light_selection === "uniform") parts.push("uniform lights");
-  if (s.estimator !== "bsdf" && s.light_selection === "tree") parts.push("light tree");
-  if (s.hemisphere === "uniform") parts.push("uniform hemisphere");
-  if (s.max_depth !== null && s.max_depth !== undefined) parts.push(`depth ${s.max_depth}`);
-  if (!s.russian_roulette) parts.push("no RR");
-  if (s.seed) parts.push(`seed ${s.seed}`);
-  return parts.join(" · ");
+const ESTIMATOR_WORDS = { bsdf: "DI off: BSDF sampling", nee: "DI on: light sampling" };
+const SELECTION_WORDS = { uniform: "uniform lights", power: "lights by power", tree: "light tree" };
+
+// the settings a title may name, each with its words and whether it means anything for s
+const PHRASES = [
+  ["light_selection", (s) => SELECTION_WORDS[s.light_selection], (s) => s.estimator !== "bsdf"],
+  ["hemisphere", (s) => `${s.hemisphere} hemisphere`, () => true],
+  ["max_depth", (s, depth) => `depth ${s.max_depth ?? depth ?? "of the scene"}`, () => true],
+  ["russian_roulette", (s) => (s.russian_roulette ? "RR" : "no RR"), () => true],
+  // named only where the panes differ in it (a lecture may start roulette at the first bounce)
+  ["rr_depth", (s) => `RR from bounce ${s.rr_depth ?? "of the scene"}`, (s) => s.russian_roulette, "differ"],
+  ["seed", (s) => `seed ${s.seed}`, () => true],
+];
+
+/** Each pane's title: its estimator (with the heuristic under MIS), then every setting that
+ * is not the default or in which the panes differ; a mistake that is hidden is left out. */
+export function paneTitles() {
+  const panes = state.panes, all = panes.map((p) => p.settings);
+  const differ = (key) => new Set(all.map((s) => s[key] ?? null)).size > 1;
+  return panes.map((pane) => {
+    const s = pane.settings, depth = rt.get(pane.id)?.info?.scene_max_depth;
+    if (!s.estimator) return "";           // the server has not said the defaults yet
+    const parts = [ESTIMATOR_WORDS[s.estimator] ?? `MIS (${s.heuristic})`];
+    for (const [key, words, applies, only] of PHRASES)
+      if (applies(s) && (differ(key) || (!only && s[key] !== defaults[key]))) parts.push(words(s, depth));
+    if (s.mistake && !state.mistakeHidden) parts.unshift(`WRONG (mistake ${s.mistake})`);
+    return parts.join(" · ");
+  });
 }
 
 const span = (className) => Object.assign(document.createElement("span"), { className });
@@ -74,26 +88,46 @@ export function buildPanes() {
     updatePaneHead(pane);
   });
   selectPane(Math.min(state.selected, n - 1));
+  refreshCompareChoices();
   requestAnimationFrame(() => { if (state.view.fitted) fit(); drawAll(); });
 }
 
 const waitingText = (n) => (n === 0 ? "waiting: next in line" : `waiting: ${n} render${n === 1 ? "" : "s"} ahead`);
 
+// a head changes with every frame: text that stays the same is left alone (no new layout)
+const setText = (el, text) => { if (el.textContent !== text) el.textContent = text; };
+
+const seconds = (t) => (t >= 100 ? t.toFixed(0) : t >= 10 ? t.toFixed(1) : t.toFixed(2));
+
+/** The samples a pane has: for equal time, its samples and its time against the budget. */
+function sppText(pane, r) {
+  const spp = r.stats ? r.stats.spp : r.spp;
+  if (state.sync === "time") return `${spp} spp · ${seconds(r.stats?.seconds ?? 0)} / ${state.timeBudget} s`;
+  return `${spp} / ${pane.target_spp} spp`;
+}
+
+export const updateHeads = () => state.panes.forEach(updatePaneHead);
+
 export function updatePaneHead(pane) {
   const r = rt.get(pane.id);
   if (!r || !r.dom) return;
-  r.dom.desc.textContent = describe(pane.settings);
-  r.dom.desc.style.color = pane.settings.mistake ? "#d55e00" : "";
-  const st = r.stats;
-  r.dom.spp.textContent = `${st ? st.spp : r.spp} / ${pane.target_spp} spp`;
-  r.dom.err.textContent = r.error || "";
-  r.dom.note.textContent = r.info?.note || "";          // a view that does not apply to this pane
+  const i = state.panes.indexOf(pane);
+  setText(r.dom.desc, paneTitles()[i] ?? "");
+  r.dom.desc.classList.toggle("wrong", Boolean(pane.settings.mistake) && !state.mistakeHidden);
+  setText(r.dom.spp, sppText(pane, r));
+  setText(r.dom.err, r.error || "");
+  setText(r.dom.note, r.info?.note || viewExplanation(pane));   // a view that does not apply, or looks empty
   const d = state.display;
   let badge = "";
+  // a pane shows nothing before its render's first frame: say that it comes
+  const loading = !r.error && !r.info?.note && !r.shown;
   if (r.ahead !== null && !r.error) badge = waitingText(r.ahead);
+  else if (loading) badge = "starting the render…";
   else if (state.display.showReference && r.display?.layers.reference && d.component === "total") badge = "reference";
+  else if (r.shown?.mode === "diff" || r.shown?.mode === "ratio") badge = r.shown.label;
   else if (d.component !== "total") badge = componentLabel();
-  r.dom.badge.textContent = badge;
+  setText(r.dom.badge, badge);
+  r.dom.badge.classList.toggle("loading", loading || (r.ahead !== null && !r.error));
 }
 
 function componentLabel() {
@@ -109,6 +143,7 @@ export function selectPane(i) {
   const r = rt.get(pane.id);
   r?.dom?.div.classList.add("selected");
   $("selected-pane-name").textContent = PANE_NAMES[i];
+  $("save-pane-name").textContent = PANE_NAMES[i];
   loadForm(pane);
 }
 

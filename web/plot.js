@@ -34,7 +34,7 @@ export function drawPlot(canvas, series, { xLabel, yLabel, font = 11 }) {
   ctx.font = `${font}px system-ui, sans-serif`;
   ctx.fillStyle = "#a1a8b3";
   if (!pts.length) {
-    ctx.fillText("the error appears here once a few passes are done", m.l, h / 2);
+    emptyText(ctx, "the error appears here once a few passes are done", w, h, font);
     return;
   }
   let x0 = Math.log10(Math.min(...pts.map((p) => p[0]))), x1 = Math.log10(Math.max(...pts.map((p) => p[0])));
@@ -107,8 +107,27 @@ export function drawPlot(canvas, series, { xLabel, yLabel, font = 11 }) {
   ctx.fillText("dashed: 1/N", w - m.r - 4, m.t + 12 * k);
 }
 
-/** The heatmap's colour scale: a bar with decade ticks from 10^lo to 10^hi. */
-export function drawLegend(canvas, lut, lo, hi, title) {
+/** A line of text centred in the plot, broken into lines that fit its width. */
+function emptyText(ctx, text, w, h, font) {
+  const lines = [];
+  for (const word of text.split(" ")) {
+    const last = lines[lines.length - 1];
+    if (last !== undefined && ctx.measureText(`${last} ${word}`).width <= w - 16) lines[lines.length - 1] = `${last} ${word}`;
+    else lines.push(word);
+  }
+  ctx.textAlign = "center";
+  lines.forEach((line, i) => ctx.fillText(line, w / 2, h / 2 + (i - (lines.length - 1) / 2) * 1.3 * font));
+}
+
+/** The decade ticks of a log scale from 10^lo to 10^hi, as drawLegend takes them. */
+export function decadeTicks(lo, hi) {
+  const ticks = [];
+  for (let e = Math.ceil(lo); e <= hi; e++) ticks.push([(e - lo) / (hi - lo), fmtPow(e) + (e === hi ? "+" : "")]);
+  return ticks;
+}
+
+/** A colour scale: the colour map as a bar, ticks [[t in 0..1, label], ...] under it. */
+export function drawLegend(canvas, lut, ticks) {
   const dpr = DPR();
   const W = Math.round(canvas.clientWidth * dpr) || canvas.width, H = Math.round(canvas.clientHeight * dpr) || canvas.height;
   if (canvas.width !== W || canvas.height !== H) { canvas.width = W; canvas.height = H; }
@@ -123,13 +142,12 @@ export function drawLegend(canvas, lut, lo, hi, title) {
   }
   ctx.font = "10px system-ui, sans-serif";
   ctx.fillStyle = "#c9ced6";
-  ctx.textAlign = "center";
-  for (let e = Math.ceil(lo); e <= hi; e++) {
-    const x = x0 + (x1 - x0) * (e - lo) / (hi - lo);
+  for (const [t, label] of ticks) {
+    const x = x0 + (x1 - x0) * t;
     ctx.fillRect(x, 2 + barH, 1, 3);
-    ctx.fillText(fmtPow(e) + (e === hi ? "+" : ""), x, barH + 15);
+    // the labels at the ends stay inside the scale
+    const half = ctx.measureText(label).width / 2;
+    ctx.textAlign = x - half < 0 ? "left" : x + half > w ? "right" : "center";
+    ctx.fillText(label, ctx.textAlign === "left" ? 0 : ctx.textAlign === "right" ? w : x, barH + 15);
   }
-  ctx.textAlign = "left";
-  ctx.fillStyle = "#a1a8b3";
-  ctx.fillText(title, x0, h - 1);
 }

@@ -5,7 +5,7 @@ import { $, state, rt, PANE_NAMES } from "./state.js";
 import { renderInspector } from "./inspector.js";
 import { send } from "./connection.js";
 import { selectPane } from "./panes.js";
-import { drawOverlays, panTo, toImage, zoomBy } from "./view.js";
+import { drawOverlays, panTo, readout, toImage, zoomBy } from "./view.js";
 
 export function attachPointer(wrap, pane) {
   let drag = null;
@@ -56,11 +56,7 @@ export function attachPointer(wrap, pane) {
 
 function hover(wrap, pane, ev) {
   const [ix, iy] = toImage(wrap, ev);
-  const x = Math.floor(ix), y = Math.floor(iy);
-  const r = rt.get(pane.id);
-  const shown = r?.shown?.a;
-  const v = shown ? r.display.value(shown, x, y) : null;
-  $("hover-info").textContent = v ? `${PANE_NAMES[state.panes.indexOf(pane)]} (${x}, ${y})  ${v.map((c) => c.toFixed(4)).join("  ")}` : "";
+  $("hover-info").textContent = readout(pane, Math.floor(ix), Math.floor(iy));
 }
 
 // -- the path inspector ---------------------------------------------------------------------

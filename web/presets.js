@@ -3,7 +3,7 @@
 import { $, state, newPane } from "./state.js";
 import { send, sendAll, sendSync } from "./connection.js";
 import { buildPanes } from "./panes.js";
-import { syncChanged } from "./form.js";
+import { chosenMistake, syncChanged } from "./form.js";
 import { clearInspect } from "./pointer.js";
 
 export const PRESETS = [
@@ -24,10 +24,11 @@ export const PRESETS = [
     panes: ["uniform", "cosine"].map((hemisphere) => ({ settings: { estimator: "bsdf", hemisphere }, target_spp: 64 })) },
   { id: "equal-time", label: "Direct illumination off vs on, equal time", scene: "cbox", sync: "time",
     panes: ["bsdf", "nee"].map((estimator) => ({ settings: { estimator }, target_spp: 65536 })) },
-  // pane B takes the mistake chosen in the page ("Introduce a mistake"), no-cosine if none is
-  { id: "mistake", label: "Spot the mistake: correct (A) vs the mistake chosen for B", scene: "cbox", sync: "spp",
+  // one pane, A or B at random, takes the mistake chosen in the page ("Introduce a mistake"),
+  // no-cosine if none is; which one, and the mistake, stay hidden until revealed
+  { id: "mistake", label: "Spot the mistake: the correct estimator beside the mistake chosen", scene: "cbox", sync: "spp",
     mistakeFromPage: true,
-    panes: [{ settings: { estimator: "mis" }, target_spp: 256 }, { settings: { estimator: "mis", mistake: "no-cosine" }, target_spp: 256 }] },
+    panes: [{ settings: { estimator: "mis" }, target_spp: 256 }, { settings: { estimator: "mis" }, target_spp: 256 }] },
 ];
 
 export function applyPreset(id) {
@@ -40,14 +41,15 @@ export function applyPreset(id) {
   $("sync").value = preset.sync;
   syncChanged();
   state.paused = false;
+  const mistake = preset.mistakeFromPage ? chosenMistake() ?? "no-cosine" : null;
   state.panes = preset.panes.map((p, i) => newPane(i, p));
   state.selected = 0;
-  if (preset.mistakeFromPage) {
-    const s = state.panes[1].settings;
-    s.mistake = $("mistake").value || s.mistake;
-    if (s.mistake === "double-count") s.estimator = "nee";  // double counting is NEE's rule
-    state.selected = 1;
+  if (mistake) {
+    // double counting is NEE's rule: both panes light-sample, so their titles tell nothing
+    if (mistake === "double-count") state.panes.forEach((p) => { p.settings.estimator = "nee"; });
+    state.panes[Math.random() < 0.5 ? 0 : 1].settings.mistake = mistake;
   }
+  state.mistakeHidden = Boolean(mistake);
   clearInspect();
   $("pane-count").value = String(state.panes.length);
   buildPanes();

@@ -26,10 +26,11 @@ export const state = {
   selected: 0,
   paused: false,
   display: { exposure: 0, component: "total", bounce: 1, heatmap: "none", lastHeatmap: "relstderr", heatMax: 0,
-    colormap: "viridis", showReference: false },
+    colormap: "viridis", showReference: false, compare: "none", compareWith: 0, compareRange: -1 },
   view: { zoom: 1, cx: 0, cy: 0, fitted: true },
   plotX: "spp",
   inspect: null,           // { pane, result }
+  mistakeHidden: false,    // "spot the mistake": which pane is wrong, and how, is not shown yet
   sceneSizes: {},          // scene name -> [width, height] once the server told us
 };
 

@@ -1,11 +1,13 @@
 // What the panes show and how: the view (zoom and pan, shared by all panes), the exposure,
-// the part of the light shown, the heatmaps and their colour scale, and the drawing itself.
+// the part of the light shown, the heatmaps, the comparisons and their colour scale, and the
+// drawing itself.
 
-import { $, state, rt, selectedPane } from "./state.js";
+import { $, state, rt, selectedPane, paneById, PANE_NAMES } from "./state.js";
 import { toFloat } from "./frames.js";
-import { drawLegend } from "./plot.js";
+import { decadeTicks, drawLegend } from "./plot.js";
 import { drawPaths } from "./inspector.js";
-import { COLORMAPS } from "./colormaps.js";
+import { COLORMAPS, DIVERGING } from "./colormaps.js";
+import { comparedWith, compareParams, compareReadout, compareScale, wireCompare } from "./compare.js";
 import { sendAll } from "./connection.js";
 import { updatePaneHead } from "./panes.js";
 import { imageSize, layoutPanes } from "./layout.js";
@@ -15,21 +17,37 @@ const HEAT_TITLES = { stderr: "standard error", relstderr: "relative standard er
   relerr: "relative error |x − ref| / √(ref² + 0.01)",
   flip: "HDR-FLIP against the reference: 0 alike … 1 (perceived difference)" };
 const HEAT_DECADES = 3;
+const WEIGHT_TITLE = (s) => `MIS weight w_${s.toLowerCase()}: the ${s} samples' share of the light here `
+  + `(${s} part ÷ both parts); w_light + w_bsdf = 1`;
+const mean3 = (v) => (v[0] + v[1] + v[2]) / 3;
+
+/** What a pane's image means where the view is right but looks empty (shown in the pane). */
+export function viewExplanation(pane) {
+  const s = pane.settings;
+  if (state.display.component === "strategy_bsdf" && s.estimator === "nee") {
+    return "With MIS off, direct light comes from light samples alone: a BSDF-sampled ray that hits a "
+      + "light adds nothing (light sampling counted it), so this part is black, but for lights seen "
+      + "through mirrors and glass.";
+  }
+  return "";
+}
 
 // -- drawing ------------------------------------------------------------------------------
 const dirty = new Set();
 let drawQueued = false;
 export function scheduleDraw(id) {
   dirty.add(id);
+  // the panes compared with a pane change with it
+  if (comparedWith()?.id === id) state.panes.forEach((p) => dirty.add(p.id));
   if (!drawQueued) { drawQueued = true; requestAnimationFrame(flushDraw); }
 }
 export function drawAll() { state.panes.forEach((p) => dirty.add(p.id)); flushDraw(); }
 
-function drawParams() {
+export function drawParams() {
   const d = state.display;
   return { exposure: d.exposure, component: d.component === "bounce" ? `bounce${d.bounce}` : d.component,
     heatmap: d.heatmap, showReference: d.showReference, heatLo: d.heatMax - HEAT_DECADES, heatHi: d.heatMax,
-    lut: COLORMAPS[d.colormap], lutName: d.colormap, view: state.view };
+    lut: COLORMAPS[d.colormap], lutName: d.colormap, divergingLut: DIVERGING, view: state.view };
 }
 
 function flushDraw() {
@@ -38,9 +56,11 @@ function flushDraw() {
   for (const id of dirty) {
     const r = rt.get(id);
     if (!r?.display) continue;
+    const pane = paneById(id);
     // a view that does not apply (its note says why) shows nothing rather than a black image
-    r.shown = r.display.draw(r.info?.note ? { ...p, component: "none", heatmap: "none", showReference: false } : p);
-    const pane = state.panes.find((q) => q.id === id);
+    const compare = pane && !r.info?.note ? compareParams(pane, p.component === "total" ? "mean" : p.component) : null;
+    r.shown = r.display.draw(r.info?.note ? { ...p, component: "none", heatmap: "none", showReference: false } : { ...p, compare });
+    if (r.shown && compare && r.shown.b === "compare") r.shown.label = compare.label;
     if (pane) updatePaneHead(pane);
   }
   dirty.clear();
@@ -56,15 +76,52 @@ export function drawOverlays() {
     const w = r.dom.wrap.clientWidth, h = r.dom.wrap.clientHeight, v = state.view;
     drawPaths(r.dom.svg, insp, ([x, y]) => [((x - v.cx) * v.zoom + w / 2).toFixed(1), ((y - v.cy) * v.zoom + h / 2).toFixed(1)]);
   }
+  drawScale();
   const d = state.display;
-  const legend = $("legend");
-  legend.hidden = !state.panes.some((p) => { const m = rt.get(p.id)?.shown?.mode; return m && m !== "color"; });
-  if (!legend.hidden) drawLegend(legend, COLORMAPS[d.colormap], d.heatMax - HEAT_DECADES, d.heatMax, HEAT_TITLES[d.heatmap]);
   const anyRef = state.panes.some((p) => rt.get(p.id)?.display?.layers.reference);
   const hint = $("ref-hint");
-  hint.hidden = !anyRef;
+  hint.hidden = !anyRef || TOUCH.matches;
+  $("ref-hold").hidden = !anyRef || !TOUCH.matches;
   hint.textContent = d.showReference ? "showing the reference" : "hold Shift to see the reference";
   hint.classList.toggle("active", d.showReference);
+}
+
+/** The colour scale of what the panes show in false colour: a comparison, an MIS weight or a
+ * heatmap (in that order, when panes show several). */
+function drawScale() {
+  const d = state.display, modes = new Set(state.panes.map((p) => rt.get(p.id)?.shown?.mode));
+  const legend = $("legend"), title = $("legend-title");
+  let scale = null;
+  if (modes.has("diff") || modes.has("ratio")) scale = { lut: DIVERGING, ...compareScale() };
+  else if (modes.has("share")) {
+    scale = { lut: COLORMAPS[d.colormap], ticks: [0, 0.25, 0.5, 0.75, 1].map((t) => [t, String(t)]),
+      title: WEIGHT_TITLE(d.component === "weight_light" ? "light" : "BSDF") };
+  } else if ([...modes].some((m) => m && m !== "color")) {
+    scale = { lut: COLORMAPS[d.colormap], ticks: decadeTicks(d.heatMax - HEAT_DECADES, d.heatMax), title: HEAT_TITLES[d.heatmap] };
+  }
+  legend.hidden = title.hidden = !scale;
+  legend.closest(".viewbar").classList.toggle("scale", Boolean(scale));
+  if (!scale) return;
+  drawLegend(legend, scale.lut, scale.ticks);
+  title.textContent = scale.title;
+}
+
+/** The hover readout of pixel (x, y) of a pane: its values, and for an MIS weight both
+ * weights and their sum, for a comparison both panes' values. */
+export function readout(pane, x, y) {
+  const r = rt.get(pane.id), shown = r?.shown;
+  if (!shown) return "";
+  const name = PANE_NAMES[state.panes.indexOf(pane)];
+  if (shown.mode === "diff" || shown.mode === "ratio") return `${name} ${compareReadout(pane, shown, x, y)}`;
+  const v = r.display.value(shown.a, x, y);
+  if (!v) return "";
+  if (shown.mode === "share") {
+    const l = mean3(r.display.value("strategy_light", x, y)), b = mean3(r.display.value("strategy_bsdf", x, y));
+    if (l + b <= 0) return `${name} (${x}, ${y})  no light from light or BSDF samples`;
+    const wl = l / (l + b);
+    return `${name} (${x}, ${y})  w_light ${wl.toFixed(3)} + w_bsdf ${(1 - wl).toFixed(3)} = 1`;
+  }
+  return `${name} (${x}, ${y})  ${v.map((c) => c.toFixed(4)).join("  ")}`;
 }
 
 // -- zoom and pan -------------------------------------------------------------------------
@@ -135,7 +192,22 @@ export function normaliseExposure() {
 export function setShowReference(on) {
   if (state.display.showReference === on) return;
   state.display.showReference = on;
+  $("ref-hold").classList.toggle("active", on);
   drawAll();
+}
+
+// touch screens have no Shift: a button shows the reference while it is held
+const TOUCH = matchMedia("(pointer: coarse)");
+
+function wireReferenceButton() {
+  const hold = $("ref-hold");
+  hold.addEventListener("pointerdown", (ev) => {
+    ev.preventDefault();
+    try { hold.setPointerCapture(ev.pointerId); } catch (e) { /* a pointer already gone */ }
+    setShowReference(true);
+  });
+  for (const type of ["pointerup", "pointercancel", "lostpointercapture"]) hold.addEventListener(type, () => setShowReference(false));
+  hold.addEventListener("contextmenu", (ev) => ev.preventDefault());      // a long press is not a menu
 }
 
 export function setHeatmap(h) {
@@ -179,5 +251,7 @@ export function wireView() {
     drawAll();
   });
   $("colormap").addEventListener("change", () => { state.display.colormap = $("colormap").value; drawAll(); });
+  wireCompare(drawAll);
+  wireReferenceButton();
   new ResizeObserver(() => { layoutPanes(); if (state.view.fitted) fit(); else drawAll(); scheduleStats(); }).observe($("panes"));
 }

@@ -3,7 +3,8 @@
 breaks, refuses those that mean nothing for the pane's estimator, renders the one chosen (the
 pane title and the server's list of renders say WRONG); a biased mistake's relMSE stops
 falling while the correct estimator's keeps falling; "Spot the mistake" puts the correct
-estimator beside the mistake chosen in the page; the uniform / power / tree presets.
+estimator beside the mistake chosen in the page, hidden until revealed; the uniform / power /
+tree presets.
 
 PATHLAB_SCREENSHOT=1 refreshes the lecture's screenshots, docs/screens-lecture-*.png."""
 from __future__ import annotations
@@ -96,10 +97,26 @@ def test_mistakes_that_mean_nothing_for_the_estimator_are_disabled(page, live_se
     assert not page.errors
 
 
+def assert_nothing_tells(page):
+    """No title, badge, statistic, legend, hint or lecture bar names the mistake or says WRONG
+    (the select lists every mistake there is: that tells nothing)."""
+    text = page.evaluate("() => ['.viewport', '.sidebar', '#mistake-hint', '#lecture-bar']"
+                         ".map((s) => document.querySelector(s).innerText).join('\\n')")
+    assert "WRONG" not in text and not any(m in text for m in MISTAKES), text
+
+
+def wrong_pane(page):
+    """The pane with the mistake (the preset puts it in A or B at random)."""
+    bugs = [page.evaluate(SETTINGS, i)["mistake"] for i in (0, 1)]
+    assert bugs.count(None) == 1, bugs
+    return 1 - bugs.index(None)
+
+
 def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page, live_server, tmp_path):
-    """Choose "no selection pdf", apply the preset: A is the correct estimator, B the mistake.
-    B's relMSE against the reference stops falling (the bias stays), A's keeps falling as
-    1/N. Saved as the lecture's screenshot of the mistakes."""
+    """Choose "no selection pdf", apply the preset: one pane is the correct estimator, the
+    other (A or B) the mistake, and nothing on the page says which until it is revealed. The
+    wrong pane's relMSE against the reference stops falling (the bias stays), the correct
+    one's keeps falling as 1/N. Saved as the lecture's screenshot of the mistakes."""
     open_viewer(page, live_server, SHOTS)
     page.select_option("#mistake", "no-selection-pdf")
     page.select_option("#preset", "mistake")
@@ -110,42 +127,51 @@ def test_spot_the_mistake_shows_the_correct_estimator_beside_the_one_chosen(page
         page.dispatch_event("#target-spp", "change")
     a = wait_pane(page, 0, "r.state === 'done'", timeout=90_000)      # a hang guard
     wait_pane(page, 1, "r.state === 'done'", timeout=90_000)
-    right, wrong = page.evaluate(SETTINGS, 0), page.evaluate(SETTINGS, 1)
+    bad = wrong_pane(page)
+    right, wrong = page.evaluate(SETTINGS, 1 - bad), page.evaluate(SETTINGS, bad)
     assert right["mistake"] is None and right["estimator"] == "mis"
     assert wrong["mistake"] == "no-selection-pdf" and wrong["estimator"] == "mis"
+    # hidden: both titles alike, no mistake named anywhere, the select says it is hidden
     heads = page.locator(".pane .desc")
-    assert "WRONG" not in heads.nth(0).inner_text()
-    assert "WRONG (mistake no-selection-pdf)" in heads.nth(1).inner_text()
-    assert page.locator("#mistake").input_value() == "no-selection-pdf"      # B's settings are shown
+    assert heads.nth(0).inner_text() == heads.nth(1).inner_text() == "MIS (balance)"
+    assert_nothing_tells(page)
+    assert page.locator("#mistake").is_disabled() and page.locator("#mistake").input_value() == "?"
     # the error plot's signature: at 16 times the samples, about 1/16 of the correct
     # estimator's error, and nearly the same error for the mistake
     spp = a["spp"]
     assert spp == SPOT_SPP
-    ha, hb = history(page, 0), history(page, 1)
+    ha, hb = history(page, 1 - bad), history(page, bad)
     fall_a = relmse_at(ha, spp) / relmse_at(ha, spp // 16)
     fall_b = relmse_at(hb, spp) / relmse_at(hb, spp // 16)
     assert fall_a < 0.25, fall_a
     assert fall_b > 0.7, fall_b
     assert relmse_at(hb, spp) > 10 * relmse_at(ha, spp)
+    # revealed: the wrong pane says so, and the form shows its mistake
+    page.locator("#reveal").click()
+    assert "WRONG (mistake no-selection-pdf)" in heads.nth(bad).inner_text()
+    assert "WRONG" not in heads.nth(1 - bad).inner_text()
+    page.locator(".pane-head").nth(bad).click()
+    assert page.locator("#mistake").input_value() == "no-selection-pdf"
+    assert page.locator("#reveal").is_hidden()
     screenshot(page, shot_path(tmp_path, "lecture-mistake"))
-    # another mistake for B after the preset: B renders it, A keeps its render
-    b = pane(page, 1)
+    # another mistake for the wrong pane after the preset: it renders it, the other keeps its render
+    b, kept = pane(page, bad), pane(page, 1 - bad)
     page.select_option("#mistake", "rr-no-compensation")
-    wait_pane(page, 1, f"r.gen > {b['gen']}")
-    assert page.evaluate(SETTINGS, 1)["mistake"] == "rr-no-compensation"
-    assert pane(page, 0)["gen"] == a["gen"]
-    # double counting is NEE's rule: the preset shows it in a pane of light sampling
+    wait_pane(page, bad, f"r.gen > {b['gen']}")
+    assert page.evaluate(SETTINGS, bad)["mistake"] == "rr-no-compensation"
+    assert pane(page, 1 - bad)["gen"] == kept["gen"]
+    # double counting is NEE's rule: the preset shows it beside NEE, in panes of light sampling
     page.select_option("#mistake", "double-count")
     page.select_option("#preset", "mistake")
-    # choosing the mistake re-renders B with it under MIS first; the preset then switches B to
-    # NEE: wait for that render, not for the first one that shows the mistake
-    page.wait_for_function(f"() => {{ const s = ({SETTINGS})(1); return s && s.mistake === "
-                           f"'double-count' && s.estimator === 'nee'; }}")
+    page.wait_for_function(f"() => [0, 1].every((i) => {{ const s = ({SETTINGS})(i); return s && "
+                           f"s.estimator === 'nee'; }}) && [0, 1].some((i) => ({SETTINGS})(i).mistake === 'double-count')")
+    assert heads.nth(0).inner_text() == heads.nth(1).inner_text()
     # without a chosen mistake, the preset shows no-cosine
+    page.locator("#reveal").click()
+    page.locator(".pane-head").nth(0).click()
     page.select_option("#mistake", "")
     page.select_option("#preset", "mistake")
-    page.wait_for_function(f"() => ({SETTINGS})(1) && ({SETTINGS})(1).mistake === 'no-cosine'")
-    assert page.evaluate(SETTINGS, 0)["mistake"] is None
+    page.wait_for_function(f"() => [0, 1].some((i) => ({SETTINGS})(i) && ({SETTINGS})(i).mistake === 'no-cosine')")
     assert not page.errors
 
 

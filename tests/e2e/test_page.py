@@ -243,7 +243,8 @@ def test_side_by_side_presets(page, live_server, tmp_path):
     # zoom and pan are shared by all panes
     keys_to_page(page)
     page.keyboard.press("+")
-    assert len({page.locator(".pane canvas").nth(i).bounding_box()["width"] for i in range(6)}) == 1
+    widths = [page.locator(".pane canvas").nth(i).bounding_box()["width"] for i in range(6)]
+    assert max(widths) - min(widths) < 0.1, widths          # the grid's columns, to a layout unit
     page.keyboard.press("f")
     page.wait_for_function("() => window.pathlab.state.view.fitted")
     page.mouse.move(0, 0)

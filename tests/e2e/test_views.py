@@ -17,7 +17,7 @@ def test_switching_show_keeps_the_spp_counter_rising(page, live_server):
     last = wait_pane(page, 0, f"r.gen === {gen} && r.spp > {first['spp']}")["spp"]
     for component in ("direct", "indirect", "emitted", "bounce", "strategy_light", "weight_bsdf", "total"):
         page.select_option("#component", component)
-        buffer = {"bounce": "bounce1", "total": "mean"}.get(component, component)
+        buffer = {"bounce": "bounce1", "total": "mean", "weight_bsdf": "strategy_bsdf"}.get(component, component)
         page.wait_for_function(f"() => window.pathlab.rt.get(0).display.layers['{buffer}']")
         now = wait_pane(page, 0, f"r.spp > {last}")
         assert now["gen"] == gen, component             # the same render, not a new one

@@ -1,0 +1,227 @@
+"""A lecture without a stumble, in a real Chromium at the screens where each rough edge showed:
+the keys after a choice in a select, "spot the mistake" hidden until the instructor reveals it
+(the class reveals with the instructor), the panes' titles, a loading sign, the equal-time
+budget and the empty plot on the projector, the layout at 1280 × 800, six panes and a touch
+button for the reference on a phone, and a class link to no class."""
+from __future__ import annotations
+
+import re
+
+from renderer.settings import MISTAKES
+
+from .test_mistakes import SHOTS, assert_nothing_tells, screenshot
+from .test_page import keys_to_page, open_viewer, wait_pane
+from .test_screens import no_sideways_scrolling, screen, shot_path  # noqa: F401  (a fixture)
+
+SMALL = "?scale=4"
+TITLES = "() => [...document.querySelectorAll('.pane .desc')].map((e) => e.textContent)"
+STEP = "(i) => window.pathlab.screens.go(i)"
+
+
+def lecture_steps(page):
+    page.wait_for_function("() => window.pathlab.screens.lecture()")
+    return page.evaluate("() => window.pathlab.screens.lecture().steps")
+
+
+def test_the_keys_work_after_a_choice_in_a_select(screen, live_server):
+    page = screen(1280, 800)
+    open_viewer(page, live_server, SMALL)
+    page.select_option("#preset", "heuristics")          # focus stays on nothing that eats keys
+    page.keyboard.press("p")
+    assert page.evaluate("document.body.classList.contains('presenting')")
+    page.keyboard.press("p")
+    page.select_option("#heatmap", "stderr")
+    page.keyboard.press("h")                             # H: the heatmap off again
+    assert page.evaluate("window.pathlab.state.display.heatmap") == "none"
+    page.select_option("#component", "direct")
+    page.keyboard.press("e")
+    assert page.locator("#exposure-value").inner_text() == "0.5"
+    # a text field keeps its keys; a select stepped with the arrow keys keeps the focus
+    page.locator("#seed").focus()
+    page.keyboard.press("e")
+    assert page.locator("#exposure-value").inner_text() == "0.5"
+    page.locator("#component").focus()
+    page.keyboard.press("ArrowDown")
+    assert page.evaluate("document.activeElement.id") == "component"
+    assert page.locator("#component").input_value() == "indirect"
+    assert not page.errors
+
+
+def test_spot_the_mistake_is_hidden_until_the_instructor_reveals_it(screen, live_server, tmp_path):
+    """The projector (1920 × 1080, presenting) leads a class; a phone follows. On a mistake
+    step neither says which pane is wrong or what the mistake is; M on the instructor's page
+    reveals it on both."""
+    teacher = screen(1920, 1080)
+    open_viewer(teacher, live_server, SHOTS)
+    teacher.locator("#class-link").click()
+    teacher.wait_for_function("() => document.querySelector('#class-url').value.includes('?follow=')")
+    student = screen(390, 844, touch=True)
+    student.goto(teacher.locator("#class-url").input_value())
+    student.wait_for_function("() => window.pathlab && window.pathlab.state.welcome && window.pathlab.screens.following()")
+    keys_to_page(teacher)
+    teacher.keyboard.press("p")
+    steps = lecture_steps(teacher)
+    spot = [i for i, s in enumerate(steps) if any(p["settings"].get("mistake") for p in s["panes"])]
+    assert len(spot) >= 3
+    # the wrong pane is not always the same one
+    assert len({next(k for k, p in enumerate(steps[i]["panes"]) if p["settings"].get("mistake")) for i in spot}) == 2
+    i = spot[0]
+    wrong = next(k for k, p in enumerate(steps[i]["panes"]) if p["settings"].get("mistake"))
+    bug = steps[i]["panes"][wrong]["settings"]["mistake"]
+    teacher.evaluate(STEP, i)
+    for pg in (teacher, student):
+        pg.wait_for_function(f"() => window.pathlab.screens.step() === {i} && window.pathlab.state.mistakeHidden")
+        wait_pane(pg, wrong, "true", timeout=60_000)
+        titles = pg.evaluate(TITLES)
+        assert len(set(titles)) == 1, titles                      # the panes' titles are alike
+        assert_nothing_tells(pg)
+    assert teacher.locator("#lecture-reveal").is_visible()
+    wait_pane(teacher, 1 - wrong, "r.spp >= 16", timeout=60_000)
+    screenshot(teacher, shot_path(tmp_path, "lecture-spot"))
+    assert student.locator("#mistake").input_value() == "?" and student.locator("#reveal").is_disabled()
+    # M reveals it: on the projector at once, on the phone with the class state
+    teacher.keyboard.press("m")
+    for pg in (teacher, student):
+        pg.wait_for_function("() => !window.pathlab.state.mistakeHidden")
+        pg.wait_for_function(f"() => ({TITLES})()[{wrong}].startsWith('WRONG (mistake {bug})')")
+        assert "WRONG" not in pg.evaluate(TITLES)[1 - wrong]
+    assert f"the mistake: pane {'AB'[wrong]}: {bug}" in teacher.locator("#lecture-step").inner_text()
+    assert teacher.locator("#lecture-reveal").is_hidden()
+    assert not teacher.errors and not student.errors
+
+
+def test_the_projector_shows_loading_budgets_titles_and_an_empty_plot_whole(screen, live_server):
+    page = screen(1920, 1080)
+    open_viewer(page, live_server, SMALL)
+    keys_to_page(page)
+    page.keyboard.press("p")
+    steps = lecture_steps(page)
+    # a pane is never blank without a sign: until its first frame it says its render is coming
+    veach = next(i for i, s in enumerate(steps) if s["scene"] == "veach_mis" and len(s["panes"]) == 3)
+    page.evaluate(STEP, veach)
+    page.wait_for_function(f"() => window.pathlab.screens.step() === {veach}")
+    blank_without_sign = """() => [...window.pathlab.rt.values()].filter((r) => r.dom && !r.shown
+        && !(r.dom.badge.classList.contains('loading') && r.dom.badge.offsetParent !== null)).length"""
+    seen_loading = False
+    for _ in range(40):
+        assert page.evaluate(blank_without_sign) == 0
+        seen_loading |= page.evaluate("() => document.querySelectorAll('.pane-badge.loading').length > 0")
+        if page.evaluate("() => [...window.pathlab.rt.values()].every((r) => r.shown)"):
+            break
+        page.wait_for_timeout(50)
+    assert seen_loading
+    # the titles name every setting in which panes differ, defaults too, whole
+    lights = next(i for i, s in enumerate(steps) if s["scene"] == "many_lights" and len(s["panes"]) == 2)
+    page.evaluate(STEP, lights)
+    page.wait_for_function(f"() => window.pathlab.screens.step() === {lights}")
+    assert page.evaluate(TITLES) == ["DI on: light sampling · uniform lights", "DI on: light sampling · lights by power"]
+    heuristics = next(i for i, s in enumerate(steps) if any(p["settings"].get("heuristic") == "power" for p in s["panes"]))
+    page.evaluate(STEP, heuristics)
+    page.wait_for_function(f"() => window.pathlab.screens.step() === {heuristics}")
+    assert page.evaluate(TITLES) == ["MIS (balance)", "MIS (power)"]
+    uncut = """() => [...document.querySelectorAll('.pane .desc')].every((e) => e.scrollWidth <= e.clientWidth + 1
+        && e.getBoundingClientRect().right <= e.closest('.pane').getBoundingClientRect().right + 1)"""
+    assert page.evaluate(uncut)
+    # an equal-time pane shows its time against the budget, not a target of 65536 spp
+    equal = next(i for i, s in enumerate(steps) if s["sync"] == "time")
+    page.evaluate(STEP, equal)
+    wait_pane(page, 0, "true", timeout=60_000)
+    page.wait_for_function("() => /^[0-9]+ spp · [0-9.]+ \\/ 10 s$/.test(document.querySelector('.pane .spp').textContent)")
+    assert "65536" not in page.locator(".viewport").inner_text()
+    # the empty plot's sentence stays inside the plot
+    box = page.evaluate("""async () => {
+        const { drawPlot } = await import('/static/plot.js');
+        const c = document.createElement('canvas');
+        c.style.cssText = 'width: 300px; height: 200px; position: fixed; left: 0; top: 0';
+        document.body.append(c);
+        const ctx = c.getContext('2d');
+        ctx.textAlign = 'right';                      // what the last plot left behind
+        drawPlot(c, [], { xLabel: 'x', yLabel: 'y', font: 24 });
+        const d = ctx.getImageData(0, 0, c.width, c.height).data;
+        let lo = c.width, hi = -1;
+        for (let y = 0; y < c.height; y++) for (let x = 0; x < c.width; x++)
+            if (d[4 * (y * c.width + x) + 3] > 0) { lo = Math.min(lo, x); hi = Math.max(hi, x); }
+        c.remove();
+        return [lo, hi, c.width];
+    }""")
+    assert 2 <= box[0] < box[1] <= box[2] - 3, box
+    assert not page.errors
+
+
+def fits(page, sel, every_option=True):
+    """Whether the select shows its text whole: the text of its choice (or of every choice)
+    in its own font, with room for the arrow, inside its box."""
+    return page.evaluate("""([sel, every]) => {
+        const s = document.querySelector(sel), cs = getComputedStyle(s);
+        const ctx = document.createElement('canvas').getContext('2d');
+        ctx.font = `${cs.fontWeight} ${cs.fontSize} ${cs.fontFamily}`;
+        const room = s.clientWidth - parseFloat(cs.paddingLeft) - parseFloat(cs.paddingRight) - 20;
+        const texts = every ? [...s.options].map((o) => o.text) : [s.selectedOptions[0].text];
+        return texts.every((t) => ctx.measureText(t).width <= room);
+    }""", [sel, every_option])
+
+
+def test_the_laptop_layout_at_1280(screen, live_server):
+    page = screen(1280, 800)
+    open_viewer(page, live_server, SMALL)
+    assert no_sideways_scrolling(page)
+    for sel in ("#scene", "#resolution", "#pane-count", "#sync", "#component", "#heatmap", "#colormap",
+                "#compare", "#heuristic", "#light-selection", "#hemisphere", "#mistake"):
+        assert fits(page, sel), sel
+    assert fits(page, "#preset", every_option=False)
+    # Show and Heatmap above the fold
+    for sel in ("#component", "#heatmap"):
+        box = page.locator(sel).bounding_box()
+        assert box["y"] + box["height"] <= 800, sel
+    # scenes by their titles
+    titles = page.evaluate("() => [...document.querySelectorAll('#scene option')].map((o) => o.text)")
+    assert any(t.startswith("Material spheres") for t in titles) and not any("_" in t for t in titles)
+    # the reference hint on one line, with a heatmap's scale beside it
+    page.select_option("#heatmap", "relstderr")
+    page.wait_for_function("() => !document.querySelector('#legend').hidden && !document.querySelector('#ref-hint').hidden")
+    hint = page.locator("#ref-hint").bounding_box()
+    assert hint["height"] < 24 and hint["width"] > 150
+    assert page.locator("#ref-hold").is_hidden()
+    # a class link to no class shows the error alone
+    page.goto(live_server.url + "?follow=no-such-class")
+    page.wait_for_function("() => /no such class/.test(document.querySelector('#follow-status').textContent)")
+    assert page.locator("#follow-toggle").is_hidden()
+    # the sampling lab's three charts on one row
+    page.goto(live_server.url + "static/warptest.html")
+    tops = page.evaluate("() => [...document.querySelectorAll('.plots canvas')].map((c) => c.getBoundingClientRect().top)")
+    assert len(tops) == 3 and max(tops) - min(tops) < 1, tops
+    assert not page.errors
+
+
+def test_a_phone_shows_six_titles_and_a_button_for_the_reference(screen, live_server):
+    page = screen(390, 844, touch=True)
+    open_viewer(page, live_server)
+    page.locator(".controls > fieldset > legend").first.tap()
+    page.select_option("#preset", "fig16.1")
+    page.wait_for_function("() => document.querySelectorAll('.pane').length === 6")
+    for i in range(6):
+        wait_pane(page, i, "true", timeout=60_000)
+    shown = page.evaluate("""() => [...document.querySelectorAll('.pane .desc')].map((e) => {
+        const b = e.getBoundingClientRect();
+        return [e.textContent, b.width, b.height, e.scrollWidth <= e.clientWidth + 1]; })""")
+    for text, width, height, whole in shown:
+        assert re.match(r"DI (off|on): ", text) and width > 60 and height > 10 and whole, shown
+    assert no_sideways_scrolling(page)
+    canvas = page.locator(".pane canvas").nth(5).bounding_box()
+    assert canvas["height"] > 60
+    # no Shift on a phone: a button shows the reference while it is held
+    hold = page.locator("#ref-hold")
+    hold.wait_for(state="visible")
+    assert page.locator("#ref-hint").is_hidden()
+    box = hold.bounding_box()
+    page.evaluate("""([x, y]) => {
+        const b = document.querySelector('#ref-hold');
+        b.dispatchEvent(new PointerEvent('pointerdown', { pointerId: 31, pointerType: 'touch', clientX: x, clientY: y, bubbles: true, isPrimary: true }));
+    }""", [box["x"] + 5, box["y"] + 5])
+    assert page.evaluate("window.pathlab.state.display.showReference")
+    page.wait_for_function("() => [...window.pathlab.rt.values()].some((r) => r.shown && r.shown.a === 'reference')")
+    page.evaluate("""() => document.querySelector('#ref-hold').dispatchEvent(new PointerEvent('pointerup',
+        { pointerId: 31, pointerType: 'touch', bubbles: true, isPrimary: true }))""")
+    assert not page.evaluate("window.pathlab.state.display.showReference")
+    assert not page.errors
+    assert not any(m in page.locator(".viewport").inner_text() for m in MISTAKES)

@@ -182,6 +182,17 @@ def test_the_laptop_layout_at_1280(screen, live_server):
     hint = page.locator("#ref-hint").bounding_box()
     assert hint["height"] < 24 and hint["width"] > 150
     assert page.locator("#ref-hold").is_hidden()
+    # no-offset's hint says what the class sees: the Cornell box all but black
+    page.select_option("#heatmap", "none")
+    start = wait_pane(page, 0, "true")
+    page.select_option("#mistake", "no-offset")
+    wait_pane(page, 0, f"r.gen > {start['gen']} && r.spp >= 2")
+    assert "black" in page.locator("#mistake-hint").inner_text()
+    dark = page.evaluate("""() => { const l = window.pathlab.rt.get(0).display.layers.mean, n = l.width * l.height;
+        const f = (h) => (h & 0x7fff) < 0x2000;     // float16 below 2^-7 (0.0078)
+        let k = 0; for (let i = 0; i < n; i++) if (f(l.pixels[3 * i]) && f(l.pixels[3 * i + 1]) && f(l.pixels[3 * i + 2])) k++;
+        return k / n; }""")
+    assert dark > 0.8, dark
     # a class link to no class shows the error alone
     page.goto(live_server.url + "?follow=no-such-class")
     page.wait_for_function("() => /no such class/.test(document.querySelector('#follow-status').textContent)")

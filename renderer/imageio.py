@@ -61,8 +61,10 @@ def _test_pause(path: Path, seconds: float = 60.0):
     _writes += 1
     k, _, marker = pause.partition(":")
     if _writes == int(k):
-        with open(marker, "w") as f:
+        # The marker appears whole (written, then renamed) so the test never reads it half-made.
+        with open(marker + ".tmp", "w") as f:
             f.write(path.name + "\n")
+        os.replace(marker + ".tmp", marker)
         time.sleep(seconds)
 
 

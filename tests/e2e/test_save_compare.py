@@ -20,6 +20,7 @@ from .test_page import canvas_pixels, keys_to_page, open_viewer, wait_pane
 from .test_screens import screen, shot_path  # noqa: F401  (a fixture)
 
 SMALL = "?scale=4"
+BACKGROUND = [18, 20, 23]     # display.js: the colour of no image
 LAYER = """([i, name]) => { const l = window.pathlab.rt.get(i).display.layers[name];
     return l && { w: l.width, h: l.height, spp: l.spp, v: Array.from(window.pathlab_float(l)) }; }"""
 FLOATS = """() => { window.pathlab_float = (l) => { if (!l.half) return l.pixels;
@@ -103,7 +104,13 @@ def test_compare_panes_as_a_difference_and_a_ratio(screen, live_server, tmp_path
         px = canvas_pixels(page, 1)
         h, w = px.shape[:2]
         centre = px[h // 3: 2 * h // 3, w // 3: 2 * w // 3].reshape(-1, 3)
-        assert np.abs(centre - middle).max() <= 2, (mode, centre.mean(0), middle)
+        alike = np.abs(centre - middle).max(-1) <= 2
+        # a ratio of two zeros is no light in either: the background's colour there, and the
+        # browser's scaling of the canvas blends the two colours where they meet
+        lo, hi = np.minimum(middle, BACKGROUND) - 2, np.maximum(middle, BACKGROUND) + 2
+        nothing = ((centre >= lo) & (centre <= hi)).all(-1)
+        assert (alike | (nothing if mode == "ratio" else False)).all() and alike.mean() > 0.9, \
+            (mode, alike.mean(), middle)
         assert page.locator(".pane-badge").nth(1).inner_text() == ("B − A" if mode == "diff" else "B / A")
     # another seed for B: now the ratio has both sides of the map, and the readout says so
     page.locator(".pane-head").nth(1).click()

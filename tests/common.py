@@ -4,12 +4,27 @@ Everything here is inside the repository: the tests judge the checkout they belo
 from __future__ import annotations
 
 import functools
+import socket
+import urllib.request
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
 REFERENCES = SCENES / "references"
 WEB = ROOT / "web"
+
+
+def free_port() -> int:
+    """A TCP port of the loopback that nothing listens on now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def fetch(url):
+    """(status, body) of an HTTP GET."""
+    with urllib.request.urlopen(url, timeout=10) as r:
+        return r.status, r.read()
 
 
 @functools.lru_cache(maxsize=None)

@@ -26,7 +26,8 @@ from common import REFERENCES, ROOT, SCENES, builtin_scene  # noqa: F401 (re-exp
 TIMED = {"test_reliability_server.py", "test_reliability_cli.py", "test_server.py", "e2e"}
 SPREAD = {"test_anisotropic.py", "test_bsdfs_against_mitsuba.py", "test_closed_forms.py",
           "test_reliability_numerics.py", "test_robustness.py", "test_warps.py",
-          "test_bsdf_sampling.py", "test_fresnel.py", "test_lights.py", "test_samplers.py"}
+          "test_bsdf_sampling.py", "test_fresnel.py", "test_lights.py", "test_samplers.py",
+          "test_docs.py"}
 
 
 def pytest_configure(config):

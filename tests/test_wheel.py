@@ -12,12 +12,10 @@ from __future__ import annotations
 
 import json
 import os
-import socket
 import subprocess
 import sys
 import tarfile
 import time
-import urllib.request
 import zipfile
 from pathlib import Path
 
@@ -25,7 +23,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from common import ROOT, WEB
+from common import ROOT, WEB, fetch, free_port
 
 def run(cmd, cwd, env, timeout=120):
     out = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
@@ -100,17 +98,6 @@ def test_render_and_compare_from_outside_the_checkout(installed):
     assert grid["rows"] == ["nee", "mis"] and len(grid["cells"]) == 4
     assert all(np.isfinite(c["relmse"]) and c["relmse"] > 0 for c in grid["cells"])
     assert Image.open(work / "grid.png").size[0] > 2 * 32
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def fetch(url):
-    with urllib.request.urlopen(url, timeout=10) as r:
-        return r.status, r.read()
 
 
 def test_serve_from_outside_the_checkout(installed):

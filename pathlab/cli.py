@@ -16,6 +16,7 @@ try:
     import click
 
     import renderer
+    import server
     from renderer import BUFFERS, PathLabError
     from pathlab import batch
     from pathlab.common import column_label, estimator_list, positive_list
@@ -312,33 +313,31 @@ def sweep(spec, out, workers, scheduler, quiet):
         sys.exit(130)
 
 
+def _server_limits(command):
+    """The server's limits as options, with their defaults and help (server.LIMITS, which
+    `python -m server` reads too)."""
+    for limit in reversed(server.LIMITS):
+        kind = (click.IntRange(limit.minimum) if limit.type is int else click.FloatRange(min=limit.minimum))
+        command = click.option(limit.flag, limit.name, type=kind, default=limit.default, show_default=True,
+                               help=limit.help)(command)
+    return command
+
+
 @cli.command()
-@click.option("--host", default="127.0.0.1", show_default=True,
+@click.option("--host", default=server.HOST, show_default=True,
               help="address to bind; 0.0.0.0 serves the network (a warning says so)")
-@click.option("--port", type=click.IntRange(1, 65535), default=8000, show_default=True)
-@click.option("--scene", default="cbox", show_default=True,
+@click.option("--port", type=click.IntRange(1, 65535), default=server.PORT, show_default=True)
+@click.option("--scene", default=server.SCENE, show_default=True,
               help="the scene shown first: a name from the scene folders or an XML path")
 @click.option("--scene-dir", "scene_dirs", multiple=True, type=click.Path(file_okay=False),
               help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
-@click.option("--max-renders", type=click.IntRange(1), default=64, show_default=True,
-              help="renders held at once, shared ones counted once")
-@click.option("--max-memory", "max_memory_mib", type=click.IntRange(1), default=2048, show_default=True,
-              help="MiB the held renders may take")
-@click.option("--max-resolution", type=click.IntRange(1), default=1024, show_default=True,
-              help="pixels a side")
-@click.option("--max-spp", type=click.IntRange(1), default=65536, show_default=True,
-              help="the largest target spp")
-@click.option("--max-messages-per-second", type=click.FloatRange(min=0.1), default=20.0,
-              show_default=True, help="messages a page may send a second (pings aside)")
-@click.option("--max-connections-per-client", type=click.IntRange(1), default=16, show_default=True,
-              help="connections from one address")
+@_server_limits
 @click.option("--lecture", type=click.Path(dir_okay=False),
               help="a lecture file (JSON: the steps ← and → go through in presentation mode); "
                    "default: the built-in lecture")
 def serve(host, port, scene, scene_dirs, lecture, **limits):
     """Start the web viewer (open http://HOST:PORT in a browser; add ?instructor=1 for the
     panel of connected viewers and renders)."""
-    import server
     server.serve(host=host, port=port, scene=scene, scene_dirs=list(scene_dirs) or None, lecture=lecture,
                  **limits)
 

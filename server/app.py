@@ -11,7 +11,7 @@ shows it), ``/api/lecture`` the lecture (server.lecture), ``/api/download/TOKEN`
 a class that follows the instructor's page (server.follow), ``/ws`` the WebSocket (see
 server.protocol).
 
-Limits for a server on a LAN (ServerConfig): renders held in total (max_renders, and
+Limits for a server on a LAN (server.config.ServerConfig, their defaults' one home): renders held in total (max_renders, and
 max_memory_mib of their films), the largest image side and target spp, messages a second per
 connection (pings are free) and connections per client address. Each refusal is an
 ``error`` message with a code (``render_limit``, ``limit``, ``rate_limit``,
@@ -37,6 +37,7 @@ from . import protocol as P
 from .follow import Classroom, FollowError
 from .downloads import Downloads
 from .hub import THREAD_PREFIX, Hub, cpu_cores
+from .config import ServerConfig
 from .lecture import load_lecture
 from .scenes import SceneCatalog
 from .session import Session
@@ -48,19 +49,6 @@ WEB_DIR = resources.web_dir()
 CONNECTION_LIMIT_CLOSE = 4008      # the close code after a connection_limit error
 CSP = ("default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
        "connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'; form-action 'none'")
-
-
-@dataclass
-class ServerConfig:
-    max_renders: int = 64
-    max_resolution: int = 1024
-    max_spp: int = 65536
-    render_threads: int = 1
-    default_scene: str | None = None
-    max_memory_mib: int = 2048
-    max_messages_per_second: float = 20.0
-    max_connections_per_client: int = 16
-    max_scene_memory_mib: int = 2048
 
 
 @dataclass
@@ -106,11 +94,14 @@ class ServerContext:
                 "viewers": [s.describe() for s in list(self.sessions)], "jobs": hub.describe()}
 
 
-def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 1024, max_spp: int = 65536,
+def create_app(scene_dirs=None, max_renders: int = ServerConfig.max_renders,
+               max_resolution: int = ServerConfig.max_resolution, max_spp: int = ServerConfig.max_spp,
                *, default_scene: str | None = None, render_threads: int | None = None,
-               max_memory_mib: int = 2048, max_messages_per_second: float = 20.0,
-               max_connections_per_client: int = 16, render_factory=None,
-               preload: bool = False, lecture=None, max_scene_memory_mib: int = 2048) -> FastAPI:
+               max_memory_mib: int = ServerConfig.max_memory_mib,
+               max_messages_per_second: float = ServerConfig.max_messages_per_second,
+               max_connections_per_client: int = ServerConfig.max_connections_per_client,
+               render_factory=None, preload: bool = False, lecture=None,
+               max_scene_memory_mib: int = ServerConfig.max_scene_memory_mib) -> FastAPI:
     """The viewer app. scene_dirs: folders of *.xml scenes (None: the built-in scenes); the
     caps bound the renders held (count and MiB), pixels per side, target spp, messages a
     second per connection and connections per client address. render_threads (default 1)
@@ -120,9 +111,12 @@ def create_app(scene_dirs=None, max_renders: int = 64, max_resolution: int = 102
     max_scene_memory_mib bounds the compiled scenes kept for the next render (server.scenes:
     a scene is parsed once while its files are unchanged)."""
     threads = render_threads or 1
-    config = ServerConfig(max_renders, max_resolution, max_spp, threads, default_scene,
-                          max_memory_mib, max_messages_per_second, max_connections_per_client,
-                          max_scene_memory_mib)
+    config = ServerConfig(max_renders=max_renders, max_memory_mib=max_memory_mib,
+                          max_resolution=max_resolution, max_spp=max_spp,
+                          max_messages_per_second=max_messages_per_second,
+                          max_connections_per_client=max_connections_per_client,
+                          max_scene_memory_mib=max_scene_memory_mib, render_threads=threads,
+                          default_scene=default_scene)
     catalog = SceneCatalog(scene_dirs, max_scene_memory_mib << 20)
     hub = Hub(max_renders, render_factory, workers=max(1, cpu_cores() // threads),
               max_memory=max_memory_mib << 20)

@@ -486,10 +486,11 @@ class Scheduler:
 
 
 class Hub:
-    """All render jobs of a server: at most max_renders of them and max_memory bytes held."""
+    """All render jobs of a server: at most max_renders of them and max_memory bytes held
+    (create_app gives ServerConfig's)."""
 
-    def __init__(self, max_renders: int = 64, render_factory=None, *, workers: int | None = None,
-                 max_memory: int = 2 << 30):
+    def __init__(self, max_renders: int, render_factory=None, *, workers: int | None = None,
+                 max_memory: int):
         self.max_renders = max_renders
         self.max_memory = max_memory
         self.render_factory = render_factory or worker_render

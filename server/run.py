@@ -1,4 +1,5 @@
-"""Run the viewer with uvicorn: ``serve()``, or ``python -m server --port 8000 --scene cbox``."""
+"""Run the viewer with uvicorn: ``serve()``, or ``python -m server --port 8000 --scene cbox``.
+The command line's defaults and limits come from server.config, as `pathlab serve`'s do."""
 from __future__ import annotations
 
 import argparse
@@ -7,11 +8,12 @@ import logging
 import sys
 from pathlib import Path
 
-from .app import ServerConfig, create_app
+from .app import create_app
+from .config import HOST, LIMITS, PORT, SCENE
 from .lecture import LectureError
 
 
-def serve(host: str = "127.0.0.1", port: int = 8000, scene: str = "cbox", scene_dirs=None,
+def serve(host: str = HOST, port: int = PORT, scene: str = SCENE, scene_dirs=None,
           lecture=None, **app_options) -> None:
     """Serve the viewer until interrupted. scene: the scene the page opens with, a name from
     the scene folders or the path of an XML file (its folder is then served too). lecture:
@@ -56,34 +58,33 @@ def is_loopback(host: str) -> bool:
 
 
 def add_limit_options(ap: argparse.ArgumentParser) -> None:
-    """The server's limits as options (`pathlab serve` has the same)."""
-    d = ServerConfig()
-    ap.add_argument("--max-renders", type=int, default=d.max_renders,
-                    help=f"renders held at once, shared ones counted once (default {d.max_renders})")
-    ap.add_argument("--max-memory", type=int, default=d.max_memory_mib, dest="max_memory_mib",
-                    help=f"MiB the held renders may take (default {d.max_memory_mib})")
-    ap.add_argument("--max-resolution", type=int, default=d.max_resolution,
-                    help=f"pixels a side (default {d.max_resolution})")
-    ap.add_argument("--max-spp", type=int, default=d.max_spp,
-                    help=f"the largest target spp (default {d.max_spp})")
-    ap.add_argument("--max-messages-per-second", type=float, default=d.max_messages_per_second,
-                    help=f"messages a page may send a second, pings aside (default {d.max_messages_per_second:g})")
-    ap.add_argument("--max-connections-per-client", type=int, default=d.max_connections_per_client,
-                    help=f"connections from one address (default {d.max_connections_per_client})")
+    """The server's limits as options (`pathlab serve` has the same, from the same LIMITS)."""
+    for limit in LIMITS:
+        ap.add_argument(limit.flag, type=_at_least(limit), default=limit.default, dest=limit.name,
+                        help=f"{limit.help} (default {limit.default:g})")
+
+
+def _at_least(limit):
+    def parse(text: str):
+        try:
+            value = limit.type(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        if not value >= limit.minimum:
+            raise argparse.ArgumentTypeError(f"{value:g} is below {limit.minimum:g}")
+        return value
+    return parse
 
 
 def limit_options(a: argparse.Namespace) -> dict:
-    return {"max_renders": a.max_renders, "max_memory_mib": a.max_memory_mib,
-            "max_resolution": a.max_resolution, "max_spp": a.max_spp,
-            "max_messages_per_second": a.max_messages_per_second,
-            "max_connections_per_client": a.max_connections_per_client}
+    return {limit.name: getattr(a, limit.name) for limit in LIMITS}
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(prog="python -m server", description="PathLab's web viewer")
-    ap.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
-    ap.add_argument("--port", type=int, default=8000)
-    ap.add_argument("--scene", default="cbox", help="scene to open: a built-in name or an XML path")
+    ap.add_argument("--host", default=HOST, help=f"address to bind (default {HOST})")
+    ap.add_argument("--port", type=int, default=PORT, help=f"(default {PORT})")
+    ap.add_argument("--scene", default=SCENE, help=f"scene to open: a built-in name or an XML path (default {SCENE})")
     ap.add_argument("--scene-dir", action="append", dest="scene_dirs",
                     help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
     ap.add_argument("--lecture", help="a lecture file (JSON) instead of the built-in lecture")

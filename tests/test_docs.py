@@ -285,3 +285,11 @@ def test_a_command_that_rotted_fails(tmp_path):
         check_repository_command(["python", "-m", "pytest", "tests/test_no_such_file.py", "-q"])
     with pytest.raises(AssertionError, match="has no option"):
         check_repository_command(["python", "tests/load/run.py", "--viewers", "1", "--no-such-option"])
+
+
+def test_the_servers_limits_are_written_with_their_defaults():
+    """The limits README.md gives (`--max-renders 64`, ...) are the server's (server.LIMITS)."""
+    import server
+    text = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    written = dict(re.findall(r"`(--max-[\w-]+) ([\d.]+)`", text))
+    assert written == {limit.flag: f"{limit.default:g}" for limit in server.LIMITS}

@@ -1,6 +1,6 @@
 """Public names only across layers: server/ and pathlab/ use nothing of the engine but the
 names in renderer.__all__ (and, of the sub-namespaces listed there, their own __all__), and
-pathlab uses the server through one public entry, server.serve. Read from the source (AST):
+pathlab uses the server through server.__all__ alone (server.serve, server.LIMITS). Read from the source (AST):
 every import and every attribute taken of an imported engine module."""
 from __future__ import annotations
 
@@ -91,7 +91,9 @@ def test_the_check_sees_a_private_name():
                         "renderer.warptest.run_routine": True}
 
 
-def test_pathlab_uses_the_server_through_server_serve_alone():
+def test_pathlab_uses_the_server_through_its_public_names():
+    """pathlab starts the server by server.serve and reads its limits' defaults (server.LIMITS),
+    nothing below the package's __all__."""
     uses = []
     for path, tree in sources():
         if path.parts[0] != "pathlab":
@@ -104,5 +106,6 @@ def test_pathlab_uses_the_server_through_server_serve_alone():
             elif (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
                   and node.value.id == "server"):
                 uses.append(f"server.{node.attr}")
-    assert uses == ["server.serve"] and "serve" in public(server)
+    assert "server.serve" in uses and "server.LIMITS" in uses
+    assert all(u.startswith("server.") and u.split(".")[1] in public(server) for u in uses), uses
     assert callable(importlib.import_module("server").serve)

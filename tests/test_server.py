@@ -928,31 +928,39 @@ def test_reset_of_all_panes_keeps_them_sharing_and_within_the_cap():
 
 def test_pathlab_serve_takes_the_servers_options_and_warns_beyond_the_loopback(monkeypatch, capsys):
     """`pathlab serve` and `python -m server` take the same options with the same defaults
-    (ServerConfig's); binding anything but the loopback prints a warning with the limits."""
+    (ServerConfig's, through server.LIMITS); binding anything but the loopback prints a warning
+    with the limits."""
+    import argparse
     import inspect
 
     import uvicorn
     from click.testing import CliRunner
 
     from pathlab.cli import cli
-    from server import run
+    from server import LIMITS, run
     from server.app import ServerConfig
 
     started = []
     monkeypatch.setattr(uvicorn, "run", lambda app, **kw: started.append((app, kw)))
     d = ServerConfig()
     names = ("max_renders", "max_memory_mib", "max_resolution", "max_spp", "max_messages_per_second",
-             "max_connections_per_client")
+             "max_connections_per_client", "max_scene_memory_mib")
+    assert tuple(limit.name for limit in LIMITS) == names
     params = inspect.signature(create_app).parameters
     assert all(params[n].default == getattr(d, n) for n in names)
     serve_params = {p.name: p for p in cli.commands["serve"].params}
     assert all(serve_params[n].default == getattr(d, n) for n in names)
+    ap = argparse.ArgumentParser()
+    run.add_limit_options(ap)
+    assert run.limit_options(ap.parse_args([])) == {n: getattr(d, n) for n in names}
+    with pytest.raises(SystemExit):
+        ap.parse_args(["--max-renders", "0"])
 
     run.main(["--port", "1"])
     assert "warning" not in capsys.readouterr().err
     args = ["--host", "0.0.0.0", "--port", "1", "--max-renders", "9", "--max-memory", "77",
             "--max-resolution", "128", "--max-spp", "99", "--max-messages-per-second", "3",
-            "--max-connections-per-client", "5", "--scene-dir", str(run.Path(__file__).parents[1] / "scenes")]
+            "--max-connections-per-client", "5", "--max-scene-memory", "300", "--scene-dir", str(run.Path(__file__).parents[1] / "scenes")]
     run.main(args)
     err = capsys.readouterr().err
     assert "warning: 0.0.0.0 is reachable from other machines" in err and "9 renders" in err
@@ -963,7 +971,7 @@ def test_pathlab_serve_takes_the_servers_options_and_warns_beyond_the_loopback(m
     assert configs[1] == configs[2]
     c = configs[2]
     assert (c.max_renders, c.max_memory_mib, c.max_resolution, c.max_spp, c.max_messages_per_second,
-            c.max_connections_per_client) == (9, 77, 128, 99, 3.0, 5)
+            c.max_connections_per_client, c.max_scene_memory_mib) == (9, 77, 128, 99, 3.0, 5, 300)
     assert all(kw["host"] == "0.0.0.0" for _, kw in started[1:])
     assert run.is_loopback("127.0.0.1") and run.is_loopback("::1") and run.is_loopback("localhost")
     assert not run.is_loopback("0.0.0.0") and not run.is_loopback("192.168.1.10")

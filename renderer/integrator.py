@@ -114,9 +114,10 @@ class PathTracer:
             frame = (vec.tangent_frame(surf.ns, surf.dpdu) if self.tangent_frames
                      else vec.onb(surf.ns))
             wo = vec.to_local(-P.d, *frame, surf.ns)
-            groups = self.materials.groups(surf.material, surf.uv)
+            where = surf.where(frame)                   # what textures look up (or None)
+            groups = self.materials.groups(surf.material, where)
             if self.materials.any_tinted:
-                surf.tint = self.materials.tint_at(surf.material, surf.uv)
+                surf.tint = self.materials.tint_at(surf.material, where)
             lobe = self.lights.lobes(P.d, surf.ns, surf.material)    # the light tree's, or None
             if self.lights.count:
                 self.direct(P, surf, frame, wo, groups, depth, acc, counters, lobe)

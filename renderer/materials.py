@@ -5,8 +5,9 @@ machinery under the integrator (integrator.py), as wavefront.py is.
                 linear in share a kernel, tinted per path; materials that differ only by
                 a number the BSDF can take per path (a rough conductor's α) share one too,
                 copied per bounce with the numbers of the paths at it (BSDF.with_param);
-                a material with a texture on another colour gets, per bounce, a copy of
-                its kernel with the colours of the paths at it (BSDF.with_colours)
+                a material with a texture on another colour (or on a number, or in a
+                BSDF it holds) gets, per bounce, a copy of its kernel at the hits of the
+                paths at it (BSDF.at)
   Group         the paths at one kernel, and the BSDF they use
   Smooth        the paths at non-delta BSDFs (where light sampling applies), by kernel
 """
@@ -46,11 +47,12 @@ class Materials:
     kernel, tinted per path: a Cornell box is one group of paths, not three. A textured
     tint parameter is such a colour too, looked up per path at the hit's uv (tint_at).
     A material with a texture on a colour f is not linear in (a plastic's diffuse
-    reflectance, a glass's transmittance, a conductor's η) has a kernel of its own, which
-    groups() copies per bounce with the colours of the paths at it (colours_at)."""
+    reflectance, a glass's transmittance, a conductor's η), on a number (a roughness) or
+    in a BSDF it holds has a kernel of its own, which groups() copies per bounce at the hits
+    of the paths at it (BSDF.at)."""
 
     def __init__(self, materials, bsdfs, used_materials, hemisphere):
-        kernels, tints, of_material, shared, per_path = {}, [], [], set(), {}
+        kernels, tints, of_material, shared, per_path = {}, [], [], set(), set()
         #: material -> the texture of its tint parameter
         self.textures = {}
         #: material -> its value of its kernel's shared_param (NaN: none)
@@ -68,7 +70,7 @@ class Materials:
                 if param in desc.textures:
                     self.textures[m] = desc.textures[param]
                 if key not in kernels:
-                    white = replace(desc, params={**desc.params, param: np.ones(3)})
+                    white = replace(desc, params={**desc.params, param: np.ones(3)}, textures={})
                     kernels[key] = make_bsdf(white, hemisphere)
                 shared.add(key)
             else:
@@ -80,15 +82,15 @@ class Materials:
                 if textured is not desc and p is not None and set(textured.textures) == {p}:
                     # twosided around one textured BSDF linear in it: tinted as well
                     self.textures[m] = textured.textures[p]
-                    white = replace(textured, params={**textured.params, p: np.ones(3)})
+                    white = replace(textured, params={**textured.params, p: np.ones(3)}, textures={})
                     kernels[key] = make_bsdf(replace(desc, nested=[white]), hemisphere)
-                elif textured is not None:
-                    per_path[key] = textured
+                elif kernels[key].textured:
+                    per_path.add(key)
             of_material.append(list(kernels).index(key))
             tints.append(tint)
         self.kernels = list(kernels.values())
-        #: kernel -> the description whose textured colours it takes per path
-        self.per_path = {list(kernels).index(key): d for key, d in per_path.items()}
+        #: the kernels with textured parameters, copied per bounce at their paths' hits
+        self.per_path = {list(kernels).index(key) for key in per_path}
         self.kernel_of_material = np.array(of_material or [0], np.int32)
         self.tint = np.array(tints or [np.ones(3)], np.float32).T.copy()       # (3, M)
         #: per kernel: False when every material of it has the same tint (then it is folded
@@ -112,44 +114,39 @@ class Materials:
         self.any_tinted = any(self.tinted[k] for k in self.used)
         self.needs_third_random = any(self.kernels[k].needs_third_random for k in self.used)
 
-    def tint_at(self, material, uv):
-        """(3, n) the tint of each path: its material's colour, or its texture at uv."""
+    def tint_at(self, material, where):
+        """(3, n) the tint of each path: its material's colour, or its texture at the hits
+        `where` (textures.Where)."""
         tint = np.take(self.tint, material, axis=1)
         for m, texture in self.textures.items():
             on = np.flatnonzero(material == m)
             if len(on):
-                tint[:, on] = texture.eval(uv[:, on])
+                tint[:, on] = texture.at(where.take(on))
         return tint
 
-    def colours_at(self, k, uv):
-        """The texturable colours of kernel k's material for the paths at uv (2, n): its
-        textures there, its constant colours as they are."""
-        desc = self.per_path[k]
-        return {name: desc.textures[name].eval(uv) if name in desc.textures else desc.params[name]
-                for name in REGISTRY[desc.type].texturable}
-
-    def group(self, k, material, uv, paths) -> Group:
+    def group(self, k, material, where, paths) -> Group:
         """The paths at kernel k, with the BSDF they use: the kernel, or a copy of it with
-        their materials' shared_param values, or for a textured material with their colours."""
+        their materials' shared_param values, or for a textured material its copy at their
+        hits (BSDF.at)."""
         bsdf = self.kernels[k]
         if k in self.param_kernels:
             bsdf = bsdf.with_param(np.take(self.param_of_material, cols(material, paths)))
         if k in self.per_path:
-            bsdf = bsdf.with_colours(self.colours_at(k, cols(uv, paths)))
+            bsdf = bsdf.at(where.take(paths))
         return Group(k, bsdf, paths)
 
-    def groups(self, material, uv=None) -> list[Group]:
-        """The groups of paths at the kernels present (uv (2, n): the hits' texture
-        coordinates, for textured materials): a slice when one kernel serves every path
-        (no gathers at all)."""
+    def groups(self, material, where=None) -> list[Group]:
+        """The groups of paths at the kernels present (where: textures.Where, the hits'
+        texture coordinates and frames, for textured materials): a slice when one kernel
+        serves every path (no gathers at all)."""
         if len(self.used) == 1:
-            return [self.group(self.used[0], material, uv, slice(None))]
+            return [self.group(self.used[0], material, where, slice(None))]
         kernel = np.take(self.kernel_of_material, material)
         groups = []
         for k in self.used:
             idx = np.flatnonzero(kernel == k)
             if len(idx):
-                groups.append(self.group(k, material, uv, idx if len(idx) < len(material) else slice(None)))
+                groups.append(self.group(k, material, where, idx if len(idx) < len(material) else slice(None)))
         return groups
 
     def smooth(self, groups, n) -> Smooth | None:

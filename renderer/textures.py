@@ -11,7 +11,18 @@ its two most used textures:
                 mirror, or clamp to the edge. 8-bit images are sRGB-encoded and decoded
                 to linear values once, at load (`raw` keeps the stored numbers); EXR
                 images are linear already.
-  checkerboard  color0 where (frac u' > ½) == (frac v' > ½), else color1.
+  checkerboard  color0 where (frac u' > ½) == (frac v' > ½), else color1 (as a number,
+                the other way round, as Mitsuba's eval_1).
+
+  mesh_attribute  a mesh's own values by name (vertex_NAME interpolated over the triangle
+                with the hit's barycentrics, face_NAME the triangle's), times `scale`: the
+                scene compiler interpolates them at the hits (Where.attributes).
+
+A texture is looked up at `Where`, what the hits of some paths offer: their uv, the mesh
+attributes there, and the shading frame (which perturbed normals need). `at(where)` is the
+colour (3, n); `at_1(where)` the number (n,) that a texture gives a scalar parameter (a
+roughness, a blend weight, a height), the luminance of the colour as Mitsuba's eval_1;
+`grad_1(where)`, the derivative of that number along u and v (bump maps: Bitmap only).
 
 `mean` is the texture's average colour, what a renderer shows where it cannot look the
 texture up. to_uv comes from a 4x4 <transform>: its z row and column are dropped, leaving
@@ -20,6 +31,7 @@ the 3x3 affine map of the (u, v) plane, as Mitsuba does.
 from __future__ import annotations
 
 import os
+from typing import NamedTuple
 
 import numpy as np
 
@@ -62,15 +74,70 @@ def apply_uv(m: np.ndarray, uv: np.ndarray):
     return u, v
 
 
+#: the luminance of a linear-sRGB colour (Mitsuba's luminance(): the Y row of sRGB → XYZ)
+LUMINANCE = np.array([0.212671, 0.715160, 0.072169], np.float32)
+
+
+def luminance(rgb: np.ndarray) -> np.ndarray:
+    """Y of (3, n) colours, (n,) float32."""
+    y = LUMINANCE[0] * rgb[0]
+    y += LUMINANCE[1] * rgb[1]
+    y += LUMINANCE[2] * rgb[2]
+    return y.astype(np.float32, copy=False)
+
+
+class Where(NamedTuple):
+    """What texture lookups (and perturbed shading frames) see of the hits of some paths,
+    all (·, n) float32: texture coordinates, the mesh attributes there (name -> (k, n)), the
+    shading frame (s, t, ns), the geometric normal and the tangents dp/du, dp/dv (None
+    where the scene needs none of them)."""
+    uv: np.ndarray
+    attributes: dict
+    s: np.ndarray | None = None
+    t: np.ndarray | None = None
+    ns: np.ndarray | None = None
+    ng: np.ndarray | None = None
+    dpdu: np.ndarray | None = None
+    dpdv: np.ndarray | None = None
+
+    def take(self, paths) -> "Where":
+        """The same for the paths `paths` (a slice: all of them)."""
+        if isinstance(paths, slice):
+            return self
+        pick = lambda a: None if a is None else np.take(a, paths, axis=-1)   # noqa: E731
+        return Where(pick(self.uv), {k: pick(a) for k, a in self.attributes.items()},
+                     *(pick(a) for a in self[2:]))
+
+
 class Texture:
     """A colour over the surface: eval(uv (2, n)) -> (3, n) float32; mean (3,) float64."""
+    kind = "?"                     # Mitsuba's plugin name
     mean: np.ndarray
 
     def eval(self, uv: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
+    def at(self, where: Where) -> np.ndarray:
+        """(3, n) the colour at the hits `where` (by default: at their uv)."""
+        return self.eval(where.uv)
+
+    def at_1(self, where: Where) -> np.ndarray:
+        """(n,) the number the texture gives a scalar parameter: its luminance there."""
+        return luminance(self.at(where))
+
+    def grad_1(self, where: Where) -> np.ndarray:
+        """(2, n) d/du and d/dv of at_1 (what a bump map needs)."""
+        raise NotImplementedError(f"{type(self).__name__} has no gradient")
+
+    @property
+    def mean_1(self) -> float | None:
+        """The mean of the number at_1 gives (None: unknown)."""
+        return None if self.mean is None else float(LUMINANCE.astype(np.float64) @ self.mean)
+
 
 class Checkerboard(Texture):
+    kind = "checkerboard"
+
     def __init__(self, color0, color1, to_uv):
         self.color0 = np.asarray(color0, np.float32).reshape(3, 1)
         self.color1 = np.asarray(color1, np.float32).reshape(3, 1)
@@ -78,9 +145,18 @@ class Checkerboard(Texture):
         self.mean = (np.asarray(color0, np.float64) + np.asarray(color1, np.float64)) / 2
 
     def eval(self, uv):
+        return np.where(self.first(uv), self.color0, self.color1).astype(np.float32, copy=False)
+
+    def first(self, uv):
+        """Where the squares of color0 are: (frac u' > ½) == (frac v' > ½)."""
         u, v = apply_uv(self.m, uv)
-        first = ((u - np.floor(u)) > 0.5) == ((v - np.floor(v)) > 0.5)
-        return np.where(first, self.color0, self.color1).astype(np.float32, copy=False)
+        return ((u - np.floor(u)) > 0.5) == ((v - np.floor(v)) > 0.5)
+
+    def at_1(self, where):
+        """The number: as Mitsuba 3's checkerboard eval_1, which (unlike its eval) takes
+        color0's luminance where (frac u' > ½) != (frac v' > ½): its squares swap."""
+        return np.where(self.first(where.uv), luminance(self.color1),
+                        luminance(self.color0)).astype(np.float32, copy=False)
 
 
 def wrap(i: np.ndarray, n: int, mode: str) -> np.ndarray:
@@ -97,6 +173,7 @@ def wrap(i: np.ndarray, n: int, mode: str) -> np.ndarray:
 class Bitmap(Texture):
     """An image texture. texels: (H, W, C) float32 linear values, C = 1 or 3, row 0 at the
     top of the image."""
+    kind = "bitmap"
 
     def __init__(self, texels: np.ndarray, filter_type: str = "bilinear",
                  wrap_mode: str = "repeat", to_uv=None):
@@ -119,30 +196,94 @@ class Bitmap(Texture):
         t = np.take(self.flat, j * self.width + i, axis=0).T
         return np.broadcast_to(t, (3, t.shape[1])) if self.channels == 1 else t
 
-    def eval(self, uv):
+    def texel_xy(self, uv):
+        """The texel coordinates x = u'·W, y = v'·H of uv, bounded before the integer
+        conversion (wrapping repeats anyway): an overflowing to_uv gives ±inf or NaN,
+        looked up at the bound or at 0."""
         u, v = apply_uv(self.m, uv)
-        W, H, mode = self.width, self.height, self.wrap_mode
-        # bound the coordinates before the integer conversion (wrapping repeats anyway);
-        # an overflowing to_uv gives ±inf or NaN, looked up at the bound or at 0
         big = 2.0 ** 30
         with np.errstate(over="ignore"):
-            x, y = u * np.float32(W), v * np.float32(H)
+            x, y = u * np.float32(self.width), v * np.float32(self.height)
         x = np.clip(np.nan_to_num(x, nan=0, posinf=big, neginf=-big), -big, big)
         y = np.clip(np.nan_to_num(y, nan=0, posinf=big, neginf=-big), -big, big)
-        if self.filter_type == "nearest":
-            i = wrap(np.floor(x).astype(np.int64), W, mode)
-            j = wrap(np.floor(y).astype(np.int64), H, mode)
-            return np.ascontiguousarray(self.fetch(i, j), np.float32)
+        return x, y
+
+    def bilinear(self, x, y):
+        """The four texels around (x − ½, y − ½), wrapped, and the weights fx, fy:
+        (i0, i1, j0, j1, fx, fy)."""
+        W, H, mode = self.width, self.height, self.wrap_mode
         x = x - np.float32(0.5)
         y = y - np.float32(0.5)
         x0, y0 = np.floor(x), np.floor(y)
         fx, fy = (x - x0).astype(np.float32), (y - y0).astype(np.float32)
         i0, j0 = x0.astype(np.int64), y0.astype(np.int64)
         i1, j1 = wrap(i0 + 1, W, mode), wrap(j0 + 1, H, mode)
-        i0, j0 = wrap(i0, W, mode), wrap(j0, H, mode)
+        return wrap(i0, W, mode), i1, wrap(j0, H, mode), j1, fx, fy
+
+    def eval(self, uv):
+        x, y = self.texel_xy(uv)
+        if self.filter_type == "nearest":
+            i = wrap(np.floor(x).astype(np.int64), self.width, self.wrap_mode)
+            j = wrap(np.floor(y).astype(np.int64), self.height, self.wrap_mode)
+            return np.ascontiguousarray(self.fetch(i, j), np.float32)
+        i0, i1, j0, j1, fx, fy = self.bilinear(x, y)
         top = (1 - fx) * self.fetch(i0, j0) + fx * self.fetch(i1, j0)
         bottom = (1 - fx) * self.fetch(i0, j1) + fx * self.fetch(i1, j1)
         return ((1 - fy) * top + fy * bottom).astype(np.float32, copy=False)
+
+    def at_1(self, where):
+        """The texel value of a one-channel image (no luminance of a gray triple)."""
+        value = self.at(where)
+        return value[0] if self.channels == 1 else luminance(value)
+
+    def grad_1(self, where):
+        """d/du, d/dv of the bilinear at_1 (Mitsuba's eval_1_grad): with f the luminance of
+        the four texels around x − ½, y − ½ and (fx, fy) the weights,
+          ∂f/∂x = (1−fy)(f10 − f00) + fy (f11 − f01),  ∂f/∂y = (1−fx)(f01 − f00) + fx (f11 − f10),
+        then (∂/∂u, ∂/∂v) = (W, H) · Mᵀ (∂/∂x, ∂/∂y), M the to_uv map's linear part; zero
+        for the nearest filter (piecewise constant)."""
+        if self.filter_type == "nearest":
+            return np.zeros((2, where.uv.shape[1]), np.float32)
+        i0, i1, j0, j1, fx, fy = self.bilinear(*self.texel_xy(where.uv))
+        f00, f10 = self.fetch_1(i0, j0), self.fetch_1(i1, j0)
+        f01, f11 = self.fetch_1(i0, j1), self.fetch_1(i1, j1)
+        dx = (1 - fy) * (f10 - f00) + fy * (f11 - f01)
+        dy = (1 - fx) * (f01 - f00) + fx * (f11 - f10)
+        m = self.m.astype(np.float32)
+        return np.stack((self.width * (m[0, 0] * dx + m[1, 0] * dy),
+                         self.height * (m[0, 1] * dx + m[1, 1] * dy))).astype(np.float32, copy=False)
+
+    def fetch_1(self, i, j):
+        """(n,) the luminance of the texels at column i, row j (the value of one channel)."""
+        t = self.fetch(i, j)
+        return t[0] if self.channels == 1 else luminance(t)
+
+
+class MeshAttribute(Texture):
+    """A mesh attribute by Mitsuba's name ('vertex_color', 'face_NAME', ...) times `scale`:
+    its values at the hits are in Where.attributes (the scene compiler interpolates a
+    vertex attribute with the barycentrics, takes a face attribute from the triangle); one
+    channel is a gray. It has no mean (as in Mitsuba 3): a BSDF that weighs its lobes by
+    its colours' means (plastic) cannot take it."""
+    kind = "mesh_attribute"
+
+    #: unknown until the texture meets a mesh (a BSDF that needs its mean refuses it)
+    mean = None
+
+    def __init__(self, name: str, scale: float = 1.0):
+        self.name = name
+        self.scale = np.float32(scale)
+
+    def at(self, where):
+        value = where.attributes[self.name] * self.scale
+        return np.broadcast_to(value, (3, value.shape[1])) if len(value) == 1 else value
+
+    def at_1(self, where):
+        value = where.attributes[self.name] * self.scale
+        return value[0] if len(value) == 1 else luminance(value)
+
+    def eval(self, uv):
+        raise TypeError("a mesh_attribute texture is looked up at hits (at), not at a uv")
 
 
 # ===================================================================== image files ==

@@ -84,7 +84,33 @@ def bsdfs():
     textured_colour = st.one_of(*[st.tuples(b, texture).map(
         lambda a, name=name: replace(a[0], params={**a[0].params, name: a[1].mean},
                                      textures={name: a[1]})) for b, name in on])
-    return st.one_of(diffuse, rough, mirror, glass, twosided, textured, textured_colour)
+    # textured roughness (α, or α_u and α_v: an anisotropic weave)
+    rough_textured = st.tuples(rough, texture, st.booleans()).map(
+        lambda a: replace(a[0], params={**a[0].params, "alpha": a[1].mean_1,
+                                        **({"alpha_v": a[1].mean_1} if a[2] else {})},
+                          textures={"alpha": a[1], **({"alpha_v": a[1]} if a[2] else {})}))
+    # BSDFs made of others: a blend by a number or a texture, normal and bump maps
+    weight = st.sampled_from([0.0, 0.3, 1.0, 7.0])
+    blend = st.tuples(simple, st.one_of(simple, glass), weight, st.one_of(st.none(), texture)).map(
+        lambda a: BSDFDesc("blendbsdf", {"weight": a[2] if a[3] is None else a[3].mean_1}, SRC,
+                           nested=[a[0], a[1]], textures={} if a[3] is None else {"weight": a[3]}))
+    flags = st.tuples(st.booleans(), st.booleans())
+    normalmap = st.tuples(simple, texture, flags).map(lambda a: BSDFDesc(
+        "normalmap", {"normalmap": a[1].mean, "use_shadowing_function": a[2][0],
+                      "flip_invalid_normals": a[2][1]}, SRC, nested=[a[0]],
+        textures={"normalmap": a[1]}))
+    bumpmap = st.tuples(simple, bitmap, st.sampled_from([0.0, 0.05, 3.0, -1e3]), flags).map(
+        lambda a: BSDFDesc("bumpmap", {"scale": a[2], "use_shadowing_function": a[3][0],
+                                       "flip_invalid_normals": a[3][1], "height": a[1].mean},
+                           SRC, nested=[a[0]], textures={"height": a[1]}))
+    return st.one_of(diffuse, rough, mirror, glass, twosided, textured, textured_colour,
+                     rough_textured, blend, normalmap, bumpmap)
+
+
+def painted(bsdf: BSDFDesc, kind: str) -> BSDFDesc:
+    """A diffuse BSDF whose reflectance is the mesh attribute `kind` (vertex_ or face_paint)."""
+    return BSDFDesc("diffuse", {"reflectance": np.ones(3)}, SRC,
+                    textures={"reflectance": textures.MeshAttribute(f"{kind}_paint", 0.9)})
 
 
 def transforms(max_scale=1e4, max_offset=1e4):
@@ -126,6 +152,11 @@ def random_scenes(draw, max_shapes=5):
             f = np.array([[0, i + 1, i + 2] for i in range(n)])
             s.mesh = MeshData(v, f, None)
             s.smooth_normals = draw(st.booleans())
+            if draw(st.integers(0, 3)) == 0:        # painted by its mesh attributes
+                kind = draw(st.sampled_from(["vertex", "face"]))
+                s.mesh.attributes = {"vertex_paint": rng.random((n + 2, 3)).astype(np.float32),
+                                     "face_paint": rng.random((n, 1)).astype(np.float32)}
+                s.bsdf = painted(s.bsdf, kind)
         shapes.append(s)
     emitters = []
     if draw(st.booleans()):

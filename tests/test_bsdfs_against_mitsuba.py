@@ -97,28 +97,39 @@ def theirs(xml):
     return mi, mi.load_string(SCENE.format(bsdf=xml)).shapes()[0].bsdf()
 
 
-def mitsuba_eval_pdf(mi, bsdf, wo, wi):
+def mitsuba_eval_pdf(mi, bsdf, wo, wi, uv=None):
+    """Mitsuba's f·cosθ and pdf of the pairs (wo, wi) in the frame (1, 0, 0), (0, 1, 0),
+    (0, 0, 1) (dp/du, dp/dv along x and y), at texture coordinates uv (2, n) if given."""
     ctx = mi.BSDFContext()
     f, p = np.zeros((3, wo.shape[1])), np.zeros(wo.shape[1])
     for j in range(wo.shape[1]):
         si = mi.SurfaceInteraction3f()
         si.wi = mi.Vector3f(*map(float, wo[:, j]))
         si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        si.n = mi.Normal3f(0, 0, 1)
+        si.dp_du, si.dp_dv = mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0)
+        if uv is not None:
+            si.uv = mi.Point2f(*map(float, uv[:, j]))
         w = mi.Vector3f(*map(float, wi[:, j]))
         f[:, j] = np.array(bsdf.eval(ctx, si, w))
         p[j] = bsdf.pdf(ctx, si, w)
     return f, p
 
 
-def eval_pdf_match_mitsuba(xml, tmp_path, seeds, two_sided, rtol=2e-3, pdf=True):
+def eval_pdf_match_mitsuba(xml, tmp_path, seeds, two_sided, rtol=2e-3, pdf=True,
+                           textured=False):
     """Our f·cosθ (and pdf) against Mitsuba 3's for the same <bsdf> element on 400 random
     pairs, away from grazing angles and from the sharpest lobe peaks (float32 on both
-    sides); returns our BSDF."""
+    sides); `textured`: each pair at its own random uv (our BSDF at those hits, BSDF.at,
+    in the frame x = dp/du, y = dp/dv, z = n); returns our BSDF (at the hits)."""
     mi, theirs_ = theirs(xml)
     mine = ours(xml, tmp_path)
     n = 400
     wo, wi = random_dirs(n, seeds[0], lower=two_sided), random_dirs(n, seeds[1], lower=two_sided)
-    f_m, p_m = mitsuba_eval_pdf(mi, theirs_, wo, wi)
+    uv = np.random.default_rng(seeds[0] + 100).random((2, n)).astype(np.float32) if textured else None
+    if textured:
+        mine = mine.at(flat_where(uv))
+    f_m, p_m = mitsuba_eval_pdf(mi, theirs_, wo, wi, uv)
     f, p = mine.eval_pdf(wo, wi)
     keep = (np.abs(wo[2]) > 0.05) & (np.abs(wi[2]) > 0.05) & (f_m.max(0) < 1e3)
     assert keep.sum() > n // 2
@@ -126,6 +137,14 @@ def eval_pdf_match_mitsuba(xml, tmp_path, seeds, two_sided, rtol=2e-3, pdf=True)
     if pdf:
         np.testing.assert_allclose(p[keep], p_m[keep], rtol=2e-3, atol=1e-5)
     return mine
+
+
+def flat_where(uv):
+    """The hits of a flat surface at uv (2, n): the frame x, y, z = dp/du, dp/dv, n."""
+    from renderer.textures import Where
+    n = uv.shape[1]
+    axis = lambda k: np.repeat(np.eye(3, dtype=np.float32)[:, k:k + 1], n, axis=1)  # noqa: E731
+    return Where(uv, {}, axis(0), axis(1), axis(2), axis(2), axis(0), axis(1))
 
 
 # ============================================================= against Mitsuba 3 ==

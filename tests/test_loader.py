@@ -636,7 +636,14 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "texture_huge.xml": ("textures are limited to", True, "huge.png"),
     "texture_truncated.xml": ("cannot decode", True, "truncated.png"),
     "texture_wrap_mode.xml": ("wrap_mode = 'wrap' is invalid", True),
-    "texture_on_alpha.xml": ("cannot texture alpha", True),
+    "texture_on_alpha.xml": ("cannot texture alpha of bsdf 'roughplastic'", True),
+    "blendbsdf_one.xml": ("blendbsdf needs two nested <bsdf>", True),
+    "blendbsdf_three.xml": ("holds at most 2 <bsdf>", True),
+    "normalmap_missing.xml": ("needs a 'normalmap' parameter", True),
+    "bumpmap_checkerboard.xml": ("not a checkerboard texture", True),
+    "bumpmap_two_textures.xml": ("holds at most one <texture>", True),
+    "mesh_attribute_name.xml": ("must start with 'vertex_' or 'face_'", True),
+    "mesh_attribute_missing.xml": ("looks up the mesh attribute 'vertex_color'", True),
     "texture_in_twosided.xml": ("only when it is the only one", True),
     "unknown_plugin.xml": ("unsupported bsdf type 'principled'", True),
     "unsupported_shape.xml": ("unsupported shape type 'nurbs'", True),
@@ -800,7 +807,14 @@ SNIPPETS = ['"', "<", ">", "/>", "$x", "nan", "-1", "0", "1e999", ",", "&", "&am
             '<shape type="serialized"><string name="filename" value="x.serialized"/></shape>',
             '<sensor type="thinlens"/>', '<rfilter type="lanczos"/>', '<alias id="white" as="w"/>',
             '<integrator type="direct"><integer name="bsdf_samples" value="0"/></integrator>',
-            '<sampler type="ldsampler" id="s"/>', '<ref id="s"/>']
+            '<sampler type="ldsampler" id="s"/>', '<ref id="s"/>',
+            '<bsdf type="blendbsdf"><bsdf type="diffuse"/><ref id="white"/></bsdf>',
+            '<float name="weight" value="-3"/>', '<bsdf type="normalmap"><rgb name="normalmap" '
+            'value="0.5, 0.5, 0"/><bsdf type="diffuse"/></bsdf>',
+            '<bsdf type="bumpmap"><texture type="checkerboard" name="h"/><ref id="white"/></bsdf>',
+            '<texture type="checkerboard" name="alpha"><float name="color0" value="-1"/></texture>',
+            '<texture type="mesh_attribute" name="reflectance"><string name="name" '
+            'value="vertex_color"/></texture>', '<string name="name" value="face_"/>']
 
 
 def test_mutated_scenes_never_raise_anything_but_scene_error(tmp_path):

@@ -16,6 +16,7 @@ from renderer import Render, Settings, load_scene, metrics, textures
 from renderer.errors import SceneError
 from renderer.scene.compile import Scene
 from renderer.scene.loader import load_description
+from renderer.textures import Where
 
 from common import REFERENCES, builtin_scene, hits_against_mitsuba
 
@@ -151,16 +152,24 @@ SHAPES = {
 }
 
 
+#: HEADER's material bump-mapped (the scene then needs dp/dv as well)
+BUMPED = HEADER.replace('<bsdf type="diffuse" id="d">', '<bsdf type="bumpmap" id="d"><texture '
+                        'type="bitmap" name="h"><string name="filename" value="grid.png"/>'
+                        '</texture><bsdf type="diffuse">').replace('</bsdf>', '</bsdf></bsdf>')
+
+
 @pytest.mark.parametrize("shape", sorted(SHAPES))
 def test_surface_uv_and_dpdu_match_mitsuba(shape, tmp_path):
-    """(u, v) and dp/du of the hits of 150 random rays equal Mitsuba 3's si.uv, si.dp_du."""
+    """(u, v), dp/du and dp/dv of the hits of 150 random rays equal Mitsuba 3's si.uv,
+    si.dp_du and si.dp_dv (dp/dv: with a bump-mapped material, which needs it)."""
     mi = pytest.importorskip("mitsuba")
     mi.set_variant("scalar_rgb")
     for name in ("box.obj", "pyramid.ply", "wedge.ply"):
         (tmp_path / name).write_bytes((SCENE_DIR / "meshes" / name).read_bytes())
+    (tmp_path / "grid.png").write_bytes((SCENE_DIR / "textures" / "grid.png").read_bytes())
     (tmp_path / "plain.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.3\nf 1 2 3\nf 2 4 3\n")
     path = tmp_path / "scene.xml"
-    path.write_text(HEADER + SHAPES[shape] + "</scene>")
+    path.write_text(BUMPED + SHAPES[shape] + "</scene>")
     ours, theirs = Scene(load_description(path)), mi.load_file(str(path))
     rng = np.random.default_rng(1)
     lo, hi = ours.bbox
@@ -175,9 +184,9 @@ def test_surface_uv_and_dpdu_match_mitsuba(shape, tmp_path):
             duv = np.minimum(duv, 1 - duv)          # the seam at φ = 0
         # the disk is a 512-gon inside PathLab: its hit points differ by ~1e-5
         assert duv.max() < (3e-4 if shape == "disk" else 1e-5), (shape, j, si.uv, surf.uv[:, j])
-        want = np.array(si.dp_du)
-        np.testing.assert_allclose(surf.dpdu[:, j], want, rtol=1e-3,
-                                   atol=1e-3 * np.linalg.norm(want) + 1e-6)
+        for mine, want in ((surf.dpdu[:, j], np.array(si.dp_du)),
+                           (surf.dpdv[:, j], np.array(si.dp_dv))):
+            np.testing.assert_allclose(mine, want, rtol=1e-3, atol=1e-3 * np.linalg.norm(want) + 1e-6)
     assert len(pairs) > 40
 
 
@@ -232,11 +241,14 @@ def test_textures_by_reference_and_inline(tmp_path):
     ('<bsdf type="diffuse" id="x"><texture type="checkerboard" name="reflectance"/>'
      '<rgb name="reflectance" value="0.5"/></bsdf>', "given twice"),
     # roughness and indices of refraction stay constant (Mitsuba textures alpha, PathLab not)
-    ('<bsdf type="roughconductor" id="x"><texture type="checkerboard" name="alpha"/>'
-     '</bsdf>', "cannot texture alpha of bsdf 'roughconductor': a texture may give its eta, k, "
-                "specular_reflectance"),
-    ('<bsdf type="roughdielectric" id="x"><float name="alpha_v" value="0.2"/><texture '
-     'type="checkerboard" name="alpha_u"/></bsdf>', "cannot texture alpha_u"),
+    ('<bsdf type="roughplastic" id="x"><texture type="checkerboard" name="alpha"/>'
+     '</bsdf>', r"cannot texture alpha of bsdf 'roughplastic' \(nor can Mitsuba 3\): a texture "
+                "may give its diffuse_reflectance, specular_reflectance"),
+    ('<bsdf type="diffuse" id="x"><texture type="mesh_attribute" name="reflectance"><string '
+     'name="name" value="color"/></texture></bsdf>', "must start with 'vertex_' or 'face_'"),
+    ('<bsdf type="diffuse" id="x"><texture type="mesh_attribute" name="reflectance"><string '
+     'name="name" value="vertex_color"/></texture></bsdf>',
+     "cube shape looks up the mesh attribute 'vertex_color'.*its attributes: none"),
     ('<bsdf type="plastic" id="x"><texture type="checkerboard" name="int_ior"/>'
      '</bsdf>', "cannot texture int_ior"),
     ('<bsdf type="twosided" id="x"><texture type="checkerboard" name="reflectance"/>'
@@ -400,8 +412,9 @@ def test_a_constant_texture_gives_the_constant_kernel(tmp_path, kind, inner, ext
     u1, u2, u3 = rng.random((3, n), np.float32)
     uv = rng.random((2, n), np.float32) * 3 - 1
     material = np.zeros(n, np.int32)
-    groups = mats.groups(material, uv)
-    tint = mats.tint_at(material, uv) if mats.any_tinted else None
+    where = Where(uv, {})
+    groups = mats.groups(material, where)
+    tint = mats.tint_at(material, where) if mats.any_tinted else None
     want, got = constant.sample(wo, u1, u2, u3), mats.sample(groups, wo, u1, u2, u3, tint)
     for field in ("wi", "weight", "pdf", "delta", "eta"):
         np.testing.assert_array_equal(getattr(got, field), getattr(want, field), err_msg=field)
@@ -429,7 +442,7 @@ def test_textures_vary_the_colours_per_path(tmp_path):
     uv = np.array([[0.25, 0.75, 0.25], [0.25, 0.25, 0.75]], np.float32)
     wo = np.tile(np.array([[0.6], [0], [0.8]], np.float32), 3)
     mats = Materials([mirror], [make_bsdf(mirror)], [0], "cosine")
-    bs = mats.sample(mats.groups(np.zeros(3, np.int32), uv), wo, *np.full((3, 3), 0.5, np.float32), None)
+    bs = mats.sample(mats.groups(np.zeros(3, np.int32), Where(uv, {})), wo, *np.full((3, 3), 0.5, np.float32), None)
     F = make_bsdf(replace_params(mirror, specular_reflectance=np.ones(3))).sample(
         wo, *np.full((3, 3), 0.5, np.float32)).weight
     colours = mirror.textures["specular_reflectance"].eval(uv)

@@ -14,10 +14,23 @@ Each BSDF class owns what the scene file may say about it and how the renderer t
   shared_param        a number materials may differ by and still share one kernel, which
                       takes it per path (with_param(values): a copy with them), or None
   texturable          the colour parameters a texture may give (those Mitsuba 3 textures)
+  texturable_numbers  the scalar parameters a texture may give (a roughness, a weight)
+  needs_mean          the textured colours whose mean over the texture it needs (plastic's
+                      lobe weights): a texture without a mean (mesh_attribute) cannot give them
   set_colours(...)    the texturable colours, (3, 1) constants or (3, n) one per path, and
                       what derives from them; with_colours(colours): a copy with its colours
                       given per path (a textured material's kernel for the paths at it)
+  with_numbers(...)   a copy with textured numbers given per path, (n,) each
+  textures            the instance's textured parameters (name -> Texture; make_bsdf sets
+                      them, with `constants`, its other texturable colours as described)
+  at(where)           the BSDF at the hits of the paths of a group (textures.Where): a copy
+                      whose textured parameters take their values there (itself if none);
+                      BSDFs holding others apply it to them
+  textured            at() changes something (a texture here or in a nested BSDF)
   one_sided           reflects on the front side only (what twosided may wrap)
+  perturbs_frame      turns the shading frame (normal and bump maps): the scene then
+                      shades in Mitsuba's frame, s along dp/du (vec.tangent_frame)
+  needs_dpdv          needs dp/dv at the hits too (bump maps)
 """
 from __future__ import annotations
 
@@ -64,8 +77,19 @@ class BSDF:
     shared_param: str | None = None
     #: the colour parameters a texture may give
     texturable: tuple[str, ...] = ()
+    #: the scalar parameters a texture may give (its luminance: Mitsuba's eval_1)
+    texturable_numbers: tuple[str, ...] = ()
+    #: the textured colours whose mean the BSDF needs (a texture must have one)
+    needs_mean: tuple[str, ...] = ()
+    #: this instance's textured parameters (name -> Texture) and its other texturable colours
+    textures: dict = {}
+    constants: dict = {}
     #: reflects on the front side only (the twosided adapter may wrap it)
     one_sided = True
+    #: turns the shading frame (its textures are relative to Mitsuba's, s along dp/du)
+    perturbs_frame = False
+    #: needs dp/dv at the hits (textures.Where.dpdv)
+    needs_dpdv = False
 
     @classmethod
     def from_params(cls, plugin: Plugin) -> dict[str, Any]:
@@ -100,6 +124,28 @@ class BSDF:
         """A copy whose shared_param is `values`, one per path (n,)."""
         raise NotImplementedError
 
+    def with_numbers(self, numbers: dict) -> "BSDF":
+        """A copy with the texturable numbers in `numbers` given per path, (n,) each."""
+        raise NotImplementedError
+
+    @property
+    def textured(self) -> bool:
+        """at() looks something up (a texture on this BSDF or on one it holds)."""
+        return bool(self.textures)
+
+    def at(self, where) -> "BSDF":
+        """This BSDF at the hits `where` (textures.Where) of the paths of a group: a copy
+        with each textured colour and number taking its value there."""
+        if not self.textures:
+            return self
+        new = self
+        if any(name in self.textures for name in self.texturable):
+            new = self.with_colours({name: self.textures[name].at(where) if name in self.textures
+                                     else self.constants[name] for name in self.texturable})
+        numbers = {name: texture.at_1(where) for name, texture in self.textures.items()
+                   if name in self.texturable_numbers}
+        return new.with_numbers(numbers) if numbers else new
+
     def sample(self, wo, u1, u2, u3) -> BSDFSample:
         raise NotImplementedError
 
@@ -132,4 +178,9 @@ def make_bsdf(desc: BSDFDesc | None, hemisphere: str = "cosine") -> BSDF:
     if desc is None:
         cls = REGISTRY[DEFAULT_BSDF]
         return cls.build(cls.params.defaults(), [], hemisphere)
-    return REGISTRY[desc.type].build(desc.params, desc.nested, hemisphere)
+    cls = REGISTRY[desc.type]
+    bsdf = cls.build(desc.params, desc.nested, hemisphere)
+    if desc.textures:
+        bsdf.textures = dict(desc.textures)
+        bsdf.constants = {name: desc.params[name] for name in cls.texturable}
+    return bsdf

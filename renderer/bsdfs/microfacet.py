@@ -35,6 +35,8 @@ All classes offer, for v above the surface:
 """
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from .. import vec
@@ -276,9 +278,10 @@ class Anisotropic:
     """The roughness of an anisotropic distribution, α_u along local x and α_v along local y
     (each clamped to ALPHA_MIN), and the two sums its formulas share."""
 
-    def __init__(self, alpha_u: float, alpha_v: float):
-        self.au = np.float32(max(alpha_u, ALPHA_MIN))
-        self.av = np.float32(max(alpha_v, ALPHA_MIN))
+    def __init__(self, alpha_u, alpha_v):
+        """alpha_u, alpha_v: numbers, or one per path (n,) (textured roughness)."""
+        self.au = np.maximum(np.asarray(alpha_u, np.float64), ALPHA_MIN).astype(np.float32)[()]
+        self.av = np.maximum(np.asarray(alpha_v, np.float64), ALPHA_MIN).astype(np.float32)[()]
 
     def slopes2(self, m):
         """mx²/α_u² + my²/α_v²: m's slope in units of the roughness, squared, times cos²θm."""
@@ -368,10 +371,30 @@ def make_distribution(name: str, alpha: float, alpha_v: float | None = None) -> 
     return ANISOTROPIC[name](alpha, alpha_v)
 
 
+class Rough:
+    """What rough BSDFs whose roughness a texture may give share (roughconductor,
+    roughdielectric, as in Mitsuba 3): the distribution of their constant α (or α_u, α_v),
+    and a copy with α per path (with_numbers: the textured ones, looked up at the hits)."""
+    texturable_numbers = ("alpha", "alpha_u", "alpha_v")
+
+    def set_roughness(self, distribution, alpha, alpha_v=None):
+        self.roughness = (distribution, alpha, alpha_v)
+        self.dist = make_distribution(distribution, alpha, alpha_v)
+
+    def with_numbers(self, numbers):
+        """A copy whose α (alpha; alpha_v: α_v, then alpha is α_u) is given per path."""
+        new = copy.copy(self)
+        distribution, alpha, alpha_v = self.roughness
+        new.dist = make_distribution(distribution, numbers.get("alpha", alpha),
+                                     numbers.get("alpha_v", alpha_v))
+        return new
+
+
 def roughness(p: Plugin) -> dict:
     """The distribution and α of a rough BSDF's element: `distribution` (Mitsuba's default
     beckmann), `alpha` (default 0.1), or `alpha_u` and `alpha_v` (anisotropic unless
-    equal: then `alpha_v` joins the arguments, and the BSDF needs the tangent frame)."""
+    equal: then `alpha_v` joins the arguments, and the BSDF needs the tangent frame). A
+    texture may give any of them (then they differ unless it is the same texture)."""
     v, given = p.values, p.given
     if "alpha_u" in given or "alpha_v" in given:
         if "alpha" in given:
@@ -379,11 +402,15 @@ def roughness(p: Plugin) -> dict:
         if "alpha_u" not in given or "alpha_v" not in given:
             fail(p.node, "both alpha_u and alpha_v must be given (as in Mitsuba)")
         rough = {"distribution": v["distribution"] or "beckmann", "alpha": v["alpha_u"]}
-        if v["alpha_u"] != v["alpha_v"]:
+        if v["alpha_u"] is not v["alpha_v"] and not _equal_numbers(v["alpha_u"], v["alpha_v"]):
             rough["alpha_v"] = v["alpha_v"]
         return rough
     alpha = 0.1 if v["alpha"] is None else v["alpha"]   # Mitsuba's default alpha
     return {"distribution": v["distribution"] or "beckmann", "alpha": alpha}
+
+
+def _equal_numbers(a, b) -> bool:
+    return isinstance(a, float) and isinstance(b, float) and a == b
 
 
 def _must_be_true(v: bool) -> str | None:

@@ -43,6 +43,7 @@ class Coated(BSDF):
     """What both plastics share: the diffuse base under a coating of relative IOR η."""
     needs_third_random = True           # u3 chooses the lobe
     texturable = ("diffuse_reflectance", "specular_reflectance")
+    needs_mean = texturable             # w_s weighs the lobes by their means
 
     def __init__(self, diffuse_reflectance, specular_reflectance, int_ior, ext_ior, nonlinear,
                  internal_reflectance):

@@ -18,11 +18,11 @@ from ..vec import dot
 from .arrays import keep, normalized
 from .base import BSDF, BSDFSample, register, rgb
 from .fresnel import FRESNEL_PARAMS, fresnel_conductor, fresnel_params
-from .microfacet import ROUGH_PARAMS, make_distribution, roughness
+from .microfacet import ROUGH_PARAMS, Rough, make_distribution, roughness
 
 
 @register("roughconductor")
-class RoughConductor(BSDF):
+class RoughConductor(Rough, BSDF):
     params = Spec({**ROUGH_PARAMS, **FRESNEL_PARAMS})
     texturable = ("eta", "k", "specular_reflectance")
     #: plates of one metal but of different roughness share one kernel, α per path
@@ -34,7 +34,7 @@ class RoughConductor(BSDF):
 
     def __init__(self, alpha, eta, k, specular_reflectance, fresnel_none=False,
                  distribution="ggx", alpha_v=None):
-        self.dist = make_distribution(distribution, alpha, alpha_v)
+        self.set_roughness(distribution, alpha, alpha_v)
         if alpha_v is not None:
             self.shared_param = None        # α_u and α_v: no kernel shared by α alone
         self.set_colours(eta, k, specular_reflectance)

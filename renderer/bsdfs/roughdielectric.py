@@ -22,7 +22,7 @@ from .arrays import keep, normalized
 from .base import BSDFSample, register
 from .dielectric import DIELECTRIC_PARAMS, DielectricInterface
 from .fresnel import fresnel_dielectric
-from .microfacet import ROUGH_PARAMS, make_distribution, roughness
+from .microfacet import ROUGH_PARAMS, Rough, roughness
 
 
 def up(w):
@@ -31,7 +31,7 @@ def up(w):
 
 
 @register("roughdielectric")
-class RoughDielectric(DielectricInterface):
+class RoughDielectric(Rough, DielectricInterface):
     params = Spec({**ROUGH_PARAMS, **DIELECTRIC_PARAMS})
 
     @classmethod
@@ -41,7 +41,7 @@ class RoughDielectric(DielectricInterface):
 
     def __init__(self, alpha, int_ior, ext_ior, specular_reflectance, specular_transmittance,
                  distribution="beckmann", alpha_v=None):
-        self.dist = make_distribution(distribution, alpha, alpha_v)
+        self.set_roughness(distribution, alpha, alpha_v)
         super().__init__(int_ior, ext_ior, specular_reflectance, specular_transmittance)
 
     def sample(self, wo, u1, u2, u3):

@@ -48,6 +48,15 @@ class TwoSided(BSDF):
         lets only a lone nested BSDF be textured)."""
         return TwoSided(self.front.with_colours(colours))
 
+    @property
+    def textured(self):
+        return self.front.textured or self.back.textured
+
+    def at(self, where):
+        """Each side at the hits (one BSDF on both sides stays one)."""
+        front = self.front.at(where)
+        return TwoSided(front, front if self.back is self.front else self.back.at(where))
+
     def _both(self, method, wo, *args):
         back = wo[2] < 0
         wo_f = _flip(wo, back)

@@ -16,16 +16,19 @@ many times the float32 rounding of the point (2⁻²⁴ |p|) and the error of Em
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import shapes
 from .spheres import AnalyticSpheres
 from .. import vec
+# the module, not its names: renderer.bsdfs imports the scene package (see loader.py)
+from .. import bsdfs
 from ..camera import make_camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc
 from ..errors import SceneError
+from ..textures import MeshAttribute, Where
 from ..lights import (AreaLights, DirectionalLights, EnvironmentLight, EnvMapLight, PointLights,
                       SceneLights, SphereLights, SpotLights)
 
@@ -60,17 +63,49 @@ class Surface:
     #: parametrisations (None: the scene needs neither, Scene.needs_uv False)
     uv: np.ndarray | None = None
     dpdu: np.ndarray | None = None
+    #: (3, N) float32 dp/dv (only for scenes with bump maps)
+    dpdv: np.ndarray | None = None
+    #: the mesh attributes that textures use, at the hits: name -> (k, N) float32
+    attributes: dict = field(default_factory=dict)
+
+    def where(self, frame) -> Where | None:
+        """What texture lookups see of these hits, in the shading frame `frame` (s, t);
+        None for a scene without textures."""
+        if self.uv is None:
+            return None
+        return Where(self.uv, self.attributes, frame[0], frame[1], self.ns, self.ng,
+                     self.dpdu, self.dpdv)
+
+
+def _descs(desc: BSDFDesc | None):
+    """A BSDF description and every one nested in it."""
+    if desc is not None:
+        yield desc
+        for inner in desc.nested:
+            yield from _descs(inner)
 
 
 def _textured(desc: BSDFDesc | None) -> bool:
-    """A BSDF (or one nested in it) has a colour given by a texture."""
-    return desc is not None and bool(desc.textures or any(_textured(d) for d in desc.nested))
+    """A BSDF (or one nested in it) has a parameter given by a texture."""
+    return any(d.textures for d in _descs(desc))
 
 
 def _anisotropic(desc: BSDFDesc | None) -> bool:
-    """A BSDF (or one nested in it) with anisotropic roughness (alpha_u != alpha_v)."""
-    return desc is not None and ("alpha_v" in desc.params or
-                                 any(_anisotropic(d) for d in desc.nested))
+    """A BSDF (or one nested in it) with anisotropic roughness (alpha_u != alpha_v), or one
+    that perturbs the shading frame (normal and bump maps, relative to Mitsuba's)."""
+    return any("alpha_v" in d.params or bsdfs.REGISTRY[d.type].perturbs_frame for d in _descs(desc))
+
+
+def _needs_dpdv(desc: BSDFDesc | None) -> bool:
+    """A BSDF (or one nested in it) that needs dp/dv as well as dp/du (bump maps)."""
+    return any(bsdfs.REGISTRY[d.type].needs_dpdv for d in _descs(desc))
+
+
+def mesh_attributes(desc: BSDFDesc | None) -> set[str]:
+    """The names of the mesh attributes that the textures of a BSDF (and of those nested in
+    it) look up."""
+    return {t.name for d in _descs(desc) for t in d.textures.values()
+            if isinstance(t, MeshAttribute)}
 
 
 class Scene:
@@ -129,6 +164,10 @@ class Scene:
         #: texture coordinates are computed only for scenes with a textured material (or
         #: tangent frames)
         self.needs_uv = self.tangent_frames or any(_textured(s.bsdf) for s in shape_descs)
+        #: bump maps need dp/dv too; mesh_attribute textures the named attributes at the hits
+        self.needs_dpdv = any(_needs_dpdv(s.bsdf) for s in shape_descs)
+        self.attribute_names = sorted(set().union(*(mesh_attributes(s.bsdf) for s in shape_descs)))
+        corner_attrs = []
         corner_uvs, uv_map_of_tri, uv_maps = [], [], []
         self.emitter_radiance = []        # per emitter id: radiance (3,)
         self.emitter_source = []
@@ -140,6 +179,8 @@ class Scene:
                 self.emitter_radiance.append(np.asarray(shape.emitter.radiance, np.float64))
                 self.emitter_source.append(shape.emitter.source)
             v, f, vn, sph, cuv = self._shape_triangles(shape, self.needs_uv)
+            if self.attribute_names:
+                corner_attrs.append(self._corner_attributes(shape, f))
             if self.needs_uv:
                 corner_uvs.append(cuv if cuv is not None else np.zeros((len(f), 3, 2)))
                 if cuv is None:            # sphere, disk: (u, v) from the object-space point
@@ -176,6 +217,43 @@ class Scene:
         self.used_materials = [int(m) for m in used]
         if self.needs_uv:
             self._compile_uv(corner_uvs, uv_map_of_tri, uv_maps)
+        if self.attribute_names:
+            self._compile_attributes(corner_attrs)
+
+    def _corner_attributes(self, shape: ShapeDesc, faces) -> dict:
+        """name -> (F, 3, k) the values of a vertex attribute at the corners of each face,
+        or (F, 1, k) a face attribute's (zeros for a shape without it: the loader lets no
+        material use an attribute its shape lacks)."""
+        have = shape.mesh.attributes if shape.mesh is not None else {}
+        out = {}
+        for name in self.attribute_names:
+            a = have.get(name)
+            if a is None:
+                out[name] = None
+            elif name.startswith("vertex_"):
+                out[name] = np.asarray(a, np.float32)[faces]
+            else:
+                out[name] = np.asarray(a, np.float32)[:, None, :]
+        return {"count": len(faces), **out}
+
+    def _compile_attributes(self, corner_attrs):
+        """Per attribute, (3k, T) float32 corner values (vertex) or (k, T) (face), k the most
+        channels any shape gives it (a one-channel attribute beside three is repeated)."""
+        self.tri_attributes = {}
+        for name in self.attribute_names:
+            k = max((c[name].shape[2] for c in corner_attrs if c[name] is not None), default=1)
+            corners = 3 if name.startswith("vertex_") else 1
+            parts = []
+            for c in corner_attrs:
+                a = c[name]
+                if a is None:
+                    a = np.zeros((c["count"], corners, k), np.float32)
+                elif a.shape[2] != k:
+                    a = np.repeat(a, k, axis=2)
+                parts.append(a)
+            table = np.concatenate(parts) if parts else np.zeros((0, corners, k), np.float32)
+            self.tri_attributes[name] = np.ascontiguousarray(
+                table.reshape(len(table), corners * k).T)
 
     def _triangle_tables(self, meshes):
         """The per-triangle tables from the shapes' world-space (vertices, faces, vertex
@@ -237,6 +315,8 @@ class Scene:
         ok = det != 0
         inv = np.divide(1.0, det, out=np.zeros_like(det), where=ok)
         self.tri_dpdu = np.where(ok, (d2[1] * dp1 - d1[1] * dp2) * inv, dp1).astype(np.float32)
+        if self.needs_dpdv:      # Mitsuba's mesh: dp/dv = p2 − p0 where the uv are degenerate
+            self.tri_dpdv = np.where(ok, (d1[0] * dp2 - d2[0] * dp1) * inv, dp2).astype(np.float32)
         self.tri_uvmap = np.concatenate(uv_map_of_tri) if T else np.zeros(0, np.int32)
         self.uv_kind = np.array([kind == "sphere" for kind, _, _ in uv_maps], bool)
         self.uv_to_object = np.array([m for _, m, _ in uv_maps]).reshape(-1, 3, 4)
@@ -468,9 +548,23 @@ class Scene:
             inset = np.zeros(len(prim), np.float32)
             # signed like the normal: the side "into the sphere" is −ng, or +ng when flipped
             inset[hs] = SPHERE_INSET * self.sph_radius[sphere[hs]] * sign
-        uv, dpdu = self._surface_uv(prim, b1, b2, p) if self.needs_uv else (None, None)
+        uv, dpdu, dpdv = self._surface_uv(prim, b1, b2, p) if self.needs_uv else (None,) * 3
         return Surface(p.astype(np.float32, copy=False), ng, ns, mag, t, material, prim,
-                       sphere, emitter, inset, uv=uv, dpdu=dpdu)
+                       sphere, emitter, inset, uv=uv, dpdu=dpdu, dpdv=dpdv,
+                       attributes=self._surface_attributes(prim, b1, b2))
+
+    def _surface_attributes(self, prim, b1, b2) -> dict:
+        """The mesh attributes at the hits: a vertex attribute interpolated over its triangle,
+        (1 − b1 − b2)·a0 + b1·a1 + b2·a2, a face attribute the triangle's."""
+        out = {}
+        for name in self.attribute_names:
+            g = np.take(self.tri_attributes[name], prim, axis=1)
+            if name.startswith("vertex_"):
+                k = len(g) // 3
+                w1, w2 = b1.astype(np.float32), b2.astype(np.float32)
+                g = (1 - w1 - w2) * g[:k] + w1 * g[k:2 * k] + w2 * g[2 * k:]
+            out[name] = g
+        return out
 
     def _surface_uv(self, prim, b1, b2, p):
         """(u, v) and dp/du at the hits: interpolated from the triangle's corners, or for
@@ -480,6 +574,7 @@ class Scene:
         w1, w2 = b1.astype(np.float32), b2.astype(np.float32)
         uv = g[0:2] + w1 * g[2:4] + w2 * g[4:6]
         dpdu = np.take(self.tri_dpdu, prim, axis=1)
+        dpdv = np.take(self.tri_dpdv, prim, axis=1) if self.needs_dpdv else None
         if len(self.uv_kind):
             k = np.take(self.tri_uvmap, prim)
             on = np.flatnonzero(k >= 0)
@@ -488,12 +583,15 @@ class Scene:
                 a = self.uv_to_object[k]                               # (n, 3, 4)
                 x = np.einsum("nij,jn->in", a[:, :, :3], p[:, on]) + a[:, :, 3].T
                 sphere = self.uv_kind[k]
-                uv_s, du_s = shapes.sphere_uv(x)
-                uv_d, du_d = shapes.disk_uv(x)
+                uv_s, du_s, dv_s = shapes.sphere_uv(x)
+                uv_d, du_d, dv_d = shapes.disk_uv(x)
                 uv[:, on] = np.where(sphere, uv_s, uv_d)
                 du = np.where(sphere, du_s, du_d)
                 dpdu[:, on] = np.einsum("nij,jn->in", self.uv_to_world[k], du)
-        return uv.astype(np.float32, copy=False), dpdu
+                if dpdv is not None:
+                    dv = np.where(sphere, dv_s, dv_d)
+                    dpdv[:, on] = np.einsum("nij,jn->in", self.uv_to_world[k], dv)
+        return uv.astype(np.float32, copy=False), dpdu, dpdv
 
     def _refine_spheres(self, hs, sph, o, d, p, t):
         """Replace icosphere hits by the exact ray-sphere intersection: the near root from

@@ -42,6 +42,7 @@ from .. import imageio
 from .description import (BSDFDesc, EmitterDesc, IntegratorDesc, MeshData, SamplerDesc,
                           SceneDescription, SensorDesc, ShapeDesc, Source)
 from ..errors import SceneError
+from .compile import mesh_attributes
 from .obj import read_obj
 from .ply import read_ply
 from .serialized import read_serialized
@@ -424,19 +425,21 @@ class _Loader:
     def read_texture(self, node: Node, plugin: Plugin, spec: Spec):
         """A colour parameter given by a <texture> (or a <ref> to one), e.g. <texture
         type="bitmap" name="reflectance">: the texture object becomes the value."""
+        if "texture" in spec.nested:     # a plugin that holds a texture by any name (bumpmap)
+            return self.read_nested(node, plugin, spec)
         name = node.attrs.get("name")
         what = f"{plugin.category} '{plugin.type}'"
         if not name:
             fail(node, f"a <{node.tag}> to a texture inside {what} needs a 'name' attribute: "
                        f"the parameter it gives (e.g. name=\"reflectance\")")
         self.new_param(node, plugin, spec, name)
-        texturable = bsdfs.REGISTRY[plugin.type].texturable if plugin.category == "bsdf" else ()
+        cls = bsdfs.REGISTRY[plugin.type] if plugin.category == "bsdf" else None
+        texturable = (cls.texturable + cls.texturable_numbers) if cls else ()
         if name not in texturable:
-            can = (f"a texture may give its {', '.join(texturable)} (roughness and indices of "
-                   f"refraction stay constant)" if texturable else
+            can = (f"a texture may give its {', '.join(texturable)}" if texturable else
                    "a texture may give only a BSDF's colours")
-            fail(node, f"PathLab cannot texture {name} of {what}: {can}; give a constant "
-                       f"value instead")
+            fail(node, f"PathLab cannot texture {name} of {what} (nor can Mitsuba 3): {can}; "
+                       f"give a constant value instead")
         if node.tag == "ref":
             _, obj = self.resolve_ref(node, plugin.category)
         else:
@@ -644,8 +647,17 @@ class _Loader:
         for name, value in desc.params.items():     # textured colours: see read_texture
             if isinstance(value, textures.Texture):
                 desc.textures[name] = value
+        cls = bsdfs.REGISTRY[p.type]
         for name, texture in desc.textures.items():
-            desc.params[name] = texture.mean
+            if texture.mean is None and name in cls.needs_mean:
+                fail(p.given[name], f"{p.type} cannot take a {texture.kind} texture as its "
+                                    f"{name}: it weighs its lobes by the mean colour of its "
+                                    f"textures, which a {texture.kind} texture does not have "
+                                    f"(Mitsuba 3 refuses it too)")
+            # the value of the description (its mean; a placeholder without one: the
+            # material's kernel looks the texture up at every hit, BSDF.at)
+            desc.params[name] = (texture.mean_1 if name in cls.texturable_numbers else
+                                 texture.mean) if texture.mean is not None else np.ones(3)
         if len(desc.nested) > 1 and any(inner.textures for inner in desc.nested):
             inner = next(inner for inner in desc.nested if inner.textures)
             fail(node, f"PathLab can texture a BSDF nested in {p.type} only when it is the "
@@ -658,6 +670,11 @@ class _Loader:
         v = p.values
         if p.type == "checkerboard":
             return textures.Checkerboard(v["color0"], v["color1"], v["to_uv"])
+        if p.type == "mesh_attribute":
+            if not v["name"].startswith(("vertex_", "face_")):
+                fail(p.where("name"), f"mesh_attribute name '{v['name']}' must start with "
+                                      f"'vertex_' or 'face_' (as in Mitsuba), e.g. vertex_color")
+            return textures.MeshAttribute(v["name"], v["scale"])
         name = v["filename"]
         if not name.strip():
             fail(p.where("filename"), "filename is empty")
@@ -678,7 +695,21 @@ class _Loader:
             self.attach_mesh(p, shape)
         elif p.type == "cylinder":
             self.fold_cylinder(p, shape)
+        self.check_attributes(node, shape)
         return shape
+
+    @staticmethod
+    def check_attributes(node: Node, shape: ShapeDesc):
+        """Every mesh attribute that the shape's material looks up is one of its mesh's."""
+        have = shape.mesh.attributes if shape.mesh is not None and shape.type != "cylinder" \
+            else {}
+        for name in sorted(mesh_attributes(shape.bsdf)):
+            if name not in have:
+                listed = ", ".join(sorted(have)) or "none"
+                fail(node, f"the material of this {shape.type} shape looks up the mesh "
+                           f"attribute '{name}' (mesh_attribute texture), which the shape does "
+                           f"not have (its attributes: {listed}; PLY and serialized meshes "
+                           f"carry them)")
 
     @staticmethod
     def fold_cylinder(p: Plugin, shape: ShapeDesc):

@@ -62,25 +62,31 @@ def corner_uv(kind: str, faces, mesh_uv):
 
 def disk_uv(local):
     """(u, v) = (r, φ/2π) of object-space points (3, n) of the disk, φ in [0, 2π), and
-    dp/du = (cos φ, sin φ, 0) (along +x at the centre)."""
+    dp/du = (cos φ, sin φ, 0) (along +x at the centre), dp/dv = 2π r (−sin φ, cos φ, 0)."""
     x, y = local[0], local[1]
     r = np.hypot(x, y)
     phi = np.arctan2(y, x)
     phi = np.where(phi < 0, phi + 2 * np.pi, phi)
     safe = np.where(r > 0, r, 1)
     cos, sin = np.where(r > 0, x / safe, 1), np.where(r > 0, y / safe, 0)
-    return np.stack((np.minimum(r, 1), phi / (2 * np.pi))), np.stack((cos, sin, 0 * r))
+    return (np.stack((np.minimum(r, 1), phi / (2 * np.pi))), np.stack((cos, sin, 0 * r)),
+            2 * np.pi * r * np.stack((-sin, cos, 0 * r)))
 
 
 def sphere_uv(local):
     """(u, v) = (φ/2π, θ/π) of object-space points (3, n) on the unit sphere, φ in
-    [0, 2π), θ from +z, and dp/du = 2π (−y, x, 0)."""
+    [0, 2π), θ from +z, dp/du = 2π (−y, x, 0) and dp/dv = π (z cos φ, z sin φ, −ρ),
+    ρ = √(x² + y²) (π (1, 0, 0) at the poles)."""
     x, y, z = local
     phi = np.arctan2(y, x)
     phi = np.where(phi < 0, phi + 2 * np.pi, phi)
     theta = np.arccos(np.clip(z, -1, 1))
+    rho = np.hypot(x, y)
+    safe = np.where(rho > 0, rho, 1)
+    dv = np.where(rho > 0, np.stack((z * x / safe, z * y / safe, -rho)),
+                  np.array([[1.0], [0], [0]]))
     return (np.stack((phi / (2 * np.pi), theta / np.pi)),
-            2 * np.pi * np.stack((-y, x, 0 * z)))
+            2 * np.pi * np.stack((-y, x, 0 * z)), np.pi * dv)
 
 
 def cube():

@@ -255,7 +255,7 @@ PLUGINS: dict[str, dict[str, Spec]] = {
                           "p0": P("point", np.zeros(3)), "p1": P("point", np.array([0, 0, 1.0]))},
                          SHAPE_NESTED),
     },
-    # a texture gives a colour parameter of a BSDF (renderer/textures.py)
+    # a texture gives a colour or a number of a BSDF (renderer/textures.py)
     "texture": {
         "bitmap": Spec({"filename": P("string", REQUIRED),
                         "filter_type": P("string", "bilinear", None, ("bilinear", "nearest")),
@@ -264,6 +264,7 @@ PLUGINS: dict[str, dict[str, Spec]] = {
                         "to_uv": P("transform", np.eye(4))}),
         "checkerboard": Spec({"color0": P("color", gray(0.4)), "color1": P("color", gray(0.2)),
                               "to_uv": P("transform", np.eye(4))}),
+        "mesh_attribute": Spec({"name": P("string", REQUIRED), "scale": P("float", 1.0)}),
     },
     "emitter": {
         "area": Spec({"radiance": P("color", gray(1), NONNEG)}),

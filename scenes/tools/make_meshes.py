@@ -10,6 +10,10 @@ and PLY-attribute shapes) and the hostile serialized files of the corpus.
                                          face-normals flag (which Mitsuba 3 ignores)
   scenes/tests/meshes/blob.ply           a bumpy ball, binary little endian, with vertex
                                          colours (color_0..2) and face colours (r g b)
+  scenes/tests/meshes/painted.ply        a lumpy ball, binary little endian, painted for
+                                         the mesh_attribute textures: vertex colours
+                                         (color_0..2), a vertex scalar (gloss_0) and face
+                                         colours (color_0..2), all floats in [0.05, 0.95]
   tests/corpus/meshes/*.serialized       broken files (see tests/corpus/README.md)
 
 Deterministic: the output is the same on every run.
@@ -83,6 +87,26 @@ def blob_ply(path: Path):
     path.write_bytes(header + vert + face)
 
 
+def painted_ply(path: Path):
+    v, f = icosphere(3)
+    rng = np.random.default_rng(8)
+    v = v * (1 + 0.1 * np.sin(3 * v[:, :1] + 1) * np.cos(2 * v[:, 2:3]))
+    x, y, z = v.T
+    vc = np.stack((0.5 + 0.45 * np.sin(3 * x), 0.5 + 0.45 * np.cos(2 * y + z), 0.5 + 0.45 * z), 1)
+    gloss = 0.5 + 0.45 * np.sin(4 * y)
+    fc = rng.uniform(0.05, 0.95, (len(f), 3))
+    header = (f"ply\nformat binary_little_endian 1.0\nelement vertex {len(v)}\n"
+              "property float x\nproperty float y\nproperty float z\n"
+              "property float color_0\nproperty float color_1\nproperty float color_2\n"
+              f"property float gloss_0\nelement face {len(f)}\n"
+              "property list uchar int vertex_indices\n"
+              "property float color_0\nproperty float color_1\nproperty float color_2\n"
+              "end_header\n").encode()
+    vert = np.hstack((v, vc, gloss[:, None])).astype("<f4").tobytes()
+    face = b"".join(struct.pack("<B3i3f", 3, *tri, *c) for tri, c in zip(f.tolist(), fc.tolist()))
+    path.write_bytes(header + vert + face)
+
+
 def corpus(folder: Path):
     """Broken serialized files: each fails with one clear SceneError."""
     good = folder / "_good.serialized"
@@ -124,6 +148,7 @@ def main():
     packed = struct.pack("<HH", 0x041C, 3) + zlib.compress(struct.pack("<I", flags) + body[4:])
     (meshes / "prism_v3.serialized").write_bytes(packed + struct.pack("<II", 0, 1))
     blob_ply(meshes / "blob.ply")
+    painted_ply(meshes / "painted.ply")
     corpus(ROOT / "tests" / "corpus" / "meshes")
 
 

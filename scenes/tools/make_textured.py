@@ -11,6 +11,10 @@ reference test of textures and mesh UVs) and scenes/textured_room.xml (the showc
   scenes/textures/floor.png        256x256 sRGB wooden planks
   scenes/textures/tiles.png        64x64 sRGB blue and white tiles
   scenes/meshes/torus.ply          a torus, binary little endian, normals and UVs
+  scenes/tests/textures/domes.png  64x64 raw normal map, (n + 1)/2 in 8 bits: 4x4 tiles,
+                                   each a low dome, grooves between them
+  scenes/tests/textures/domes_height.png  64x64 8-bit gray: the same domes as heights
+  scenes/tests/textures/blotches.png      64x64 sRGB gray: soft light and dark blotches
 
 Deterministic (fixed seeds): the output is the same on every run.
 """
@@ -154,6 +158,28 @@ def torus(R=1.0, r=0.4, nu=48, nv=24):
     return np.array(verts), np.array(faces)
 
 
+def domes(n=64, tiles=4):
+    """Heights h in [0, 1] of tiles^2 domes on an n x n image, and their normals (3, n, n)
+    for the image's u to the right and v down (rows), slopes in tile units."""
+    y, x = (np.mgrid[0:n, 0:n] + 0.5) / (n / tiles)
+    fx, fy = x % 1 - 0.5, y % 1 - 0.5
+    r2 = (fx * fx + fy * fy) / 0.2
+    h = np.where(r2 < 1, np.sqrt(np.maximum(1 - r2, 0)), 0)
+    gx, gy = np.gradient(h, axis=1) * (n / tiles) * 0.15, np.gradient(h, axis=0) * (n / tiles) * 0.15
+    normal = np.stack((-gx, -gy, np.ones_like(h)))
+    return h, normal / np.linalg.norm(normal, axis=0)
+
+
+def maps_png(folder: Path):
+    h, normal = domes()
+    Image.fromarray(np.round((normal.transpose(1, 2, 0) + 1) / 2 * 255).astype(np.uint8)).save(
+        folder / "domes.png")
+    Image.fromarray(np.round(h * 255).astype(np.uint8)).save(folder / "domes_height.png")
+    y, x = np.mgrid[0:64, 0:64] / 64
+    b = 0.5 + 0.5 * np.sin(2 * np.pi * (2 * x + 0.3 * np.sin(6 * y))) * np.cos(2 * np.pi * 3 * y)
+    Image.fromarray(np.round(255 * np.clip(b, 0, 1)).astype(np.uint8)).save(folder / "blotches.png")
+
+
 def main():
     tests = SCENES / "tests"
     (tests / "textures").mkdir(exist_ok=True)
@@ -161,6 +187,7 @@ def main():
     (SCENES / "textures").mkdir(exist_ok=True)
     (SCENES / "meshes").mkdir(exist_ok=True)
     grid_png(tests / "textures" / "grid.png")
+    maps_png(tests / "textures")
     v, f = pyramid()
     ply_binary(tests / "meshes" / "pyramid.ply", v, f, ("x", "y", "z", "u", "v"))
     v, f = wedge()

@@ -8,7 +8,7 @@
             <rfilter type="box"/>
         </film>
     </sensor>
-    <bsdf type="roughconductor" id="brushed">
+    <bsdf type="roughplastic" id="brushed">
         <texture type="checkerboard" name="alpha"/>
     </bsdf>
     <shape type="cube"><ref id="brushed"/></shape>

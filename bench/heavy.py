@@ -77,7 +77,7 @@ def first_frame_job(job):
     """Seconds from a page's set_pane to its first frame, the scene loaded beforehand."""
     import uvicorn
     from websockets.sync.client import connect
-    from server.app import create_app
+    from server import create_app
     from server.protocol import decode_frame
     path = Path(job["scene"])
     app = create_app(scene_dirs=[str(path.parent)], max_resolution=2048)

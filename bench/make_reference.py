@@ -7,7 +7,7 @@ many-lights room has none, so the benchmark judges it against a long PathLab ren
 estimator `mis`, power-proportional light selection, balance heuristic, the scene's own
 resolution and max_depth, rendered as independent batches of `--batch` spp with seeds
 1000000, 1000001, … (never the benchmark's seeds, so that reference and test renders are
-independent). The batches' film sums are pooled (renderer.film.Film.add_sums) into
+independent). The batches' film sums are pooled (renderer.Film.add_sums) into
 scenes/references/NAME.npy (the mean), NAME.stderr.npy (per-pixel standard error of that
 mean) and NAME.json (how it was made).
 A checkpoint after every batch makes the render resumable: run the same command again.
@@ -36,8 +36,7 @@ def main(argv=None):
     ap.add_argument("--out", default=str(resources.references_dir()))
     a = ap.parse_args(argv)
 
-    from renderer import Render, Settings, load_scene
-    from renderer.film import Film
+    from renderer import Film, Render, Settings, load_scene
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     ckpt = out / f".{a.scene}.partial.npz"

@@ -109,3 +109,35 @@ def test_pathlab_uses_the_server_through_its_public_names():
     assert "server.serve" in uses and "server.LIMITS" in uses
     assert all(u.startswith("server.") and u.split(".")[1] in public(server) for u in uses), uses
     assert callable(importlib.import_module("server").serve)
+
+
+# What bench/ takes from below the engine's and the server's public names, file by file: the
+# list and its reasons are in bench/README.md ("What the scripts take from below the public API").
+BENCH_INTERNALS = {
+    "bare.py": {"renderer.lights.selection.selection_weights", "renderer.vec.dot", "renderer.vec.onb",
+                "renderer.wavefront.scatter_add"},
+    "gallery.py": {"renderer.scene.loader.load_description"},
+    "gen.py": {"renderer.scene.compile.Scene", "renderer.scene.description.EmitterDesc",
+               "renderer.scene.description.MeshData", "renderer.scene.description.ShapeDesc",
+               "renderer.scene.description.Source", "renderer.scene.loader.load_description",
+               "renderer.scene.transform"},
+    "heavy.py": {"renderer.scene.Scene", "renderer.scene.compile.Scene", "renderer.scene.load_description",
+                 "server.protocol"},
+    "light_selection.py": {"renderer.lights.WALK_DEPTH", "renderer.lights.selection.AliasTable",
+                           "renderer.lights.tree.LightBounds", "renderer.lights.tree.LightTree"},
+    "pathlab_job.py": {"renderer.workers", "renderer.workers.tune_allocator"},
+}
+
+
+def test_bench_goes_below_the_public_names_only_where_its_readme_says():
+    found = {}
+    for path in sorted((ROOT / "bench").glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        uses = {what for _, what, ok in engine_uses(tree) if not ok}
+        uses |= {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
+                 and node.level == 0 and node.module and node.module.startswith("server.")}
+        if uses:
+            found[path.name] = uses
+    assert found == BENCH_INTERNALS, "update BENCH_INTERNALS and bench/README.md's list with the reason"
+    readme = (ROOT / "bench" / "README.md").read_text(encoding="utf-8")
+    assert all(f"- `{name}`:" in readme for name in BENCH_INTERNALS)

@@ -53,8 +53,9 @@ def main(argv=None):
     while film is None or film.spp < a.spp:
         b = min(a.batch, a.spp - (film.spp if film else 0))
         t0 = time.perf_counter()
+        # independent samples: the film's standard error is then the reference's own
         with Render(scene, Settings(estimator="mis", light_selection="power", heuristic="balance",
-                                    seed=SEED0 + batches, threads=a.threads)) as r:
+                                    sampler="independent", seed=SEED0 + batches, threads=a.threads)) as r:
             r.step(b)
             total, total_sq, _, spp = r.sums()
             film = film or Film(r.width, r.height)

@@ -66,6 +66,7 @@ def make_scene(job):
 def settings(job, **over):
     from renderer import Settings
     kw = dict(job.get("settings", {}))
+    kw.setdefault("sampler", None)      # the scene file's sampler, as Mitsuba 3 renders it
     kw.update(over)
     return Settings(**kw)
 

@@ -24,11 +24,11 @@ from .compare import CompareResult, compare, grid_figure
 from .mitsuba import available as mitsuba_available
 from .mitsuba import mitsuba_xml
 from .render import RenderResult, derived_layers, render, write_render
-from .sweep import (SweepResult, chunk_plan, chunk_seed, load_spec, merge_chunks, plan_sweep,
+from .sweep import (SweepResult, chunk_plan, load_spec, merge_chunks, plan_sweep,
                     render_chunk, sweep)
 
 __all__ = ["BatchError", "BenchResult", "CompareResult", "PEERS", "RenderResult", "SweepResult",
-           "bench", "bench_figure", "check_output", "chunk_plan", "chunk_seed", "compare",
+           "bench", "bench_figure", "check_output", "chunk_plan", "compare",
            "derived_layers", "efficiency", "estimator_label", "file_sha256", "grid_figure",
            "load_reference", "load_spec", "make_output_dir", "merge_chunks", "mitsuba_available",
            "mitsuba_xml", "parse_resolution", "plan_sweep", "relmse", "render", "render_chunk",

@@ -39,6 +39,18 @@ def efficiency(e: float, seconds: float) -> float:
     return 1.0 / (e * seconds) if e > 0 and seconds > 0 else float("inf")
 
 
+def slope(xs, errors) -> float | None:
+    """The slope of log relMSE against log x (spp or seconds), least squares over the points
+    after the first (one pass: where the estimator starts, not how its error falls): −1 for
+    an error ∝ 1/N, steeper where stratified or Sobol samples help. None with fewer than
+    three such points or less than a factor of 4 in x."""
+    p = [(math.log(x), math.log(e)) for x, e in zip(xs, errors) if x > 0 and e and e > 0][1:]
+    if len(p) < 3 or p[-1][0] - p[0][0] < math.log(4):
+        return None
+    x, y = np.array(p).T
+    return float(np.polyfit(x, y, 1)[0])
+
+
 def series(r: Render, reference=None, *, budget: float | None = None, schedule=None,
            max_spp: int | None = None, extra=None, on_point=None) -> list[dict]:
     """Render `r` on progressively and stop at each spp of `schedule`, or at 1, 2, 4, ...
@@ -178,12 +190,16 @@ def bench(scene, reference, estimators=("bsdf", "nee", "mis"), budget: float = 1
 
 def bench_summary(records) -> list:
     """The last point of each series: the efficiency table."""
-    last = {}
+    runs = {}
     for rec in records:
-        last[(rec["renderer"], rec["estimator"])] = rec
-    return [{"renderer": k[0], "estimator": k[1], "label": v["label"], "spp": v["spp"],
-             "seconds": v["seconds"], "relmse": v["relmse"], "efficiency": v["efficiency"]}
-            for k, v in last.items()]
+        runs.setdefault((rec["renderer"], rec["estimator"]), []).append(rec)
+    out = []
+    for (renderer_name, est), pts in runs.items():
+        v = pts[-1]
+        out.append({"renderer": renderer_name, "estimator": est, "label": v["label"], "spp": v["spp"],
+                    "seconds": v["seconds"], "relmse": v["relmse"], "efficiency": v["efficiency"],
+                    "slope": slope([p["spp"] for p in pts], [p["relmse"] for p in pts])})
+    return out
 
 
 def bench_figure(records, summary, title=""):
@@ -196,8 +212,10 @@ def bench_figure(records, summary, title=""):
     series = {}
     for rec in records:
         series.setdefault((rec["renderer"], rec["estimator"]), []).append(rec)
+    slopes = {(x["renderer"], x["estimator"]): x["slope"] for x in summary}
     for (rend, est), pts in series.items():
-        label = pts[0]["label"]
+        k = slopes.get((rend, est))
+        label = pts[0]["label"] + ("" if k is None else f" (slope {k:.2f})")
         style = "-o" if rend == "pathlab" else "--s"
         spp = [p["spp"] for p in pts]
         sec = [p["seconds"] for p in pts]
@@ -226,11 +244,11 @@ def bench_figure(records, summary, title=""):
     ax_spp.set_title("relMSE against spp", fontsize=10)
     ax_t.set_title("relMSE against time", fontsize=10)
     ax_tab.axis("off")
-    cells = [[s["label"], str(s["spp"]), f"{s['seconds']:.2f}",
-              f"{s['relmse']:.4g}", f"{s['efficiency']:.4g}"] for s in summary]
+    cells = [[s["label"], str(s["spp"]), f"{s['seconds']:.2f}", f"{s['relmse']:.4g}",
+              "–" if s["slope"] is None else f"{s['slope']:.2f}", f"{s['efficiency']:.4g}"] for s in summary]
     if cells:
         tab = ax_tab.table(cellText=cells, colLabels=["estimator", "spp", "seconds", "relMSE",
-                                                      "efficiency 1/(relMSE·s)"],
+                                                      "slope vs spp", "efficiency 1/(relMSE·s)"],
                            loc="center", cellLoc="center")
         tab.auto_set_font_size(False)
         tab.set_fontsize(9)

@@ -89,8 +89,12 @@ def _estimators(ctx, param, value):
 FLAGS = {"russian_roulette": ("--rr/--no-rr",), "hide_emitters": ("--hide-emitters/--show-emitters",),
          "mistake": ("--mistake", "--bug")}
 #: the settings every command takes (the film size is --resolution, the buffers are render's)
-COMMON_SETTINGS = ("heuristic", "light_selection", "hemisphere", "max_depth", "rr_depth",
+COMMON_SETTINGS = ("heuristic", "light_selection", "hemisphere", "sampler", "max_depth", "rr_depth",
                    "russian_roulette", "hide_emitters", "seed", "mistake", "threads")
+
+
+#: the word on the command line for None, where a setting's default is not None
+NONE_WORDS = {"sampler": "scene"}
 
 
 def setting_option(name: str, **overrides):
@@ -98,12 +102,18 @@ def setting_option(name: str, **overrides):
     choices or range, its default and its help."""
     o = renderer.Settings.options()[name]
     kw = {"default": o.default, "help": o.help}
+    meaning = [f"{k}: {v}" for k, v in o.special.items()]
     if o.kind == "choice":
         kw["type"] = click.Choice(o.choices)
+        if o.none is not None and o.default is not None:
+            # a setting whose default is a choice but may be None: a word of its own for None
+            word = NONE_WORDS.get(name, "none")
+            kw["type"] = click.Choice([*o.choices, word])
+            kw["callback"] = lambda ctx, param, value: None if value == word else value
+            meaning.append(f"{word}: {o.none}")
     elif o.kind == "int":
         kw["type"] = int if o.special else click.IntRange(o.minimum, o.maximum)
-    meaning = [f"{k}: {v}" for k, v in o.special.items()]
-    if o.none is not None:
+    if o.none is not None and o.default is None:
         meaning.append(f"default: {o.none}")
     elif o.kind != "bool":
         kw["show_default"] = True
@@ -279,10 +289,11 @@ def bench(scene, reference, downsample_reference, estimators, budget, max_spp, p
                       peer_variant=peer_variant, max_spp=max_spp, settings=settings,
                       defaults=_defines(defines), downsample_reference=downsample_reference,
                       progress=_progress(quiet))
-    click.echo(f"{'estimator':<26} {'spp':>6} {'seconds':>8} {'relMSE':>10} {'efficiency':>11}")
+    click.echo(f"{'estimator':<26} {'spp':>6} {'seconds':>8} {'relMSE':>10} {'slope':>6} {'efficiency':>11}")
     for s in res.summary:
+        slope = "–" if s["slope"] is None else f"{s['slope']:.2f}"
         click.echo(f"{s['label']:<26} {s['spp']:>6} {s['seconds']:>8.2f} {s['relmse']:>10.4g} "
-                   f"{s['efficiency']:>11.4g}")
+                   f"{slope:>6} {s['efficiency']:>11.4g}")
     click.echo(f"{out}: bench.csv, bench.json, bench.png" + (" (interrupted)" if res.interrupted else ""),
                err=True)
     if res.interrupted:

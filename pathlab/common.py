@@ -240,10 +240,13 @@ ESTIMATOR_LABELS = {"bsdf": "BSDF sampling", "nee": "light sampling", "mis": "MI
 
 
 def estimator_label(estimator: str, settings: Settings | None = None) -> str:
-    """'MIS (balance)'; a deliberately wrong estimator says so: 'MIS (balance), WRONG: no-cosine'."""
+    """'MIS (balance)', with the sampler where it is not the default ('MIS (balance),
+    independent'); a deliberately wrong estimator says so: 'MIS (balance), WRONG: no-cosine'."""
     label = ESTIMATOR_LABELS.get(estimator, estimator)
     if estimator == "mis" and settings is not None:
         label += f" ({settings.heuristic})"
+    if settings is not None and settings.sampler != Settings.options()["sampler"].default:
+        label += ", " + (settings.sampler or "the scene's sampler")
     if settings is not None and settings.mistake:
         label += f", WRONG: {settings.mistake}"
     return label

@@ -1,10 +1,12 @@
 """`pathlab sweep`: scenes × settings × spp from a TOML or JSON file, rendered in seeded
 chunks on local processes or a Dask cluster.
 
-Every image is split into fixed-size chunks of passes; chunk j has its own seed, derived
-from (sweep seed, j) alone, and the chunks' sums are merged in chunk order, so a sweep's
-images are bit-identical however many workers, processes or machines ran it (and a 16-spp
-image is the first chunk of the 64-spp one).
+Every image is split into fixed-size chunks of passes; chunk j renders passes j·chunk …
+(j + 1)·chunk − 1 with the sweep's seed (Render's first_pass), so the chunks of an image are
+the passes one render of it would trace, and a stratified or Sobol sampler's strata span
+them. The chunks' sums are merged in chunk order, so a sweep's images are bit-identical
+however many workers, processes or machines ran it (and a 16-spp image is the first chunk
+of the 64-spp one).
 """
 from __future__ import annotations
 
@@ -33,12 +35,6 @@ DASK_CONNECT_TIMEOUT = 15    # seconds to reach a Dask scheduler
 SPEC_KEYS = {"scenes", "spp", "seed", "chunk", "resolution", "formats", "exposure", "settings",
              "buffers", "defines", "references", "downsample_reference"}
 SWEEP_SETTINGS = set(Settings.options()) - {"seed", "width", "height", "threads", "buffers"}
-
-
-def chunk_seed(seed: int, index: int) -> int:
-    """The seed of chunk `index` of a sweep with seed `seed` (63 bits, from SHA-256)."""
-    digest = hashlib.sha256(f"pathlab-sweep:{int(seed)}:{int(index)}".encode()).digest()
-    return int.from_bytes(digest[:8], "little") >> 1
 
 
 def chunk_plan(spp: int, chunk: int) -> list[tuple[int, int]]:
@@ -176,7 +172,7 @@ _SCENE_CACHE: dict = {}
 
 def render_chunk(task: dict) -> dict:
     """One chunk of a sweep (runs in a worker process, a Dask worker or in-process):
-    `passes` passes of the scene with the chunk's own seed. Returns the film's sums."""
+    `passes` passes of the scene from pass `first_pass` on. Returns the film's sums."""
     key = (task["scene"], task["sha256"], json.dumps(task["defines"], sort_keys=True))
     sc = _SCENE_CACHE.get(key)
     if sc is None:
@@ -190,7 +186,7 @@ def render_chunk(task: dict) -> dict:
         _SCENE_CACHE[key] = sc
     st = Settings(**task["settings"]).replace(seed=task["seed"], threads=task["threads"])
     t0 = time.perf_counter()
-    with Render(sc, st) as r:
+    with Render(sc, st, first_pass=task["first_pass"]) as r:
         done = r.step(task["passes"])
         if done != task["passes"]:
             raise BatchError("chunk cancelled")
@@ -250,7 +246,7 @@ def sweep(spec, out, *, workers: int | None = None, scheduler: str | None = None
                 st = job["settings"]
                 tasks[key] = {"key": key, "scene": str(s["path"]), "sha256": s["sha256"],
                               "defines": plan["defines"], "settings": st.to_dict() | {"buffers": tuple(st.buffers)},
-                              "seed": chunk_seed(plan["seed"], j), "passes": passes,
+                              "seed": plan["seed"], "first_pass": j * plan["chunk"], "passes": passes,
                               "threads": None if (client is None and workers == 1) else 1}
     results, remaining = {}, {job["index"]: len(job["chunks"]) for job in jobs}
     finished: dict[int, dict] = {}
@@ -359,7 +355,7 @@ def _finish_job(plan, job, results, outdir: Path) -> dict:
             "settings": {k: v for k, v in st.to_dict().items() if k not in ("seed", "threads")},
             "mistake": mistake(st), "integrator": integ, "sweep_seed": plan["seed"], "spp": m["spp"],
             "chunk": plan["chunk"],
-            "chunks": [{"index": j, "passes": n, "seed": chunk_seed(plan["seed"], j)} for j, n in job["chunks"]],
+            "chunks": [{"index": j, "passes": n, "first_pass": j * plan["chunk"]} for j, n in job["chunks"]],
             "width": job["size"][0], "height": job["size"][1], "seconds": seconds,
             "layers": ["variance", "stderr", *layers], "reference": job["reference_path"],
             "relmse": e}

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import rng
 from .integrator import PathTracer
 from .wavefront import Counters
 
@@ -95,9 +94,9 @@ def inspect_pixel(scene, settings, x: int, y: int, n_paths: int = 4, seed: int |
     n_paths = int(max(1, min(n_paths, 64)))
     P = cam.width * cam.height
     pixel = np.full(n_paths, y * cam.width + x, np.int64)
-    keys = rng.pixel_sample_keys(tracer.s.seed, np.arange(n_paths), pixel, P)   # pass k of this pixel
+    rand = tracer.sampler.samples(tracer.s.seed, np.arange(n_paths), pixel, P)   # pass k of this pixel
     rec = PathRecorder(n_paths)
-    acc = tracer.trace(keys, pixel, Counters(), recorder=rec)
+    acc = tracer.trace(rand, pixel, Counters(), recorder=rec)
     cam_pos = cam.origin
     names = [getattr(b, "name", "?") for b in tracer.bsdfs]
     out = []

@@ -23,7 +23,8 @@ when it is off.
 
 The methods below are the estimator's equations, one each (emitted, direct, indirect,
 russian_roulette); the machinery that makes them fast (compaction, material groups, shadow
-ray batching, the accumulator) is in wavefront.py. Random dimensions: rng.py's table.
+ray batching, the accumulator) is in wavefront.py. Random dimensions: rng.py's table; the
+numbers in them come from the sampler (samplers/: independent, stratified, sobol).
 """
 from __future__ import annotations
 
@@ -35,6 +36,7 @@ from . import rng, vec
 from .bsdfs import make_bsdf
 from .lights import LightSampler
 from .mis import BSDF, HEURISTICS, LIGHT
+from .samplers import make_sampler
 from .settings import Settings
 from .materials import Materials
 from .wavefront import Accumulator, Counters, Paths, drop_misses, occluded
@@ -68,21 +70,24 @@ class PathTracer:
         self.has_emitters = len(scene.emitter_radiance) > 0
         self.buffers = set(settings.buffers)
         self.mistake = settings.mistake
+        self.sampler = make_sampler(eff.sampler)      # where the random numbers come from
         self.rec = None
 
     # -- one chunk of samples -----------------------------------------------------------
-    def trace(self, keys, pixel, counters: Counters, recorder=None):
-        """Radiance of one sample per (key, pixel): (3, n) float64, and the named buffers.
-        A recorder (inspect.PathRecorder) is told every step of every path, for the path
-        inspector; it is meant for a handful of paths."""
+    def trace(self, rand, pixel, counters: Counters, recorder=None):
+        """Radiance of one sample per (sample, pixel): (3, n) float64, and the named buffers.
+        rand: the samples' random numbers (self.sampler.samples(...)); a path draws the pair
+        of dimension dim as rand.uniform2(its sid, dim). A recorder (inspect.PathRecorder)
+        is told every step of every path, for the path inspector; it is meant for a handful
+        of paths."""
         self.rec = recorder
-        n0 = len(keys)
+        n0 = rand.n
         acc = Accumulator(n0, self.buffers)
-        jx, jy = rng.uniform2(keys, rng.PIXEL)
-        lens = rng.uniform2(keys, rng.LENS) if self.camera.needs_lens else None
+        jx, jy = rand.uniform2(None, rng.PIXEL)
+        lens = rand.uniform2(None, rng.LENS) if self.camera.needs_lens else None
         o, d, tfar = self.camera.generate_rays(pixel, jx, jy, lens)
         counters.camera_rays += n0
-        P = Paths(sid=np.arange(n0, dtype=np.int32), key=keys, o=o, d=d,
+        P = Paths(sid=np.arange(n0, dtype=np.int32), rand=rand, o=o, d=d,
                   beta=np.ones((3, n0), np.float32), pdf_prev=np.zeros(n0, np.float32),
                   delta_prev=np.ones(n0, bool), eta2=np.ones(n0, np.float32), lobe=None)
         depth = 0
@@ -194,10 +199,10 @@ class PathTracer:
         at = self.materials.smooth(groups, P.n)        # the paths at non-delta BSDFs
         if at is None:
             return
-        keys = at.of(P.key)
+        sid = at.of(P.sid)
         ls = self.lights.sample(at.of(surf.p),
-                                rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_SELECT)),
-                                rng.uniform2(keys, rng.bounce_dim(depth, rng.LIGHT_POINT)),
+                                P.rand.uniform2(sid, rng.bounce_dim(depth, rng.LIGHT_SELECT)),
+                                P.rand.uniform2(sid, rng.bounce_dim(depth, rng.LIGHT_POINT)),
                                 None if lobe is None else at.of(lobe), depth)
         s, t = frame
         wi_world = np.asarray(ls.wi, np.float32)
@@ -232,9 +237,9 @@ class PathTracer:
     # -- Li: the indirect estimator continues the path by sampling the BSDF ----------------
     def indirect(self, P, surf, frame, wo, groups, depth):
         """Sample wi from the BSDF: β ← β · f·cosθ / p, and spawn the next ray."""
-        u1, u2 = rng.uniform2(P.key, rng.bounce_dim(depth, rng.BSDF_DIR))
+        u1, u2 = P.rand.uniform2(P.sid, rng.bounce_dim(depth, rng.BSDF_DIR))
         # the third number only chooses between reflection and refraction
-        u3 = (rng.uniform2(P.key, rng.bounce_dim(depth, rng.BSDF_LOBE_RR))[0]
+        u3 = (P.rand.uniform2(P.sid, rng.bounce_dim(depth, rng.BSDF_LOBE_RR))[0]
               if self.materials.needs_third_random else u1)
         bs = self.materials.sample(groups, wo, u1, u2, u3, surf.tint)
         weight = bs.weight                           # weight = f·cosθ / p
@@ -269,7 +274,7 @@ class PathTracer:
 
     def russian_roulette(self, P, depth):
         """Survive with q = clamp(max(β)·η², 0.05, 0.95); survivors carry β/q (unbiased)."""
-        _, u = rng.uniform2(P.key, rng.bounce_dim(depth, rng.BSDF_LOBE_RR))
+        _, u = P.rand.uniform2(P.sid, rng.bounce_dim(depth, rng.BSDF_LOBE_RR))
         q = np.clip(vec.max_component(P.beta) * P.eta2, RR_MIN, RR_MAX).astype(np.float32, copy=False)
         survive = u < q
         if self.mistake != "rr-no-compensation":   # MISTAKE (rr-no-compensation): β left as it is

@@ -52,9 +52,16 @@ def default_threads() -> int:
 
 
 class Render:
-    def __init__(self, scene, settings: Settings | None = None, parallel: str = "auto"):
+    def __init__(self, scene, settings: Settings | None = None, parallel: str = "auto",
+                 first_pass: int = 0):
+        """first_pass: the index of the render's first pass (its random numbers): a render of
+        passes first_pass, first_pass + 1, ... continues another's sequence, as a sweep's
+        chunks do (a stratified or Sobol sampler's strata then span the chunks)."""
         if parallel not in PARALLEL:
             raise ValueError(f"parallel must be one of {', '.join(PARALLEL)}, not {parallel!r}")
+        if not isinstance(first_pass, int) or first_pass < 0:
+            raise ValueError(f"first_pass must be an integer ≥ 0, not {first_pass!r}")
+        self.first_pass = first_pass
         self.scene = scene
         self.settings = settings or Settings()
         self.tracer = PathTracer(scene, self.settings)
@@ -195,7 +202,7 @@ class Render:
         while done < spp and not self._cancel.is_set():
             tiles = self._tiles(tile)
             rounds = self._plan(len(tiles), passes_per_chunk, spp - done)
-            first = self.film.spp
+            first = self.first_pass + self.film.spp
             jobs = []
             for n in rounds:
                 jobs += [(a, b, first, n) for a, b in tiles]
@@ -305,6 +312,6 @@ class Render:
         radiance = np.concatenate([acc.L[:, part] for acc, part in parts], axis=1)
         extra = {name: np.concatenate([acc.buffers[name][:, part] for acc, part in parts], axis=1)
                  for name in self.film.buffers}
-        keys = rng.pixel_sample_keys(self.settings.seed, np.full(P, jobs[0][2] + k), np.arange(P), P)
-        jx, jy = rng.uniform2(keys, rng.PIXEL)
+        rand = self.tracer.sampler.samples(self.settings.seed, np.full(P, jobs[0][2] + k), np.arange(P), P)
+        jx, jy = rand.uniform2(None, rng.PIXEL)
         self.film.splat(radiance, jx, jy, extra)

@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
 from .errors import SettingsError
+from .samplers import MITSUBA_SAMPLERS, SAMPLERS
 
 ESTIMATORS = ("bsdf", "nee", "mis")
 HEURISTICS = ("balance", "power")
@@ -131,6 +132,11 @@ class Settings:
         "importance at the shading point (tree, a light BVH)", choices=LIGHT_SELECTIONS)
     hemisphere: str = _setting("cosine", "choice", "how plain path tracing samples diffuse surfaces",
                                choices=HEMISPHERES)
+    sampler: str | None = _setting(
+        "independent", "choice", "where the random numbers come from: independent, stratified "
+        "(jittered strata per pixel) or sobol (Owen-scrambled Sobol points per pixel)", choices=SAMPLERS,
+        none="the scene's <sampler> (independent; stratified, multijitter, orthogonal: "
+        "stratified; ldsampler: sobol)")
     max_depth: int | None = _setting(None, "int", "longest path in segments", minimum=1,
                                      special={-1: "unlimited"}, none="the scene's")
     rr_depth: int | None = _setting(None, "int", "depth where Russian roulette starts", minimum=1,
@@ -174,9 +180,10 @@ class Settings:
 
     def resolved(self, scene) -> "Settings":
         """The settings a render of `scene` really uses: where these say None, the scene's
-        integrator values (max_depth, rr_depth, hide_emitters) and its film size."""
+        integrator values (max_depth, rr_depth, hide_emitters), its sampler and its film size."""
         integ, sensor = scene.integrator, scene.sensor
         return self.replace(
+            sampler=self.sampler or MITSUBA_SAMPLERS[sensor.sampler.type],
             max_depth=integ.max_depth if self.max_depth is None else self.max_depth,
             rr_depth=integ.rr_depth if self.rr_depth is None else self.rr_depth,
             hide_emitters=integ.hide_emitters if self.hide_emitters is None else self.hide_emitters,

@@ -75,8 +75,9 @@ class Counters:
 
 
 class Paths:
-    """The state of the alive paths, structure of arrays."""
-    __slots__ = ("sid", "key", "o", "d", "beta", "pdf_prev", "delta_prev", "eta2",
+    """The state of the alive paths, structure of arrays. sid: each path's sample in the wave;
+    rand: the wave's random numbers (one object for all its paths: rand.uniform2(sid, dim))."""
+    __slots__ = ("sid", "rand", "o", "d", "beta", "pdf_prev", "delta_prev", "eta2",
                  "lobe")      # lobe: the light tree's lobe of the last vertex (or None)
 
     def __init__(self, **kw):
@@ -89,7 +90,7 @@ class Paths:
 
     def take(self, idx):
         """Compaction: keep only the paths idx (one np.take per array)."""
-        return Paths(sid=self.sid[idx], key=self.key[idx], o=np.take(self.o, idx, 1),
+        return Paths(sid=self.sid[idx], rand=self.rand, o=np.take(self.o, idx, 1),
                      d=np.take(self.d, idx, 1), beta=np.take(self.beta, idx, 1),
                      pdf_prev=self.pdf_prev[idx], delta_prev=self.delta_prev[idx],
                      eta2=self.eta2[idx],

@@ -17,7 +17,6 @@ from collections import OrderedDict
 
 import numpy as np
 
-from . import rng
 from .wavefront import Counters
 
 #: PathTracers a worker keeps (least recently used dropped)
@@ -96,12 +95,12 @@ def trace_chunk(tracer, seed, width_height, a, b, first_pass, n_passes):
     pix = np.arange(a, b, dtype=np.int64)
     passes = np.repeat(np.arange(first_pass, first_pass + n_passes, dtype=np.int64), b - a)
     pixel = np.tile(pix, n_passes)
-    keys = rng.pixel_sample_keys(seed, passes, pixel, P)
+    rand = tracer.sampler.samples(seed, passes, pixel, P)
     counters = Counters()
     t0 = time.perf_counter()
-    acc = tracer.trace(keys, pixel, counters)
+    acc = tracer.trace(rand, pixel, counters)
     counters.trace_seconds = time.perf_counter() - t0
-    counters.samples = len(keys)
+    counters.samples = rand.n
     return counters, acc
 
 

@@ -193,26 +193,32 @@ def test_mitsuba_xml_follows_the_settings():
     assert '<integer name="max_depth" value="3"' in xml
 
 
-def test_chunk_seeds_and_plan():
-    seeds = [batch.chunk_seed(7, j) for j in range(100)]
-    assert len(set(seeds)) == 100 and all(0 <= s < 2 ** 63 for s in seeds)
-    assert seeds == [batch.chunk_seed(7, j) for j in range(100)]
-    assert batch.chunk_seed(8, 0) != seeds[0]
+def test_chunk_plan():
     assert batch.chunk_plan(10, 4) == [(0, 4), (1, 4), (2, 2)]
     assert batch.chunk_plan(4, 4) == [(0, 4)]
 
 
-def test_one_chunk_is_a_render_with_the_chunk_seed():
-    task = {"key": (0, 0, 0, 3), "scene": str(SCENES / "cbox.xml"),
+def test_a_chunk_is_the_passes_of_a_render_from_its_first_pass():
+    """Chunk j of a sweep renders the passes j·chunk … of the sweep's seed: a chunk from
+    pass 5 is the passes 5, 6, 7 of one render (its film: that render's minus the first 5)."""
+    settings = Settings(estimator="mis", width=12, height=8, seed=1, sampler="sobol")
+    task = {"key": (0, 0, 1, 3), "scene": str(SCENES / "cbox.xml"),
             "sha256": batch.file_sha256(SCENES / "cbox.xml"), "defines": {},
-            "settings": Settings(estimator="mis", width=12, height=8).to_dict(),
-            "seed": batch.chunk_seed(1, 0), "passes": 3, "threads": 1}
-    m = batch.merge_chunks([batch.render_chunk(task)])
-    r = Render(builtin_scene("cbox"), Settings(estimator="mis", width=12, height=8,
-                                               seed=batch.chunk_seed(1, 0)))
-    r.step(3)
-    assert np.array_equal(m["mean"], r.mean()) and np.array_equal(m["variance"], r.variance())
-    assert np.array_equal(m["stderr"], r.stderr())
+            "settings": settings.to_dict(), "seed": 1, "first_pass": 5, "passes": 3, "threads": 1}
+    chunk = batch.render_chunk(task)
+    with Render(builtin_scene("cbox"), settings.replace(threads=1)) as r:
+        r.step(5)
+        s5, q5 = (np.array(x) for x in r.sums()[:2])
+        r.step(3)
+        s8, q8 = r.sums()[:2]
+    assert chunk["spp"] == 3
+    assert np.allclose(chunk["sum"], s8 - s5, rtol=1e-12, atol=1e-12)
+    assert np.allclose(chunk["sumsq"], q8 - q5, rtol=1e-12, atol=1e-12)
+    with Render(builtin_scene("cbox"), settings.replace(threads=1), first_pass=5) as r:
+        r.step(3)
+        assert np.array_equal(r.sums()[0], chunk["sum"])
+    with pytest.raises(ValueError, match="first_pass"):
+        Render(builtin_scene("cbox"), settings, first_pass=-1)
     r.close()
 
 
@@ -231,10 +237,10 @@ def test_sweep_serial_index(serial_sweep):
     assert len(s.jobs) == 8 and s.index["complete"] and not s.interrupted
     job = s.jobs[1]
     assert job["name"] == "cbox_estimator-nee_5spp" and job["spp"] == 5
-    # a 5-spp job is chunks 0, 1 (2 passes) and 2 (1 pass) with their own seeds
+    # a 5-spp job is chunks 0, 1 (2 passes) and 2 (1 pass): passes 0-1, 2-3 and 4 of the seed
     m = batch.merge_chunks([batch.render_chunk({
         "key": 0, "scene": str(SCENES / "cbox.xml"), "sha256": batch.file_sha256(SCENES / "cbox.xml"),
-        "defines": {}, "seed": batch.chunk_seed(4, j), "passes": n, "threads": None,
+        "defines": {}, "seed": 4, "first_pass": 2 * j, "passes": n, "threads": None,
         "settings": Settings(estimator="nee", max_depth=3, width=12, height=8,
                              buffers=("direct", "strategies")).to_dict()}) for j, n in [(0, 2), (1, 2), (2, 1)]])
     assert np.array_equal(job["image"], m["mean"])

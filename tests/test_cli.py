@@ -112,6 +112,22 @@ def test_render_all_formats_and_layers(tmp_path):
     assert str(exr) in meta["files"] and str(png_path) in meta["files"]
 
 
+def test_render_sampler(tmp_path):
+    """--sampler chooses the sampler (the image is Python's with it, bit for bit); --sampler
+    scene follows the scene file's <sampler>, and the sidecar says which sampler that was."""
+    pathlab("render", "cbox", "--spp", 3, "--resolution", "16x12", "--sampler", "sobol",
+            "--out", tmp_path / "s.npy", "-q")
+    with Render(load_scene(SCENES / "cbox.xml"), Settings(sampler="sobol", width=16, height=12)) as r:
+        r.step(3)
+        assert np.array_equal(np.load(tmp_path / "s.npy"), r.mean())
+    meta = json.loads((tmp_path / "s.json").read_text())
+    assert meta["settings"]["sampler"] == meta["sampler"] == "sobol"
+    pathlab("render", "cbox", "--spp", 1, "--resolution", "8x8", "--sampler", "scene",
+            "--out", tmp_path / "f.npy", "-q")
+    meta = json.loads((tmp_path / "f.json").read_text())
+    assert meta["settings"]["sampler"] is None and meta["sampler"] == "independent"
+
+
 def test_render_time_budget_and_reference(tmp_path, ref32):
     out = tmp_path / "t.npy"
     p = pathlab("render", "cbox", "--time", 0.5, "--resolution", "32x32", "--estimator", "nee",
@@ -170,6 +186,7 @@ def _one_line_error(p):
     (["render", "cbox", "--buffers", "foo", "--out", "{tmp}/x.exr"], "buffer"),
     (["render", "cbox", "--spp", "2", "--time", "1", "--out", "{tmp}/x.png"], "not both"),
     (["render", "cbox", "--max-depth", "0", "--out", "{tmp}/x.png"], "max_depth"),
+    (["render", "cbox", "--sampler", "halton", "--out", "{tmp}/x.png"], "sampler"),
     (["compare", "cbox", "--estimators", "bsdf,foo", "--out", "{tmp}/g.png"], "unknown estimator"),
     (["compare", "cbox", "--spp", "1,0", "--out", "{tmp}/g.png"], "spp"),
     (["compare", "cbox", "--out", "{tmp}/g.exr"], ".png"),
@@ -281,7 +298,8 @@ def test_bench_peer_mitsuba(tmp_path, ref32):
 def test_sweep_workers_agree(tmp_path):
     spec = tmp_path / "s.toml"
     spec.write_text('scenes = ["cbox"]\nspp = [3, 5]\nseed = 11\nchunk = 2\nresolution = "16x16"\n'
-                    'formats = ["exr", "png"]\n[settings]\nestimator = ["nee", "mis"]\n')
+                    'formats = ["exr", "png"]\n[settings]\nestimator = ["nee", "mis"]\n'
+                    'sampler = "sobol"\n')     # a sampler whose strata span the chunks
     pathlab("sweep", spec, "--out", tmp_path / "a", "--workers", 1)
     pathlab("sweep", spec, "--out", tmp_path / "b", "--workers", 2)
     ia = json.loads((tmp_path / "a" / "index.json").read_text())

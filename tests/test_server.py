@@ -218,6 +218,24 @@ def test_target_spp_is_exact_and_panes_of_one_render_share_it(page, app):
         assert frames and frames[-1] == spp and max(frames) == spp, (pane, frames)
 
 
+def test_the_sampler_is_a_pane_setting(page):
+    """A page chooses the sampler per pane, null for the scene file's (cbox.xml's
+    independent): the render is the renderer's with that sampler (as the frame's float16)."""
+    from common import builtin_scene
+    from renderer import Settings
+    images = {}
+    for sampler in ("sobol", None):
+        page.set_pane(target_spp=2, estimator="nee", sampler=sampler)
+        ack = page.wait_json("pane")
+        assert ack["settings"]["sampler"] == sampler
+        _, h, images[sampler] = page.wait_frame(gen=ack["gen"], spp=2, buffer="mean")
+        with Render(builtin_scene("cbox"), Settings(**SMALL, estimator="nee",
+                                                    sampler=sampler or "independent")) as r:
+            r.step(2)
+            assert np.array_equal(images[sampler], r.mean().astype(np.float16).astype(np.float32)), sampler
+    assert not np.array_equal(images["sobol"], images[None])
+
+
 def test_direct_illumination_and_mis_toggles_change_the_stream(page):
     gens, images = [], []
     for est in ("bsdf", "nee", "mis"):
@@ -725,6 +743,8 @@ BAD_MESSAGES = [
     ("unknown setting", {"type": "set_pane", "pane": 0, "scene": "cbox", "settings": {"threads": 64}},
      "invalid_message"),
     ("unknown estimator", {"type": "set_pane", "pane": 0, "scene": "cbox", "settings": {"estimator": "magic"}},
+     "invalid_message"),
+    ("unknown sampler", {"type": "set_pane", "pane": 0, "scene": "cbox", "settings": {"sampler": "halton"}},
      "invalid_message"),
     ("string for int", {"type": "set_pane", "pane": 0, "scene": "cbox", "target_spp": "16"}, "invalid_message"),
     ("bool for int", {"type": "set_pane", "pane": 0, "scene": "cbox", "target_spp": True}, "invalid_message"),

@@ -85,14 +85,18 @@ def test_resolved_takes_the_scenes_values_where_a_setting_says_none():
 
 
 def test_the_command_lines_options_are_the_settings_options():
-    from pathlab.cli import COMMON_SETTINGS, cli
+    from pathlab.cli import COMMON_SETTINGS, NONE_WORDS, cli
     for command in ("render", "compare", "bench"):
         params = {p.name: p for p in cli.commands[command].params}
         for name in COMMON_SETTINGS + (("estimator",) if command == "render" else ()):
             p, o = params[name], OPTIONS[name]
             assert p.default == o.default, (command, name)
             if o.kind == "choice":
-                assert tuple(p.type.choices) == o.choices
+                # a choice whose default is not None takes a word of its own for None
+                none_word = (NONE_WORDS.get(name, "none"),) if o.none and o.default is not None else ()
+                assert tuple(p.type.choices) == o.choices + none_word, (command, name)
+                if none_word:
+                    assert p.process_value(click.Context(cli.commands[command]), none_word[0]) is None
             if isinstance(p.type, click.IntRange):
                 assert (p.type.min, p.type.max) == (o.minimum, o.maximum)
     assert {"--mistake", "--bug"} <= set(params["mistake"].opts)

@@ -79,7 +79,8 @@ class Materials:
                 kernels[key] = bsdfs[m]
                 textured = textured_part(desc)
                 p = None if textured is None else REGISTRY[textured.type].tint_param
-                if textured is not desc and p is not None and set(textured.textures) == {p}:
+                if (textured is not desc and p is not None and set(textured.textures) == {p}
+                        and bsdfs[m].linear_in_nested):
                     # twosided around one textured BSDF linear in it: tinted as well
                     self.textures[m] = textured.textures[p]
                     white = replace(textured, params={**textured.params, p: np.ones(3)}, textures={})

@@ -103,8 +103,14 @@ def bsdfs():
         lambda a: BSDFDesc("bumpmap", {"scale": a[2], "use_shadowing_function": a[3][0],
                                        "flip_invalid_normals": a[3][1], "height": a[1].mean},
                            SRC, nested=[a[0]], textures={"height": a[1]}))
+    # opacity masks: a number (outside [0, 1] too: clamped) or a texture's luminance
+    mask = st.tuples(st.one_of(simple, twosided, glass, textured),
+                     st.sampled_from([0.0, 0.4, 1.0, -2.0, 5.0]),
+                     st.one_of(st.none(), texture)).map(
+        lambda a: BSDFDesc("mask", {"opacity": a[1] if a[2] is None else a[2].mean_1}, SRC,
+                           nested=[a[0]], textures={} if a[2] is None else {"opacity": a[2]}))
     return st.one_of(diffuse, rough, mirror, glass, twosided, textured, textured_colour,
-                     rough_textured, blend, normalmap, bumpmap)
+                     rough_textured, blend, normalmap, bumpmap, mask)
 
 
 def painted(bsdf: BSDFDesc, kind: str) -> BSDFDesc:

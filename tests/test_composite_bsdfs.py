@@ -1,10 +1,11 @@
 """BSDFs made of others: blendbsdf (two BSDFs mixed by a number or a texture), normalmap
-and bumpmap (the nested BSDF in a frame turned per hit by a texture).
+and bumpmap (the nested BSDF in a frame turned per hit by a texture); the mask's own tests
+are in test_mask.py, its χ² beside the blend's here.
 
 * Against Mitsuba 3 itself (skipped without the `mitsuba` package): f·cosθ and the pdf of
   the same <bsdf> element at random uv and directions (the frame x = dp/du, y = dp/dv).
-* Sampling: χ² of the blend's directions against its mixture pdf (a negative control with
-  the weight misread), and each sample's weight is f·cosθ / p of the same pair.
+* Sampling: χ² of the blend's (and the mask's) directions against its mixture pdf (a
+  negative control with the weight misread), and each sample's weight is f·cosθ / p of the same pair.
 * The test scene against its converged Mitsuba 3 reference.
 """
 from __future__ import annotations
@@ -132,26 +133,42 @@ BLEND = ('<bsdf type="blendbsdf" id="m"><float name="weight" value="{w}"/><bsdf 
          '<float name="alpha" value="0.2"/></bsdf></bsdf>')
 
 
-@pytest.mark.parametrize("theta", [20.0, 65.0])
-def test_blend_sampling_chi2(theta, tmp_path):
-    """The blend's directions follow its mixture pdf (1 − w) p_diffuse + w p_ggx."""
-    bsdf = ours(BLEND.format(w=0.35), tmp_path, 1)
+def directions_chi2(bsdf, theta, seed, density=None, name=""):
+    """χ² of the smooth directions that `bsdf` samples from wo at θo = theta (φ 30°) against
+    the pdf of `density` (the same BSDF by default); its samples of Dirac lobes fall in the
+    remainder cell, which expects N (1 − ∫p)."""
     n = 300_000
     sample, pdf = blend_sampler(bsdf, local_dir(theta, 30), n)
-    r = stats.chi2_test_2d(sample, pdf, stats.hemisphere_domain(), n=n, bins=(20, 40), dims=3,
-                           seed=40 + int(theta), name=f"blendbsdf θo={theta}", **LEVEL)
-    stats.check(r)
+    if density is not None:
+        _, pdf = blend_sampler(density, local_dir(theta, 30), n)
+    return stats.chi2_test_2d(sample, pdf, stats.hemisphere_domain(), n=n, bins=(20, 40), dims=3,
+                              seed=seed, name=name, **LEVEL)
 
 
-def test_blend_sampling_negative_control(tmp_path):
-    """Samples of w = 0.35 against the pdf of w = 0.45 are rejected."""
-    bsdf, wrong = ours(BLEND.format(w=0.35), tmp_path, 1), ours(BLEND.format(w=0.45), tmp_path, 1)
-    n = 300_000
-    sample, _ = blend_sampler(bsdf, local_dir(40, 30), n)
-    _, pdf = blend_sampler(wrong, local_dir(40, 30), n)
-    r = stats.chi2_test_2d(sample, pdf, stats.hemisphere_domain(), n=n, bins=(20, 40), dims=3,
-                           seed=45, **LEVEL)
-    stats.check_rejects(r)
+#: BSDFs that mix densities, each at its parameter {w}: a blend of a diffuse and a GGX
+#: conductor (weight), a mask around a GGX conductor (opacity: its null lobe takes 1 − α)
+MIXTURES = {
+    "blendbsdf": BLEND,
+    "mask": ('<bsdf type="mask" id="m"><float name="opacity" value="{w}"/><bsdf type="roughconductor">'
+             '<string name="distribution" value="ggx"/><float name="alpha" value="0.2"/></bsdf></bsdf>'),
+}
+
+
+@pytest.mark.parametrize("name, theta", [("blendbsdf", 20.0), ("blendbsdf", 65.0),
+                                         ("mask", 25.0), ("mask", 70.0)])
+def test_mixture_sampling_chi2(name, theta, tmp_path):
+    """The blend's directions follow its mixture pdf (1 − w) p_diffuse + w p_ggx; the mask's
+    follow α p_ggx, its null lobe taking the rest."""
+    bsdf = ours(MIXTURES[name].format(w=0.35), tmp_path, 1)
+    stats.check(directions_chi2(bsdf, theta, 40 + int(theta), name=f"{name} θo={theta}"))
+
+
+@pytest.mark.parametrize("name", sorted(MIXTURES))
+def test_mixture_sampling_negative_control(name, tmp_path):
+    """Samples of w = 0.35 against the pdf of w = 0.45 (the mask's α: 0.4) are rejected."""
+    bsdf = ours(MIXTURES[name].format(w=0.35), tmp_path, 1)
+    wrong = ours(MIXTURES[name].format(w=0.45 if name == "blendbsdf" else 0.4), tmp_path, 1)
+    stats.check_rejects(directions_chi2(bsdf, 40, 45, density=wrong))
 
 
 @pytest.mark.parametrize("body, message", [
@@ -162,6 +179,12 @@ def test_blend_sampling_negative_control(tmp_path):
      '</bsdf>', "not a checkerboard texture"),
     ('<bsdf type="normalmap" id="m"><rgb name="normalmap" value="0.5, 0.5, 1"/></bsdf>',
      "needs a nested <bsdf>"),
+    ('<bsdf type="mask" id="m"><float name="opacity" value="0.5"/></bsdf>', "mask needs a nested <bsdf>"),
+    ('<bsdf type="mask" id="m"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>', "at most one <bsdf>"),
+    ('<bsdf type="twosided" id="m"><bsdf type="mask"><bsdf type="diffuse"/></bsdf></bsdf>',
+     "mask cannot be nested in twosided"),
+    ('<bsdf type="mask" id="m"><rgb name="opacity" value="0.5"/><bsdf type="diffuse"/></bsdf>',
+     "'opacity' of bsdf 'mask' must be given as <float>"),
 ])
 def test_composite_errors_name_the_place(body, message, tmp_path):
     path = tmp_path / "scene.xml"

@@ -642,6 +642,8 @@ CORPUS_EXPECT: dict[str, tuple[str, bool] | tuple[str, bool, str]] = {
     "normalmap_missing.xml": ("needs a 'normalmap' parameter", True),
     "bumpmap_checkerboard.xml": ("not a checkerboard texture", True),
     "bumpmap_two_textures.xml": ("holds at most one <texture>", True),
+    "mask_without_bsdf.xml": ("mask needs a nested <bsdf>", True),
+    "mask_in_twosided.xml": ("mask cannot be nested in twosided", True),
     "mesh_attribute_name.xml": ("must start with 'vertex_' or 'face_'", True),
     "mesh_attribute_missing.xml": ("looks up the mesh attribute 'vertex_color'", True),
     "texture_in_twosided.xml": ("only when it is the only one", True),
@@ -812,6 +814,8 @@ SNIPPETS = ['"', "<", ">", "/>", "$x", "nan", "-1", "0", "1e999", ",", "&", "&am
             '<float name="weight" value="-3"/>', '<bsdf type="normalmap"><rgb name="normalmap" '
             'value="0.5, 0.5, 0"/><bsdf type="diffuse"/></bsdf>',
             '<bsdf type="bumpmap"><texture type="checkerboard" name="h"/><ref id="white"/></bsdf>',
+            '<bsdf type="mask"><float name="opacity" value="0.3"/><ref id="white"/></bsdf>',
+            '<texture type="bitmap" name="opacity"><string name="filename" value="x.png"/></texture>',
             '<texture type="checkerboard" name="alpha"><float name="color0" value="-1"/></texture>',
             '<texture type="mesh_attribute" name="reflectance"><string name="name" '
             'value="vertex_color"/></texture>', '<string name="name" value="face_"/>']

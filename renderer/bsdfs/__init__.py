@@ -9,4 +9,4 @@ lobe's, and `delta` marks the samples drawn from the delta lobe)
 """
 from .base import BSDF, BSDFSample, make_bsdf, REGISTRY  # noqa: F401
 from . import (diffuse, roughconductor, conductor, dielectric, twosided,  # noqa: F401  (register)
-               thindielectric, plastic, roughplastic, roughdielectric, blendbsdf, normalmap)
+               thindielectric, plastic, roughplastic, roughdielectric, blendbsdf, normalmap, mask)

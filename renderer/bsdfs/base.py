@@ -28,6 +28,8 @@ Each BSDF class owns what the scene file may say about it and how the renderer t
                       BSDFs holding others apply it to them
   textured            at() changes something (a texture here or in a nested BSDF)
   one_sided           reflects on the front side only (what twosided may wrap)
+  linear_in_nested    f is its nested BSDF's f times what takes no colour of it (twosided,
+                      the maps): the nested BSDF's textured tint may tint it whole
   perturbs_frame      turns the shading frame (normal and bump maps): the scene then
                       shades in Mitsuba's frame, s along dp/du (vec.tangent_frame)
   needs_dpdv          needs dp/dv at the hits too (bump maps)
@@ -86,6 +88,8 @@ class BSDF:
     constants: dict = {}
     #: reflects on the front side only (the twosided adapter may wrap it)
     one_sided = True
+    #: f is the nested BSDF's times what takes none of its colours (a tint passes through)
+    linear_in_nested = True
     #: turns the shading frame (its textures are relative to Mitsuba's, s along dp/du)
     perturbs_frame = False
     #: needs dp/dv at the hits (textures.Where.dpdv)
@@ -150,20 +154,30 @@ class BSDF:
         raise NotImplementedError
 
     def eval(self, wo, wi):
-        """f·cosθi; zero for a delta BSDF (no sampled pair lies on a Dirac lobe)."""
+        """f·cosθi; zero for a delta BSDF (no sampled pair lies on a Dirac lobe). A BSDF
+        that computes f and pdf together (eval_pdf) gets its eval and pdf from there."""
         if self.is_delta:
             return np.zeros_like(wi)
+        if self._pairs:
+            return self.eval_pdf(wo, wi)[0]
         raise NotImplementedError
 
     def pdf(self, wo, wi):
         """pdf_bsdf(wi | wo) in solid angle; zero for a delta BSDF."""
         if self.is_delta:
             return np.zeros(wi.shape[1], np.float32)
+        if self._pairs:
+            return self.eval_pdf(wo, wi)[1]
         raise NotImplementedError
 
     def eval_pdf(self, wo, wi):
         """f·cosθi and pdf together (BSDFs override it when they share work)."""
         return self.eval(wo, wi), self.pdf(wo, wi)
+
+    @property
+    def _pairs(self) -> bool:
+        """The class computes f and pdf together: it overrides eval_pdf."""
+        return type(self).eval_pdf is not BSDF.eval_pdf
 
 
 def rgb(value) -> np.ndarray:

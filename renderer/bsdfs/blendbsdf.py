@@ -67,12 +67,6 @@ class BlendBSDF(BSDF):
         return (((1 - w) * f0 + w * f1).astype(np.float32, copy=False),
                 ((1 - w) * p0 + w * p1).astype(np.float32, copy=False))
 
-    def eval(self, wo, wi):
-        return self.eval_pdf(wo, wi)[0]
-
-    def pdf(self, wo, wi):
-        return self.eval_pdf(wo, wi)[1]
-
     def sample(self, wo, u1, u2, u3):
         n = wo.shape[1]
         w = np.broadcast_to(self.w, (n,))

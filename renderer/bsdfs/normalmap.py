@@ -114,12 +114,6 @@ class Perturbed(BSDF):
         return (np.where(ok, f, 0).astype(np.float32, copy=False),
                 np.where(ok, p, 0).astype(np.float32, copy=False))
 
-    def eval(self, wo, wi):
-        return self.eval_pdf(wo, wi)[0]
-
-    def pdf(self, wo, wi):
-        return self.eval_pdf(wo, wi)[1]
-
     def sample(self, wo, u1, u2, u3):
         s, t, n = self.frame(wo)
         wo_p = vec.to_local(wo.astype(np.float64), s, t, n).astype(np.float32)

@@ -110,9 +110,3 @@ class Plastic(Coated):
         value = self.diffuse(cos_i, 1 - F_o, 1 - F_i)
         pdf = (1 - self.prob_specular(1 - F_o)) * cos_i * sampling.INV_PI
         return value.astype(np.float32, copy=False), pdf.astype(np.float32, copy=False)
-
-    def eval(self, wo, wi):
-        return self.eval_pdf(wo, wi)[0]
-
-    def pdf(self, wo, wi):
-        return self.eval_pdf(wo, wi)[1]

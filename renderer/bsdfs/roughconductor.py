@@ -102,9 +102,3 @@ class RoughConductor(Rough, BSDF):
                 common /= 4 * wo_m
             common = keep(common, ok & (wo_m > 0)).astype(np.float32, copy=False)
         return value.astype(np.float32, copy=False), common
-
-    def eval(self, wo, wi):
-        return self.eval_pdf(wo, wi)[0]
-
-    def pdf(self, wo, wi):
-        return self.eval_pdf(wo, wi)[1]

@@ -100,9 +100,3 @@ class RoughDielectric(Rough, DielectricInterface):
         value = keep(value, ok & np.isfinite(value)).astype(np.float32, copy=False)
         pdf = keep(pdf, ok & np.isfinite(pdf)).astype(np.float32, copy=False)
         return value, pdf
-
-    def eval(self, wo, wi):
-        return self.eval_pdf(wo, wi)[0]
-
-    def pdf(self, wo, wi):
-        return self.eval_pdf(wo, wi)[1]

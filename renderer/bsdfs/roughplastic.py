@@ -145,9 +145,3 @@ class RoughPlastic(Coated):
         value = keep(value, ok).astype(np.float32, copy=False)
         pdf = keep(pdf, front & np.isfinite(pdf)).astype(np.float32, copy=False)
         return value, pdf
-
-    def eval(self, wo, wi):
-        return self.eval_pdf(wo, wi)[0]
-
-    def pdf(self, wo, wi):
-        return self.eval_pdf(wo, wi)[1]

@@ -27,6 +27,10 @@ class TwoSided(BSDF):
             fail(plugin.node, "twosided needs a nested <bsdf> (or <ref>) for its front side "
                               "(and optionally a second one for the back)")
         for node, bsdf in items:
+            if bsdf.type == "mask":
+                fail(node, "a mask cannot be nested in twosided: nest the twosided in the mask "
+                           "(<bsdf type=\"mask\"> holding <bsdf type=\"twosided\">), as "
+                           "Mitsuba's documentation does")
             if not REGISTRY[bsdf.type].one_sided:
                 fail(node, f"a {bsdf.type} BSDF cannot be nested in twosided (Mitsuba allows "
                            f"only materials without transmission)")
@@ -74,12 +78,6 @@ class TwoSided(BSDF):
     def eval_pdf(self, wo, wi):
         back = wo[2] < 0
         return self._both("eval_pdf", wo, _flip(wi, back))[1]
-
-    def eval(self, wo, wi):
-        return self.eval_pdf(wo, wi)[0]
-
-    def pdf(self, wo, wi):
-        return self.eval_pdf(wo, wi)[1]
 
 
 def _take(a, idx):

@@ -907,8 +907,9 @@ SAMPLE_COUNT: dict[str, Callable[[int], int]] = {
 #: the filters with negative lobes (filters.py)
 NEGATIVE_LOBES = ("mitchell", "catmullrom", "lanczos")
 
-#: BSDFs with a Dirac lobe (smooth mirrors and glass, and smooth plastic's coating)
-DELTA_LOBES = ("conductor", "dielectric", "thindielectric", "plastic")
+#: BSDFs with a Dirac lobe (smooth mirrors and glass, smooth plastic's coating, a mask's
+#: null lobe)
+DELTA_LOBES = ("conductor", "dielectric", "thindielectric", "plastic", "mask")
 
 
 def _has_delta_lobe(desc: BSDFDesc | None) -> bool:

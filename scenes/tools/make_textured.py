@@ -15,6 +15,8 @@ reference test of textures and mesh UVs) and scenes/textured_room.xml (the showc
                                    each a low dome, grooves between them
   scenes/tests/textures/domes_height.png  64x64 8-bit gray: the same domes as heights
   scenes/tests/textures/blotches.png      64x64 sRGB gray: soft light and dark blotches
+  scenes/tests/textures/leaves.png        64x64 sRGB gray opacity: three leaves, soft at
+                                          their edges, a band of half opacity, clear elsewhere
 
 Deterministic (fixed seeds): the output is the same on every run.
 """
@@ -180,6 +182,22 @@ def maps_png(folder: Path):
     Image.fromarray(np.round(255 * np.clip(b, 0, 1)).astype(np.uint8)).save(folder / "blotches.png")
 
 
+def leaves_png(path: Path):
+    """Three leaves (ellipses, opaque, soft at their edges over about two texels), a vertical
+    band of half opacity (sRGB 188: linear 0.50), the rest clear."""
+    n = 64
+    y, x = (np.mgrid[0:n, 0:n] + 0.5) / n
+    a = np.zeros((n, n))
+    for cx, cy, rx, ry, turn in ((0.3, 0.3, 0.22, 0.12, 0.6), (0.62, 0.55, 0.25, 0.14, -0.9),
+                                 (0.35, 0.78, 0.16, 0.09, 0.2)):
+        c, s = np.cos(turn), np.sin(turn)
+        u, v = (c * (x - cx) + s * (y - cy)) / rx, (-s * (x - cx) + c * (y - cy)) / ry
+        a = np.maximum(a, np.clip((1 - np.hypot(u, v)) * min(rx, ry) * n / 2, 0, 1))
+    srgb = np.round(255 * a)
+    srgb[:, 54:60] = np.maximum(srgb[:, 54:60], 188)
+    Image.fromarray(srgb.astype(np.uint8)).save(path)
+
+
 def main():
     tests = SCENES / "tests"
     (tests / "textures").mkdir(exist_ok=True)
@@ -188,6 +206,7 @@ def main():
     (SCENES / "meshes").mkdir(exist_ok=True)
     grid_png(tests / "textures" / "grid.png")
     maps_png(tests / "textures")
+    leaves_png(tests / "textures" / "leaves.png")
     v, f = pyramid()
     ply_binary(tests / "meshes" / "pyramid.ply", v, f, ("x", "y", "z", "u", "v"))
     v, f = wedge()

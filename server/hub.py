@@ -6,6 +6,10 @@ stopping exactly at each subscriber's limit (its target spp, the equal-spp gate 
 a paused pane's last pass), so that every pane sees the image at exactly the spp it asked
 for. After each slice it makes a Snapshot (encoded layers and statistics) and puts it in
 each subscriber's one-frame slot: a slow page just finds a newer snapshot there, never a queue.
+A job keeps the snapshot of each spp at which one of its viewers stopped (its target, a
+paused pane's hold) while a viewer stops there: a pane that comes later with that target (a
+follower of a class whose instructor's 1-spp pane shares its render with a 16-spp one) joins
+the job and is shown the same frame and numbers, rather than rendering it again.
 
 Scheduling: the Scheduler runs every job that wants passes on at most `workers` threads
 (the cores, each render single-threaded, its passes traced by a worker process of its own
@@ -140,7 +144,7 @@ class RenderJob:
         self.settings = settings
         self.buffers = frozenset(settings.buffers)
         self.reference = reference
-        self.memory = render_bytes(settings.width, settings.height, settings.buffers)
+        self.film_memory = render_bytes(settings.width, settings.height, settings.buffers)
         self.cond = threading.Condition()
         self.subs: list[Subscriber] = []
         self.cancelled = False
@@ -153,6 +157,8 @@ class RenderJob:
         self.pass_seconds = None     # running estimate of one pass's time
         self.seq = 0
         self.latest: Snapshot | None = None
+        self.kept: dict[int, Snapshot] = {}   # spp -> the snapshot where a viewer stopped
+        self.kept_bytes = 0
         self.history: list[list] = []  # [spp, seconds, rel_stderr, relmse_est, relmse]
         self.error: str | None = None
         self.vtime = 0.0             # render time had, for the scheduler's order
@@ -160,6 +166,11 @@ class RenderJob:
         self.last_active = time.monotonic()
         self.finished = threading.Event()
         self.flip = None             # (spp, encoded map, time.monotonic() when made)
+
+    @property
+    def memory(self) -> int:
+        """Bytes held: the film and its snapshot (render_bytes), and the kept snapshots."""
+        return self.film_memory + self.kept_bytes
 
     # -- called from the event loop ---------------------------------------------------------
     def add(self, sub: Subscriber):
@@ -181,6 +192,7 @@ class RenderJob:
                 self.cancelled = True
                 if self.render is not None:
                     self.render.cancel()
+            self._prune_kept()
         self.hub.scheduler.wake(self)
         return last
 
@@ -196,6 +208,7 @@ class RenderJob:
                     changed = True
             if not changed:
                 return
+            self._prune_kept()
             if self.latest is not None:
                 if not sub.layers <= self.latest.layers.keys():
                     self.refresh = True
@@ -217,9 +230,12 @@ class RenderJob:
             return len(self.subs)
 
     def joinable(self, key, buffers, target_spp) -> bool:
+        """Can a viewer of `target_spp` be served: the render has not passed it, or its
+        frame at that spp is kept."""
         with self.cond:
             return (self.key == key and buffers <= self.buffers and not self.cancelled
-                    and self.error is None and self.rendering_to <= target_spp)
+                    and self.error is None and (self.rendering_to <= target_spp
+                                                or target_spp in self.kept))
 
     def stop(self, evicted: bool = False):
         with self.cond:
@@ -250,8 +266,24 @@ class RenderJob:
 
     # -- run by a worker thread -------------------------------------------------------------
     def _offer(self, sub: Subscriber, snap: Snapshot | None):
+        """Put snap in the subscriber's slot, or, past its cap, the kept snapshot of its cap."""
+        if snap is not None and snap.spp > sub.cap():
+            snap = self.kept.get(sub.cap())
         if snap is not None and snap.spp <= sub.cap() and (sub.latest is None or snap.seq > sub.latest.seq):
             sub.latest = snap
+
+    def _keep(self, snap: Snapshot):
+        """Keep snap if a viewer stops at its spp (called holding the condition)."""
+        if any(s.cap() == snap.spp for s in self.subs) and snap.spp not in self.kept:
+            self.kept[snap.spp] = snap
+            self.kept_bytes += sum(len(b) for b in snap.layers.values())
+
+    def _prune_kept(self):
+        """Forget the kept snapshots at which no viewer stops any more (holding the condition)."""
+        caps = {s.cap() for s in self.subs}
+        for spp in [k for k in self.kept if k not in caps]:
+            snap = self.kept.pop(spp)
+            self.kept_bytes -= sum(len(b) for b in snap.layers.values())
 
     def _plan(self) -> int:
         """Passes to render now: up to the nearest limit above the current count."""
@@ -319,6 +351,7 @@ class RenderJob:
                 self.rendering_to = snap.spp
                 self.seconds = snap.seconds
                 self.last_active = time.monotonic()
+                self._keep(snap)
                 for s in self.subs:
                     self._offer(s, snap)
                 notify = [s.notify for s in self.subs]

@@ -142,6 +142,8 @@ class SetPane(_Strict):
     target_spp: Annotated[int, Field(ge=1, le=2**31 - 1)] = 64
     view: View = View()
     paused: bool = False
+    #: the scene's own size divided by this (whole pixels), unless the settings give a size
+    scale: Literal[1, 2, 4] = 1
 
 
 class RemovePane(_Strict):

@@ -268,7 +268,10 @@ class Session:
             raise P.ProtocolError("scene_error", str(e).splitlines()[0]) from None
         s = msg.settings
         sw, sh = int(scene.sensor.width), int(scene.sensor.height)
-        width, height = resolve_resolution(sw, sh, s.width, s.height, cfg.max_resolution)
+        width, height = s.width, s.height
+        if width is None and height is None and msg.scale > 1:
+            width, height = max(1, sw // msg.scale), max(1, sh // msg.scale)
+        width, height = resolve_resolution(sw, sh, width, height, cfg.max_resolution)
         # every render keeps every buffer a pane can show: a new view is a new choice of
         # layers from the same render, never a new render
         buffers = P.ALL_BUFFERS

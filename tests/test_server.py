@@ -376,6 +376,54 @@ def test_two_clients_with_the_same_settings_share_one_render(client, app):
         cm2.__exit__(None, None, None)
 
 
+def test_a_page_that_comes_later_shares_a_render_already_past_its_target(client, app):
+    """The lecture's 1/4/16 spp step, then a follower with the same panes: its 1-spp and
+    4-spp panes join the render, already at 16 spp, and are shown the frames and numbers the
+    first page saw at 1 and 4 spp; the server renders once. Then the first page's panes
+    move on to other targets, as on a step change, and the second page's follow them."""
+    cm1, a = connect(client)
+    cm2, b = connect(client)
+    try:
+        def figure(page):
+            for pane, spp in enumerate((1, 4, 16)):
+                page.set_pane(pane=pane, target_spp=spp, estimator="bsdf")
+            return [page.seen_or_wait(lambda m, p=pane: m[0] == "json" and m[1]["type"] == "stats"
+                                      and m[1]["pane"] == p and m[1]["state"] == "done", 30,
+                                      f"pane {pane} done")[1] for pane in range(3)]
+
+        def last_frame(page, pane):
+            return [m for m in page.messages if m[0] == "frame" and m[1]["pane"] == pane
+                    and m[1]["buffer"] == "mean"][-1]
+
+        def history(page, pane):
+            return [h for m in page.messages if m[0] == "json" and m[1]["type"] == "stats"
+                    and m[1]["pane"] == pane for h in m[1]["history"]]
+
+        first = figure(a)
+        wait_until(lambda: app.state.hub.jobs[0].spp == 16, what="the render at 16 spp")
+        later = figure(b)
+        assert app.state.hub.active() == 1 and app.state.hub.jobs[0].viewers() == 6
+        for pane, spp in enumerate((1, 4, 16)):
+            fa, fb = last_frame(a, pane), last_frame(b, pane)
+            assert fa[1]["spp"] == fb[1]["spp"] == spp
+            np.testing.assert_array_equal(fa[2], fb[2])
+            for k in ("spp", "rel_stderr", "relmse", "relmse_est", "seconds"):
+                assert first[pane][k] == later[pane][k], (pane, k)
+            assert history(b, pane) == history(a, pane) and history(b, pane)[-1][0] == spp
+        # the frames kept for the viewers that stop at 1 and 4 spp count against the bound
+        job = app.state.hub.jobs[0]
+        assert sorted(job.kept) == [1, 4, 16] and job.memory > job.film_memory
+        # the next step: both pages' pane 0 goes on to 64 spp in the same render
+        for page in (a, b):
+            page.set_pane(pane=0, target_spp=64, estimator="bsdf")
+        sa, sb = a.wait_stats(pane=0, spp=64), b.wait_stats(pane=0, spp=64)
+        assert app.state.hub.active() == 1 and sa["relmse"] == sb["relmse"]
+        assert sorted(job.kept) == [4, 16, 64]           # nobody stops at 1 spp any more
+    finally:
+        cm1.__exit__(None, None, None)
+        cm2.__exit__(None, None, None)
+
+
 def test_render_stops_when_the_last_viewer_leaves(client, app):
     baseline = {t.ident for t in threading.enumerate()}
     cm1, a = connect(client)
@@ -921,6 +969,20 @@ def test_resolution_and_reference_downsampling():
     small = downsample(ref, 6, 4)
     np.testing.assert_allclose(small[1, 2], ref[2:4, 4:6].mean(axis=(0, 1)), rtol=1e-6)
     assert downsample(ref, 5, 4) is None and downsample(ref, 12, 8) is ref
+
+
+def test_a_pane_asks_for_a_fraction_of_the_scene_s_size(page):
+    """The page's reduced resolutions: the server divides the scene's size, so that a page's
+    first set_pane of a scene it has not shown is already the render it keeps (a follower's
+    pane joins the instructor's at once)."""
+    page.send({"type": "set_pane", "pane": 0, "scene": "cbox", "scale": 4, "target_spp": 1})
+    ack = page.wait_json("pane")
+    assert (ack["width"], ack["height"]) == (ack["scene_width"] // 4, ack["scene_height"] // 4)
+    page.send({"type": "set_pane", "pane": 0, "scene": "cbox", "scale": 4, "target_spp": 1,
+               "settings": {"width": 32}})                       # a size given wins
+    assert page.wait_json("pane")["width"] == 32
+    page.send({"type": "set_pane", "pane": 0, "scene": "cbox", "scale": 3})
+    assert page.wait_json("error")["code"] == "invalid_message"
 
 
 def test_reset_of_all_panes_keeps_them_sharing_and_within_the_cap():

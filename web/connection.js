@@ -62,13 +62,9 @@ function paneMessage(p) {
   const component = d.component === "bounce" ? `bounce${d.bounce}` : d.component;
   // a setting left at null takes the server's default (the scene's depth, the correct estimator)
   const settings = Object.fromEntries(Object.entries(p.settings).filter(([, v]) => v !== null));
-  const size = state.sceneSizes[state.scene];
-  if (state.scale > 1 && size) {
-    settings.width = Math.max(1, Math.floor(size[0] / state.scale));
-    settings.height = Math.max(1, Math.floor(size[1] / state.scale));
-  }
+  // a reduced resolution: the server divides the scene's size (the page need not know it)
   return { type: "set_pane", pane: p.id, scene: state.scene, settings, target_spp: p.target_spp,
-    view: { component, heatmap: d.heatmap }, paused: state.paused };
+    view: { component, heatmap: d.heatmap }, paused: state.paused, scale: state.scale };
 }
 
 export const sendPane = (p) => state.scene && send(paneMessage(p));
@@ -108,7 +104,6 @@ function onPaneAck(msg) {
   const pane = paneById(msg.pane);
   if (!pane) return;
   const r = runtime(msg.pane);
-  state.sceneSizes[msg.scene] = [msg.scene_width, msg.scene_height];
   const newSize = !r.info || r.info.width !== msg.width || r.info.height !== msg.height;
   if (r.gen !== msg.gen) {
     r.gen = msg.gen;
@@ -121,8 +116,6 @@ function onPaneAck(msg) {
   }
   r.error = null;
   r.info = msg;
-  // a reduced resolution needs the scene's size, known only now
-  if (state.scale > 1 && msg.width === msg.scene_width && msg.scene_width >= state.scale) sendPane(pane);
   if (newSize) { layoutPanes(); if (state.view.fitted) requestAnimationFrame(fit); }
   if (pane.id === selectedPane()?.id) setDepthPlaceholder(msg.scene_max_depth);
   updateHeads();          // the scene's depth may name a pane's

@@ -31,7 +31,6 @@ export const state = {
   plotX: "spp",
   inspect: null,           // { pane, result }
   mistakeHidden: false,    // "spot the mistake": which pane is wrong, and how, is not shown yet
-  sceneSizes: {},          // scene name -> [width, height] once the server told us
 };
 
 // pane id -> { gen, width, height, spp, frames, stats, history, display, dom, error, info, ahead }

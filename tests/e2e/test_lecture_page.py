@@ -5,17 +5,34 @@ budget and the empty plot on the projector, the layout at 1280 × 800, six panes
 button for the reference on a phone, and a class link to no class."""
 from __future__ import annotations
 
+import json
 import re
+import time
+import urllib.request
 
 from renderer.settings import MISTAKES
 
 from .test_mistakes import SHOTS, assert_nothing_tells, screenshot
-from .test_page import keys_to_page, open_viewer, wait_pane
+from .test_page import keys_to_page, open_viewer, pane, wait_pane
 from .test_screens import no_sideways_scrolling, screen, shot_path  # noqa: F401  (a fixture)
 
 SMALL = "?scale=4"
 TITLES = "() => [...document.querySelectorAll('.pane .desc')].map((e) => e.textContent)"
 STEP = "(i) => window.pathlab.screens.go(i)"
+STATS = """() => [...window.pathlab.rt.values()].filter((r) => r.dom).map((r) => r.stats
+    && [r.stats.spp, r.stats.rel_stderr, r.stats.relmse, r.stats.relmse_est, r.stats.seconds, r.history.length])"""
+
+
+def a_class(screen, server, query, size):
+    """An instructor's page of the given size that leads a class, and a phone that follows it."""
+    teacher = screen(*size)
+    open_viewer(teacher, server, query)
+    teacher.locator("#class-link").click()
+    teacher.wait_for_function("() => document.querySelector('#class-url').value.includes('?follow=')")
+    student = screen(390, 844, touch=True)
+    student.goto(teacher.locator("#class-url").input_value())
+    student.wait_for_function("() => window.pathlab && window.pathlab.state.welcome && window.pathlab.screens.following()")
+    return teacher, student
 
 
 def lecture_steps(page):
@@ -51,13 +68,7 @@ def test_spot_the_mistake_is_hidden_until_the_instructor_reveals_it(screen, live
     """The projector (1920 × 1080, presenting) leads a class; a phone follows. On a mistake
     step neither says which pane is wrong or what the mistake is; M on the instructor's page
     reveals it on both."""
-    teacher = screen(1920, 1080)
-    open_viewer(teacher, live_server, SHOTS)
-    teacher.locator("#class-link").click()
-    teacher.wait_for_function("() => document.querySelector('#class-url').value.includes('?follow=')")
-    student = screen(390, 844, touch=True)
-    student.goto(teacher.locator("#class-url").input_value())
-    student.wait_for_function("() => window.pathlab && window.pathlab.state.welcome && window.pathlab.screens.following()")
+    teacher, student = a_class(screen, live_server, SHOTS, (1920, 1080))
     keys_to_page(teacher)
     teacher.keyboard.press("p")
     steps = lecture_steps(teacher)
@@ -104,7 +115,8 @@ def test_the_projector_shows_loading_budgets_titles_and_an_empty_plot_whole(scre
         && !(r.dom.badge.classList.contains('loading') && r.dom.badge.offsetParent !== null)).length"""
     seen_loading = False
     for _ in range(40):
-        assert page.evaluate(blank_without_sign) == 0
+        assert page.evaluate(blank_without_sign) == 0, page.evaluate(
+            "() => [...window.pathlab.rt.values()].map((r) => [r.error, r.info && r.info.note, Boolean(r.shown)])")
         seen_loading |= page.evaluate("() => document.querySelectorAll('.pane-badge.loading').length > 0")
         if page.evaluate("() => [...window.pathlab.rt.values()].every((r) => r.shown)"):
             break
@@ -236,3 +248,55 @@ def test_a_phone_shows_six_titles_and_a_button_for_the_reference(screen, live_se
     assert not page.evaluate("window.pathlab.state.display.showReference")
     assert not page.errors
     assert not any(m in page.locator(".viewport").inner_text() for m in MISTAKES)
+
+
+def status(server):
+    with urllib.request.urlopen(server.url + "api/status", timeout=10) as r:
+        return json.loads(r.read())
+
+
+def test_a_class_shares_every_render_of_the_instructor(screen, live_server):
+    """Through every step of the lecture, each of a following phone's panes watches the render
+    of the instructor's pane (the server renders once); on the 1/4/16-spp step and the
+    equal-time step both pages end on the same frames and numbers."""
+    teacher, student = a_class(screen, live_server, SMALL, (1280, 800))
+    # a 3 s budget for the equal-time step (its field shows once a step renders for equal time)
+    teacher.evaluate("() => { const f = document.querySelector('#time-budget'); f.value = '3';"
+                     " f.dispatchEvent(new Event('change', { bubbles: true })); }")
+    steps = lecture_steps(teacher)
+    live_server.hub.max_renders = 16        # room for a step's renders while the last ones stop
+    equal_time = next(i for i, s in enumerate(steps) if s.get("sync") == "time")
+    compared = {0, equal_time}
+    for i, step in enumerate(steps):
+        teacher.evaluate(STEP, i)
+        n = len(step["panes"])
+        for pg in (teacher, student):
+            pg.wait_for_function(f"() => window.pathlab.screens.step() === {i} && window.pathlab.state.panes.length === {n}")
+        ids = {}
+
+        def shared():
+            viewers = status(live_server)["viewers"]
+            panes = [[p["render"] for p in sorted(v["panes"], key=lambda p: p["pane"])] for v in viewers]
+            ids["renders"] = panes
+            return len(panes) == 2 and panes[0] == panes[1] and len(panes[0]) == n and None not in panes[0]
+
+        deadline = time.monotonic() + 30
+        while not shared():
+            assert time.monotonic() < deadline, (i, ids)
+            time.sleep(0.1)
+        assert len(status(live_server)["jobs"]) == len(set(ids["renders"][0])), (i, status(live_server)["jobs"])
+        if i not in compared:
+            continue
+        for pg in (teacher, student):
+            for k in range(n):
+                wait_pane(pg, k, "r.state === 'done'", timeout=60_000)
+        shown = [[pane(pg, k) for k in range(n)] for pg in (teacher, student)]
+        numbers = [pg.evaluate(STATS) for pg in (teacher, student)]
+        assert [(s["spp"], s["hash"]) for s in shown[0]] == [(s["spp"], s["hash"]) for s in shown[1]], (i, shown)
+        assert numbers[0] == numbers[1], (i, numbers)
+        if i == 0:
+            assert [s["spp"] for s in shown[0]] == [p["target_spp"] for p in step["panes"]]
+        else:
+            assert all(s["spp"] > 1 for s in shown[0])
+    live_server.hub.max_renders = 4
+    assert not teacher.errors and not student.errors

@@ -275,27 +275,31 @@ class Scene:
         start = first_vertex = 0
         for v, f, vn in meshes:
             end, part = start + len(f), slice(start, start + len(f))
-            corners = [v[f[:, k]] for k in range(3)]                   # (F, 3) each
+            vt = np.ascontiguousarray(v.T)                             # (3, V)
+            c0, c1, c2 = (vt[:, f[:, k]] for k in range(3))            # (3, F) corners
             g = self.tri_geom[:, part]
-            g[0:3] = corners[0].T
-            g[3:6] = (corners[1] - corners[0]).T
-            g[6:9] = (corners[2] - corners[0]).T
+            g[0:3] = c0
+            np.subtract(c1, c0, out=g[3:6])
+            np.subtract(c2, c0, out=g[6:9])
             n = vec.cross(g[3:6], g[6:9])
             ln = vec.length(n)
             self.tri_area[part] = 0.5 * ln
             self._ng[:, part] = n / np.where(ln > 0, ln, 1)
-            mag = np.abs(corners[0][:, 0])
-            for c in corners:
-                for axis in range(3):
-                    np.maximum(mag, np.abs(c[:, axis]), out=mag)
-            self._mag[part] = mag
-            if len(f):
-                lo = np.minimum(lo, np.min([c.min(0) for c in corners], axis=0))
-                hi = np.maximum(hi, np.max([c.max(0) for c in corners], axis=0))
+            # max |coordinate| over the corners: the vertices' own maxima, gathered
+            vmag = np.abs(vt).max(axis=0)
+            np.maximum(np.maximum(vmag[f[:, 0]], vmag[f[:, 1]]), vmag[f[:, 2]],
+                       out=self._mag[part])
+            if len(f):                        # the box of the vertices that faces use
+                used = np.zeros(len(v), bool)
+                used[f] = True
+                inside = vt if used.all() else vt[:, used]
+                lo = np.minimum(lo, inside.min(axis=1))
+                hi = np.maximum(hi, inside.max(axis=1))
             if vn is not None:
                 self.tri_smooth[part] = True
+                nt = np.ascontiguousarray(vn.T)
                 for k in range(3):
-                    self.tri_sn[3 * k:3 * k + 3, part] = vn[f[:, k]].T
+                    self.tri_sn[3 * k:3 * k + 3, part] = nt[:, f[:, k]]
             self.bvh_vertices[first_vertex:first_vertex + len(v)] = v
             self.bvh_faces[part] = f + first_vertex
             start, first_vertex = end, first_vertex + len(v)

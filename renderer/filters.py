@@ -74,6 +74,8 @@ class TabulatedFilter:
         # the CDF at the edges, computed without h so that any radius > 0 stays finite
         self.cdf = np.concatenate(([0.0], np.cumsum(np.concatenate((v[::-1], v)))))
         self.cdf /= self.cdf[-1]
+        #: the steps over [0, r] and a 0 past r: eval's table, looked up by step index
+        self.table = np.append(self.steps[RESOLUTION:], 0.0)
 
     def profile(self, k):
         raise NotImplementedError
@@ -81,10 +83,11 @@ class TabulatedFilter:
     def eval(self, t):
         """The normalised step density at offsets t from the pixel centre (0 outside r)."""
         t = np.asarray(t, np.float64)
-        h = self.radius / RESOLUTION
-        k = np.minimum(np.floor(np.abs(t) / h), RESOLUTION).astype(np.int64)
-        inside = k < RESOLUTION
-        return np.where(inside, self.steps[RESOLUTION + np.minimum(k, RESOLUTION - 1)], 0.0)
+        k = np.abs(t).reshape(-1)                       # the step index, in place:
+        k /= self.radius / RESOLUTION
+        np.floor(k, out=k)
+        np.minimum(k, RESOLUTION, out=k)                # (RESOLUTION: past r)
+        return self.table[k.astype(np.intp)].reshape(t.shape)
 
     def cumulative(self, t):
         """P(T ≤ t) for the untruncated density (piecewise linear between the edges)."""

@@ -38,6 +38,8 @@ import numpy as np
 
 #: the number of steps of Mitsuba's tabulated filter over [0, radius] (MI_FILTER_RESOLUTION)
 RESOLUTION = 31
+#: samples whose splat weights are computed at once (a few hundred kB of temporaries)
+WEIGHT_BLOCK = 1 << 13
 
 
 class BoxFilter:
@@ -111,8 +113,12 @@ class TabulatedFilter:
         """The weights w(x − c) of samples at x = index + u (u ∈ [0, 1), one per sample)
         for the pixels o = −R .. R to the right (below) of their own, along one axis:
         (2R + 1, n), row R + o for offset o, with R the reach of the filter in pixels."""
-        offsets = np.arange(-self.reach, self.reach + 1, dtype=np.float64)
-        return self.eval(np.asarray(u, np.float64)[None, :] - 0.5 - offsets[:, None])
+        offsets = np.arange(-self.reach, self.reach + 1, dtype=np.float64)[:, None]
+        u = np.asarray(u, np.float64).reshape(-1)
+        w = np.empty((len(offsets), len(u)))
+        for a in range(0, len(u), WEIGHT_BLOCK):     # (blocks whose temporaries stay in cache)
+            w[:, a:a + WEIGHT_BLOCK] = self.eval(u[None, a:a + WEIGHT_BLOCK] - 0.5 - offsets)
+        return w
 
     def variance_inflation(self, sample_border: bool = False) -> float:
         """Var(Σ_p I(p)) / Σ_p Var(I(p)) over a patch of pixels: a splatted sample i adds

@@ -196,6 +196,7 @@ def summary(h) -> dict:
          "cpu": {t: {spp: _median(_at(r, spp, "cpu_seconds") for r in runs) for spp in sched}
                  for t, runs in render.items()},
          "mitsuba": {spp: _median(_at(r, spp) for r in mit) for spp in sched},
+         "mitsuba_cpu": {spp: _median(_at(r, spp, "cpu_seconds") for r in mit) for spp in sched},
          "memory": {t: max((r["peak_pss_mb"] for r in runs), default=None) for t, runs in render.items()},
          "memory_rss_sum": {t: max((r["peak_rss_sum_mb"] for r in runs), default=None) for t, runs in render.items()},
          "mitsuba_memory": max((r.get("peak_rss_mb") or 0 for r in mit), default=None) or None,
@@ -246,6 +247,10 @@ def targets(data) -> list:
         T.append((f"render: the cairn at {last} spp, all cores, ≤ 2× Mitsuba 3 scalar_rgb's time",
                   f"{pl / mi:.2f}× ({pl:.2f} s, start-up included, against {mi:.2f} s)" if mi else
                   f"{pl:.2f} s; Mitsuba 3: {h['peer']}", pl <= 2 * mi if mi else None))
+    pc, mc = s["cpu"].get(THREADS, {}).get(last), s["mitsuba_cpu"].get(last)
+    if pc and mc:        # on a busy machine the wall times say how the processes were scheduled
+        T.append((f"(information) render, CPU seconds: the cairn at {last} spp, all cores, against Mitsuba 3 "
+                  "scalar_rgb's", f"{pc / mc:.2f}× ({pc:.2f} s of the process tree against {mc:.2f} s)", None))
     return T
 
 
@@ -270,7 +275,7 @@ def report_lines(data) -> list[str]:
         rows.append([f"render, {spp} spp", g(s["render"].get(THREADS, {}).get(spp)),
                      g(s["render"].get(1, {}).get(spp)), g(s["mitsuba"].get(spp))])
         rows.append([f"CPU seconds, {spp} spp", g(s["cpu"].get(THREADS, {}).get(spp)),
-                     g(s["cpu"].get(1, {}).get(spp)), "–"])
+                     g(s["cpu"].get(1, {}).get(spp)), g(s["mitsuba_cpu"].get(spp))])
 
     def mem(t):
         m = s["memory"].get(t)

@@ -196,6 +196,10 @@ def bare_best(data):
     return best
 
 
+#: the issue's Embree share of a render's time at least, by scene (the box, the plates)
+FLOOR_EMBREE_SHARE = {"cbox": 0.5, "veach_mis": 0.4}
+
+
 def bare_targets(data, peer_efficiency):
     """What the bare tracer tells of the targets, per scene and selection: its Embree share,
     PathLab's time per sample over its own, and its efficiency on two threads (twice one
@@ -207,8 +211,15 @@ def bare_targets(data, peer_efficiency):
             continue
         parts = [f"Embree {100 * bare['embree_run_share']:.0f} % (all ray queries {100 * bare['embree_share']:.0f} %)"]
         if pl is not None:
-            parts.append(f"PathLab one thread {bare['samples_per_second'] / pl['samples_per_second']:.2f}× its time "
-                         "per sample")
+            ratio = bare["samples_per_second"] / pl["samples_per_second"]
+            parts.append(f"PathLab one thread {ratio:.2f}× its time per sample")
+            T.append((f"floor: PathLab's time per sample ≤ 1.10× the bare tracer's ({scene} mis, {selection} "
+                      "selection, one thread, alternated)", f"{ratio:.2f}×", ratio <= 1.10))
+            share = FLOOR_EMBREE_SHARE.get(scene)
+            if share is not None:
+                T.append((f"floor: Embree share of PathLab's render ≥ {100 * share:.0f} % ({scene} mis, {selection} "
+                          "selection, one thread, the run beside the bare tracer's)",
+                          f"{100 * pl['embree_share']:.0f} %", pl["embree_share"] >= share))
         for v in ("scalar_rgb", "llvm_ad_rgb"):
             e = peer_efficiency(scene, f"Mitsuba 3 {v}")
             if e and bare.get("relmse"):

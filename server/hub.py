@@ -22,6 +22,11 @@ running or waiting) traces its slice on as many worker processes as there are co
 (Scheduler.lease_for). Images do not depend on any of this: a render's passes are
 bit-identical however they are grouped into slices and whichever processes trace them.
 
+Going back: a render that a page's pane leaves for other settings (or a pane removed) is
+kept, idle, with its film and its last frame (Recent: a page's last KEEP_RECENT renders), so
+that a setting it returns to continues where it was (DI off, then on again, finds its 593
+spp). A kept render is the first to go at the bounds, and goes with its page.
+
 Memory: a render holds its film (3 float64 sums per pixel for the mean, the squares and each
 extra buffer) and one snapshot (float16 layers): render_bytes(). The Hub holds at most
 `max_renders` jobs and `max_memory` bytes of them; at either bound the job idle the longest
@@ -62,6 +67,7 @@ SLICE_SECONDS = 0.15      # aim for a slice (and a snapshot) about this long onc
 THREAD_PREFIX = "pathlab-render-"
 LINGER_SECONDS = 1.0      # an idle worker thread waits this long for work, then ends
 FLIP_INTERVAL = 1.0       # seconds between two FLIP maps of one render
+KEEP_RECENT = 8           # renders a page has left and may come back to
 
 
 class RenderLimit(Exception):
@@ -182,12 +188,13 @@ class RenderJob:
                 self.refresh = True
         self.hub.scheduler.wake(self)
 
-    def remove(self, sub: Subscriber) -> bool:
-        """Drop a subscriber; returns True (and stops the job) when it was the last."""
+    def remove(self, sub: Subscriber, keep: bool = False) -> bool:
+        """Drop a subscriber; returns True (and stops the job) when it was the last, unless
+        `keep` and the job has a frame to come back to (it then waits, idle, for a viewer)."""
         with self.cond:
             if sub in self.subs:
                 self.subs.remove(sub)
-            last = not self.subs
+            last = not self.subs and not (keep and self.latest is not None and self.error is None)
             if last:
                 self.cancelled = True
                 if self.render is not None:
@@ -261,7 +268,8 @@ class RenderJob:
                     "target_spp": max((s.target_spp for s in self.subs), default=0),
                     "viewers": len(self.subs), "seconds": round(self.seconds, 3),
                     "memory_mib": round(self.memory / 2**20, 3), "error": self.error,
-                    "state": ("error" if self.error else "idle" if self.latest is not None
+                    "state": ("error" if self.error else "kept" if not self.subs and self.latest is not None
+                              else "idle" if self.latest is not None
                               and self._plan() == 0 else "rendering" if self.latest else "waiting")}
 
     # -- run by a worker thread -------------------------------------------------------------
@@ -518,6 +526,23 @@ class Scheduler:
             self.cond.notify_all()
 
 
+class Recent:
+    """The renders a page has left, newest last: kept for it to come back to (at most `size`;
+    the hub frees them first at its bounds, and they go with the page)."""
+
+    def __init__(self, size: int = KEEP_RECENT):
+        self.size = size
+        self.jobs: list[RenderJob] = []
+
+    def add(self, job: RenderJob) -> list[RenderJob]:
+        """Keep job; returns the older ones it pushes out."""
+        if job in self.jobs:
+            self.jobs.remove(job)
+        self.jobs.append(job)
+        out, self.jobs = self.jobs[:-self.size], self.jobs[-self.size:]
+        return out
+
+
 class Hub:
     """All render jobs of a server: at most max_renders of them and max_memory bytes held
     (create_app gives ServerConfig's)."""
@@ -534,10 +559,11 @@ class Hub:
         self._ids = itertools.count(1)
 
     def swap(self, old: Subscriber | None, new: Subscriber, key, scene, settings, reference,
-             candidates=None, label="") -> RenderJob:
+             candidates=None, label="", recent: Recent | None = None) -> RenderJob:
         """Atomically move a pane from `old` (or nothing) to a job for key: an existing one with
         the buffers needed (only among `candidates` when given), else a new one, freeing idle
-        ones if the bounds need it (the job that leaving `old` frees counts as freed). On
+        ones if the bounds need it (the job that leaving `old` frees counts as freed). The job
+        left is kept among `recent` when given (unless the bounds need its room). On
         RenderLimit nothing changed."""
         buffers = frozenset(settings.buffers)
         with self.lock:
@@ -554,8 +580,16 @@ class Hub:
                 self.jobs.append(job)
             job.add(new)            # before leaving `old`, which may be a viewer of the same job
             if old is not None:
-                self._leave_locked(old)
+                self._leave_locked(old, recent)
+            self._trim_locked()
             return job
+
+    def _trim_locked(self):
+        """Within the bounds again after a job left was kept: free kept jobs, oldest first."""
+        kept = sorted((j for j in self.jobs if j.viewers() == 0), key=lambda j: j.last_active)
+        while kept and (len(self.jobs) > self.max_renders
+                        or sum(j.memory for j in self.jobs) > self.max_memory):
+            self._release_locked(kept.pop(0))
 
     def _room_locked(self, need: int, frees) -> list[RenderJob]:
         """The idle jobs to free, oldest first, so that one more job of `need` bytes fits."""
@@ -566,8 +600,9 @@ class Hub:
         held = [j for j in self.jobs if j is not frees]
         count, memory = len(held), sum(j.memory for j in held)
         # idle whether or not a worker still holds it: after its last frame a job stays in
-        # the scheduler's hands a moment, and stopping it there is safe (run_slice checks)
-        idle = sorted((j for j in held if j.idle()), key=lambda j: j.last_active)
+        # the scheduler's hands a moment, and stopping it there is safe (run_slice checks);
+        # the kept ones that nobody watches go first
+        idle = sorted((j for j in held if j.idle()), key=lambda j: (j.viewers() > 0, j.last_active))
         victims = []
         while count >= self.max_renders or memory + need > self.max_memory:
             if not idle:
@@ -581,14 +616,33 @@ class Hub:
             count, memory = count - 1, memory - victim.memory
         return victims
 
-    def leave(self, sub: Subscriber):
+    def leave(self, sub: Subscriber, recent: Recent | None = None):
+        """A pane leaves its job (kept among `recent` when given and it was the last viewer)."""
         with self.lock:
-            self._leave_locked(sub)
+            self._leave_locked(sub, recent)
 
-    def _leave_locked(self, sub: Subscriber):
+    def _leave_locked(self, sub: Subscriber, recent: Recent | None = None):
         job = sub.job
-        if job is not None and job.remove(sub) and job in self.jobs:
+        if job is None:
+            return
+        if job.remove(sub, keep=recent is not None):
+            if job in self.jobs:
+                self.jobs.remove(job)
+        elif recent is not None and job.viewers() == 0 and job in self.jobs:
+            for older in recent.add(job):
+                self._release_locked(older)
+
+    def forget(self, recent: Recent):
+        """A page has gone: free the renders it kept that nobody watches."""
+        with self.lock:
+            for job in recent.jobs:
+                self._release_locked(job)
+            recent.jobs.clear()
+
+    def _release_locked(self, job: RenderJob):
+        if job in self.jobs and job.viewers() == 0:
             self.jobs.remove(job)
+            job.stop()
 
     def discard(self, job: RenderJob):
         with self.lock:
@@ -598,6 +652,11 @@ class Hub:
     def active(self) -> int:
         with self.lock:
             return len(self.jobs)
+
+    def watched(self) -> int:
+        """The renders some pane watches (the others are kept for a page to come back to)."""
+        with self.lock:
+            return sum(1 for j in self.jobs if j.viewers())
 
     def memory(self) -> int:
         with self.lock:

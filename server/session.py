@@ -29,7 +29,7 @@ from renderer import SceneError, Settings, SettingsError, inspect_pixel
 
 from . import protocol as P
 from .downloads import exr_bytes
-from .hub import RenderLimit, Subscriber, next_milestone
+from .hub import Recent, RenderLimit, Subscriber, next_milestone
 
 log = logging.getLogger("pathlab.server")
 
@@ -86,6 +86,7 @@ class Session:
         self.tokens = self.burst = max(1.0, 2 * rate)
         self.tokens_at = self.connected
         self.panes: dict[int, Pane] = {}
+        self.recent = Recent()               # renders its panes left, to come back to
         self.outbox: deque = deque()
         self.wake = asyncio.Event()
         self.inbox: deque = deque()         # (kind, parsed message) read ahead; None: the end
@@ -166,6 +167,7 @@ class Session:
             for pane in self.panes.values():
                 self.ctx.hub.leave(pane.sub)
             self.panes.clear()
+            self.ctx.hub.forget(self.recent)
             for task in (sender, reader):
                 try:
                     await task
@@ -305,7 +307,8 @@ class Session:
                          notify=self.notify_threadsafe, layers=layers, paused=msg.paused)
         try:
             job = self.ctx.hub.swap(old.sub if old else None, sub, key, scene, settings, reference,
-                                    candidates=restart, label=f"{entry.name}/{settings.estimator}"
+                                    candidates=restart, recent=None if restart is not None else self.recent,
+                                    label=f"{entry.name}/{settings.estimator}"
                                     + (f" WRONG: {settings.mistake}" if settings.mistake else ""))
         except RenderLimit as e:
             raise P.ProtocolError("render_limit", str(e)) from None
@@ -323,7 +326,7 @@ class Session:
     async def on_remove_pane(self, msg: P.RemovePane):
         pane = self._pane(msg.pane)
         del self.panes[msg.pane]
-        self.ctx.hub.leave(pane.sub)
+        self.ctx.hub.leave(pane.sub, self.recent)
         self.send({"type": "pane_removed", "pane": msg.pane})
         self._update_gates()
 

@@ -20,6 +20,7 @@ import os
 import pytest
 
 from load import harness as H
+from server.hub import KEEP_RECENT
 
 VARIANTS = 4                # distinct settings of viewers_scenario
 CORES = len(os.sched_getaffinity(0))
@@ -96,7 +97,9 @@ def test_burst_of_setting_changes(server):
     assert r["sent"] == r["planned"] == 300, r
     # 110 messages a second, over the 20 a page may send: some are refused, no render is
     assert set(r["error_codes"]) <= {"rate_limit"}, r["error_codes"]
-    assert r["max_renders"] <= 6 and r["max_render_threads"] <= CORES, r
+    # six panes watch at most six renders; the page keeps at most KEEP_RECENT it left
+    assert r["max_watched"] <= 6 and r["max_renders"] <= 6 + KEEP_RECENT, r
+    assert r["max_render_threads"] <= CORES, r
     assert all(p is not None and p < 5000 for p in r["final_ping_ms"]), r
     assert_idle(server, r)
 
@@ -167,7 +170,8 @@ def test_bursts_at_full_resolution(server):
     finally:
         H.SMALL = old
     assert set(r["error_codes"]) <= {"rate_limit"}, r["error_codes"]
-    assert r["max_renders"] <= 12 and r["max_render_threads"] <= CORES, r
+    assert r["max_watched"] <= 12 and r["max_renders"] <= 2 * (6 + KEEP_RECENT), r
+    assert r["max_render_threads"] <= CORES, r
     assert all(p is not None and p < 10000 for p in r["final_ping_ms"]), r
     assert_idle(server, r)
 

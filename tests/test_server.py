@@ -109,6 +109,11 @@ class Page:
     def wait_stats(self, timeout=30.0, **match):
         return self.wait_json("stats", timeout, **match)
 
+    def wait_done(self, pane=0, timeout=30.0):
+        """The stats message that says the pane is done (one received earlier counts)."""
+        return self.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == pane
+                                 and m[1]["state"] == "done", timeout, f"pane {pane} done")[1]
+
     def roundtrip(self):
         """Everything the server sent before a pong to this ping."""
         n = len(self.messages)
@@ -387,9 +392,7 @@ def test_a_page_that_comes_later_shares_a_render_already_past_its_target(client,
         def figure(page):
             for pane, spp in enumerate((1, 4, 16)):
                 page.set_pane(pane=pane, target_spp=spp, estimator="bsdf")
-            return [page.seen_or_wait(lambda m, p=pane: m[0] == "json" and m[1]["type"] == "stats"
-                                      and m[1]["pane"] == p and m[1]["state"] == "done", 30,
-                                      f"pane {pane} done")[1] for pane in range(3)]
+            return [page.wait_done(pane) for pane in range(3)]
 
         def last_frame(page, pane):
             return [m for m in page.messages if m[0] == "frame" and m[1]["pane"] == pane
@@ -422,6 +425,60 @@ def test_a_page_that_comes_later_shares_a_render_already_past_its_target(client,
     finally:
         cm1.__exit__(None, None, None)
         cm2.__exit__(None, None, None)
+
+
+def test_a_setting_returned_to_continues_where_it_was(client, app):
+    """DI off, then on again: the render with DI on was kept, idle, and the pane finds it at
+    its spp and goes on from there; the page's kept renders go with the page."""
+    hub = app.state.hub
+    cm, page = connect(client)
+    try:
+        page.set_pane(target_spp=4096, estimator="nee")
+        g = page.wait_json("pane")["gen"]
+        before = page.wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["gen"] == g
+                           and m[1]["spp"] >= 12, 30, "12 spp with DI on")[1]["spp"]
+        page.set_pane(target_spp=4096, estimator="bsdf")
+        g = page.wait_json("pane")["gen"]
+        page.wait_stats(gen=g)
+        kept = [j for j in hub.jobs if j.viewers() == 0]
+        assert len(kept) == 1 and kept[0].spp >= before and not kept[0].wants_slice()
+        sched = hub.scheduler          # the slice under way when it was left ends, then no more
+        wait_until(lambda: kept[0] not in sched.running and kept[0] not in sched.ready, 10, "its slice to end")
+        at = kept[0].spp
+        time.sleep(0.3)
+        assert kept[0].spp == at                         # kept idle: it renders for nobody
+        page.set_pane(target_spp=4096, estimator="nee")
+        g = page.wait_json("pane")["gen"]
+        first = page.wait_stats(gen=g)
+        assert first["spp"] == at and first["history_reset"] and first["history"][-1][0] == at
+        page.wait_stats(gen=g, spp=at + 4)               # and on from there
+        assert hub.active() == 2 and kept[0] in hub.jobs and kept[0].viewers() == 1
+        assert client.get("/api/status").json()["jobs"][1]["state"] == "kept"
+    finally:
+        cm.__exit__(None, None, None)
+    wait_until(lambda: hub.active() == 0, 10, "the page's kept renders to go with it")
+
+
+def test_kept_renders_are_the_first_freed_and_at_most_a_few_a_page():
+    app = create_app(max_renders=3, max_resolution=256, render_threads=1)
+    hub = app.state.hub
+    with TestClient(app) as c, c.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(pane=0, target_spp=2, estimator="bsdf")
+        page.wait_done(0)
+        for seed in (1, 2, 3):               # pane 1 leaves two renders behind, then a third
+            page.set_pane(pane=1, target_spp=2, estimator="nee", seed=seed)
+            g = page.wait_json("pane", pane=1)["gen"]
+            page.wait_stats(gen=g, spp=2)
+        # at most 3 renders: pane 0's (done, watched), pane 1's, and the newest kept one
+        assert hub.active() == 3 and sorted(j.settings.seed for j in hub.jobs if j.viewers() == 0) == [2]
+        assert not [m for m in page.messages if m[0] == "json" and m[1]["type"] == "error"]
+        assert hub.jobs[0].viewers() == 1                # the watched one stays
+    from server.hub import Recent
+    r = Recent(size=2)
+    assert r.add("a") == [] and r.add("b") == [] and r.add("a") == [] and r.add("c") == ["b"]
+    assert r.jobs == ["a", "c"]
+    wait_until(lambda: hub.active() == 0 and not render_threads(), 10)
 
 
 def test_render_stops_when_the_last_viewer_leaves(client, app):
@@ -649,8 +706,7 @@ def test_at_the_bound_the_oldest_idle_render_is_freed_and_its_viewer_told():
     with TestClient(app) as c, c.websocket_connect("/ws") as ws:
         page = Page(ws)
         page.set_pane(pane=0, target_spp=2, estimator="bsdf")
-        page.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == 0
-                          and m[1]["state"] == "done", 30, "pane 0 done")
+        page.wait_done(0)
         page.set_pane(pane=1, target_spp=4096, estimator="nee")
         page.wait_json("pane", pane=1)
         # a third render: pane 0's, done and idle, is freed for it
@@ -680,8 +736,7 @@ def test_a_done_render_still_in_its_worker_s_hands_is_idle_and_can_be_freed():
     with TestClient(app) as c, c.websocket_connect("/ws") as ws:
         page = Page(ws)
         page.set_pane(pane=0, target_spp=2, estimator="bsdf")
-        page.seen_or_wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["pane"] == 0
-                          and m[1]["state"] == "done", 30, "pane 0 done")
+        page.wait_done(0)
         done = hub.jobs[0]
         sched = hub.scheduler
         wait_until(lambda: done not in sched.running and done not in sched.ready, 10,

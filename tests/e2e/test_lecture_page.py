@@ -300,3 +300,26 @@ def test_a_class_shares_every_render_of_the_instructor(screen, live_server):
             assert all(s["spp"] > 1 for s in shown[0])
     live_server.hub.max_renders = 4
     assert not teacher.errors and not student.errors
+
+
+def test_going_back_to_a_setting_continues_where_it_was(screen, live_server):
+    """DI off, then on again: the render with DI on was kept and the pane shows it at once at
+    the spp it had, with its error curve, and goes on from there."""
+    page = screen(1280, 800)
+    open_viewer(page, live_server, SMALL)
+    page.fill("#target-spp", "4096")
+    page.dispatch_event("#target-spp", "change")
+    page.locator("#direct").check()
+    wait_pane(page, 0, "r.estimator !== 'bsdf' && r.spp >= 24", timeout=60_000)
+    before = pane(page, 0)
+    page.locator("#direct").uncheck()
+    wait_pane(page, 0, "r.estimator === 'bsdf'")
+    assert "kept" in [j["state"] for j in status(live_server)["jobs"]]
+    page.locator("#direct").check()
+    wait_pane(page, 0, f"r.estimator === '{before['estimator']}'")
+    back = pane(page, 0)
+    assert back["spp"] >= before["spp"], (before, back)
+    curve = page.evaluate("() => window.pathlab.rt.get(0).history.map((h) => h[0])")
+    assert curve[0] == 1 and curve[-1] >= before["spp"]
+    wait_pane(page, 0, f"r.spp > {back['spp']}")           # and on from there
+    assert not page.errors

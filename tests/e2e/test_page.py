@@ -237,7 +237,7 @@ def test_side_by_side_presets(page, live_server, tmp_path):
         # a hang guard, not a speed bound: all six are done in about 13 s on 2 cores
         st = wait_pane(page, i, f"r.state === 'done' && r.spp === {spp}", timeout=90_000)
         assert st["estimator"] == ("bsdf" if i < 3 else "nee")
-    assert live_server.hub.active() == 2
+    assert live_server.hub.watched() == 2
     top = [canvas_pixels(page, i) for i in range(6)]
     assert all(t.std() > 5 for t in top)
     # zoom and pan are shared by all panes

@@ -225,7 +225,7 @@ def test_a_class_follows_the_instructor(screen, live_server, tmp_path):
     wait_pane(student, 1, "true")
     wait_pane(teacher, 1, "true")
     # the class shares the instructor's renders: two renders, however many follow
-    assert live_server.hub.active() == 2
+    assert live_server.hub.watched() == 2
     # exposure and zoom stay the student's own, both ways
     keys_to_page(student)
     student.keyboard.press("e")

@@ -292,6 +292,9 @@ async def _poll_status(server: Server, stop: asyncio.Event, out: dict, every: fl
         try:
             st = await asyncio.to_thread(server.status)
             out["max_renders"] = max(out.get("max_renders", 0), st["renders"])
+            # the renders some pane watches (the others are kept for a page to come back to)
+            watched = sum(1 for j in st.get("jobs", []) if j["viewers"])
+            out["max_watched"] = max(out.get("max_watched", 0), watched)
             out["max_render_threads"] = max(out.get("max_render_threads", 0), st.get("render_threads", 0))
             out["max_rss_mib"] = max(out.get("max_rss_mib", 0), server.rss_mib())
             out["max_render_mib"] = max(out.get("max_render_mib", 0), st.get("memory_mib", 0))

@@ -23,7 +23,7 @@ import numpy as np
 from . import shapes
 from .spheres import AnalyticSpheres
 from .. import vec
-# the module, not its names: renderer.bsdfs imports the scene package (see loader.py)
+# the module, not its names: renderer.bsdfs imports the scene package (see builders.py)
 from .. import bsdfs
 from ..camera import make_camera
 from .description import BSDFDesc, SceneDescription, ShapeDesc

@@ -161,7 +161,7 @@ class IntegratorDesc:
     bsdf_samples (light and BSDF samples per shading point; shading_samples sets both);
     until an estimator takes those counts, it renders as the path integrator with
     max_depth 2 (emission seen directly plus one bounce of direct light), which has the
-    same expected image where the loader allows it (see loader.build_integrator)."""
+    same expected image where the loader allows it (see builders.Builders.build_integrator)."""
     max_depth: int = -1
     rr_depth: int = 5
     hide_emitters: bool = False

@@ -17,6 +17,7 @@ from collections import OrderedDict
 
 import numpy as np
 
+from . import blas
 from .wavefront import Counters
 
 #: PathTracers a worker keeps (least recently used dropped)
@@ -98,7 +99,8 @@ def trace_chunk(tracer, seed, width_height, a, b, first_pass, n_passes):
     rand = tracer.sampler.samples(seed, passes, pixel, P)
     counters = Counters()
     t0 = time.perf_counter()
-    acc = tracer.trace(rand, pixel, counters)
+    with blas.one_thread():                # (the chunks of a render run one per core)
+        acc = tracer.trace(rand, pixel, counters)
     counters.trace_seconds = time.perf_counter() - t0
     counters.samples = rand.n
     return counters, acc

@@ -60,8 +60,11 @@ export function notice(text) {
 function paneMessage(p) {
   const d = state.display;
   const component = d.component === "bounce" ? `bounce${d.bounce}` : d.component;
-  // a setting left at null takes the server's default (the scene's depth, the correct estimator)
-  const settings = Object.fromEntries(Object.entries(p.settings).filter(([, v]) => v !== null));
+  // a setting left at null takes the server's default (the scene's depth, the correct estimator);
+  // one whose default is not null (the sampler: null is the scene's) sends its null
+  const options = state.welcome?.settings?.options ?? {};
+  const settings = Object.fromEntries(Object.entries(p.settings)
+    .filter(([k, v]) => v !== null || (options[k] && options[k].default !== null)));
   // a reduced resolution: the server divides the scene's size (the page need not know it)
   return { type: "set_pane", pane: p.id, scene: state.scene, settings, target_spp: p.target_spp,
     view: { component, heatmap: d.heatmap }, paused: state.paused, scale: state.scale };

@@ -13,9 +13,15 @@ import { scheduleStats } from "./stats.js";
 
 // the words the form shows for some choices (any other choice shows as its name)
 const CHOICE_LABELS = { light_selection: { power: "by power", uniform: "uniform", tree: "light tree" },
-  hemisphere: { cosine: "cosine-weighted", uniform: "uniform" } };
+  hemisphere: { cosine: "cosine-weighted", uniform: "uniform" },
+  sampler: { independent: "independent", stratified: "stratified", sobol: "Sobol", null: "the scene's" } };
 // the settings shown as a select of their choices, and the select
-const SELECTS = { heuristic: "heuristic", light_selection: "light-selection", hemisphere: "hemisphere" };
+// (a setting that may be None gets a first choice "" for it)
+const SELECTS = { heuristic: "heuristic", light_selection: "light-selection", hemisphere: "hemisphere", sampler: "sampler" };
+// what each sampler (renderer/samplers) does with a pixel's passes
+const SAMPLER_HINTS = { independent: "every number its own: relMSE ∝ 1/N",
+  stratified: "jittered strata per pixel that refine as the passes come",
+  sobol: "Owen-scrambled Sobol points per pixel: low discrepancy" };
 // set by other controls than the settings form (the resolution select)
 const NOT_IN_FORM = new Set(["width", "height"]);
 
@@ -51,7 +57,13 @@ function fillSettings(sc) {
   for (const p of state.panes) p.settings = { ...defaults, ...p.settings };
   for (const [name, id] of Object.entries(SELECTS)) {
     const o = sc.options[name];
-    $(id).replaceChildren(...o.choices.map((c) => new Option(CHOICE_LABELS[name]?.[c] ?? c, c)));
+    const choices = o.choices.map((c) => new Option(CHOICE_LABELS[name]?.[c] ?? c, c));
+    if (o.none !== null) {
+      const none = new Option(CHOICE_LABELS[name]?.null ?? o.none, "");
+      none.title = o.none;
+      choices.unshift(none);
+    }
+    $(id).replaceChildren(...choices);
     $(id).title = o.help;
   }
   numberField("max-depth", sc.options.max_depth);
@@ -96,6 +108,8 @@ export function loadForm(pane) {
   $("light-selection").value = s.light_selection;
   $("light-selection").disabled = s.estimator === "bsdf";
   $("hemisphere").value = s.hemisphere;
+  $("sampler").value = s.sampler ?? "";
+  $("sampler-hint").textContent = s.sampler ? SAMPLER_HINTS[s.sampler] ?? "" : option("sampler").none;
   $("max-depth").value = s.max_depth ?? "";
   $("rr").checked = s.russian_roulette;
   $("target-spp").value = pane.target_spp;
@@ -157,6 +171,7 @@ function formChanged() {
   s.heuristic = $("heuristic").value;
   s.light_selection = $("light-selection").value;
   s.hemisphere = $("hemisphere").value;
+  s.sampler = $("sampler").value || null;
   const md = $("max-depth").value.trim();
   s.max_depth = md === "" ? null : readInt(md, option("max_depth"), null);
   s.russian_roulette = $("rr").checked;
@@ -178,7 +193,7 @@ export function syncChanged() {
 }
 
 export function wireForm() {
-  for (const id of ["direct", "mis", "heuristic", "light-selection", "hemisphere", "max-depth", "rr", "target-spp", "seed", "mistake"])
+  for (const id of ["direct", "mis", "heuristic", "light-selection", "hemisphere", "sampler", "max-depth", "rr", "target-spp", "seed", "mistake"])
     $(id).addEventListener("change", formChanged);
   $("scene").addEventListener("change", () => {
     state.scene = $("scene").value;

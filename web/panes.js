@@ -12,11 +12,13 @@ import { attachPointer, clearInspect } from "./pointer.js";
 
 const ESTIMATOR_WORDS = { bsdf: "DI off: BSDF sampling", nee: "DI on: light sampling" };
 const SELECTION_WORDS = { uniform: "uniform lights", power: "lights by power", tree: "light tree" };
+const SAMPLER_WORDS = { independent: "independent numbers", stratified: "stratified", sobol: "Sobol" };
 
 // the settings a title may name, each with its words and whether it means anything for s
 const PHRASES = [
   ["light_selection", (s) => SELECTION_WORDS[s.light_selection], (s) => s.estimator !== "bsdf"],
   ["hemisphere", (s) => `${s.hemisphere} hemisphere`, () => true],
+  ["sampler", (s) => SAMPLER_WORDS[s.sampler] ?? "the scene's sampler", () => true],
   ["max_depth", (s, depth) => `depth ${s.max_depth ?? depth ?? "of the scene"}`, () => true],
   ["russian_roulette", (s) => (s.russian_roulette ? "RR" : "no RR"), () => true],
   // named only where the panes differ in it (a lecture may start roulette at the first bounce)

@@ -16,6 +16,28 @@ function fmtPow(e) {
 }
 
 /**
+ * The slope of log y against log x (least squares), the rate at which the error falls: −1
+ * for relMSE ∝ 1/N, steeper where stratified or Sobol samples help. The points are thinned
+ * to one per tenth of a decade of x (the last in each), so that the many points of late
+ * frames do not outweigh the early ones, and the first pass is left out (its error is what
+ * the estimator starts from, not how it falls). null until the points span a factor of 4 in
+ * x with at least 4 of them.
+ */
+export function fitSlope(points) {
+  const bins = new Map();
+  for (const [x, y] of points) {
+    if (!(x > 1 && y > 0 && Number.isFinite(x) && Number.isFinite(y))) continue;
+    bins.set(Math.floor(10 * Math.log10(x)), [Math.log10(x), Math.log10(y)]);
+  }
+  const p = [...bins.values()];
+  if (p.length < 4 || p[p.length - 1][0] - p[0][0] < Math.log10(4)) return null;
+  const mx = p.reduce((a, q) => a + q[0], 0) / p.length, my = p.reduce((a, q) => a + q[1], 0) / p.length;
+  let sxy = 0, sxx = 0;
+  for (const [x, y] of p) { sxy += (x - mx) * (y - my); sxx += (x - mx) ** 2; }
+  return sxx > 0 ? sxy / sxx : null;
+}
+
+/**
  * series: [{label, color, points: [[x, y], ...]}]; xLabel, yLabel: axis titles; font: the
  * text's size in CSS pixels (larger in presentation mode; the margins grow with it).
  */

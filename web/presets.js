@@ -24,6 +24,11 @@ export const PRESETS = [
     panes: ["uniform", "cosine"].map((hemisphere) => ({ settings: { estimator: "bsdf", hemisphere }, target_spp: 64 })) },
   { id: "equal-time", label: "Direct illumination off vs on, equal time", scene: "cbox", sync: "time",
     panes: ["bsdf", "nee"].map((estimator) => ({ settings: { estimator }, target_spp: 65536 })) },
+  // quasi-Monte Carlo beside Monte Carlo: one column per sampler, DI off (top) and on (below)
+  ...[["cbox", "Cornell box"], ["veach_mis", "Veach plates"]].map(([scene, title]) => ({
+    id: `samplers-${scene}`, label: `Independent / stratified / Sobol, DI off and on (${title})`, scene, sync: "spp",
+    panes: ["bsdf", "nee"].flatMap((estimator) => ["independent", "stratified", "sobol"]
+      .map((sampler) => ({ settings: { estimator, sampler }, target_spp: 256 }))) })),
   // one pane, A or B at random, takes the mistake chosen in the page ("Introduce a mistake"),
   // no-cosine if none is; which one, and the mistake, stay hidden until revealed
   { id: "mistake", label: "Spot the mistake: the correct estimator beside the mistake chosen", scene: "cbox", sync: "spp",

@@ -2,7 +2,7 @@
 // against spp or render time.
 
 import { $, state, rt, PANE_NAMES, PANE_COLORS } from "./state.js";
-import { drawPlot } from "./plot.js";
+import { drawPlot, fitSlope } from "./plot.js";
 import { paneTitles } from "./panes.js";
 import { presenting } from "./lecture.js";
 
@@ -67,6 +67,14 @@ function drawStats() {
     sw.className = "swatch";
     sw.style.background = s.color;
     li.append(sw, s.label);
+    const k = fitSlope(s.points);
+    if (k !== null) {
+      const b = document.createElement("b");
+      b.className = "slope";
+      b.title = "the slope of the error against " + (state.plotX === "spp" ? "spp" : "time") + " (log-log least squares): −1 is 1/N";
+      b.textContent = `slope ${k.toFixed(2).replace("-", "−")}`;
+      li.append(" ", b);
+    }
     return li;
   }));
   drawPlot($("plot"), series, { xLabel: state.plotX === "spp" ? "samples per pixel" : "render time (s)",

@@ -25,7 +25,7 @@ from bench.common import ROOT, SCENE_FILES
 PHASES = ["Scene.intersect", "Scene.occluded", "Scene.surface", "PathTracer.emitted",
           "PathTracer.direct", "LightSampler.sample", "AreaLights.sample", "PathTracer.indirect",
           "PathTracer.russian_roulette", "Paths.take", "Accumulator.deposit", "Scene.spawn",
-          "SphereLights.sample", "LightSampler.sample_picked",
+          "SphereLights.sample", "LightSampler.sample_point",
           "Film.add", "onb", "to_local", "to_world", "sample_keys", "uniform2",
           "Camera.generate_rays", "Materials.groups", "Materials.sample"]
 

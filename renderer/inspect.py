@@ -10,15 +10,16 @@ from __future__ import annotations
 import numpy as np
 
 from .integrator import PathTracer
-from .wavefront import Counters
+from .wavefront import Counters, Recorder
 
 
 def _v(x):
     return [float(c) for c in np.asarray(x).ravel()]
 
 
-class PathRecorder:
+class PathRecorder(Recorder):
     """Collects what the integrator reports, per sample id (a few samples only)."""
+    every_vertex = True
 
     def __init__(self, n):
         self.paths = [{"vertices": [], "escaped": False} for _ in range(n)]
@@ -27,8 +28,8 @@ class PathRecorder:
     def _last(self, sid):
         return self.paths[sid]["vertices"][-1]
 
-    def escaped(self, sids):
-        for sid in sids:
+    def escaped(self, sids, miss):
+        for sid in sids[miss]:
             self.paths[sid]["escaped"] = True
 
     def sky(self, sids, value, w):
@@ -59,21 +60,21 @@ class PathRecorder:
         for i, sid in enumerate(sids):
             self._last(sid)["light_sample"] = {
                 "position": _v(ls.target[:, i]) if np.broadcast_to(ls.finite, ls.pdf.shape)[i] else None,
-                "direction": _v(ls.wi[:, i]), "pdf_light": float(ls.pdf[i]),
+                "direction": _v(ls.wi[:, i]), "pdf_light": float(ls.pdf_light[i]),
                 "pdf_bsdf": None if pdf_bsdf is None else float(pdf_bsdf[i]),
                 "weight": 1.0 if w is None else float(w[i]),
                 "delta_light": bool(np.broadcast_to(ls.delta, ls.pdf.shape)[i]),
                 "valid": bool(np.broadcast_to(ls.valid, ls.pdf.shape)[i]),
                 "shadow_ray": False, "occluded": None, "added": [0.0, 0.0, 0.0]}
 
-    def shadow(self, sids, blocked, contrib):
-        for i, sid in enumerate(sids):
-            s = self._last(sid)["light_sample"]
+    def shadow(self, sids, live, blocked, contrib):
+        for i, j in enumerate(live):
+            s = self._last(sids[j])["light_sample"]
             s["shadow_ray"] = True
             s["occluded"] = bool(blocked[i])
             if not blocked[i]:
-                s["added"] = _v(contrib[:, i])
-                self._add(sid, contrib[:, i])
+                s["added"] = _v(contrib[:, j])
+                self._add(sids[j], contrib[:, j])
 
     def bsdf(self, sids, d, pdf, delta, weight):
         for i, sid in enumerate(sids):

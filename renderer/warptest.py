@@ -225,22 +225,28 @@ def run_routine(name: str, n: int = DEFAULT_N, seed: int = 1, mistake: bool = Fa
 
 def run_light_selection(lights, n: int = DEFAULT_N, seed: int = 1, mistake: bool = False,
                         policy: str = "power", scene_name: str = "") -> LabResult:
-    """The choice of light of LightSampler (its alias table under `policy`) against the
-    table's pmf, or against the other policy's pmf if `mistake` (the power-based choice
-    judged as if it were uniform, or the reverse): a discrete χ² over the lights."""
-    from .lights import LightSampler
+    """The choice of light of LightSampler's policy (its select()) against the policy's own
+    pmf(), or against the other policy's pmf if `mistake` (the power-based choice judged as
+    if it were uniform, or the reverse): a discrete χ² over the lights. The table policies
+    pick alike at every shading point; the context is one at the origin."""
+    from .lights import LightContext, LightSampler
     ls = LightSampler(lights, policy)
     if ls.count == 0:
         raise ValueError("the scene has no lights")
     other = "uniform" if policy == "power" else "power"
-    pmf = LightSampler(lights, other).table.pmf if mistake else ls.table.pmf
+    every = np.arange(ls.count)
+
+    def pmf_of(sampler):
+        return sampler.selection.pmf(every, LightContext(np.zeros((3, ls.count)), None, None, 0))
+    own = pmf_of(ls)
+    pmf = pmf_of(LightSampler(lights, other)) if mistake else own
     us = uniforms(n, 2, seed)
-    picks = ls.table.sample(*us)
+    picks, _ = ls.selection.select(LightContext(np.zeros((3, n)), None, None, 0), *us)
     res = chi2_discrete(picks, pmf, alpha=LAB_ALPHA,
                         name=f"light selection ({policy}) of {scene_name or 'the scene'}",
                         labels=("light", ""))
     notes = []
-    if mistake and np.allclose(pmf, ls.table.pmf):
+    if mistake and np.allclose(pmf, own):
         notes.append(f"in this scene the {other} pmf equals the {policy} one: the mistake "
                      "changes nothing")
     if ls.count == 1:

@@ -2,10 +2,14 @@
 numpy steps per bounce, kept apart from their maths (integrator.py).
 
   Paths         the alive paths as a structure of arrays, and their compaction
+  extend        the extension rays of a bounce, in one Embree call (counted and timed)
+  arrive        the rays that hit something and their surfaces (the misses dropped)
   Accumulator   per-sample radiance and the optional split buffers
   (materials.py: the BSDF kernels and the groups of paths that share one)
   occluded      the shadow rays of a bounce, in one Embree call
   Counters      rays by kind, paths alive per bounce, time in Embree
+  Recorder      what the path tracer tells the path inspector (inspect.py); NO_RECORDER,
+                the one a render uses, does nothing
 
 Columns of (3, N) arrays are gathered and scattered with vec.cols and vec.put_cols.
 """
@@ -18,6 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .lights import LightContext
 from .settings import MAX_BOUNCE_BUFFERS
 from .vec import cols, put_cols
 
@@ -76,42 +81,85 @@ class Counters:
 
 class Paths:
     """The state of the alive paths, structure of arrays. sid: each path's sample in the wave;
-    rand: the wave's random numbers (one object for all its paths: rand.uniform2(sid, dim))."""
-    __slots__ = ("sid", "rand", "o", "d", "beta", "pdf_prev", "delta_prev", "eta2",
-                 "lobe")      # lobe: the light tree's lobe of the last vertex (or None)
+    rand: the wave's random numbers (one object for all its paths: rand.uniform2(sid, dim)).
+    Each path's ray leaves a vertex and keeps its light context (ctx), for the pdf of the
+    light the ray may find (pbrt's prevIntrCtx): ctx.p is where the ray starts, just off that
+    vertex (o); the normal is not carried (ctx.n None), as no selection policy weighs it (one
+    that does carries it here)."""
+    __slots__ = ("sid", "rand", "ctx", "d", "beta", "pdf_prev", "delta_prev", "eta2")
 
     def __init__(self, **kw):
         for k, v in kw.items():
             setattr(self, k, v)
 
+    @classmethod
+    def start(cls, rand, o, d) -> "Paths":
+        """Camera rays from o along d (3, N) of the samples of rand, throughput 1, as after a
+        delta bounce."""
+        n = rand.n
+        return cls(sid=np.arange(n, dtype=np.int32), rand=rand,
+                   ctx=LightContext(o, None, None, -1), d=d, beta=np.ones((3, n), np.float32),
+                   pdf_prev=np.zeros(n, np.float32), delta_prev=np.ones(n, bool),
+                   eta2=np.ones(n, np.float32))
+
     @property
     def n(self):
         return len(self.sid)
 
+    @property
+    def o(self):
+        """(3, N) where the rays start."""
+        return self.ctx.p
+
     def take(self, idx):
         """Compaction: keep only the paths idx (one np.take per array)."""
-        return Paths(sid=self.sid[idx], rand=self.rand, o=np.take(self.o, idx, 1),
+        return Paths(sid=self.sid[idx], rand=self.rand, ctx=self.ctx.cols(idx),
                      d=np.take(self.d, idx, 1), beta=np.take(self.beta, idx, 1),
                      pdf_prev=self.pdf_prev[idx], delta_prev=self.delta_prev[idx],
-                     eta2=self.eta2[idx],
-                     lobe=None if self.lobe is None else np.take(self.lobe, idx, 1))
+                     eta2=self.eta2[idx])
+
+    def keep(self, alive):
+        """The paths where alive (N,) bool is True (compacted only if some died)."""
+        idx = np.flatnonzero(alive)
+        return self if len(idx) == self.n else self.take(idx)
 
 
-def drop_misses(P, hits, compact_always):
-    """The paths whose rays hit something, and hits (prim, u, v, t) to match. A few misses
-    are cheaper to carry, dead (β = 0, prim 0), to the end of the bounce than to compact
-    every array twice: those come back as `lost` (else None)."""
+def extend(scene, P, counters, camera_tfar=None):
+    """Where the rays of the paths P first hit the scene: (prim, u, v, t), prim −1 for a
+    miss; one Embree call, counted (camera rays if camera_tfar, their far clip, is given;
+    extension rays else) and timed."""
+    counters.paths_alive.append(P.n)
+    if camera_tfar is not None:
+        counters.camera_rays += P.n
+    else:
+        counters.extension_rays += P.n
+    t0 = time.perf_counter()
+    hits = scene.intersect(P.o, P.d, camera_tfar)
+    counters.embree_seconds += time.perf_counter() - t0
+    return hits
+
+
+def arrive(scene, P, hits, compact_always=False):
+    """The paths whose rays hit something and the surface records of their hits (misses
+    dropped). A few misses are cheaper to carry, dead (β = 0, prim 0, no emitter), to the
+    end of the bounce than to compact every array twice, unless compact_always."""
     prim, u, v, t = hits
     hit = prim >= 0
     keep = np.flatnonzero(hit)
-    if len(keep) == P.n:
-        return P, hits, None
-    if not compact_always and 8 * (P.n - len(keep)) < P.n:
-        lost = np.flatnonzero(~hit)
-        prim[lost] = 0
-        put_cols(P.beta, lost, 0)
-        return P, hits, lost
-    return P.take(keep), (prim[keep], u[keep], v[keep], t[keep]), None
+    lost = None
+    if len(keep) < P.n:
+        if not compact_always and 8 * (P.n - len(keep)) < P.n:
+            lost = np.flatnonzero(~hit)
+            prim[lost] = 0
+            put_cols(P.beta, lost, 0)
+        else:
+            P, hits = P.take(keep), (prim[keep], u[keep], v[keep], t[keep])
+    if not P.n:
+        return P, None
+    surf = scene.surface(*hits, P.o, P.d)
+    if lost is not None:
+        surf.emitter[lost] = -1
+    return P, surf
 
 
 class Accumulator:
@@ -201,3 +249,39 @@ def shadow_rays(scene, spawn, p, ng, mag, wi, target, wi64, finite, n, counters,
     blocked = scene.occluded(origin, direction, tfar)
     counters.embree_seconds += time.perf_counter() - t0
     return blocked
+
+
+class Recorder:
+    """What the path tracer reports of every step of every path, for the path inspector
+    (inspect.PathRecorder records it; this one, NO_RECORDER, does nothing). sids are the
+    paths' sample ids; where a step concerns some of them, the indices among sids."""
+    #: True: the misses of a bounce leave the wave at once, so that every vertex reported
+    #: is a vertex of a path (arrive's compact_always)
+    every_vertex = False
+
+    def escaped(self, sids, miss):
+        pass
+
+    def sky(self, sids, value, w):
+        pass
+
+    def vertex(self, depth, sids, surf, beta):
+        pass
+
+    def emitted(self, sids, value, w):
+        pass
+
+    def light(self, sids, ls, pdf_bsdf, w, contrib):
+        pass
+
+    def shadow(self, sids, live, blocked, contrib):
+        pass
+
+    def bsdf(self, sids, d, pdf, delta, weight):
+        pass
+
+    def roulette(self, sids, q, survive):
+        pass
+
+
+NO_RECORDER = Recorder()

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from renderer import Render, Settings, load_scene, metrics
-from renderer.lights import LightSampler
+from renderer.lights import LightContext, LightSampler
 from renderer.scene import transform
 from renderer.scene.compile import Scene
 from renderer.warptest import latlong_domain
@@ -109,7 +109,7 @@ def test_spot_falloff_and_power(cutoff, beam):
     lights = scene_of([spot(cutoff, beam)]).lights.spots
     theta = np.radians(np.linspace(0, 179.9, 4001))
     local = np.stack([np.sin(theta), np.zeros_like(theta), np.cos(theta)])
-    f = lights.falloff(np.zeros(len(theta), np.int64), local)
+    f = lights.falloff_local(np.zeros(len(theta), np.int64), local)
     c, b = math.radians(cutoff), math.radians(beam)
     expected = np.where(theta <= b, 1.0, np.where(theta < c, (c - theta) / max(c - b, 1e-30), 0.0))
     np.testing.assert_allclose(f, expected, atol=1e-9)
@@ -124,14 +124,16 @@ def test_spot_sample_is_the_inverse_square_law_times_the_falloff():
     ls = LightSampler(scene_of([spot(30.0, 10.0, m)]).lights, "power")
     x = np.linspace(0, 3, 7)
     p = np.stack([x, np.zeros_like(x), np.zeros_like(x)])
-    s = ls.sample(p, (np.zeros(7), np.zeros(7)), (np.zeros(7), np.zeros(7)))
+    s = ls.sample(LightContext(p, None, None, 0), (np.zeros(7), np.zeros(7)), (np.zeros(7), np.zeros(7)))
     r2 = x * x + 9
     theta = np.arctan2(x, 3)
     c, b = math.radians(30), math.radians(10)
     fall = np.where(theta <= b, 1, np.where(theta < c, (c - theta) / (c - b), 0))
     np.testing.assert_allclose(s.Le, np.array([[1.0], [2.0], [3.0]]) * fall / r2, rtol=1e-6)
     assert np.array_equal(np.asarray(s.valid), fall > 0)
-    assert np.all(s.delta) and np.all(s.pdf == 1)
+    assert np.all(s.delta) and np.all(s.pdf == 1) and np.all(s.pdf_light[s.valid] == 1)
+    # the same falloff seen from the shading points: the spot's factor of the point light's I
+    np.testing.assert_allclose(ls.kinds[0].falloff(np.zeros(7, np.int64), s.wi), fall, atol=1e-9)
 
 
 # ============================================================= the directional light ==
@@ -146,7 +148,8 @@ def test_directional_sample_and_power():
     r = np.linalg.norm(hi - lo) / 2
     assert math.isclose(float(lights.power[0]), 2.0 * np.pi * r * r, rel_tol=1e-12)
     ls = LightSampler(scene.lights, "power")
-    s = ls.sample(np.zeros((3, 4)), (np.zeros(4), np.zeros(4)), (np.zeros(4), np.zeros(4)))
+    s = ls.sample(LightContext(np.zeros((3, 4)), None, None, 0), (np.zeros(4), np.zeros(4)),
+                  (np.zeros(4), np.zeros(4)))
     np.testing.assert_allclose(s.wi, np.repeat(-(d / np.linalg.norm(d))[:, None], 4, 1))
     assert not np.any(s.finite) and np.all(s.delta)      # a shadow ray to infinity
 
@@ -167,13 +170,13 @@ def test_lights_outside_the_tree_keep_their_power_share():
     n = 200_000
     p = np.zeros((3, n), np.float32)
     us = stats.uniforms(n, 2, seed=5)
-    pick, select = tree.select(p, us)
+    pick, select = tree.selection.select(LightContext(p, None, None, 0), *us)
     counts = np.bincount(pick, minlength=tree.count)
     pmf = np.zeros(tree.count)
     pmf[pick] = select                                   # each entry's P(select | p)
     assert math.isclose(pmf.sum(), 1.0, rel_tol=1e-6)
-    far = tree.outside_entry
-    np.testing.assert_allclose(pmf[far], power.table.pmf[far], rtol=1e-12)
+    far = tree.selection.outside_entry
+    np.testing.assert_allclose(pmf[far], power.selection.table.pmf[far], rtol=1e-12)
     stats.check(stats.chi2_counts(counts, n * pmf, name="outside the tree and in it", **LEVEL))
 
 
@@ -218,7 +221,7 @@ def test_envmap_radiance_is_mitsubas(tmp_path):
                if e.is_environment()][0]
     d = np.concatenate([directions(300, 1), env.to_world @ np.array([[0, 0], [1, -1], [0, 0.0]])],
                        axis=1)
-    ours = env.Le(d)
+    ours = env.radiance_from(d)
     theirs = np.zeros_like(ours)
     for k in range(d.shape[1]):
         si = mi.SurfaceInteraction3f()
@@ -249,8 +252,8 @@ def test_envmap_sampling_rejects_a_wrong_pdf(tmp_path):
 
 @pytest.mark.parametrize("selection", ["uniform", "power", "tree"])
 def test_pdf_of_escaped_rays_is_the_light_sample_pdf(tmp_path, selection):
-    """What MIS weighs an escaped BSDF ray by, pdf_light_escaped(ω), equals the pdf with
-    which light sampling drew ω (selection included), with a sphere light beside the sky."""
+    """What MIS weighs an escaped BSDF ray by, P(sky) · p(ω), equals the pdf with which
+    light sampling drew ω (selection included), with a sphere light beside the sky."""
     extra = """<shape type="sphere"><point name="center" value="0, 3, 0"/><float name="radius" value="0.3"/>
         <emitter type="area"><rgb name="radiance" value="20, 20, 20"/></emitter></shape>"""
     scene = envmap_scene(tmp_path, extra=extra)
@@ -258,13 +261,16 @@ def test_pdf_of_escaped_rays_is_the_light_sample_pdf(tmp_path, selection):
     n = 20_000
     us = stats.uniforms(n, 4, seed=8)
     p = np.zeros((3, n)) + np.array([[0.0], [0.0], [2.0]])
-    s = ls.sample(p, (us[0], us[1]), (us[2], us[3]))
+    s = ls.sample(LightContext(p, None, None, 0), (us[0], us[1]), (us[2], us[3]))
     sky = np.flatnonzero(~np.broadcast_to(s.finite, (n,)) & np.broadcast_to(s.valid, (n,)))
     assert len(sky) > n // 20
-    np.testing.assert_allclose(ls.pdf_light_escaped(len(sky), s.wi[:, sky].astype(np.float32)),
-                               s.pdf[sky], rtol=1e-4)
+    escaped = ls.escaped(p[:, sky], s.wi[:, sky].astype(np.float32))
+    np.testing.assert_allclose(ls.pdf(escaped, LightContext(p[:, sky], None, None, 0), len(sky)),
+                               s.pdf_light[sky], rtol=1e-4)
+    np.testing.assert_allclose(s.pdf_light[sky], s.select[sky] * s.pdf[sky], rtol=1e-15)
     # and the radiance a light sample carries is Le of its direction
-    np.testing.assert_allclose(s.Le[:, sky], ls.environment.Le(s.wi[:, sky]), rtol=1e-6)
+    np.testing.assert_allclose(s.Le[:, sky], ls.Le(ls.escaped(p[:, sky], s.wi[:, sky]), len(sky)),
+                               rtol=1e-6)
 
 
 def test_envmap_power_is_its_mean_radiance_through_the_bounding_disc(tmp_path):
@@ -272,7 +278,7 @@ def test_envmap_power_is_its_mean_radiance_through_the_bounding_disc(tmp_path):
     scene = envmap_scene(tmp_path)
     env = scene.lights.environment
     d = directions(400_000, 5)
-    mean = float(np.asarray(env.Le(d), np.float64).mean())
+    mean = float(np.asarray(env.radiance_from(d), np.float64).mean())
     lo, hi = scene.bbox
     r = np.linalg.norm(hi - lo) / 2
     assert math.isclose(float(env.power[0]), mean * np.pi ** 2 * r * r, rel_tol=0.02)
@@ -302,7 +308,7 @@ def test_hdr_envmap_renders_as_the_exr_one(tmp_path):
     mi.Bitmap(exr.texels[:, :-1] / np.float32(1.3)).write(str(hdr_path))
     hdr = envmap_scene(tmp_path, file=hdr_path).lights.environment
     d = directions(2000, 6)
-    np.testing.assert_allclose(hdr.Le(d), exr.Le(d), rtol=2e-2, atol=1e-3)
+    np.testing.assert_allclose(hdr.radiance_from(d), exr.radiance_from(d), rtol=2e-2, atol=1e-3)
 
 
 def test_envmap_passes_the_reference_check():

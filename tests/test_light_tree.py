@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from renderer import Render, Settings, metrics, vec
-from renderer.lights import WALK_DEPTH, LightSampler
+from renderer.lights import WALK_DEPTH, LightContext, LightSampler
 from renderer.lights.tree import NO_LOBE, LightBounds, LightTree, lobe_alpha2
 from renderer.scene import transform
 from renderer.scene.compile import Scene
@@ -183,9 +183,9 @@ def lights_scene(emitters=()):
                                             ([0.5, 0.5, 0.5], True, 0),
                                             ([0.3, -0.5, 0.5], True, WALK_DEPTH)])
 def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy, depth):
-    """What MIS weighs a BSDF sample by: pdf_light of the point it hit on a light, at the
-    origin of the ray (with the lobe of the point it left), equals the pdf with which light
-    sampling produced that point."""
+    """What MIS weighs a BSDF sample by: p = P(light) · p(y) of the point it hit on a light,
+    at the origin of the ray (with the lobe of the point it left), equals the pdf with which
+    light sampling produced that point."""
     scene = lights_scene()
     ls = LightSampler(scene.lights, "tree")
     n = 20_000
@@ -193,10 +193,10 @@ def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy, depth):
     pb = np.repeat(np.asarray(p, np.float64).reshape(3, 1), n, axis=1)
     # glossy: half the points with lobes of several roughnesses, half without
     lobe = random_lobes(n, np.random.default_rng(8), (0.001, 0.05, NO_LOBE)) if glossy else None
-    s = ls.sample(pb.astype(np.float32), (us[0], us[1]), (us[2], us[3]), lobe, depth)
+    s = ls.sample(LightContext(pb.astype(np.float32), None, lobe, depth), (us[0], us[1]), (us[2], us[3]))
     ok = np.flatnonzero(s.valid)
     assert len(ok) > n // 4
-    # where the light sample's ray arrives: trace it and ask pdf_light of what it hits
+    # where the light sample's ray arrives: trace it and ask the sampler's pdf of what it hits
     origin = pb[:, ok].astype(np.float32)
     wi = np.asarray(s.wi[:, ok], np.float32)
     prim, _, _, t = scene.intersect(origin, wi)
@@ -205,23 +205,30 @@ def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy, depth):
     assert same.mean() > 0.9
     on, prim, dist = ok[same], prim[same], dist[same]
     sphere = np.take(scene.tri_sphere, prim)
-    tri = np.take(ls.area.of_triangle, prim)
-    cos_l = np.where(tri >= 0, -vec.dot(s.wi[:, on], np.take(ls.area.n, np.maximum(tri, 0), axis=1)), 1.0)
-    pdf = ls.pdf_light(prim, sphere, origin[:, same], dist, cos_l,
-                       None if lobe is None else lobe[:, on], depth)
-    np.testing.assert_allclose(pdf, s.pdf[on], rtol=2e-3)
+    area = scene.lights.area
+    tri = np.take(area.of_triangle, prim)
+    cos_l = np.where(tri >= 0, -vec.dot(s.wi[:, on], np.take(area.n, np.maximum(tri, 0), axis=1)), 1.0)
+    found = ls.found(prim, sphere, origin[:, same], wi[:, same], dist, cos_l)
+    assert sum(len(f.rays) for f in found) == len(on)          # every ray found its light
+    pdf = ls.pdf(found, LightContext(origin[:, same], None, None if lobe is None else lobe[:, on],
+                                     depth), len(on))
+    np.testing.assert_allclose(pdf, s.pdf_light[on], rtol=2e-3)
+    # and the kind's own p(y) of what was found is the sample's, P(light) left out of both
+    for f in found:
+        np.testing.assert_allclose(f.kind.pdf(f.hit), s.pdf[on[f.rays]], rtol=2e-3)
 
 
 @pytest.mark.parametrize("glossy,depth", [(False, 0), (True, 0), (True, WALK_DEPTH)])
-def test_select_and_pdf_select_agree_exactly(glossy, depth):
+def test_select_and_pmf_agree_exactly(glossy, depth):
     scene = lights_scene()
     ls = LightSampler(scene.lights, "tree")
     g = np.random.default_rng(5)
     p = g.uniform(-3, 3, (3, 50_000)).astype(np.float32)
     us = stats.uniforms(50_000, 2, seed=6)
     lobe = random_lobes(50_000, g, (0.0001, 0.1, NO_LOBE)) if glossy else None
-    pick, select = ls.select(p, us, lobe, depth)
-    assert np.array_equal(ls.pdf_select(pick, p, lobe, depth)[select > 0], select[select > 0])
+    ctx = LightContext(p, None, lobe, depth)
+    pick, select = ls.selection.select(ctx, *us)
+    assert np.array_equal(ls.selection.pmf(pick, ctx)[select > 0], select[select > 0])
 
 
 def test_the_walk_is_logarithmic_for_10000_lights():
@@ -241,13 +248,18 @@ def test_the_sky_stays_outside_the_tree_with_its_power_share():
     scene = lights_scene([env])
     ls = LightSampler(scene.lights, "tree")
     power = LightSampler(scene.lights, "power")
-    assert math.isclose(ls.p_sky, float(power.environment.pmf[0]), rel_tol=1e-9)
-    assert math.isclose(float(ls.pdf_light_escaped(1)[0]), ls.p_sky / (4 * np.pi), rel_tol=1e-12)
+    at = LightContext(np.zeros((3, 1), np.float32), None, None, 0)
+    sky_entry = ls.start[id(scene.lights.environment)]
+    p_sky = float(ls.selection.pmf(np.array([sky_entry]), at)[0])
+    assert math.isclose(p_sky, ls.selection.p_out, rel_tol=0)        # the sky alone is outside
+    assert math.isclose(p_sky, float(power.selection.pmf(np.array([sky_entry]), at)[0]), rel_tol=1e-9)
+    escaped = ls.escaped(at.p, np.array([[0.0], [0.0], [1.0]], np.float32))
+    assert math.isclose(float(ls.pdf(escaped, at, 1)[0]), p_sky / (4 * np.pi), rel_tol=1e-12)
     n = 100_000
     us = stats.uniforms(n, 4, seed=12)
-    s = ls.sample(np.zeros((3, n), np.float32), (us[0], us[1]), (us[2], us[3]))
+    s = ls.sample(LightContext(np.zeros((3, n), np.float32), None, None, 0), (us[0], us[1]), (us[2], us[3]))
     sky = ~np.asarray(np.broadcast_to(s.finite, (n,)))
-    stats.check(stats.chi2_counts([sky.sum(), n - sky.sum()], [n * ls.p_sky, n * (1 - ls.p_sky)],
+    stats.check(stats.chi2_counts([sky.sum(), n - sky.sum()], [n * p_sky, n * (1 - p_sky)],
                                   name="sky share", **LEVEL))
 
 

@@ -12,7 +12,8 @@ from renderer.scene import transform
 from renderer.scene.description import (EmitterDesc, IntegratorDesc, SceneDescription,
                                   SensorDesc, ShapeDesc, Source)
 from renderer.lights.selection import AliasTable, selection_weights
-from renderer.lights import LightSampler
+from renderer.lights import Light, LightContext, LightHit, LightSampler
+from renderer.lights.base import LightsWithoutShape
 from renderer.scene.compile import Scene
 
 try:
@@ -168,10 +169,22 @@ def full(s, n):
     return type(s)(*out)
 
 
+def at(p):
+    """The light context of shading points p (3, N), as light sampling sees them."""
+    return LightContext(p, None, None, 0)
+
+
 def draw(sampler, p, n, seed):
     us = stats.uniforms(n, 4, seed)
     pb = np.repeat(np.asarray(p, np.float64).reshape(3, 1), n, axis=1)
-    return full(sampler.sample(pb, (us[0], us[1]), (us[2], us[3])), n)
+    return full(sampler.sample(at(pb), (us[0], us[1]), (us[2], us[3])), n)
+
+
+def hit(i, origin, d=None, dist=None, cos_l=None):
+    """What rays from `origin` (3, n) found on light i (n,) of a kind."""
+    i = np.asarray(i)
+    origin = np.broadcast_to(np.asarray(origin, np.float64).reshape(3, -1), (3, len(i)))
+    return LightHit(i, origin, d, dist, cos_l)
 
 
 @pytest.mark.parametrize("p", [[0.0, 0.0, 0.0], [1.3, -0.4, 0.2], [0.2, 0.1, 1.9]])
@@ -196,15 +209,25 @@ def test_triangle_light_solid_angle(p):
     np.testing.assert_allclose(s.Le, 2.0)
     c = rect_corners(center, half)
     omega = solid_angle_triangle(p, c[0], c[1], c[2]) + solid_angle_triangle(p, c[0], c[2], c[3])
-    inv = 1 / s.pdf
+    inv = 1 / s.pdf_light
     stats.check(stats.t_test_mean(inv, omega, name=f"rectangle solid angle from {p}", **LEVEL))
     proj = polygon_irradiance_factor(p, np.array([0, 0, 1.0]), c)
     stats.check(stats.t_test_mean(s.wi[2] * inv, proj, name=f"rectangle projected solid angle {p}", **LEVEL))
-    # pdf_light of the same point had a BSDF sample hit it
+    # P(light) · p(y) of the same point had a BSDF sample hit it: the rectangle's two
+    # triangles each picked with P = ½ (equal power), p(y) = r² / (A_tri cosθy) of the kind
+    np.testing.assert_allclose(s.select, 0.5)
+    np.testing.assert_allclose(s.pdf_light, 0.5 * s.pdf)
     q = s.target - np.array([[0], [0], [-1.0]]) * push
     dist = vec.length(q - p[:, None])
     cos_l = s.wi[2]                       # the light faces down: cosθy = wi · (0, 0, 1)
-    np.testing.assert_allclose(ls.area.pdf_light(np.zeros(n, np.int64), None, dist, cos_l), s.pdf, rtol=1e-5)
+    origin = np.repeat(p[:, None], n, axis=1)
+    prim = scene.intersect(origin.astype(np.float32), np.asarray(s.wi, np.float32))[0]
+    assert np.all(prim >= 0)               # the ray toward each sample finds the rectangle
+    found = ls.found(prim, None, origin, s.wi, dist, cos_l)
+    assert len(found) == 1 and found[0].kind is scene.lights.area
+    np.testing.assert_allclose(ls.pdf(found, at(origin), n), s.pdf_light, rtol=1e-5)
+    i = scene.lights.area.of_triangle[prim]
+    np.testing.assert_allclose(scene.lights.area.pdf(hit(i, origin, s.wi, dist, cos_l)), s.pdf, rtol=1e-5)
 
 
 def test_small_far_triangle_light():
@@ -218,7 +241,7 @@ def test_small_far_triangle_light():
     c = rect_corners(center, half)
     exact = solid_angle_triangle(np.zeros(3), c[0], c[1], c[2]) + solid_angle_triangle(np.zeros(3), c[0], c[2], c[3])
     assert abs(exact / approx - 1) < 1e-5
-    stats.check(stats.t_test_mean(1 / s.pdf, exact, name="small far rectangle", **LEVEL))
+    stats.check(stats.t_test_mean(1 / s.pdf_light, exact, name="small far rectangle", **LEVEL))
 
 
 def test_triangle_light_back_side_is_invalid():
@@ -226,7 +249,7 @@ def test_triangle_light_back_side_is_invalid():
     ls = LightSampler(scene.lights)
     s = draw(ls, [0.2, 0.1, 3.0], 10_000, seed=32)      # above a light that faces down
     assert not s.valid.any()
-    assert np.all(s.Le == 0) and np.all(s.pdf == 0)
+    assert np.all(s.Le == 0) and np.all(s.pdf == 0) and np.all(s.pdf_light == 0)
 
 
 def cone_frame_sampler(ls, p, c, n):
@@ -236,7 +259,7 @@ def cone_frame_sampler(ls, p, c, n):
 
     def sample(u1, u2, u3, u4):
         pb = np.repeat(p.reshape(3, 1), n, axis=1)
-        out = full(ls.sample(pb, (u1, u2), (u3, u4)), n)
+        out = full(ls.sample(at(pb), (u1, u2), (u3, u4)), n)
         local = np.stack((out.wi.T @ s_, out.wi.T @ t_, out.wi.T @ axis))
         return local, out.valid
     return sample
@@ -262,7 +285,9 @@ def test_sphere_light_cone_sampling(dist, radius):
     s = draw(ls, p, 50_000, seed=1200 + int(dist))
     assert s.valid.all()
     np.testing.assert_allclose(s.pdf, 1 / (2 * np.pi * omc), rtol=1e-6)
-    np.testing.assert_allclose(ls.spheres.pdf_light(np.zeros(1, np.int64), p.reshape(3, 1)), 1 / (2 * np.pi * omc), rtol=1e-6)
+    np.testing.assert_allclose(s.pdf_light, s.pdf)                  # the only light: P = 1
+    sphere = scene.lights.spheres
+    np.testing.assert_allclose(sphere.pdf(hit([0], p)), 1 / (2 * np.pi * omc), rtol=1e-6)
     np.testing.assert_allclose(s.Le, 3.0)
     # the points: on the sphere, pushed out by the offset δ of the sphere's coordinates and
     # by 2⁻¹⁹ of the shadow ray's length τ (the distance from p to the point on the sphere),
@@ -285,7 +310,7 @@ def test_sphere_light_from_inside_is_invalid():
     ls = LightSampler(scene.lights)
     s = draw(ls, [0.1, 0.2, 0.3], 1000, seed=33)
     assert not s.valid.any() and np.all(s.Le == 0)
-    assert np.all(ls.spheres.pdf_light(np.zeros(1, np.int64), np.array([[0.1], [0.2], [0.3]])) == 0)
+    assert np.all(scene.lights.spheres.pdf(hit([0], [0.1, 0.2, 0.3])) == 0)
 
 
 def test_environment_light_sampling():
@@ -294,16 +319,20 @@ def test_environment_light_sampling():
     n = 200_000
 
     def sample(u1, u2, u3, u4):
-        s = full(ls.sample(np.zeros((3, n)), (u1, u2), (u3, u4)), n)
+        s = full(ls.sample(at(np.zeros((3, n))), (u1, u2), (u3, u4)), n)
         assert not s.finite.any() and s.valid.all()
         np.testing.assert_allclose(s.pdf, 1 / (4 * np.pi))
+        np.testing.assert_allclose(s.pdf_light, 1 / (4 * np.pi))
         np.testing.assert_allclose(s.Le, np.broadcast_to(np.array([[1.0], [2.0], [3.0]]), (3, n)))
         return s.wi
     r = stats.chi2_test_2d(sample, lambda w: np.full(np.shape(w)[1:], 1 / (4 * np.pi)),
                            stats.sphere_domain(), n=n, bins=(20, 20), dims=4, seed=34,
                            name="environment light", **LEVEL)
     stats.check(r)
-    assert np.isclose(ls.environment.pdf_light(np.zeros(1, np.int64)), 1 / (4 * np.pi))
+    d = np.array([[0.0], [0.6], [0.8]])
+    assert np.isclose(ls.environment.pdf(hit([0], [0, 0, 0], d)), 1 / (4 * np.pi))
+    assert np.isclose(ls.pdf(ls.escaped(np.zeros((3, 1)), d), at(np.zeros((3, 1))), 1), 1 / (4 * np.pi))
+    np.testing.assert_allclose(ls.Le(ls.escaped(np.zeros((3, 1)), d), 1), [[1.0], [2.0], [3.0]])
 
 
 @pytest.mark.parametrize("policy", ["power", "uniform"])
@@ -322,7 +351,7 @@ def test_light_sampler_mixed_scene(policy):
     area = 4 * half[0] * half[1]
     powers = np.array([L_rect * area / 2 * np.pi] * 2 + [L_sph * 4 * np.pi * r_sph ** 2 * np.pi, I * 4 * np.pi])
     pmf = powers / powers.sum() if policy == "power" else np.array([1 / 6, 1 / 6, 1 / 3, 1 / 3])
-    np.testing.assert_allclose(ls.table.pmf, pmf, rtol=1e-9)
+    np.testing.assert_allclose(ls.selection.table.pmf, pmf, rtol=1e-9)
     n = 600_000
     p = np.zeros(3)
     s = draw(ls, p, n, seed=35 + (policy == "power"))
@@ -331,17 +360,158 @@ def test_light_sampler_mixed_scene(policy):
     counts = np.bincount(kinds, minlength=3)
     stats.check(stats.chi2_counts(counts, n * np.array([pmf[0] + pmf[1], pmf[2], pmf[3]]),
                                   name=f"light kinds picked ({policy})", **LEVEL))
-    # the pdfs include the selection probability
-    np.testing.assert_allclose(s.pdf[s.delta], pmf[3], rtol=1e-6)
+    # p = P(light) · p(y): the kinds' p(y) leave the selection probability out
+    np.testing.assert_allclose(s.pdf_light, s.select * s.pdf, rtol=1e-15)
+    np.testing.assert_allclose(s.pdf_light[s.delta], pmf[3], rtol=1e-6)
+    np.testing.assert_allclose(s.pdf[s.delta], 1)
     np.testing.assert_allclose(s.Le[:, s.delta], I / np.sum((pt - p) ** 2), rtol=1e-6)
     sin2 = r_sph ** 2 / np.sum((c_sph - p) ** 2)
     omc = sin2 / (1 + np.sqrt(1 - sin2))
-    np.testing.assert_allclose(s.pdf[kinds == 1], pmf[2] / (2 * np.pi * omc), rtol=1e-6)
+    np.testing.assert_allclose(s.pdf_light[kinds == 1], pmf[2] / (2 * np.pi * omc), rtol=1e-6)
+    np.testing.assert_allclose(s.pdf[kinds == 1], 1 / (2 * np.pi * omc), rtol=1e-6)
     # irradiance at p on a surface facing +z
     cos = np.maximum(s.wi[2], 0)
-    est = np.where(s.valid, s.Le[0] * cos / np.where(s.pdf > 0, s.pdf, 1), 0)
+    est = np.where(s.valid, s.Le[0] * cos / np.where(s.pdf_light > 0, s.pdf_light, 1), 0)
     dc = np.linalg.norm(c_sph - p)
     E = (L_rect * polygon_irradiance_factor(p, np.array([0, 0, 1.0]), rect_corners(center, half))
          + np.pi * L_sph * sin2 * (c_sph[2] - p[2]) / dc
          + I * (pt[2] - p[2]) / np.linalg.norm(pt - p) ** 3)
     stats.check(stats.t_test_mean(est, E, name=f"irradiance from the light sampler ({policy})", **LEVEL))
+
+
+# ============================================================================================
+# The light contract (renderer/lights/base.py)
+# ============================================================================================
+def every_kind_scene():
+    """A rectangle, a sphere, a point, a spot, a directional light and a constant sky."""
+    spot = EmitterDesc("spot", SRC, intensity=np.full(3, 4.0), cutoff_angle=40.0, beam_width=20.0,
+                       to_world=transform.translate([0.5, 0.5, 2.5]) @ transform.rotate([1, 0, 0], 180))
+    sun = EmitterDesc("directional", SRC, irradiance=np.full(3, 0.5),
+                      direction=np.array([0.0, 0.6, -0.8]))
+    sky = EmitterDesc("constant", SRC, radiance=np.array([0.1, 0.2, 0.3]))
+    return build([rect_light((0.0, 0.0, 2.0), (0.5, 0.7), 2.0), sphere_light([1.5, 0.0, 2.5], 0.4, 5.0)],
+                 [point_light([-1.0, 1.0, 1.5], 3.0), spot, sun, sky])
+
+
+def kind_classes():
+    """Every class a module of renderer/lights/ defines that is a Light."""
+    import importlib
+    import inspect
+    import pkgutil
+    import renderer.lights as package
+    out = []
+    for m in pkgutil.iter_modules(package.__path__):
+        module = importlib.import_module(f"renderer.lights.{m.name}")
+        out += [c for _, c in inspect.getmembers(module, inspect.isclass)
+                if issubclass(c, Light) and c.__module__ == module.__name__]
+    return out
+
+
+def test_every_kind_is_a_light_that_keeps_the_contract():
+    """Each kind of renderer/lights/ subclasses Light, is concrete, and has what its flags ask
+    for: a kind rays can find (delta False) found, pdf and Le, a finite kind bounds; the
+    scene's kinds are these; a kind that breaks the contract is refused where it is defined."""
+    import inspect
+    from dataclasses import fields
+    from renderer.lights import SceneLights
+    kinds = [c for c in kind_classes() if not inspect.isabstract(c)]
+    names = {c.__name__ for c in kinds}
+    assert names == {"AreaLights", "SphereLights", "PointLights", "SpotLights", "DirectionalLights",
+                     "EnvironmentLight", "EnvMapLight"}, names
+    for cls in kinds:
+        for member in ("sample", "power", "count") + (() if cls.delta else ("found", "pdf", "Le")) \
+                + (() if cls.infinite else ("bounds",)):
+            assert getattr(cls, member) is not getattr(Light, member), (cls.__name__, member)
+    scene = every_kind_scene()
+    assert {type(k).__name__ for k in scene.lights.kinds()} == names - {"EnvMapLight"}
+    assert [f.name for f in fields(SceneLights)] == ["area", "spheres", "environment", "points",
+                                                     "spots", "directionals"]
+
+    with pytest.raises(TypeError, match="found, pdf, Le"):
+        class Glowing(Light):            # a kind rays can find, without their pdf or radiance
+            count, power = 1, np.ones(1)
+
+            def sample(self, p, i, u1, u2):
+                raise AssertionError
+
+            def bounds(self):
+                raise AssertionError
+    with pytest.raises(TypeError, match="bounds"):
+        class Lamp(LightsWithoutShape):  # a finite delta light the tree could not place
+            count, power = 1, np.ones(1)
+
+            def sample(self, p, i, u1, u2):
+                raise AssertionError
+
+
+@pytest.mark.parametrize("policy", ["uniform", "power", "tree"])
+def test_the_sampler_writes_p_once_for_every_policy(policy):
+    """p = P(light) · p(y) bit for bit for every kind, P(light) being what the policy's
+    pmf gives the light picked (exactly), and summing to one over the lights."""
+    scene = every_kind_scene()
+    ls = LightSampler(scene.lights, policy)
+    assert ls.count == 2 + 1 + 1 + 1 + 1 + 1
+    n = 50_000
+    g = np.random.default_rng(41)
+    p = np.vstack([g.uniform(-1, 1, (2, n)), g.uniform(-0.5, 0.5, (1, n))]).astype(np.float32)
+    ctx = at(p)
+    us = stats.uniforms(n, 4, seed=42)
+    s = full(ls.sample(ctx, (us[0], us[1]), (us[2], us[3])), n)
+    # every sample, valid or not: an invalid one was drawn with that density all the same
+    np.testing.assert_array_equal(s.pdf_light, s.select * s.pdf)
+    assert np.all(s.pdf_light[s.valid] > 0)
+    entry, select = ls.selection.select(ctx, us[0], us[1])
+    np.testing.assert_array_equal(select, s.select)
+    np.testing.assert_array_equal(ls.selection.pmf(entry, ctx), select)
+    # P(light | x) sums to one over the lights at every x (the tree's depends on x)
+    total = sum(ls.selection.pmf(np.full(200, e), at(p[:, :200])) for e in range(ls.count))
+    np.testing.assert_allclose(total, 1, rtol=1e-6)
+    # every kind was picked, and gave its own p(y): delta lights 1, the sky 1/4π
+    kinds = np.take(ls.kind_of, entry)
+    assert set(kinds) == set(range(len(ls.kinds)))
+    for k, kind in enumerate(ls.kinds):
+        if kind.delta:
+            assert np.all(s.pdf[kinds == k] == 1)
+    np.testing.assert_allclose(s.pdf[kinds == ls.kinds.index(scene.lights.environment)], 1 / (4 * np.pi))
+
+
+@pytest.mark.parametrize("kind", ["area", "spheres", "environment", "envmap"])
+def test_what_a_ray_finds_has_the_density_and_radiance_of_the_sample(kind):
+    """For every kind rays can find: shoot a ray toward each light sample; the light the ray
+    finds (found), its p(y) (pdf) and its radiance (Le) are the sample's."""
+    from renderer.lights import EnvMapLight
+    scene = every_kind_scene()
+    if kind == "envmap":
+        g = np.random.default_rng(3)
+        light = EnvMapLight.from_image(g.uniform(0.1, 4.0, (9, 16, 3)), 1.5,
+                                       transform.rotate([0, 1, 0], 30), 10.0)
+    else:
+        light = getattr(scene.lights, kind)
+    n = 20_000
+    g = np.random.default_rng(43)
+    p = np.vstack([g.uniform(-1, 1, (2, n)), g.uniform(-0.5, 0.5, (1, n))])
+    i = g.integers(0, light.count, n)
+    us = stats.uniforms(n, 2, seed=44)
+    s = full(light.sample(p, i, us[0], us[1]), n)
+    ok = np.flatnonzero(s.valid)
+    assert len(ok) > n // 2
+    origin, d = p[:, ok].astype(np.float32), np.asarray(s.wi[:, ok], np.float32)
+    if light.infinite:
+        got = LightHit(np.zeros(len(ok), np.int64), origin, d, None, None)
+        assert light.found(np.zeros(len(ok), np.int32), None) is None
+        on = np.arange(len(ok))
+    else:
+        prim, u, v, t = scene.intersect(origin, d)
+        hit_any = prim >= 0
+        surf = scene.surface(prim[hit_any], u[hit_any], v[hit_any], t[hit_any], origin[:, hit_any], d[:, hit_any])
+        found = light.found(surf.prim, surf.sphere)
+        on = np.flatnonzero(hit_any)[found >= 0]
+        assert len(on) > 0.9 * len(ok)       # (the other light may stand in front)
+        same = found[found >= 0] == i[ok][on]
+        assert same.mean() > 0.9
+        on, mine = on[same], np.flatnonzero(found >= 0)[same]
+        cos_l = -vec.dot(d[:, on], surf.ng[:, mine])
+        got = LightHit(found[mine], origin[:, on], d[:, on], surf.t[mine], cos_l)
+    np.testing.assert_allclose(light.pdf(got), s.pdf[ok][on], rtol=2e-3)
+    np.testing.assert_allclose(np.broadcast_to(light.Le(got), (3, len(on))), s.Le[:, ok][:, on],
+                               rtol=1e-3)

@@ -24,7 +24,7 @@ import pytest
 
 from renderer import Render, Settings, load_scene, metrics
 from renderer.errors import SceneError
-from renderer.lights import LightSampler
+from renderer.lights import LightContext, LightSampler
 from renderer.scene import serialized, shapes
 from renderer.scene.compile import Scene
 from renderer.scene.description import MeshData
@@ -214,8 +214,8 @@ def emitting_cylinder_points(n, seed):
         'y="0" z="2"/><emitter type="area"/></shape>')))
     sampler = LightSampler(Scene(d).lights, "power")
     u = stats.uniforms(n, 4, seed)
-    s = sampler.sample(np.zeros((3, n), np.float32) + np.float32([[3], [0], [1]]),
-                       (u[0], u[1]), (u[2], u[3]))
+    p = np.zeros((3, n), np.float32) + np.float32([[3], [0], [1]])
+    s = sampler.sample(LightContext(p, None, None, 0), (u[0], u[1]), (u[2], u[3]))
     q = np.asarray(s.target, np.float64)
     return q[2] / 2, np.mod(np.arctan2(q[1], q[0]), 2 * np.pi)
 

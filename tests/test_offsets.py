@@ -105,7 +105,7 @@ def test_shadow_rays_to_a_small_far_area_light_are_not_blocked_by_it(scale, heig
     """A small lamp near the origin lighting a floor far below: every light sample is
     visible. The shadow ray stops short of the light by more than the float32 rounding of
     its length (before, 99.9 % of these samples were blocked by the lamp itself)."""
-    from renderer.lights import LightSampler
+    from renderer.lights import LightContext, LightSampler
     from renderer.scene.description import BSDFDesc
     rng = np.random.default_rng(5)
     grey = BSDFDesc("diffuse", {"reflectance": np.full(3, 0.5)}, SRC)
@@ -121,7 +121,8 @@ def test_shadow_rays_to_a_small_far_area_light_are_not_blocked_by_it(scale, heig
     prim = (rng.random(n) < 0.5).astype(np.int32)            # the floor's two triangles
     zero = np.zeros((3, n), np.float32)
     s = sc.surface(prim, u, v, np.zeros(n, np.float32), zero, zero)
-    ls = LightSampler(sc.lights, "power").sample(s.p.astype(np.float64), rng.random((2, n)), rng.random((2, n)))
+    ls = LightSampler(sc.lights, "power").sample(LightContext(s.p.astype(np.float64), s.ns, None, 0),
+                                                 rng.random((2, n)), rng.random((2, n)))
     assert ls.valid.all()
     o = sc.spawn(s.p, s.ng, s.mag, np.asarray(ls.wi, np.float32), s.inset)
     blocked = sc.occluded(o, np.asarray(ls.target - o, np.float32), np.ones(n, np.float32))

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from renderer import Render, Settings, vec
-from renderer.lights import LightSampler
+from renderer.lights import LightContext, LightSampler
 from renderer.scene import compile as scene_compile
 from renderer.scene import transform as T
 from renderer.scene.compile import Scene
@@ -211,8 +211,8 @@ def test_shadow_rays_to_a_sphere_light_are_not_blocked_by_it(path, lamp, scale, 
     prim = (rng.random(N) < 0.5).astype(np.int32)               # the floor's two triangles
     zero = np.zeros((3, N), np.float32)
     s = sc.surface(prim, u, v, np.zeros(N, np.float32), zero, zero)
-    ls = LightSampler(sc.lights, "power").sample(s.p.astype(np.float64), rng.random((2, N)),
-                                                 rng.random((2, N)))
+    ls = LightSampler(sc.lights, "power").sample(LightContext(s.p.astype(np.float64), s.ns, None, 0),
+                                                 rng.random((2, N)), rng.random((2, N)))
     assert np.all(ls.valid)
     wi = np.asarray(ls.wi, np.float32)
     o = sc.spawn(s.p, s.ng, s.mag, wi, s.inset)

@@ -1,7 +1,8 @@
 """Area lights: the emitting triangles of meshes, rectangles, disks and cubes.
 
 A uniform point q on the chosen triangle has p_A = 1 / area; in solid angle, as seen from
-the shading point p, p_ω = p_A · r² / cosθy (cosθy at the light; zero when it faces away).
+the shading point p, p(y) = p_ω = p_A · r² / cosθy (cosθy at the light; zero when it faces
+away). The probability of having picked the triangle is light selection's (selection.py).
 """
 from __future__ import annotations
 
@@ -11,22 +12,22 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import sampling, vec
-from .base import LightSample, Lights, mean_rgb
+from .base import Light, LightHit, LightSample, mean_rgb
 from .tree import LightBounds
 
 
 class Gather32(NamedTuple):
     """What sample() gathers per triangle, in float32 (the precision of shading points);
-    pdf_light of a ray that hits the triangle reads the float64 pmf_per_area. The fields
-    are rows of one table, so that a sample gathers them all in one np.take; a field that
-    every triangle shares (the normal of one rectangle, one radiance, one P(select) / area)
-    is not gathered at all but broadcast, as a column of shape (rows, 1)."""
+    pdf() of a ray that hits the triangle reads the float64 inv_area. The fields are rows
+    of one table, so that a sample gathers them all in one np.take; a field that every
+    triangle shares (the normal of one rectangle, one radiance, one area) is not gathered
+    at all but broadcast, as a column of shape (rows, 1)."""
     v0: np.ndarray                 # (3, n)
     e1: np.ndarray
     e2: np.ndarray
     n: np.ndarray
     radiance: np.ndarray
-    pmf_per_area: np.ndarray       # (n,) P(select) / area
+    inv_area: np.ndarray           # (n,) 1 / area
     offset: np.ndarray             # (n,) how far shadow rays stop short of the light
 
     #: the rows of each field in the table
@@ -54,7 +55,7 @@ class Gather32(NamedTuple):
 
 
 @dataclass
-class AreaLights(Lights):
+class AreaLights(Light):
     """Every emitting triangle of the scene, float64 arrays (3, n) / (n,)."""
     of_triangle: np.ndarray        # (T,) the light of each scene triangle, −1 if none
     v0: np.ndarray                 # (3, n) vertex and edges: q = v0 + b1·e1 + b2·e2
@@ -66,22 +67,32 @@ class AreaLights(Lights):
     emitter: np.ndarray            # (n,) the scene emitter (shape) of each triangle
     mag: np.ndarray                # (n,) offset scale of the triangle
     offset_scale: float
-    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
-    delta = False
-    pmf_per_area: np.ndarray | None = field(default=None, init=False, repr=False)
+    inv_area: np.ndarray | None = field(default=None, init=False, repr=False)
+    radiance32: np.ndarray | None = field(default=None, init=False, repr=False)
     table32: np.ndarray | None = field(default=None, init=False, repr=False)   # Gather32's rows
     #: the rows of table32 that differ between triangles, and how they become Gather32's fields
     varying32: np.ndarray | None = field(default=None, init=False, repr=False)
     fields32: object = field(default=None, init=False, repr=False)
 
     def __post_init__(self):
-        if self.pmf is None:
-            return
-        self.pmf_per_area = self.pmf / np.maximum(self.area, 1e-300)
+        self.inv_area = 1 / np.maximum(self.area, 1e-300)
+        self.radiance32 = self.radiance.astype(np.float32)
         self.table32 = np.vstack((self.v0, self.e1, self.e2, self.n, self.radiance,
-                                  self.pmf_per_area, self.offset_scale * self.mag)).astype(np.float32)
+                                  self.inv_area, self.offset_scale * self.mag)).astype(np.float32)
         if self.count:
             self.varying32, self.fields32 = Gather32.split(self.table32)
+
+    def __getstate__(self):
+        """The lights pickle (a scene sent to worker processes) without what __post_init__
+        derives, which is rebuilt where they are unpickled."""
+        state = self.__dict__.copy()
+        for name in ("inv_area", "radiance32", "table32", "varying32", "fields32"):
+            state.pop(name, None)
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self.__post_init__()
 
     @property
     def count(self):
@@ -106,7 +117,7 @@ class AreaLights(Lights):
                            np.ones(n), np.zeros(n))
 
     def sample(self, p, i, u1, u2) -> LightSample:
-        """q uniform on triangle i, p_ω = P(select) / area · r² / cosθy."""
+        """q uniform on triangle i, p_ω = r² / (area · cosθy)."""
         b1, b2 = sampling.square_to_uniform_triangle(u1, u2)
         g = self.fields32(np.take(self.varying32, i, axis=1))   # every field of triangle i
         q = g.v0 + b1 * g.e1 + b2 * g.e2
@@ -117,7 +128,7 @@ class AreaLights(Lights):
         cos_l = -vec.dot(wi, g.n)                       # the light's cosθy: emits on its front
         valid = (cos_l > 0) & (dist2 > 0)
         with np.errstate(divide="ignore", invalid="ignore"):
-            pdf = np.where(valid, dist2.astype(np.float64, copy=False) * g.pmf_per_area
+            pdf = np.where(valid, dist2.astype(np.float64, copy=False) * g.inv_area
                            / cos_l, 0)
         # the shadow ray ends just off the light, toward p: by δ of the light's coordinates
         # and by 2⁻¹⁹ of the ray's length, beyond the float32 rounding of its direction (2⁻²⁴
@@ -126,8 +137,16 @@ class AreaLights(Lights):
         Le = g.radiance * valid
         return LightSample(wi, target, True, Le, pdf, False, valid)
 
-    def pdf_light(self, i, origin=None, dist=None, cos_l=None):
-        """p_ω = P(select) / area · r² / |cosθy| of the point a ray hit on triangle i."""
+    def found(self, prim, sphere):
+        """The light of each triangle that rays hit (−1: it emits nothing)."""
+        return np.take(self.of_triangle, prim)
+
+    def pdf(self, hit: LightHit):
+        """p_ω = r² / (area · |cosθy|) of the point a ray hit on triangle hit.i."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            p = np.take(self.pmf_per_area, i) * dist * dist / np.abs(cos_l)
-        return np.where(np.abs(cos_l) > 0, p, 0)
+            p = np.take(self.inv_area, hit.i) * hit.dist * hit.dist / np.abs(hit.cos_l)
+        return np.where(np.abs(hit.cos_l) > 0, p, 0)
+
+    def Le(self, hit: LightHit):
+        """The triangle's radiance, the same every way it emits."""
+        return np.take(self.radiance32, hit.i, axis=1)

@@ -1,7 +1,6 @@
 """Directional lights (Mitsuba 3's `directional`): light from infinitely far away, arriving
 at every point from one direction −d with irradiance E on a surface facing it. A delta
-light: Le stands for E, the pdf is the selection probability alone, and the shadow ray
-goes to infinity. Its power, for light selection, is what crosses the scene's bounding
+light: Le stands for E, p(y) is 1 (p = P(light)), and the shadow ray goes to infinity. Its power, for light selection, is what crosses the scene's bounding
 disc: Φ = E · πR² (Mitsuba's sample_ray weight)."""
 from __future__ import annotations
 
@@ -17,8 +16,7 @@ class DirectionalLights(LightsWithoutShape):
     direction: np.ndarray          # (3, n) float64 unit direction the light travels along
     irradiance: np.ndarray         # (3, n) float64 E
     bound_radius: float            # the scene's bounding sphere, for the power
-    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
-    delta = True
+    infinite = True
 
     @classmethod
     def from_descs(cls, descs, bound_radius) -> "DirectionalLights":
@@ -40,4 +38,4 @@ class DirectionalLights(LightsWithoutShape):
     def sample(self, p, i, u1, u2) -> LightSample:
         wi = -np.take(self.direction, i, 1)
         E = np.take(self.irradiance, i, 1).astype(np.float32)
-        return LightSample(wi, p + wi, False, E, np.take(self.pmf, i), True, True)
+        return LightSample(wi, p + wi, False, E, np.ones(len(i)), True, True)

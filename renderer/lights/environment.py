@@ -7,15 +7,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import sampling
-from .base import LightSample, Lights, mean_rgb
+from .base import Light, LightHit, LightSample, mean_rgb
 
 
 @dataclass
-class EnvironmentLight(Lights):
+class EnvironmentLight(Light):
     radiance: np.ndarray           # (3,) float64 Le
     bound_radius: float            # the scene's bounding sphere, for the sky's power
-    pmf: np.ndarray | None = None  # (1,) P(select), once selected()
-    delta = False
+    infinite = True
     count = 1
 
     @property
@@ -25,23 +24,20 @@ class EnvironmentLight(Lights):
         return np.array([mean_rgb(self.radiance.reshape(3, 1))[0] * np.pi * np.pi * r * r])
 
     emitter = np.array([-1])
-    share = np.ones(1)
 
     def sample(self, p, i, u1, u2) -> LightSample:
         wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)
         n = p.shape[1]
         Le = np.broadcast_to(self.radiance.reshape(3, 1), (3, n)).astype(np.float32, copy=False)
-        pdf = np.full(n, float(self.pmf[0]) / (4 * np.pi))
-        return LightSample(wi, p + wi, False, Le, pdf, False, True)
+        return LightSample(wi, p + wi, False, Le, np.full(n, 1 / (4 * np.pi)), False, True)
 
-    def pdf_light(self, i, origin=None, dist=None, cos_l=None):
-        """P(select) / 4π for every ray that leaves the scene."""
-        return np.full(len(i), float(self.pmf[0]) / (4 * np.pi))
+    def found(self, prim, sphere):
+        return None                       # no surface: every ray that escapes finds the sky
 
-    def pdf_escaped(self, n, direction=None):
-        """P(select) / 4π of n rays that leave the scene, whatever their direction."""
-        return self.pdf_light(np.zeros(n, np.int32))
+    def pdf(self, hit: LightHit):
+        """1 / 4π for every ray that leaves the scene, whatever its direction."""
+        return np.full(len(hit.i), 1 / (4 * np.pi))
 
-    def Le(self, d):
-        """The radiance arriving from directions d (3, N): Le, the same from everywhere."""
+    def Le(self, hit: LightHit):
+        """The radiance arriving along every ray that escapes: Le, the same from everywhere."""
         return self.radiance.astype(np.float32, copy=False).reshape(3, 1)

@@ -19,7 +19,7 @@ Jacobian of the map: dω = sinθ dθ dφ = 2π² sinθ du dv. A PiecewiseConstan
     p_ω(ω) = p(u, v) / (2π² sinθ).
 
 Every cell where Le can be non-zero has a positive weight, so the estimator is unbiased;
-the same p_ω is the MIS weight's pdf for BSDF-sampled rays that escape."""
+the same p_ω is p(y) of the MIS weight for BSDF-sampled rays that escape."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -28,23 +28,21 @@ import numpy as np
 
 from .. import vec
 from ..sampling2d import PiecewiseConstant2D
-from .base import LightSample, Lights, mean_rgb
+from .base import Light, LightHit, LightSample, mean_rgb
 
 #: Mitsuba's luminance weights of linear sRGB (the distribution's, as Mitsuba weighs it)
 LUMINANCE = np.array([0.212671, 0.715160, 0.072169])
 
 
 @dataclass
-class EnvMapLight(Lights):
+class EnvMapLight(Light):
     texels: np.ndarray             # (H, W + 1, 3) float32 Le · scale, the first column repeated
     to_world: np.ndarray           # (3, 3) the map's frame: a rotation
     distribution: PiecewiseConstant2D
     bound_radius: float            # the scene's bounding sphere, for the sky's power
-    pmf: np.ndarray | None = None  # (1,) P(select), once selected()
-    delta = False
+    infinite = True
     count = 1
     emitter = np.array([-1])
-    share = np.ones(1)
 
     @classmethod
     def from_image(cls, image, scale, to_world, bound_radius) -> "EnvMapLight":
@@ -110,13 +108,13 @@ class EnvMapLight(Lights):
         bottom = t[j + 1, i] * (1 - fx)[:, None] + t[j + 1, i + 1] * fx[:, None]
         return (top * (1 - fy)[:, None] + bottom * fy[:, None]).T
 
-    def Le(self, d):
+    def radiance_from(self, d):
         """The radiance arriving from world directions d (3, N) (unit vectors)."""
         u, v, _ = self.to_uv(d)
         return self.lookup(u, v)
 
     def pdf_direction(self, d):
-        """p_ω of sample() for world directions d (3, N), selection left out."""
+        """p_ω of sample() for world directions d (3, N)."""
         u, v, sin_t = self.to_uv(d)
         x, y = self.cell_uv(u, v)
         p = self.distribution.pdf(x, y)
@@ -124,7 +122,7 @@ class EnvMapLight(Lights):
 
     # -- the light contract ------------------------------------------------------------------
     def sample_direction(self, u1, u2):
-        """Directions (3, N) drawn by the map's luminance and their p_ω (selection left out)."""
+        """Directions (3, N) drawn by the map's luminance and their p_ω."""
         x, y, p_uv = self.distribution.sample(u1, u2)
         u = x + 0.5 / self.width
         u = u - np.floor(u)
@@ -137,8 +135,14 @@ class EnvMapLight(Lights):
         wi, u, v, pdf = self.sample_direction(u1, u2)
         valid = pdf > 0
         Le = self.lookup(u, v) * valid
-        return LightSample(wi, p + wi, False, Le, pdf * float(self.pmf[0]), False, valid)
+        return LightSample(wi, p + wi, False, Le, pdf, False, valid)
 
-    def pdf_escaped(self, n, direction):
-        """P(select) · p_ω of n rays that leave the scene along `direction` (3, n)."""
-        return self.pdf_direction(direction) * float(self.pmf[0])
+    def found(self, prim, sphere):
+        return None                       # no surface: every ray that escapes finds the sky
+
+    def pdf(self, hit: LightHit):
+        """p_ω of the directions of the rays that leave the scene."""
+        return self.pdf_direction(hit.d)
+
+    def Le(self, hit: LightHit):
+        return self.radiance_from(hit.d)

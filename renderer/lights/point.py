@@ -1,5 +1,7 @@
-"""Point lights: a delta light, reached only by light sampling. Le stands for I / r² and
-the pdf is the selection probability alone (the direction is certain)."""
+"""Point lights: a delta light, reached only by light sampling. Le stands for I(ω) / r² and
+p(y) is 1 (the direction is certain): p = P(light). I(ω) = I · falloff(ω); a point light
+has none (falloff 1), a spot (spot.py) is a point light whose falloff() narrows it to a
+beam."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -15,8 +17,6 @@ from .tree import LightBounds
 class PointLights(LightsWithoutShape):
     position: np.ndarray           # (3, n) float64
     intensity: np.ndarray          # (3, n) float64 I
-    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
-    delta = True
 
     @property
     def count(self):
@@ -31,6 +31,11 @@ class PointLights(LightsWithoutShape):
         """A point; it emits into every direction (θo = π)."""
         return LightBounds.omnidirectional(self.position.copy(), self.position.copy(), self.power)
 
+    def falloff(self, i, wi):
+        """The factor of I toward the shading points, which see lights i along wi (3, N):
+        (N,) or a colour (3, N); None: 1 every way."""
+        return None
+
     def sample(self, p, i, u1, u2) -> LightSample:
         pos = np.take(self.position, i, 1)
         to = pos - p
@@ -38,5 +43,9 @@ class PointLights(LightsWithoutShape):
         valid = dist2 > 0
         wi = to / np.sqrt(np.where(valid, dist2, 1))
         I = np.take(self.intensity, i, 1)
+        fall = self.falloff(i, wi)
+        if fall is not None:                                 # I(ω) = I · falloff(ω)
+            valid &= np.any(np.atleast_2d(fall) > 0, axis=0)
+            I = I * fall
         Le = (I / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
-        return LightSample(wi, pos, True, Le, np.take(self.pmf, i), True, valid)
+        return LightSample(wi, pos, True, Le, np.ones(len(valid)), True, valid)

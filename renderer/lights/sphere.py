@@ -6,7 +6,8 @@ however small and far the sphere: the vector d to the centre (a float64 differen
 once), 1 − cosθmax = sin²θmax / (1 + cosθmax), sinθ from (1 − cosθ)(1 + cosθ), and the distance
 to the sphere along the sampled direction from the angles alone (sample below); the pdf is
 float64. A sphere with inward normals (lit from inside) is sampled by area instead, in
-float64: uniform points, p_ω = r²_pq / (4πR² cosθy).
+float64: uniform points, p_ω = r²_pq / (4πR² cosθy). These are p(y): the probability of
+having picked the sphere is light selection's (selection.py).
 """
 from __future__ import annotations
 
@@ -15,12 +16,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import sampling, vec
-from .base import LightSample, Lights, mean_rgb
+from .base import Light, LightHit, LightSample, mean_rgb
 from .tree import LightBounds
 
 
 @dataclass
-class SphereLights(Lights):
+class SphereLights(Light):
     """Every emitting sphere of the scene, float64 arrays (3, n) / (n,)."""
     of_sphere: np.ndarray          # (S,) the light of each scene sphere, −1 if none
     center: np.ndarray             # (3, n)
@@ -31,20 +32,14 @@ class SphereLights(Lights):
     inset: float                   # depth of the traced icosphere inside the sphere, relative
     #                                (0: spheres traced analytically, no icosphere)
     offset_scale: float
-    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
-    delta = False
-    #: what sample() gathers per sphere, once selected(): `table` (float64) the centre (3)
-    #: and P(select); `table32` r² and how far shadow rays stop short of the sphere (δ of its
-    #: coordinates; 2⁻¹⁹ of the ray's length is added in sample)
-    table: np.ndarray | None = field(default=None, init=False, repr=False)
+    #: what sample() gathers per sphere besides the centre: `table32` r² and how far shadow
+    #: rays stop short of the sphere (δ of its coordinates; 2⁻¹⁹ of the ray's length is
+    #: added in sample)
     table32: np.ndarray | None = field(default=None, init=False, repr=False)
     radiance32: np.ndarray | None = field(default=None, init=False, repr=False)
     any_flip: bool = field(default=False, init=False, repr=False)
 
     def __post_init__(self):
-        if self.pmf is None:
-            return
-        self.table = np.vstack((self.center, self.pmf))
         self.table32 = np.vstack((self.radius * self.radius, self.offset_scale
                                   * (vec.max_abs_component(self.center) + self.radius))).astype(np.float32)
         self.radiance32 = self.radiance.astype(np.float32)
@@ -65,8 +60,7 @@ class SphereLights(Lights):
         return LightBounds.omnidirectional(self.center - r, self.center + r, self.power)
 
     def sample(self, p, i, u1, u2) -> LightSample:
-        g = np.take(self.table, i, 1)
-        c, pmf = g[0:3], g[3]
+        c = np.take(self.center, i, 1)
         r2, offset = np.take(self.table32, i, 1)
         to64 = c - p                               # float64: exact enough for any sphere
         to = to64.astype(np.float32)
@@ -113,24 +107,34 @@ class SphereLights(Lights):
             wi, target = np.where(flip, wia, wi), np.where(flip, ta, target)
             pdf, valid = np.where(flip, pdfa, pdf), np.where(flip, ok, valid)
         Le = np.take(self.radiance32, i, 1) * valid
-        return LightSample(wi, target, True, Le, pdf * pmf, False, valid)
+        return LightSample(wi, target, True, Le, pdf, False, valid)
 
-    def pdf_light(self, i, origin, dist=None, cos_l=None):
-        """P(select) / (2π(1 − cosθmax)) as seen from the ray origin (3, N); for a sphere
-        lit from inside, P(select) · r² / (4π R² |cosθy|) at the point hit."""
+    def found(self, prim, sphere):
+        """The light of each sphere that rays hit (−1: none, or no sphere)."""
+        if sphere is None:
+            return None
+        return np.where(sphere >= 0, np.take(self.of_sphere, sphere), -1)
+
+    def pdf(self, hit: LightHit):
+        """1 / (2π(1 − cosθmax)) as seen from the ray origin; for a sphere lit from inside,
+        r² / (4π R² |cosθy|) at the point hit."""
+        i, dist, cos_l = hit.i, hit.dist, hit.cos_l
         c = np.take(self.center, i, 1)
         r = np.take(self.radius, i)
-        to = c - origin
+        to = c - hit.origin.astype(np.float64, copy=False)
         dc2 = vec.dot(to, to)
         sin2 = np.minimum(r * r / np.maximum(dc2, 1e-300), 1)
         omc = sin2 / (1 + np.sqrt(1 - sin2))
         outside = dc2 > r * r * (1 + 1e-9)
-        pmf = np.take(self.pmf, i)
-        p = np.where(outside & (omc > 0), pmf * sampling.pdf_uniform_cone(np.maximum(omc, 1e-300)), 0)
+        p = np.where(outside & (omc > 0), sampling.pdf_uniform_cone(np.maximum(omc, 1e-300)), 0)
         flip = np.take(self.flip, i)
-        if flip.any() and dist is not None:
+        if flip.any():
             with np.errstate(divide="ignore", invalid="ignore"):
-                pa = pmf * dist * dist / (4 * np.pi * r * r * np.abs(cos_l))
+                pa = dist * dist / (4 * np.pi * r * r * np.abs(cos_l))
             inside = dc2 < r * r * (1 + 1e-4)
             p = np.where(flip, np.where(inside & (np.abs(cos_l) > 0), pa, 0), p)
         return p
+
+    def Le(self, hit: LightHit):
+        """The sphere's radiance, the same every way it emits."""
+        return np.take(self.radiance32, hit.i, axis=1)

@@ -4,10 +4,10 @@
     I(θ) = I · falloff(θ),   falloff = 1 for θ ≤ β (beam_width),
                              (c − θ) / (c − β) for β < θ < c (cutoff_angle), 0 beyond,
 
-linear in the angle between the beam and the cutoff. As for a point light, Le stands for
-I(θ) / r² and the pdf is the selection probability alone. θ is measured in the light's own
-frame (to_world⁻¹ applied to the direction, then normalised), as Mitsuba does, so a scaled
-to_world bends the cone the same way."""
+linear in the angle between the beam and the cutoff: a point light (point.py) whose
+falloff() is this one. θ is measured in the light's own frame (to_world⁻¹ applied to the
+direction, then normalised), as Mitsuba does, so a scaled to_world bends the cone the same
+way."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -15,19 +15,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import vec
-from .base import LightSample, LightsWithoutShape, mean_rgb
+from .base import mean_rgb
+from .point import PointLights
 from .tree import LightBounds
 
 
 @dataclass
-class SpotLights(LightsWithoutShape):
-    position: np.ndarray           # (3, n) float64
-    intensity: np.ndarray          # (3, n) float64 I at the centre of the beam
+class SpotLights(PointLights):
+    # position (3, n) and intensity I (3, n) at the centre of the beam: PointLights'
     to_local: np.ndarray           # (n, 3, 3) inverse of the linear part of to_world
     cutoff: np.ndarray             # (n,) c, radians
     beam: np.ndarray               # (n,) β, radians, β ≤ c
-    pmf: np.ndarray | None = None  # (n,) P(select), once selected()
-    delta = True
 
     @classmethod
     def from_descs(cls, descs) -> "SpotLights":
@@ -38,10 +36,6 @@ class SpotLights(LightsWithoutShape):
                    to_local=np.linalg.inv(m) if len(descs) else m,
                    cutoff=np.radians([d.cutoff_angle for d in descs]),
                    beam=np.radians([d.beam_width for d in descs]))
-
-    @property
-    def count(self):
-        return self.position.shape[1]
 
     @property
     def axis(self):
@@ -72,23 +66,14 @@ class SpotLights(LightsWithoutShape):
         cos_e = np.where(similar, np.cos(np.maximum(self.cutoff - self.beam, 1e-3)), 0.0)
         return LightBounds(p.copy(), p.copy(), self.power, self.axis, cos_o, cos_e)
 
-    def falloff(self, i, local):
+    def falloff(self, i, wi):
+        """falloff(θ) toward the shading points that see lights i along wi (3, N)."""
+        return self.falloff_local(i, np.einsum("nij,jn->in", np.take(self.to_local, i, 0), -wi))
+
+    def falloff_local(self, i, local):
         """falloff(θ) of lights i for directions `local` (3, N) in their own frames."""
         cos = local[2] / np.maximum(np.sqrt(vec.dot(local, local)), 1e-300)
         c, b = np.take(self.cutoff, i), np.take(self.beam, i)
         with np.errstate(divide="ignore", invalid="ignore"):
             ramp = (c - np.arccos(np.clip(cos, -1, 1))) / (c - b)
         return np.where(cos > np.cos(c), np.where(cos >= np.cos(b), 1.0, ramp), 0.0)
-
-    def sample(self, p, i, u1, u2) -> LightSample:
-        pos = np.take(self.position, i, 1)
-        to = pos - p
-        dist2 = vec.dot(to, to)
-        valid = dist2 > 0
-        wi = to / np.sqrt(np.where(valid, dist2, 1))
-        local = np.einsum("nij,jn->in", np.take(self.to_local, i, 0), -wi)
-        fall = self.falloff(i, local)
-        valid &= fall > 0
-        I = np.take(self.intensity, i, 1) * fall
-        Le = (I / np.where(valid, dist2, 1)).astype(np.float32, copy=False) * valid
-        return LightSample(wi, pos, True, Le, np.take(self.pmf, i), True, valid)

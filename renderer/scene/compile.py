@@ -471,7 +471,7 @@ class Scene:
             prim = np.full(n, -1, np.int32)
             u = v = np.zeros(n, np.float32)
             # misses keep tfar, or a finite far t as Embree's do (a miss carried along dead,
-            # drop_misses' `lost`, then still gets a finite point in surface)
+            # wavefront.arrive's `lost`, then still gets a finite point in surface)
             t = (np.full(n, np.finfo(np.float32).max, np.float32) if tfar is None
                  else np.array(tfar, np.float32))
         else:

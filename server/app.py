@@ -83,7 +83,7 @@ class ServerContext:
     def status(self) -> dict:
         """The instructor's view: every connected viewer and every render held."""
         hub = self.hub
-        return {"renders": hub.active(), "max_renders": self.config.max_renders,
+        return {"renders": hub.active(), "in_line": len(hub.line), "max_renders": self.config.max_renders,
                 "render_threads": alive_render_threads(), "workers": hub.scheduler.workers,
                 "most_running": hub.scheduler.most_running,
                 "memory_mib": round(hub.memory() / 2**20, 3),

@@ -30,8 +30,10 @@ spp). A kept render is the first to go at the bounds, and goes with its page.
 Memory: a render holds its film (3 float64 sums per pixel for the mean, the squares and each
 extra buffer) and one snapshot (float16 layers): render_bytes(). The Hub holds at most
 `max_renders` jobs and `max_memory` bytes of them; at either bound the job idle the longest
-(every viewer has its spp, or is paused) is freed and its viewers are told (`evicted`); if
-every job is rendering for someone, a new one is refused (RenderLimit).
+(every viewer has its spp, or is paused) is freed and its viewers are told (`evicted`), the
+kept ones that nobody watches first; if every job is rendering for someone, a new one waits
+in line (Hub.line: its viewers are told their place) and comes in, in order, when a render
+ends or goes idle. Only a render larger than the memory bound is refused (RenderLimit).
 
 FLIP: a pane that shows the FLIP heatmap gets a "flip" layer, the HDR-FLIP error map of the
 mean against the reference (renderer.metrics.flip_map, replicated into 3 channels). It costs
@@ -171,6 +173,7 @@ class RenderJob:
         self.longest_slice = 0.0     # seconds
         self.last_active = time.monotonic()
         self.finished = threading.Event()
+        self.admitted = True         # False while it waits in line for room (Hub.line)
         self.flip = None             # (spp, encoded map, time.monotonic() when made)
 
     @property
@@ -365,6 +368,8 @@ class RenderJob:
                 notify = [s.notify for s in self.subs]
             for f in notify:
                 f()
+            if self.hub.line and self.idle():      # its room may go to a render waiting in line
+                self.hub.admit()
             return True
         except Exception as e:  # a crash in the renderer ends this render, not the server
             log.exception("render %s failed", self.label or self.ident)
@@ -457,7 +462,12 @@ class Scheduler:
         return (2, job.vtime)                   # the least render time had
 
     def wake(self, job: RenderJob):
-        """The job may want a slice (or closing): queue it unless queued or running."""
+        """The job may want a slice (or closing): queue it unless queued or running (or
+        waiting in line for room: it has no render yet, and one that leaves the line is done)."""
+        if not job.admitted:
+            if job.cancelled:
+                job.finished.set()
+            return
         with self.cond:
             if job in self.running:
                 self.rewake.add(job)
@@ -555,71 +565,92 @@ class Hub:
         self.scheduler = Scheduler(workers or cpu_cores())
         self.lock = threading.Lock()
         self.jobs: list[RenderJob] = []
+        self.line: list[RenderJob] = []        # jobs waiting for room, first come first
         self.evictions = 0
         self._ids = itertools.count(1)
 
     def swap(self, old: Subscriber | None, new: Subscriber, key, scene, settings, reference,
              candidates=None, label="", recent: Recent | None = None) -> RenderJob:
         """Atomically move a pane from `old` (or nothing) to a job for key: an existing one with
-        the buffers needed (only among `candidates` when given), else a new one, freeing idle
-        ones if the bounds need it (the job that leaving `old` frees counts as freed). The job
-        left is kept among `recent` when given (unless the bounds need its room). On
-        RenderLimit nothing changed."""
+        the buffers needed (only among `candidates` when given), else a new one, which waits in
+        line until the bounds have room for it. The job left is kept among `recent` when
+        given. RenderLimit (and nothing changed) for a render larger than the memory bound."""
         buffers = frozenset(settings.buffers)
         with self.lock:
             pool = self.jobs if candidates is None else [j for j in self.jobs if j in candidates]
             job = next((j for j in pool if j.joinable(key, buffers, new.target_spp)), None)
             if job is None:
-                frees = old.job if old is not None and old.job in self.jobs and old.job.viewers() == 1 else None
                 need = render_bytes(settings.width, settings.height, settings.buffers)
-                for victim in self._room_locked(need, frees):
-                    self.jobs.remove(victim)
-                    self.evictions += 1
-                    victim.stop(evicted=True)
+                if need > self.max_memory:
+                    raise RenderLimit(f"this render needs {need / 2**20:.0f} MiB, more than the "
+                                      f"{self.max_memory / 2**20:.0f} MiB the server keeps for renders: "
+                                      "choose a lower resolution or fewer layers")
                 job = RenderJob(self, next(self._ids), key, scene, settings, reference, label)
+                job.admitted = False
                 self.jobs.append(job)
+                self.line.append(job)
             job.add(new)            # before leaving `old`, which may be a viewer of the same job
             if old is not None:
                 self._leave_locked(old, recent)
-            self._trim_locked()
+            self._admit_locked()
             return job
 
-    def _trim_locked(self):
-        """Within the bounds again after a job left was kept: free kept jobs, oldest first."""
-        kept = sorted((j for j in self.jobs if j.viewers() == 0), key=lambda j: j.last_active)
-        while kept and (len(self.jobs) > self.max_renders
-                        or sum(j.memory for j in self.jobs) > self.max_memory):
-            self._release_locked(kept.pop(0))
-
-    def _room_locked(self, need: int, frees) -> list[RenderJob]:
-        """The idle jobs to free, oldest first, so that one more job of `need` bytes fits."""
-        if need > self.max_memory:
-            raise RenderLimit(f"this render needs {need / 2**20:.0f} MiB, more than the "
-                              f"{self.max_memory / 2**20:.0f} MiB the server keeps for renders: "
-                              "choose a lower resolution or fewer layers")
-        held = [j for j in self.jobs if j is not frees]
+    def _room_locked(self, need: int) -> list[RenderJob] | None:
+        """The idle jobs to free so that one more job of `need` bytes fits (the kept ones that
+        nobody watches first, then the longest idle), or None if it does not fit now."""
+        held = [j for j in self.jobs if j.admitted]
         count, memory = len(held), sum(j.memory for j in held)
         # idle whether or not a worker still holds it: after its last frame a job stays in
-        # the scheduler's hands a moment, and stopping it there is safe (run_slice checks);
-        # the kept ones that nobody watches go first
+        # the scheduler's hands a moment, and stopping it there is safe (run_slice checks)
         idle = sorted((j for j in held if j.idle()), key=lambda j: (j.viewers() > 0, j.last_active))
         victims = []
         while count >= self.max_renders or memory + need > self.max_memory:
             if not idle:
-                plural = "" if self.max_renders == 1 else "s"
-                bound = (f"at most {self.max_renders} render{plural}" if count >= self.max_renders
-                         else f"{self.max_memory / 2**20:.0f} MiB of renders")
-                raise RenderLimit(f"the server is full: it holds {bound} and every one is "
-                                  "rendering for a viewer; try again when one finishes")
+                return None
             victim = idle.pop(0)
             victims.append(victim)
             count, memory = count - 1, memory - victim.memory
         return victims
 
+    def admit(self):
+        """Let in the renders waiting in line that fit now (a render went idle)."""
+        with self.lock:
+            self._admit_locked()
+
+    def _admit_locked(self):
+        """The renders waiting in line come in, in order, while the bounds have room for the
+        first (freeing idle ones); those left are told their new place."""
+        moved = False
+        while self.line:
+            job = self.line[0]
+            if job.cancelled or job not in self.jobs:
+                self.line.pop(0)
+                continue
+            victims = self._room_locked(job.memory)
+            if victims is None:
+                break
+            for victim in victims:
+                self.jobs.remove(victim)
+                self.evictions += 1
+                victim.stop(evicted=True)
+            self.line.pop(0)
+            job.admitted = True
+            moved = True
+            self.scheduler.wake(job)
+        if moved:
+            for job in self.line:
+                job.notify_all()
+
+    def place(self, job: RenderJob) -> int | None:
+        """How many renders wait in line for room before this one (None: it is not waiting)."""
+        with self.lock:
+            return self.line.index(job) if job in self.line else None
+
     def leave(self, sub: Subscriber, recent: Recent | None = None):
         """A pane leaves its job (kept among `recent` when given and it was the last viewer)."""
         with self.lock:
             self._leave_locked(sub, recent)
+            self._admit_locked()
 
     def _leave_locked(self, sub: Subscriber, recent: Recent | None = None):
         job = sub.job
@@ -628,6 +659,8 @@ class Hub:
         if job.remove(sub, keep=recent is not None):
             if job in self.jobs:
                 self.jobs.remove(job)
+            if job in self.line:
+                self.line.remove(job)
         elif recent is not None and job.viewers() == 0 and job in self.jobs:
             for older in recent.add(job):
                 self._release_locked(older)
@@ -638,6 +671,7 @@ class Hub:
             for job in recent.jobs:
                 self._release_locked(job)
             recent.jobs.clear()
+            self._admit_locked()
 
     def _release_locked(self, job: RenderJob):
         if job in self.jobs and job.viewers() == 0:
@@ -648,10 +682,12 @@ class Hub:
         with self.lock:
             if job in self.jobs:
                 self.jobs.remove(job)
+            self._admit_locked()
 
     def active(self) -> int:
+        """The renders held (let in; not those waiting in line for room)."""
         with self.lock:
-            return len(self.jobs)
+            return sum(1 for j in self.jobs if j.admitted)
 
     def watched(self) -> int:
         """The renders some pane watches (the others are kept for a page to come back to)."""
@@ -659,8 +695,9 @@ class Hub:
             return sum(1 for j in self.jobs if j.viewers())
 
     def memory(self) -> int:
+        """Bytes held by the renders let in (those waiting in line hold nothing yet)."""
         with self.lock:
-            return sum(j.memory for j in self.jobs)
+            return sum(j.memory for j in self.jobs if j.admitted)
 
     def describe(self) -> list[dict]:
         with self.lock:
@@ -669,6 +706,7 @@ class Hub:
         for j in jobs:
             d = j.describe()
             d["ahead"] = self.scheduler.ahead(j)
+            d["in_line"] = self.place(j)
             out.append(d)
         return out
 

@@ -4,7 +4,8 @@ Page -> server: JSON text messages, one of the models below (``type`` picks the 
 unknown fields, wrong types and out-of-range values are rejected).
 
 Server -> page: JSON text messages (``welcome``, ``pane``, ``stats``, ``queue`` (before a
-pane's first frame: ``ahead``, the renders queued before it), ``inspect``, ``download`` (the
+pane's first frame: ``ahead``, the renders queued before it; ``room``: true while it waits in
+line for room on the server, false once it waits for a worker), ``inspect``, ``download`` (the
 answer to ``save``), ``error``, ``pong``)
 and binary frames. A binary frame is a 40-byte little-endian header followed by
 ``height * width * channels`` floats, row 0 at the top, channels interleaved:

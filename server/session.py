@@ -54,7 +54,7 @@ class Pane:
     error_sent: bool = False
     history_sent: int = 0
     stats_dirty: bool = True
-    ahead_sent: int | None = None
+    ahead_sent: tuple | None = None     # (renders ahead, waiting for room) last sent
     info: dict = field(default_factory=dict)
 
     @property
@@ -478,11 +478,13 @@ class Session:
                            "renders; press reset or change a setting to render it again"}))
         snap = sub.latest
         if snap is None:
-            ahead = self.ctx.hub.scheduler.ahead(job) if job is not None else None
-            if ahead is not None and ahead != pane.ahead_sent:
-                pane.ahead_sent = ahead
-                await ws.send_text(json.dumps({"type": "queue", "pane": pane.spec.pane,
-                                               "gen": pane.gen, "ahead": ahead}))
+            # its place: in line for room on the server, else in the queue for a worker
+            room = self.ctx.hub.place(job) if job is not None else None
+            ahead = room if room is not None else self.ctx.hub.scheduler.ahead(job) if job is not None else None
+            if ahead is not None and (ahead, room is not None) != pane.ahead_sent:
+                pane.ahead_sent = (ahead, room is not None)
+                await ws.send_text(json.dumps({"type": "queue", "pane": pane.spec.pane, "gen": pane.gen,
+                                               "ahead": ahead, "room": room is not None}))
             return
         if pane.reference is not None and not pane.reference_sent:
             pane.reference_sent = True

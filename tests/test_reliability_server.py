@@ -117,36 +117,38 @@ def test_hostile_messages_scene_names_and_paths(server):
     assert not r["http_leaks"], r["http_leaks"]
 
 
-def test_render_limit_only_at_the_cap_on_renders_held():
+def test_a_render_over_the_cap_waits_in_line_and_comes_in_when_one_goes_idle():
     """A server that holds at most 4 renders: a page's 5 renders of its own, all rendering,
-    get 4 acks and a render_limit that says why; the 4 all progress; once one is done and
-    idle, a new render takes its place and its viewer is told."""
+    get 5 acks; the fifth waits in line, told so, holding nothing, while the 4 progress. A
+    pane that changes its settings makes room: the render it leaves is kept, idle, and freed
+    for the fifth, which comes in and renders; the pane's new render waits in line."""
     cap = 4
 
     async def go(s):
         v = await H.Viewer(s.ws_url).open()
         results = [await v.set_pane(pane=i, estimator="mis", seed=100 + i) for i in range(cap + 1)]
+        while cap not in v.in_line:
+            await asyncio.sleep(0.05)
         st = await asyncio.to_thread(s.status)
         while v.frames < 4 * cap:                       # frames of all four (a count, no deadline)
             await asyncio.sleep(0.05)
-        progressed = {j["id"]: j["spp"] for j in (await asyncio.to_thread(s.status))["jobs"]}
-        await v.set_pane(pane=0, target_spp=1, estimator="mis", seed=100)     # done: idle
-        while 0 not in v.done_panes:
-            await asyncio.sleep(0.05)
-        freed = await v.set_pane(pane=4, estimator="mis", seed=104)
-        while not any(code == "render_freed" for code, _ in v.errors):
+        progressed = {j["id"]: j["spp"] for j in (await asyncio.to_thread(s.status))["jobs"] if j["spp"]}
+        await v.set_pane(pane=0, estimator="mis", seed=200)
+
+        def fifth(status):
+            return next(p for viewer in status["viewers"] for p in viewer["panes"] if p["pane"] == cap)
+        while not fifth(after := await asyncio.to_thread(s.status))["spp"]:     # a count, no deadline
             await asyncio.sleep(0.05)
         await v.close()
-        return results, st, progressed, freed, v.errors
+        return results, st, progressed, after, v.errors
 
     with H.Server("--max-renders", str(cap), "--max-resolution", "256", host=None) as s:
-        results, st, progressed, freed, errors = run(go(s), 120)
-        assert [e for _, e in results] == [None] * cap + ["render_limit"], results
-        assert st["renders"] == cap
+        results, st, progressed, after, errors = run(go(s), 120)
+        assert [e for _, e in results] == [None] * (cap + 1), results
+        assert st["renders"] == cap and st["in_line"] == 1
         assert len(progressed) == cap and all(spp >= 1 for spp in progressed.values()), progressed
-        message = next(m for code, m in errors if code == "render_limit")
-        assert "at most 4 renders" in message and "every one is rendering" in message
-        assert freed[1] is None and [c for c, _ in errors] == ["render_limit", "render_freed"], errors
+        assert not errors, errors
+        assert after["renders"] == cap and after["in_line"] == 1        # pane 0's new render
         assert H.wait_idle(s) < 10
         assert "Traceback" not in s.log()
 

@@ -574,23 +574,29 @@ def test_render_cap_is_honoured(client):
         page.set_pane(pane=1, target_spp=4096, estimator="bsdf")
         page.wait_json("pane", pane=0)
         page.wait_json("pane", pane=1)
+        # a third render waits in line for room, told its place, and holds nothing
         page.set_pane(pane=2, target_spp=4096, estimator="nee")
-        err = page.wait_json("error")
-        assert err["code"] == "render_limit" and err["request"] == "set_pane"
-        assert app.state.hub.active() == 2
+        page.wait_json("pane", pane=2)
+        q = page.wait_json("queue", pane=2)
+        assert q["room"] and q["ahead"] == 0
+        assert app.state.hub.active() == 2 and c.get("/api/status").json()["in_line"] == 1
         # the same settings as a running render share it: no new render needed
         page.set_pane(pane=2, target_spp=4096, estimator="mis")
         page.wait_json("pane", pane=2)
-        assert app.state.hub.active() == 2
-        # a pane may change its own render at the cap (leaving frees its slot)
+        assert app.state.hub.active() == 2 and not app.state.hub.line
+        # a pane may change its own render at the cap (the render it leaves makes room)
         page.set_pane(pane=1, target_spp=4096, estimator="nee")
-        page.wait_json("pane", pane=1)
+        g = page.wait_json("pane", pane=1)["gen"]
+        page.wait_stats(gen=g)
         assert app.state.hub.active() == 2
-        # a second page is capped too
+        # a second page waits in line too, and comes in when a render ends
         with c.websocket_connect("/ws") as ws2:
             other = Page(ws2)
             other.set_pane(target_spp=8, estimator="bsdf", max_depth=2)
-            assert other.wait_json("error")["code"] == "render_limit"
+            assert other.wait_json("queue")["room"]
+            page.send({"type": "remove_pane", "pane": 1})
+            other.wait_stats(spp=8)
+            assert app.state.hub.active() == 2
     wait_until(lambda: app.state.hub.active() == 0 and not render_threads(), 10)
 
 
@@ -715,12 +721,17 @@ def test_at_the_bound_the_oldest_idle_render_is_freed_and_its_viewer_told():
         err = page.wait_json("error", code="render_freed")
         assert err["pane"] == 0 and "reset" in err["message"]
         assert app.state.hub.active() == 2 and app.state.hub.evictions == 1
-        # every render held is rendering: a fourth is refused, with a message that says why
+        # every render held is rendering: a fourth waits in line, told its place
         page.set_pane(pane=3, target_spp=4096, estimator="mis", seed=3)
-        err = page.wait_json("error", code="render_limit")
-        assert err["pane"] == 3 and "at most 2 renders" in err["message"] and "rendering" in err["message"]
-        # the freed pane starts again on reset, in the room its old render left
+        g3 = page.wait_json("pane", pane=3)["gen"]
+        q = page.wait_json("queue", pane=3)
+        assert q["room"] and q["ahead"] == 0 and app.state.hub.active() == 2
+        # a render that ends makes room: pane 1's, removed (kept a moment, then freed for it)
         page.send({"type": "remove_pane", "pane": 1})
+        page.wait_stats(gen=g3)
+        assert app.state.hub.active() == 2
+        # the freed pane starts again on reset, once there is room
+        page.send({"type": "remove_pane", "pane": 3})
         page.send({"type": "control", "action": "reset", "pane": 0})
         g = page.wait_json("pane", pane=0)["gen"]
         page.wait_stats(gen=g, spp=2)

@@ -154,8 +154,9 @@ function onFrame(buf) {
 /** Before its first frame a render waits for a worker: the server says how many go first. */
 function onQueue(msg) {
   const r = rt.get(msg.pane);
-  if (!r || msg.gen !== r.gen || r.frames) return;
+  if (!r || msg.gen !== r.gen || r.spp) return;      // past the queue once this render shows a frame
   r.ahead = msg.ahead;
+  r.room = Boolean(msg.room);
   const pane = paneById(msg.pane);
   if (pane) updatePaneHead(pane);
   scheduleStats();

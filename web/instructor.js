@@ -20,7 +20,8 @@ async function pollStatus() {
       v.panes.map((p) => `${p.estimator}/${p.seed} ${p.spp}/${p.target_spp}`).join(", ") || "–", v.messages, v.refused])));
     $("instructor-renders").tBodies[0].replaceChildren(...st.jobs.map((j) => cellRow([j.id, j.label,
       `${j.width}×${j.height}`, `${j.spp}/${j.target_spp}`, j.viewers,
-      j.state === "waiting" && j.ahead !== null ? `waiting (${j.ahead} ahead)` : j.state, j.memory_mib.toFixed(2)])));
+      j.state === "waiting" && j.in_line !== null ? `in line for room (${j.in_line} ahead)`
+        : j.state === "waiting" && j.ahead !== null ? `waiting (${j.ahead} ahead)` : j.state, j.memory_mib.toFixed(2)])));
   } catch (e) {
     $("instructor-summary").textContent = `status unavailable: ${e}`;
   }

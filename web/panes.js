@@ -94,7 +94,9 @@ export function buildPanes() {
   requestAnimationFrame(() => { if (state.view.fitted) fit(); drawAll(); });
 }
 
-const waitingText = (n) => (n === 0 ? "waiting: next in line" : `waiting: ${n} render${n === 1 ? "" : "s"} ahead`);
+// a render waits for a worker, or, on a full server, in line for room (it is never refused)
+const waitingText = (n, room) => `waiting${room ? " for room on the server" : ""}: `
+  + (n === 0 ? "next in line" : `${n} render${n === 1 ? "" : "s"} ahead`);
 
 // a head changes with every frame: text that stays the same is left alone (no new layout)
 const setText = (el, text) => { if (el.textContent !== text) el.textContent = text; };
@@ -123,7 +125,7 @@ export function updatePaneHead(pane) {
   let badge = "";
   // a pane shows nothing before its render's first frame: say that it comes
   const loading = !r.error && !r.info?.note && !r.shown;
-  if (r.ahead !== null && !r.error) badge = waitingText(r.ahead);
+  if (r.ahead !== null && !r.error) badge = waitingText(r.ahead, r.room);
   else if (loading) badge = "starting the render…";
   else if (state.display.showReference && r.display?.layers.reference && d.component === "total") badge = "reference";
   else if (r.shown?.mode === "diff" || r.shown?.mode === "ratio") badge = r.shown.label;

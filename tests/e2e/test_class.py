@@ -1,5 +1,5 @@
-"""A class on one server, in a real Chromium: pages that wait for a worker show their place,
-refusals and freed renders show as messages on the page, and the instructor's panel
+"""A class on one server, in a real Chromium: pages that wait for a worker or for room show
+their place, refusals and freed renders show as messages on the page, and the instructor's panel
 (?instructor=1) lists the connected viewers and the renders."""
 from __future__ import annotations
 
@@ -92,11 +92,17 @@ def test_a_freed_render_and_a_full_server_show_on_the_page(context, class_server
     # a's render was done and idle: freed for b's, and a is told so on its pane
     a.wait_for_function("() => document.querySelector('.pane .pane-error').textContent.includes('freed')")
     assert "reset" in a.locator(".pane .pane-error").text_content()
-    # b's render is rendering: a new one for a is refused, with the reason on a's pane
+    # b's render is rendering: a new one for a waits in line for room, and a's pane says so
     a.fill("#seed", "9")
     a.locator("#seed").dispatch_event("change")
-    a.wait_for_function("() => document.querySelector('.pane .pane-error').textContent.includes('full')")
-    assert "at most 1 render and every one is rendering" in a.locator(".pane .pane-error").text_content()
+    a.wait_for_function("() => document.querySelector('.pane .pane-badge').textContent"
+                        " === 'waiting for room on the server: next in line'")
+    assert a.locator(".pane .pane-error").text_content() == ""
+    assert a.evaluate("() => document.querySelector('#stats td.state').textContent") == "waiting"
+    # b goes: its render ends, and a's comes in
+    b.close()
+    wait_pane(a, 0, "r.spp >= 1 && !r.error", timeout=60_000)
+    assert a.locator(".pane .pane-badge").text_content() == ""
 
 
 def test_a_connection_over_the_cap_is_refused_with_a_message(context, class_server):

@@ -284,7 +284,9 @@ def test_a_class_shares_every_render_of_the_instructor(screen, live_server):
         while not shared():
             assert time.monotonic() < deadline, (i, ids)
             time.sleep(0.1)
-        assert len(status(live_server)["jobs"]) == len(set(ids["renders"][0])), (i, status(live_server)["jobs"])
+        # the renders watched are the instructor's (others are kept for the pages to come back to)
+        watched = [j for j in status(live_server)["jobs"] if j["viewers"]]
+        assert len(watched) == len(set(ids["renders"][0])), (i, watched)
         if i not in compared:
             continue
         for pg in (teacher, student):

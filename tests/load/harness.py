@@ -191,6 +191,7 @@ class Viewer:
         self.first_frame_at = None              # ... of the first frame
         self.done_at = None                     # ... of the first 'done' stats
         self.places: list[int] = []             # 'queue' messages: renders ahead of this one
+        self.in_line: set[int] = set()          # panes told they wait in line for room
         self.errors: list[tuple[str, str]] = []
         self.closed_code = None
         self._pongs: list[asyncio.Future] = []
@@ -223,6 +224,8 @@ class Viewer:
                         self.done_at = time.perf_counter()
                 if t == "queue":
                     self.places.append(d["ahead"])
+                    if d.get("room"):
+                        self.in_line.add(d.get("pane"))
                 if t == "pong" and self._pongs:
                     _resolve(self._pongs.pop(0), "pong")
                 elif t == "pane" and self._acks:

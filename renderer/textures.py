@@ -45,7 +45,7 @@ MAX_FILE_BYTES = 256 * 1024 * 1024
 WRAP_MODES = ("repeat", "mirror", "clamp")
 FILTER_TYPES = ("bilinear", "nearest")
 
-_PNG, _JPEG, _EXR = b"\x89PNG\r\n\x1a\n", b"\xff\xd8\xff", b"\x76\x2f\x31\x01"
+_PNG, _JPEG, _EXR, _BMP = b"\x89PNG\r\n\x1a\n", b"\xff\xd8\xff", b"\x76\x2f\x31\x01", b"BM"
 
 
 def srgb_to_linear(c):
@@ -289,8 +289,8 @@ class MeshAttribute(Texture):
 # ===================================================================== image files ==
 
 def read_image(path: str, raw: bool, where: dict) -> np.ndarray:
-    """A PNG, JPEG or EXR file -> (H, W, C) float32 linear texels (C = 1 or 3; alpha is
-    dropped). 8-bit and 16-bit PNG/JPEG data are sRGB-decoded unless raw."""
+    """A PNG, JPEG, BMP or EXR file -> (H, W, C) float32 linear texels (C = 1 or 3; alpha is
+    dropped). 8-bit and 16-bit PNG/JPEG/BMP data are sRGB-decoded unless raw."""
     def fail(message):
         raise SceneError(f"bitmap '{path}': {message}", **where)
 
@@ -309,9 +309,9 @@ def read_image(path: str, raw: bool, where: dict) -> np.ndarray:
         fail(f"cannot read it: {e.strerror or e}")
     if head.startswith(_EXR):
         return _read_exr(path, fail)
-    if head.startswith(_PNG) or head.startswith(_JPEG):
+    if head.startswith((_PNG, _JPEG, _BMP)):
         return _read_pil(path, raw, fail)
-    fail("not a PNG, JPEG or OpenEXR image (PathLab reads those three)")
+    fail("not a PNG, JPEG, BMP or OpenEXR image (PathLab reads those four)")
 
 
 def _check_size(width: int, height: int, fail):

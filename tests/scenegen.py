@@ -175,10 +175,31 @@ def random_scenes(draw, max_shapes=5):
         turn = T.rotate(np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3))) + [1e-3, 0, 0],
                         draw(st.floats(-180, 180)))
         cutoff = draw(st.sampled_from([1e-3, 5.0, 20.0, 90.0, 180.0]))
+        # its texture: none, or a tiny image with any lookup, black or blinding in places
+        cookie = draw(st.one_of(st.none(), st.tuples(st.integers(1, 3), st.integers(1, 3),
+                                                     st.sampled_from([0.0, 1.0, 1e5]))))
         emitters.append(EmitterDesc("spot", SRC, to_world=T.translate(pos) @ turn,
                                     intensity=draw(st.sampled_from([1e-3, 1.0, 1e4])) * np.ones(3) * scale ** 2,
                                     cutoff_angle=cutoff,
-                                    beam_width=cutoff * draw(st.sampled_from([0.0, 0.75, 1.0]))))
+                                    beam_width=cutoff * draw(st.sampled_from([0.0, 0.75, 1.0])),
+                                    texture=None if cookie is None else textures.Bitmap(
+                                        np.random.default_rng(cookie[0]).random((cookie[0], cookie[1], 3))
+                                        * cookie[2], "nearest", "clamp")))
+    if draw(st.integers(0, 3)) == 0:
+        # a projector anywhere, turned any way, from a narrow to an almost flat field of
+        # view, showing a colour or a tiny image (black, dim or with a blinding texel)
+        pos = (world @ np.append(draw(st.tuples(*[st.floats(-3, 3)] * 3)), 1))[:3]
+        turn = T.rotate(np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3))) + [1e-3, 0, 0],
+                        draw(st.floats(-180, 180)))
+        h, w = draw(st.integers(1, 4)), draw(st.integers(1, 6))
+        image = np.random.default_rng(h * 7 + w).random((h, w, 3)) * draw(st.sampled_from([0.0, 1e-3, 1.0]))
+        image[draw(st.integers(0, h - 1)), draw(st.integers(0, w - 1))] += draw(st.sampled_from([0.0, 1e5]))
+        slide = draw(st.booleans())
+        emitters.append(EmitterDesc("projector", SRC, to_world=T.translate(pos) @ turn,
+                                    fov=draw(st.sampled_from([1e-3, 30.0, 179.9])),
+                                    scale=draw(st.sampled_from([0.0, 1.0, 1e4])) * scale ** 2,
+                                    texture=textures.Bitmap(image) if slide else None,
+                                    irradiance=None if slide else image[0, 0].astype(np.float64)))
     if draw(st.integers(0, 3)) == 0:
         d = np.array(draw(st.tuples(*[st.floats(-1, 1)] * 3))) + [0, -1e-3, 0]
         emitters.append(EmitterDesc("directional", SRC, direction=d / np.linalg.norm(d),

@@ -383,14 +383,18 @@ def test_light_sampler_mixed_scene(policy):
 # The light contract (renderer/lights/base.py)
 # ============================================================================================
 def every_kind_scene():
-    """A rectangle, a sphere, a point, a spot, a directional light and a constant sky."""
+    """A rectangle, a sphere, a point, a spot, a directional light, a constant sky and a
+    projector."""
     spot = EmitterDesc("spot", SRC, intensity=np.full(3, 4.0), cutoff_angle=40.0, beam_width=20.0,
                        to_world=transform.translate([0.5, 0.5, 2.5]) @ transform.rotate([1, 0, 0], 180))
     sun = EmitterDesc("directional", SRC, irradiance=np.full(3, 0.5),
                       direction=np.array([0.0, 0.6, -0.8]))
     sky = EmitterDesc("constant", SRC, radiance=np.array([0.1, 0.2, 0.3]))
+    projector = EmitterDesc("projector", SRC, irradiance=np.array([1.0, 0.8, 0.6]), fov=50.0,
+                            scale=2.0, to_world=transform.translate([-0.5, 0.0, 3.0])
+                            @ transform.rotate([1, 0, 0], 180))
     return build([rect_light((0.0, 0.0, 2.0), (0.5, 0.7), 2.0), sphere_light([1.5, 0.0, 2.5], 0.4, 5.0)],
-                 [point_light([-1.0, 1.0, 1.5], 3.0), spot, sun, sky])
+                 [point_light([-1.0, 1.0, 1.5], 3.0), spot, sun, sky, projector])
 
 
 def kind_classes():
@@ -417,7 +421,7 @@ def test_every_kind_is_a_light_that_keeps_the_contract():
     kinds = [c for c in kind_classes() if not inspect.isabstract(c)]
     names = {c.__name__ for c in kinds}
     assert names == {"AreaLights", "SphereLights", "PointLights", "SpotLights", "DirectionalLights",
-                     "EnvironmentLight", "EnvMapLight"}, names
+                     "EnvironmentLight", "EnvMapLight", "ProjectorLights"}, names
     for cls in kinds:
         for member in ("sample", "power", "count") + (() if cls.delta else ("found", "pdf", "Le")) \
                 + (() if cls.infinite else ("bounds",)):
@@ -425,7 +429,7 @@ def test_every_kind_is_a_light_that_keeps_the_contract():
     scene = every_kind_scene()
     assert {type(k).__name__ for k in scene.lights.kinds()} == names - {"EnvMapLight"}
     assert [f.name for f in fields(SceneLights)] == ["area", "spheres", "environment", "points",
-                                                     "spots", "directionals"]
+                                                     "spots", "directionals", "projectors"]
 
     with pytest.raises(TypeError, match="found, pdf, Le"):
         class Glowing(Light):            # a kind rays can find, without their pdf or radiance
@@ -450,7 +454,7 @@ def test_the_sampler_writes_p_once_for_every_policy(policy):
     pmf gives the light picked (exactly), and summing to one over the lights."""
     scene = every_kind_scene()
     ls = LightSampler(scene.lights, policy)
-    assert ls.count == 2 + 1 + 1 + 1 + 1 + 1
+    assert ls.count == 2 + 1 + 1 + 1 + 1 + 1 + 1
     n = 50_000
     g = np.random.default_rng(41)
     p = np.vstack([g.uniform(-1, 1, (2, n)), g.uniform(-0.5, 0.5, (1, n))]).astype(np.float32)

@@ -31,13 +31,14 @@ from .directional import DirectionalLights
 from .envmap import EnvMapLight
 from .environment import EnvironmentLight
 from .point import PointLights
+from .projector import ProjectorLights
 from .selection import WALK_DEPTH, LightContext, make_selection
 from .sphere import SphereLights
 from .spot import SpotLights
 
 __all__ = ["AreaLights", "DirectionalLights", "EnvMapLight", "EnvironmentLight", "Light",
-           "LightContext", "LightHit", "LightSample", "LightSampler", "PointLights", "SceneLights",
-           "SphereLights", "SpotLights", "WALK_DEPTH"]
+           "LightContext", "LightHit", "LightSample", "LightSampler", "PointLights",
+           "ProjectorLights", "SceneLights", "SphereLights", "SpotLights", "WALK_DEPTH"]
 
 
 @dataclass
@@ -50,6 +51,7 @@ class SceneLights:
     points: PointLights
     spots: SpotLights | None = None
     directionals: DirectionalLights | None = None
+    projectors: ProjectorLights | None = None
 
     def kinds(self) -> list[Light]:
         """The kinds that have lights, in order."""

@@ -7,7 +7,11 @@
 linear in the angle between the beam and the cutoff: a point light (point.py) whose
 falloff() is this one. θ is measured in the light's own frame (to_world⁻¹ applied to the
 direction, then normalised), as Mitsuba does, so a scaled to_world bends the cone the same
-way."""
+way. A spot's texture multiplies the falloff by its colour at
+
+    u = 1/2 + x / (2 z tan c),   v = 1/2 + y / (2 z tan c)
+
+of the direction (x, y, z) in that frame: the image spans the square that holds the cone."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -26,6 +30,7 @@ class SpotLights(PointLights):
     to_local: np.ndarray           # (n, 3, 3) inverse of the linear part of to_world
     cutoff: np.ndarray             # (n,) c, radians
     beam: np.ndarray               # (n,) β, radians, β ≤ c
+    textures: list | None = None   # per light: a textures.Texture over the beam, or None
 
     @classmethod
     def from_descs(cls, descs) -> "SpotLights":
@@ -35,7 +40,8 @@ class SpotLights(PointLights):
                    intensity=np.array([d.intensity for d in descs], np.float64).reshape(-1, 3).T,
                    to_local=np.linalg.inv(m) if len(descs) else m,
                    cutoff=np.radians([d.cutoff_angle for d in descs]),
-                   beam=np.radians([d.beam_width for d in descs]))
+                   beam=np.radians([d.beam_width for d in descs]),
+                   textures=[d.texture for d in descs])
 
     @property
     def axis(self):
@@ -49,7 +55,10 @@ class SpotLights(PointLights):
         c, b = self.cutoff, self.beam
         width = np.maximum(c - b, 1e-12)
         solid = np.where(c - b > 1e-6, 1 - (np.sin(c) - np.sin(b)) / width, 1 - np.cos(c))
-        return mean_rgb(self.intensity) * 2 * np.pi * solid
+        # a texture: its mean colour over the image, what light selection weighs
+        tint = np.array([1.0 if t is None else mean_rgb(t.mean.reshape(3, 1))[0]
+                         for t in (self.textures or [None] * self.count)])
+        return mean_rgb(self.intensity) * 2 * np.pi * solid * tint
 
     def bounds(self) -> LightBounds:
         """A point emitting into the cone of the beam (θo = β) and past it up to the cutoff
@@ -67,8 +76,28 @@ class SpotLights(PointLights):
         return LightBounds(p.copy(), p.copy(), self.power, self.axis, cos_o, cos_e)
 
     def falloff(self, i, wi):
-        """falloff(θ) toward the shading points that see lights i along wi (3, N)."""
-        return self.falloff_local(i, np.einsum("nij,jn->in", np.take(self.to_local, i, 0), -wi))
+        """falloff(θ) toward the shading points that see lights i along wi (3, N), times the
+        texture's colour there if a light has one."""
+        local = np.einsum("nij,jn->in", np.take(self.to_local, i, 0), -wi)
+        fall = self.falloff_local(i, local)
+        colour = self.texture(i, local, fall > 0)
+        return fall if colour is None else fall * colour
+
+    def texture(self, i, local, lit):
+        """(3, N) the textures' colours toward the directions `local` of lights i (1 for a
+        light without one; only `lit` ones looked up), or None if no light has a texture."""
+        if not self.textures or all(t is None for t in self.textures):
+            return None
+        colour = np.ones((3, len(i)))
+        for light in np.unique(i[lit]):
+            t = self.textures[light]
+            on = np.flatnonzero(lit & (i == light))
+            if t is None:
+                continue
+            x, y, z = local[:, on]
+            k = 0.5 / (z * np.tan(self.cutoff[light]))
+            colour[:, on] = t.eval(np.stack((0.5 + k * x, 0.5 + k * y)).astype(np.float32))
+        return colour
 
     def falloff_local(self, i, local):
         """falloff(θ) of lights i for directions `local` (3, N) in their own frames."""

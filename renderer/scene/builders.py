@@ -294,9 +294,16 @@ class Builders:
             if beam > v["cutoff_angle"]:
                 fail(p.where("beam_width"), f"beam_width = {beam:g} is invalid: must be <= "
                                             f"cutoff_angle = {v['cutoff_angle']:g} (as in Mitsuba)")
+            texture = v["texture"]
+            if texture is not None and not isinstance(texture, textures.Texture):
+                fail(p.where("texture"), "a spot light's texture must vary over the beam (a "
+                                         "<texture> such as a bitmap), as Mitsuba requires; "
+                                         "give a constant colour as its intensity instead")
             return EmitterDesc(type="spot", source=source, intensity=v["intensity"],
                                to_world=v["to_world"], cutoff_angle=v["cutoff_angle"],
-                               beam_width=beam)
+                               beam_width=beam, texture=texture)
+        if p.type == "projector":
+            return self.projector(p, source)
         if p.type == "directional":
             return EmitterDesc(type="directional", source=source, irradiance=v["irradiance"],
                                direction=self.emitter_direction(p))
@@ -314,6 +321,27 @@ class Builders:
             v["position"] if v["position"] is not None else np.zeros(3))
         return EmitterDesc(type="point", source=source, intensity=v["intensity"],
                            position=position)
+
+    def projector(self, p: Plugin, source: Source) -> EmitterDesc:
+        """Mitsuba's projector: a perspective camera run backwards, its irradiance image (or
+        colour) on the plane z = 1 of its frame; the field of view as the perspective
+        camera's, at the aspect of the image (1 for a colour)."""
+        v = p.values
+        image = v["irradiance"]
+        if isinstance(image, textures.Texture) and not isinstance(image, textures.Bitmap):
+            fail(p.given["irradiance"], f"a projector's irradiance must be a bitmap or a colour "
+                                        f"(a {image.kind} texture has no image size to "
+                                        f"project)")
+        textured = isinstance(image, textures.Texture)
+        aspect = image.width / image.height if textured else 1.0
+        fov, axis = self.field_of_view(p, aspect)
+        if not tf.is_rigid(v["to_world"]):
+            fail(p.where("to_world"), "the projector's to_world may only rotate and translate "
+                                      "(as a camera's)")
+        return EmitterDesc(type="projector", source=source, to_world=v["to_world"],
+                           texture=image if textured else None,
+                           irradiance=None if textured else image, scale=v["scale"],
+                           fov=_horizontal_fov(fov, axis, aspect))
 
     def read_envmap(self, p: Plugin) -> np.ndarray:
         """The lat-long image of an envmap: (H, W, 3) float32 linear RGB, H ≥ 3, W ≥ 2 (as

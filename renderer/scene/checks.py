@@ -21,7 +21,8 @@ class DomainChecks:
         strategy with no samples is the only one that finds some light (Mitsuba then shows
         none): refused there, and more noise per pass said where the counts exceed 1."""
         n_light, n_bsdf = d.integrator.emitter_samples, d.integrator.bsdf_samples
-        delta_lights = [e for e in d.emitters if e.type in ("point", "spot", "directional")]
+        delta_lights = [e for e in d.emitters
+                        if e.type in ("point", "spot", "projector", "directional")]
         delta_bsdfs = [s.bsdf for s in d.shapes if has_delta_lobe(s.bsdf)]
         until = ("PathLab renders the direct integrator as one light and one BSDF sample for "
                  "now (a multi-sample estimator is to come)")

@@ -30,7 +30,7 @@ from .description import BSDFDesc, SceneDescription, ShapeDesc
 from ..errors import SceneError
 from ..textures import MeshAttribute, Where
 from ..lights import (AreaLights, DirectionalLights, EnvironmentLight, EnvMapLight, PointLights,
-                      SceneLights, SphereLights, SpotLights)
+                      ProjectorLights, SceneLights, SphereLights, SpotLights)
 
 OFFSET_SCALE = 2.0 ** -19
 SPHERE_LEVEL = 5
@@ -417,9 +417,11 @@ class Scene:
             spots=SpotLights.from_descs([e for e in desc.emitters if e.type == "spot"]),
             directionals=DirectionalLights.from_descs(
                 [e for e in desc.emitters if e.type == "directional"],
-                float(np.linalg.norm(hi - lo) / 2)))
+                float(np.linalg.norm(hi - lo) / 2)),
+            projectors=ProjectorLights.from_descs([e for e in desc.emitters if e.type == "projector"]))
         self.n_lights = (len(em_tris) + len(sph_lit) + len(points) + len(envs)
-                         + self.lights.spots.count + self.lights.directionals.count)
+                         + self.lights.spots.count + self.lights.directionals.count
+                         + self.lights.projectors.count)
 
     @staticmethod
     def _environment(e, bound_radius):

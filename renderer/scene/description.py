@@ -10,6 +10,7 @@ are 4x4 float64 matrices acting on column vectors (p_world = M @ [p, 1]).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -59,7 +60,8 @@ class BSDFDesc:
 class EmitterDesc:
     """type: 'area' (inside a shape: radiance), 'point' (position, intensity),
     'constant' (radiance), 'spot' (to_world, intensity, cutoff_angle, beam_width),
-    'directional' (direction, irradiance), 'envmap' (image, scale, to_world)."""
+    'directional' (direction, irradiance), 'envmap' (image, scale, to_world), 'projector'
+    (to_world, texture: its irradiance on the plane z = 1, fov, scale)."""
     type: str
     source: Source
     radiance: np.ndarray | None = None      # area, constant
@@ -69,9 +71,12 @@ class EmitterDesc:
     cutoff_angle: float | None = None       # spot, degrees
     beam_width: float | None = None         # spot, degrees
     direction: np.ndarray | None = None     # directional: unit, the way the light travels
-    irradiance: np.ndarray | None = None    # directional (W/m²)
+    irradiance: np.ndarray | None = None    # directional (W/m²), projector (a colour)
     image: np.ndarray | None = None         # envmap: (H, W, 3) float32 lat-long radiance
-    scale: float = 1.0                      # envmap
+    scale: float = 1.0                      # envmap, projector
+    texture: Any = None                     # spot (optional), projector (or irradiance): a
+                                            # textures.Texture
+    fov: float | None = None                # projector: the horizontal field of view, degrees
 
 
 @dataclass

@@ -97,10 +97,11 @@ class PluginReader:
                        f"the parameter it gives (e.g. name=\"reflectance\")")
         self.new_param(node, plugin, spec, name)
         cls = bsdfs.REGISTRY[plugin.type] if plugin.category == "bsdf" else None
-        texturable = (cls.texturable + cls.texturable_numbers) if cls else ()
+        texturable = (cls.texturable + cls.texturable_numbers) if cls else spec.textured
         if name not in texturable:
             can = (f"a texture may give its {', '.join(texturable)}" if texturable else
-                   "a texture may give only a BSDF's colours")
+                   "a texture may give only a BSDF's colours, a spot light's texture and a "
+                   "projector's irradiance")
             fail(node, f"PathLab cannot texture {name} of {what} (nor can Mitsuba 3): {can}; "
                        f"give a constant value instead")
         if node.tag == "ref":

@@ -140,6 +140,8 @@ class P:
 class Spec:
     params: dict[str, P]
     nested: dict[str, int] = field(default_factory=dict)    # category -> how many at most
+    #: the parameters a <texture> may give (the BSDFs say theirs in their classes)
+    textured: tuple[str, ...] = ()
 
     def defaults(self) -> dict[str, Any]:
         """Every parameter at its default (for a plugin element with no parameters)."""
@@ -274,7 +276,13 @@ PLUGINS: dict[str, dict[str, Spec]] = {
         "spot": Spec({"intensity": P("color", gray(1), NONNEG),
                       "cutoff_angle": P("float", 20.0, in_range(0, 180, lo_open=True)),
                       "beam_width": P("float", None, in_range(0, 180)),
-                      "to_world": P("transform", np.eye(4))}),
+                      "texture": P("color"),
+                      "to_world": P("transform", np.eye(4))}, textured=("texture",)),
+        "projector": Spec({"irradiance": P("color", REQUIRED, NONNEG),
+                           "scale": P("float", 1.0, NONNEG),
+                           **{k: PERSPECTIVE[k] for k in ("fov", "fov_axis", "focal_length",
+                                                          "to_world")}},
+                          textured=("irradiance",)),
         "directional": Spec({"irradiance": P("color", gray(1), NONNEG),
                              "direction": P("point"), "to_world": P("transform")}),
         "envmap": Spec({"filename": P("string", REQUIRED), "scale": P("float", 1.0, NONNEG),

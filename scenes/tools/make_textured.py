@@ -17,6 +17,10 @@ reference test of textures and mesh UVs) and scenes/textured_room.xml (the showc
   scenes/tests/textures/blotches.png      64x64 sRGB gray: soft light and dark blotches
   scenes/tests/textures/leaves.png        64x64 sRGB gray opacity: three leaves, soft at
                                           their edges, a band of half opacity, clear elsewhere
+  scenes/tests/textures/slide.bmp         24x16 sRGB BMP: a projector's slide, coloured bars
+                                          under a white frame, a dark corner mark (top left)
+  scenes/tests/textures/cookie.png        32x32 sRGB gray: a spot light's cookie, rings and
+                                          a bar (the light's x axis)
 
 Deterministic (fixed seeds): the output is the same on every run.
 """
@@ -198,6 +202,29 @@ def leaves_png(path: Path):
     Image.fromarray(srgb.astype(np.uint8)).save(path)
 
 
+def slide_bmp(path: Path):
+    w, h = 24, 16
+    y, x = np.mgrid[0:h, 0:w]
+    bars = np.array([[230, 60, 40], [240, 200, 40], [60, 190, 70], [40, 110, 230],
+                     [170, 60, 200], [250, 250, 250]])
+    img = bars[(x * len(bars)) // w].astype(np.float64)
+    img *= (0.35 + 0.65 * (y / (h - 1)))[..., None]         # darker toward the top
+    frame = (x == 0) | (x == w - 1) | (y == 0) | (y == h - 1)
+    img[frame] = 255
+    img[1:4, 1:4] = 10
+    Image.fromarray(np.round(img).astype(np.uint8)).save(path, format="BMP")
+
+
+def cookie_png(path: Path):
+    n = 32
+    y, x = (np.mgrid[0:n, 0:n] + 0.5) / n - 0.5
+    r = np.hypot(x, y)
+    c = 0.55 + 0.45 * np.cos(2 * np.pi * 3 * r)
+    c[(np.abs(y) < 0.06) & (x > 0)] = 1.0
+    c[r > 0.5] = 0.2
+    Image.fromarray(np.round(255 * c).astype(np.uint8)).save(path)
+
+
 def main():
     tests = SCENES / "tests"
     (tests / "textures").mkdir(exist_ok=True)
@@ -207,6 +234,8 @@ def main():
     grid_png(tests / "textures" / "grid.png")
     maps_png(tests / "textures")
     leaves_png(tests / "textures" / "leaves.png")
+    slide_bmp(tests / "textures" / "slide.bmp")
+    cookie_png(tests / "textures" / "cookie.png")
     v, f = pyramid()
     ply_binary(tests / "meshes" / "pyramid.ply", v, f, ("x", "y", "z", "u", "v"))
     v, f = wedge()

@@ -25,6 +25,13 @@ from .settings import (BUFFERS, ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELEC
 __version__ = importlib.metadata.version("pathlab")     # written once, in pathlab/__init__.py
 
 
+def scene_parameters(path):
+    """The <default> parameters of a scene file, with the ranges its comments declare
+    (scene/parameters.py: Parameter, its check and its JSON)."""
+    from .scene.parameters import scene_parameters
+    return scene_parameters(path)
+
+
 def load_scene(path, defaults: dict | None = None):
     """Load a Mitsuba 3 XML scene and compile it (BVH, lights) for rendering."""
     from .scene import Scene, load_description
@@ -33,7 +40,7 @@ def load_scene(path, defaults: dict | None = None):
 
 __all__ = [
     # scenes, renders and what they are made of
-    "load_scene", "Render", "Settings", "Option", "Film", "buffer_names", "inspect_pixel",
+    "load_scene", "scene_parameters", "Render", "Settings", "Option", "Film", "buffer_names", "inspect_pixel",
     # the settings' vocabularies
     "ESTIMATORS", "HEURISTICS", "LIGHT_SELECTIONS", "HEMISPHERES", "BUFFERS",
     "MAX_BOUNCE_BUFFERS", "MISTAKES", "MISTAKE_NEEDS",

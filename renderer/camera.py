@@ -18,11 +18,14 @@ each sample of a pixel on the film. `make_camera` picks the class of a sensor's 
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .filters import make_filter
 from .sampling import square_to_concentric_disk
 from .scene.description import SensorDesc
+from .scene.transform import lookat
 
 
 class Camera:
@@ -148,5 +151,38 @@ CAMERAS = {"perspective": Camera, "thinlens": ThinLensCamera,
            "orthographic": OrthographicCamera}
 
 
-def make_camera(sensor: SensorDesc, width: int | None = None, height: int | None = None):
+def make_camera(sensor: SensorDesc, width: int | None = None, height: int | None = None,
+                look_at=None):
+    """The camera of `sensor`, at width × height, and where `look_at` (origin, target, up:
+    9 numbers) is given, moved there (an orthographic camera keeps its extent)."""
+    if look_at is not None:
+        sensor = moved(sensor, look_at)
     return CAMERAS[sensor.type](sensor, width, height)
+
+
+def moved(sensor: SensorDesc, look_at) -> SensorDesc:
+    """The sensor with its to_world replaced by Mitsuba's lookat(origin, target, up), the
+    scale of the old one's axes kept (an orthographic camera's extent)."""
+    o, t, up = (np.asarray(look_at[i:i + 3], np.float64) for i in (0, 3, 6))
+    m = lookat(o, t, up)
+    scale = np.linalg.norm(np.asarray(sensor.to_world, np.float64)[:3, :3], axis=0)
+    m[:3, :3] *= scale
+    return dataclasses.replace(sensor, to_world=m)
+
+
+def view_of(sensor: SensorDesc, bbox) -> dict:
+    """The sensor's camera as a viewer moves it: origin, a target on its view axis (the
+    point nearest the middle of the scene's bounding box `bbox`, at least a tenth of the
+    box's size ahead) and up, with its vertical field of view in degrees (None: orthographic)."""
+    m = np.asarray(sensor.to_world, np.float64)
+    origin, up, forward = m[:3, 3], m[:3, 1], m[:3, 2]
+    up, forward = up / np.linalg.norm(up), forward / np.linalg.norm(forward)
+    lo, hi = (np.asarray(b, np.float64) for b in bbox)
+    size = float(np.linalg.norm(hi - lo)) or 1.0
+    ahead = max(float(np.dot((lo + hi) / 2 - origin, forward)), 0.1 * size)
+    w, h = sensor.width, sensor.height
+    fov_y = None
+    if sensor.fov is not None:
+        fov_y = float(np.degrees(2 * np.arctan(Camera.tangents(sensor.fov, sensor.fov_axis, w / h)[1])))
+    return {"origin": origin.tolist(), "target": (origin + ahead * forward).tolist(),
+            "up": up.tolist(), "fov_y": fov_y, "size": size}

@@ -64,7 +64,7 @@ class PathTracer:
         self.s = settings
         eff = settings.resolved(scene)
         self.max_depth, self.rr_depth, self.hide_emitters = eff.max_depth, eff.rr_depth, eff.hide_emitters
-        self.camera = scene.camera(settings.width, settings.height)
+        self.camera = scene.camera(settings.width, settings.height, settings.look_at)
         self.tangent_frames = scene.tangent_frames     # anisotropic BSDFs: s along dp/du
         self.bsdfs = [make_bsdf(d, settings.hemisphere) for d in scene.materials]
         self.materials = Materials(scene.materials, self.bsdfs, scene.used_materials,

@@ -9,8 +9,11 @@ says None)."""
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
+
+import numpy as np
 
 from .errors import SettingsError
 from .samplers import MITSUBA_SAMPLERS, SAMPLERS
@@ -160,12 +163,18 @@ class Settings:
     mistake: str | None = _setting(
         None, "choice", "a deliberately wrong estimator, to see what breaking a rule does "
         "(the image is wrong)", choices=tuple(MISTAKES), none="the correct estimator")
+    #: the camera moved from the scene's: its origin, the point it looks at and its up
+    #: direction (9 numbers, as Mitsuba's <lookat>), or None for the sensor's own to_world
+    #: (set by a viewer that orbits the camera; not a command-line option)
+    look_at: tuple[float, ...] | None = None
 
     def __post_init__(self):
         if isinstance(self.buffers, list):          # a list from JSON or TOML: hashable as a tuple
             object.__setattr__(self, "buffers", tuple(self.buffers))
         for name, option in self.options().items():
             option.check(getattr(self, name))
+        if self.look_at is not None:
+            object.__setattr__(self, "look_at", check_look_at(self.look_at))
         needs = MISTAKE_NEEDS.get(self.mistake, {})
         for name, values in needs.items():
             if getattr(self, name) not in values:
@@ -195,7 +204,35 @@ class Settings:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["buffers"] = list(self.buffers)
+        if self.look_at is None:
+            del d["look_at"]            # the scene's own camera, as every render before
+        else:
+            d["look_at"] = list(self.look_at)
         return d
+
+
+#: how far from the origin a moved camera may be (scenes are a few units to a few thousand)
+MAX_LOOK_AT = 1e6
+
+
+def check_look_at(value) -> tuple[float, ...]:
+    """A camera's origin, target and up as 9 finite floats, the target away from the origin
+    and up not along the view (SettingsError otherwise)."""
+    try:
+        v = tuple(float(x) for x in value)
+    except (TypeError, ValueError):
+        raise SettingsError("look_at is 9 numbers: origin, target, up") from None
+    if len(v) != 9 or not all(math.isfinite(x) and abs(x) <= MAX_LOOK_AT for x in v):
+        raise SettingsError(f"look_at is 9 finite numbers of at most {MAX_LOOK_AT:g} in size: "
+                            "origin, target, up")
+    o, t, up = (np.array(v[i:i + 3]) for i in (0, 3, 6))
+    forward = t - o
+    n = np.linalg.norm(forward)
+    if n < 1e-9 * max(1.0, np.abs(o).max()):
+        raise SettingsError("look_at: the camera's target is its origin")
+    if np.linalg.norm(np.cross(forward / n, up)) < 1e-6:
+        raise SettingsError("look_at: the up direction lies along the view (or is zero)")
+    return v
 
 
 def _one_of(name, value, allowed):
@@ -206,4 +243,4 @@ def _one_of(name, value, allowed):
 @functools.cache
 def _options() -> dict[str, Option]:
     return {f.name: Option(f.name, default=f.default, **f.metadata["option"])
-            for f in fields(Settings)}
+            for f in fields(Settings) if "option" in f.metadata}

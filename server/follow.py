@@ -7,7 +7,9 @@ mirror it.
 
 A state is the part of a page a class shares (ClassState): the scene, the resolution, how
 the panes advance, each pane's estimator settings and target spp, the lecture step,
-whether the renders are paused (a paused class costs no rendering), and whether a mistake
+whether the renders are paused (a paused class costs no rendering), the scene's parameters
+and the camera as the instructor moved them (and whether they are moving: the preview),
+and whether a mistake
 shown is still hidden (the followers reveal it with the instructor). Zoom,
 exposure, what a pane shows and the inspector stay each student's own. A follower sends the
 same set_pane messages as the instructor's page, so the server's render sharing serves the
@@ -41,6 +43,9 @@ class ClassState(StrictModel):
     step: Annotated[int, Field(ge=0, lt=1000)] | None = None
     paused: bool = False
     mistake_hidden: bool = False     # "spot the mistake" before the instructor reveals it
+    parameters: Annotated[dict[P.ParameterName, P.ParameterValue], Field(max_length=P.MAX_PARAMETERS)] = {}
+    look_at: Annotated[list[P.Coordinate], Field(min_length=9, max_length=9)] | None = None
+    moving: bool = False             # the instructor drags the camera or a parameter: previews
 
 
 class FollowError(Exception):

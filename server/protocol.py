@@ -134,8 +134,19 @@ class View(_Strict):
     heatmap: Literal[HEATMAPS] = "none"
 
 
+ParameterName = Annotated[str, Field(min_length=1, max_length=32, pattern=r"^[A-Za-z_]\w*$")]
+ParameterValue = Union[Annotated[float, Field(allow_inf_nan=False)],
+                       Annotated[str, Field(max_length=64)],
+                       Annotated[list[Annotated[float, Field(allow_inf_nan=False)]], Field(min_length=3, max_length=3)]]
+MAX_PARAMETERS = 32
+Coordinate = Annotated[float, Field(allow_inf_nan=False, ge=-1e6, le=1e6)]
+
+
 class SetPane(_Strict):
-    """Create or change a pane: its scene, render settings, target spp and what it shows."""
+    """Create or change a pane: its scene, render settings, target spp and what it shows;
+    the scene's <default> parameters changed (name -> a number, a colour's three or text,
+    checked against the ranges the scene declares) and its camera moved (look_at: origin,
+    target, up)."""
     type: Literal["set_pane"]
     pane: PaneId
     scene: SceneName
@@ -144,7 +155,10 @@ class SetPane(_Strict):
     view: View = View()
     paused: bool = False
     #: the scene's own size divided by this (whole pixels), unless the settings give a size
-    scale: Literal[1, 2, 4] = 1
+    #: (8: the preview while a camera moves)
+    scale: Literal[1, 2, 4, 8] = 1
+    parameters: Annotated[dict[ParameterName, ParameterValue], Field(max_length=MAX_PARAMETERS)] = {}
+    look_at: Annotated[list[Coordinate], Field(min_length=9, max_length=9)] | None = None
 
 
 class RemovePane(_Strict):

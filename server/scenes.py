@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from pathlab import resources
-from renderer import Render, Settings, load_scene
+from renderer import Render, SceneError, Settings, SettingsError, load_scene, scene_parameters
 
 from .protocol import SCENE_NAME
 
@@ -160,6 +160,7 @@ class SceneEntry:
     _reference_loaded: bool = False
     _downsampled: dict = field(default_factory=dict)
     _reference_lock: threading.Lock = field(default_factory=threading.Lock)
+    _parameters: tuple | None = None        # (the file's mtime, its Parameters)
 
     @property
     def title(self) -> str:
@@ -176,10 +177,45 @@ class SceneEntry:
     def has_reference(self) -> bool:
         return any(p.is_file() for p in self.reference_paths)
 
-    def scene(self):
-        """The compiled scene (from the catalog's cache: loaded once while its files are
-        unchanged; raises SceneError)."""
-        return self.cache.get(self.path)
+    def scene(self, parameters: dict | None = None):
+        """The compiled scene with `parameters` (checked values of its <default>s) instead of
+        the file's (from the catalog's cache: loaded once while its files are unchanged;
+        raises SceneError)."""
+        return self.cache.get(self.path, parameters or None)
+
+    def parameters(self) -> list:
+        """The file's <default> parameters (renderer.scene_parameters), read again when the
+        file changes; none for a file that does not parse (its render says why)."""
+        try:
+            stamp = self.path.stat().st_mtime_ns
+        except OSError:
+            return []
+        if self._parameters is None or self._parameters[0] != stamp:
+            try:
+                self._parameters = (stamp, scene_parameters(self.path))
+            except SceneError:
+                self._parameters = (stamp, [])
+        return self._parameters[1]
+
+    def check_parameters(self, values: dict) -> dict[str, str]:
+        """What a page asks of the parameters, checked: name -> the text substituted, those
+        equal to the file's default left out (so that equal scenes share their renders).
+        ValueError names the first that is unknown or out of its range."""
+        known = {p.name: p for p in self.parameters()}
+        out = {}
+        for name, value in sorted(values.items()):
+            p = known.get(name)
+            if p is None:
+                raise ValueError(f"the scene {self.name} has no parameter {name[:32]!r}"
+                                 + (f"; it has {', '.join(known)}" if known else ""))
+            try:
+                text = p.check(value)
+                if text != p.check(p.value) and text != p.value:
+                    out[name] = text
+            except SettingsError as e:
+                if p.kind == "text" or value != p.value:
+                    raise ValueError(str(e)) from None
+        return out
 
     def reference(self, width: int, height: int) -> np.ndarray | None:
         """The converged image at width x height, box-filtered down from the stored one when
@@ -249,4 +285,5 @@ class SceneCatalog:
         return self.entries.get(name)
 
     def listing(self) -> list[dict]:
-        return [{"name": e.name, "title": e.title, "has_reference": e.has_reference} for e in self.entries.values()]
+        return [{"name": e.name, "title": e.title, "has_reference": e.has_reference,
+                 "parameters": [p.to_json() for p in e.parameters()]} for e in self.entries.values()]

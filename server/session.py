@@ -56,6 +56,7 @@ class Pane:
     stats_dirty: bool = True
     ahead_sent: tuple | None = None     # (renders ahead, waiting for room) last sent
     info: dict = field(default_factory=dict)
+    scene: object = None                # the compiled scene, with the pane's parameters
 
     @property
     def layers(self) -> frozenset:
@@ -265,7 +266,11 @@ class Session:
             raise P.ProtocolError("limit", f"this server renders at most {cfg.max_spp} samples "
                                   f"per pixel (target_spp must be ≤ {cfg.max_spp})")
         try:
-            scene = await asyncio.to_thread(entry.scene)
+            parameters = entry.check_parameters(msg.parameters)
+        except ValueError as e:
+            raise P.ProtocolError("invalid_parameter", str(e)[:300]) from None
+        try:
+            scene = await asyncio.to_thread(entry.scene, parameters)
         except SceneError as e:
             raise P.ProtocolError("scene_error", str(e).splitlines()[0]) from None
         s = msg.settings
@@ -279,10 +284,11 @@ class Session:
         buffers = P.ALL_BUFFERS
         try:
             settings = Settings(**{**P.renderer_values(s), "width": width, "height": height},
-                                buffers=buffers, threads=cfg.render_threads)
+                                buffers=buffers, threads=cfg.render_threads,
+                                look_at=tuple(msg.look_at) if msg.look_at is not None else None)
         except SettingsError as e:
             raise P.ProtocolError("invalid_settings", str(e)) from None
-        key = (entry.name, settings.replace(buffers=()))
+        key = (entry.name, settings.replace(buffers=()), tuple(sorted(parameters.items())))
         old = self.panes.get(msg.pane)
         layers = layers_for(msg.view)
 
@@ -300,7 +306,9 @@ class Session:
             return
 
         reference = None
-        if entry.has_reference and settings.resolved(scene).max_depth == scene.integrator.max_depth:
+        # the reference is of the scene as its file has it: no parameter changed, the camera not moved
+        if (entry.has_reference and not parameters and settings.look_at is None
+                and settings.resolved(scene).max_depth == scene.integrator.max_depth):
             reference = await asyncio.to_thread(entry.reference, width, height)
         self.ctx.gen += 1
         sub = Subscriber(pane=msg.pane, gen=self.ctx.gen, target_spp=msg.target_spp,
@@ -313,10 +321,13 @@ class Session:
         except RenderLimit as e:
             raise P.ProtocolError("render_limit", str(e)) from None
         pane = Pane(spec=msg, key=key, settings=settings, gen=sub.gen, sub=sub, width=width,
-                    height=height, reference=P.encode_layer(reference) if reference is not None else None)
+                    height=height, reference=P.encode_layer(reference) if reference is not None else None,
+                    scene=scene)
         pane.info = {"scene_width": sw, "scene_height": sh, "scene_spp": int(scene.sensor.spp),
                      "scene_max_depth": int(scene.integrator.max_depth),
-                     "scene_rr_depth": int(scene.integrator.rr_depth)}
+                     "scene_rr_depth": int(scene.integrator.rr_depth),
+                     "parameters": parameters, "look_at": list(settings.look_at) if settings.look_at else None,
+                     "camera": P.clean_json(scene.view())}
         self.panes[msg.pane] = pane
         self.send(self._pane_message(pane))
         self._update_gates()
@@ -368,7 +379,7 @@ class Session:
         if not (msg.x < pane.width and msg.y < pane.height):
             raise P.ProtocolError("invalid_message", f"pixel ({msg.x}, {msg.y}) is outside the "
                                   f"{pane.width}×{pane.height} image")
-        scene = self.ctx.catalog.get(pane.key[0]).scene()
+        scene = pane.scene
         settings = pane.settings.replace(buffers=())
         async with self.ctx.inspect_lock:
             try:

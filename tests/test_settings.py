@@ -17,7 +17,9 @@ OPTIONS = Settings.options()
 
 
 def test_every_field_is_an_option_with_the_fields_default():
-    assert list(OPTIONS) == [f.name for f in dataclasses.fields(Settings)]
+    # but the camera a viewer moves (nine numbers, checked by check_look_at; not an option)
+    assert list(OPTIONS) == [f.name for f in dataclasses.fields(Settings) if f.name != "look_at"]
+    assert Settings().look_at is None
     default = Settings()
     for name, o in OPTIONS.items():
         assert getattr(default, name) == o.default, name

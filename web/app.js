@@ -10,6 +10,8 @@
 //   keys.js        the keys                       lecture.js  presentation, lecture, class link
 //   compare.js     the panes compared: A − B, A / B   save.js   PNG, EXR, CSV of a pane
 //   instructor.js  the instructor's panel
+//   parameters.js  the scene's parameters, the preview while something moves
+//   camera.js      orbit, pan and dolly the camera
 
 import { query } from "./state.js";
 import { connect } from "./connection.js";
@@ -21,6 +23,8 @@ import { wireKeys } from "./keys.js";
 import { wireScreens } from "./lecture.js";
 import { startInstructorPanel } from "./instructor.js";
 import { wireSave } from "./save.js";
+import { wireParameters } from "./parameters.js";
+import { wireCamera } from "./camera.js";
 
 if (query.get("instructor") === "1") startInstructorPanel();
 wireForm();
@@ -28,6 +32,8 @@ wireView();
 wireStats();
 wireKeys();
 wireSave();
+wireParameters();
+wireCamera();
 wireScreens();
 buildPanes();
 connect();

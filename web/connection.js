@@ -13,6 +13,7 @@ import { applyClassState, publishClass } from "./lecture.js";
 import { onDownload } from "./save.js";
 
 const REFUSED_RETRY_MS = 10000;
+const PREVIEW_SPP = 4;       // what a pane renders while the camera or a parameter moves
 let ws = null;
 let reconnectDelay = 500;
 let refusal = null;        // the server's connection_limit message, shown until a connection is let in
@@ -65,9 +66,14 @@ function paneMessage(p) {
   const options = state.welcome?.settings?.options ?? {};
   const settings = Object.fromEntries(Object.entries(p.settings)
     .filter(([k, v]) => v !== null || (options[k] && options[k].default !== null)));
-  // a reduced resolution: the server divides the scene's size (the page need not know it)
-  return { type: "set_pane", pane: p.id, scene: state.scene, settings, target_spp: p.target_spp,
-    view: { component, heatmap: d.heatmap }, paused: state.paused, scale: state.scale };
+  // a reduced resolution: the server divides the scene's size (the page need not know it);
+  // while the camera or a parameter moves, a preview: a quarter of that and a few samples
+  const scale = state.moving ? Math.min(8, Math.max(4, 4 * state.scale)) : state.scale;
+  const msg = { type: "set_pane", pane: p.id, scene: state.scene, settings, target_spp: state.moving ? Math.min(p.target_spp, PREVIEW_SPP) : p.target_spp,
+    view: { component, heatmap: d.heatmap }, paused: state.paused && !state.moving, scale };
+  if (Object.keys(state.parameters).length) msg.parameters = state.parameters;
+  if (state.lookAt) msg.look_at = state.lookAt;
+  return msg;
 }
 
 export const sendPane = (p) => state.scene && send(paneMessage(p));

@@ -10,6 +10,7 @@ import { updateHeads, setPaneCount } from "./panes.js";
 import { PRESETS, applyPreset } from "./presets.js";
 import { clearInspect } from "./pointer.js";
 import { scheduleStats } from "./stats.js";
+import { buildParameters } from "./parameters.js";
 
 // the words the form shows for some choices (any other choice shows as its name)
 const CHOICE_LABELS = { light_selection: { power: "by power", uniform: "uniform", tree: "light tree" },
@@ -94,6 +95,7 @@ export function fillForm(msg) {
   presetSel.replaceChildren(new Option("— choose a comparison —", ""),
     ...PRESETS.filter((p) => names.includes(p.scene)).map((p) => new Option(p.label, p.id)));
   loadForm(selectedPane());
+  buildParameters();
 }
 
 /** Show the settings of a pane in the form (once the server said what they may be). */
@@ -198,6 +200,9 @@ export function wireForm() {
   $("scene").addEventListener("change", () => {
     state.scene = $("scene").value;
     state.paused = false;
+    state.parameters = {};       // another scene: its own parameters and camera
+    state.lookAt = null;
+    buildParameters();
     clearInspect();
     state.view.fitted = true;
     sendAll();

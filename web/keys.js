@@ -6,6 +6,7 @@ import { control } from "./connection.js";
 import { selectPane } from "./panes.js";
 import { fit, normaliseExposure, setExposure, setShowReference, toggleHeatmap, zoomBy } from "./view.js";
 import { goStep, presenting, revealMistake, setPresenting } from "./lecture.js";
+import { setCameraMode } from "./camera.js";
 
 function toggleHelp(show) {
   const help = $("help");
@@ -56,6 +57,7 @@ function onKey(ev) {
   else if (k === " ") control(state.paused ? "resume" : "pause");
   else if (k === "s" || k === "S") control("step");
   else if (k === "h" || k === "H") toggleHeatmap();
+  else if (k === "c" || k === "C") setCameraMode(!state.cameraMode);
   else if (k === "m" || k === "M") revealMistake();
   else if (/^[1-6]$/.test(k) && Number(k) <= state.panes.length) selectPane(Number(k) - 1);
   else handled = false;

@@ -9,6 +9,7 @@ import { buildPanes, selectPane, updateHeads } from "./panes.js";
 import { setupFolding } from "./layout.js";
 import { clearInspect } from "./pointer.js";
 import { scheduleStats } from "./stats.js";
+import { buildParameters } from "./parameters.js";
 
 // what a follower keeps its own: how it looks at the instructor's renders
 const OWN_CONTROLS = new Set(["exposure", "component", "bounce", "heatmap", "heat-max", "colormap", "inspect-on-click"]);
@@ -46,6 +47,11 @@ function showSetup(setup) {
   syncChanged();
   state.paused = Boolean(setup.paused);
   state.panes = panes;
+  // a class shows the instructor's scene parameters and camera; a lecture step the file's own
+  const params = setup.parameters ?? {};
+  if (JSON.stringify(params) !== JSON.stringify(state.parameters) || newImage) { state.parameters = params; buildParameters(); }
+  state.lookAt = setup.look_at ?? null;
+  state.moving = Boolean(setup.moving);
   // a step with a mistake hides it until revealed; a class says whether its instructor has
   state.mistakeHidden = setup.mistake_hidden ?? panes.some((p) => p.settings.mistake);
   if (state.selected >= panes.length) state.selected = 0;
@@ -121,7 +127,8 @@ function classState() {
     seconds: state.sync === "time" ? state.timeBudget : undefined,
     panes: state.panes.map((p) => ({ settings: Object.fromEntries(Object.entries(p.settings).filter(([, v]) => v !== null)),
       target_spp: p.target_spp })),
-    step: classroom.step ?? undefined, paused: state.paused, mistake_hidden: state.mistakeHidden };
+    step: classroom.step ?? undefined, paused: state.paused, mistake_hidden: state.mistakeHidden,
+    parameters: state.parameters, look_at: state.lookAt ?? undefined, moving: state.moving };
 }
 
 export function publishClass() {

@@ -6,6 +6,8 @@ import { renderInspector } from "./inspector.js";
 import { send } from "./connection.js";
 import { selectPane } from "./panes.js";
 import { drawOverlays, panTo, readout, toImage, zoomBy } from "./view.js";
+import { cameraDown, cameraDrag, cameraMode, dolly } from "./camera.js";
+import { preview } from "./parameters.js";
 
 export function attachPointer(wrap, pane) {
   let drag = null;
@@ -13,16 +15,20 @@ export function attachPointer(wrap, pane) {
   let pinch = null;                  // two fingers: { d: their distance at the start, zoom }
   const spread = () => { const [a, b] = [...touches.values()]; return Math.hypot(a[0] - b[0], a[1] - b[1]) || 1; };
   const middle = () => { const [a, b] = [...touches.values()]; return { clientX: (a[0] + b[0]) / 2, clientY: (a[1] + b[1]) / 2 }; };
+  wrap.addEventListener("contextmenu", (ev) => { if (cameraMode()) ev.preventDefault(); });
   wrap.addEventListener("pointerdown", (ev) => {
-    if (ev.button !== 0) return;
+    const camera = cameraDown(ev);
+    if (ev.button !== 0 && !(camera && ev.button === 2)) return;
     try { wrap.setPointerCapture(ev.pointerId); } catch (e) { /* a pointer already gone */ }
     if (ev.pointerType === "touch") touches.set(ev.pointerId, [ev.clientX, ev.clientY]);
-    if (touches.size === 2) { drag = null; pinch = { d: spread(), zoom: state.view.zoom }; return; }
-    drag = { id: ev.pointerId, x: ev.clientX, y: ev.clientY, cx: state.view.cx, cy: state.view.cy, moved: false };
+    if (touches.size === 2) { drag = null; pinch = { d: spread(), zoom: state.view.zoom, camera: cameraMode() }; return; }
+    drag = { id: ev.pointerId, x: ev.clientX, y: ev.clientY, cx: state.view.cx, cy: state.view.cy, moved: false,
+      camera, panning: ev.button === 2, lx: ev.clientX, ly: ev.clientY };
   });
   wrap.addEventListener("pointermove", (ev) => {
     if (touches.has(ev.pointerId)) touches.set(ev.pointerId, [ev.clientX, ev.clientY]);
     if (pinch && touches.size === 2) {
+      if (pinch.camera) { const d = spread(); dolly(pinch.d / d); pinch.d = d; return; }   // fingers apart: closer
       zoomBy(pinch.zoom * spread() / pinch.d / state.view.zoom, toImage(wrap, middle()));
       return;
     }
@@ -30,14 +36,16 @@ export function attachPointer(wrap, pane) {
     if (!drag || drag.id !== ev.pointerId) return;
     const dx = ev.clientX - drag.x, dy = ev.clientY - drag.y;
     if (Math.abs(dx) + Math.abs(dy) > 3) { drag.moved = true; wrap.classList.add("dragging"); }
-    if (drag.moved) panTo(drag.cx - dx / state.view.zoom, drag.cy - dy / state.view.zoom);
+    if (drag.moved && drag.camera) { cameraDrag(ev, ev.clientX - drag.lx, ev.clientY - drag.ly, drag.panning); drag.lx = ev.clientX; drag.ly = ev.clientY; }
+    else if (drag.moved) panTo(drag.cx - dx / state.view.zoom, drag.cy - dy / state.view.zoom);
   });
   const end = (ev) => {
     touches.delete(ev.pointerId);
-    if (touches.size < 2) pinch = null;
+    if (touches.size < 2 && pinch) { if (pinch.camera) preview(false); pinch = null; }
     if (!drag || drag.id !== ev.pointerId) return;
     wrap.classList.remove("dragging");
     const clicked = !drag.moved;
+    if (drag.camera && drag.moved) preview(false);       // still again: render progressively
     drag = null;
     if (clicked && ev.type === "pointerup") {
       const idx = state.panes.indexOf(pane);
@@ -50,6 +58,7 @@ export function attachPointer(wrap, pane) {
   wrap.addEventListener("pointerleave", () => { $("hover-info").textContent = ""; });
   wrap.addEventListener("wheel", (ev) => {
     ev.preventDefault();
+    if (cameraMode() || ev.altKey) { dolly(ev.deltaY < 0 ? 1 / 1.1 : 1.1); return; }
     zoomBy(ev.deltaY < 0 ? 1.15 : 1 / 1.15, toImage(wrap, ev));
   }, { passive: false });
 }

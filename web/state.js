@@ -29,6 +29,10 @@ export const state = {
     colormap: "viridis", showReference: false, compare: "none", compareWith: 0, compareRange: -1 },
   view: { zoom: 1, cx: 0, cy: 0, fitted: true },
   plotX: "spp",
+  parameters: {},          // the scene's parameters changed: name -> value (parameters.js)
+  lookAt: null,            // the camera moved: origin, target, up (9 numbers), or the scene's (camera.js)
+  cameraMode: false,       // a drag in the image moves the camera
+  moving: false,           // the camera or a parameter is being dragged: preview at low resolution
   inspect: null,           // { pane, result }
   mistakeHidden: false,    // "spot the mistake": which pane is wrong, and how, is not shown yet
 };

@@ -25,7 +25,7 @@ from .spheres import AnalyticSpheres
 from .. import vec
 # the module, not its names: renderer.bsdfs imports the scene package (see builders.py)
 from .. import bsdfs
-from ..camera import make_camera
+from ..camera import make_camera, view_of
 from .description import BSDFDesc, SceneDescription, ShapeDesc
 from ..errors import SceneError
 from ..textures import MeshAttribute, Where
@@ -634,5 +634,10 @@ class Scene:
             off = np.where(into, np.maximum(off, np.abs(inset)), off)
         return surf_p + np.copysign(off, cos) * ng
 
-    def camera(self, width=None, height=None):
-        return make_camera(self.sensor, width, height)
+    def camera(self, width=None, height=None, look_at=None):
+        """The sensor's camera (look_at: moved to origin, target, up; camera.make_camera)."""
+        return make_camera(self.sensor, width, height, look_at)
+
+    def view(self) -> dict:
+        """The camera as a viewer starts moving it (camera.view_of)."""
+        return view_of(self.sensor, self.bbox)

@@ -346,11 +346,13 @@ def _server_limits(command):
 @click.option("--lecture", type=click.Path(dir_okay=False),
               help="a lecture file (JSON: the steps ← and → go through in presentation mode); "
                    "default: the built-in lecture")
-def serve(host, port, scene, scene_dirs, lecture, **limits):
+@click.option("--scene-uploads", type=click.Choice(server.UPLOAD_MODES), default="loopback", show_default=True,
+              help="who may open a scene of their own from the page: pages on this machine, all, none")
+def serve(host, port, scene, scene_dirs, lecture, scene_uploads, **limits):
     """Start the web viewer (open http://HOST:PORT in a browser; add ?instructor=1 for the
     panel of connected viewers and renders)."""
     server.serve(host=host, port=port, scene=scene, scene_dirs=list(scene_dirs) or None, lecture=lecture,
-                 **limits)
+                 scene_uploads=scene_uploads, **limits)
 
 
 def _fail(message, code=2):

@@ -32,10 +32,11 @@ def scene_parameters(path):
     return scene_parameters(path)
 
 
-def load_scene(path, defaults: dict | None = None):
-    """Load a Mitsuba 3 XML scene and compile it (BVH, lights) for rendering."""
+def load_scene(path, defaults: dict | None = None, confine=None):
+    """Load a Mitsuba 3 XML scene and compile it (BVH, lights) for rendering. confine: a
+    folder outside which the scene may name no file (a scene sent by a page)."""
     from .scene import Scene, load_description
-    return Scene(load_description(path, defaults))
+    return Scene(load_description(path, defaults, confine))
 
 
 __all__ = [

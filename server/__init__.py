@@ -6,9 +6,9 @@
 LIMITS (server.config) describes the server's limits with their defaults, for command lines;
 reading it loads no web framework: create_app and serve are imported when first asked for.
 """
-from .config import HOST, LIMITS, PORT, SCENE, Limit
+from .config import HOST, LIMITS, PORT, SCENE, UPLOAD_MODES, Limit
 
-__all__ = ["create_app", "serve", "LIMITS", "Limit", "HOST", "PORT", "SCENE"]
+__all__ = ["create_app", "serve", "LIMITS", "Limit", "HOST", "PORT", "SCENE", "UPLOAD_MODES"]
 
 
 def __getattr__(name: str):

@@ -20,6 +20,7 @@ connection (pings are free) and connections per client address. Each refusal is 
 from __future__ import annotations
 
 import asyncio
+import ipaddress
 import json
 import logging
 import threading
@@ -37,9 +38,10 @@ from . import protocol as P
 from .follow import Classroom, FollowError
 from .downloads import Downloads
 from .hub import THREAD_PREFIX, Hub, cpu_cores
-from .config import ServerConfig
+from .config import UPLOAD_MODES, ServerConfig
 from .lecture import load_lecture
-from .scenes import SceneCatalog
+from .scenes import SceneCatalog, describe
+from .uploads import UploadError, Uploads
 from .session import Session
 from .warptest import router as warptest_router
 
@@ -75,10 +77,24 @@ class ServerContext:
                            "max_message_bytes": P.MAX_MESSAGE_BYTES,
                            "max_memory_mib": c.max_memory_mib,
                            "max_messages_per_second": c.max_messages_per_second,
-                           "max_connections_per_client": c.max_connections_per_client},
+                           "max_connections_per_client": c.max_connections_per_client,
+                           "max_upload_mib": c.max_upload_mib},
                 # what a pane may choose, the page's form: every setting with its default,
                 # choices or range and help, the mistakes with their rules and needs
                 "settings": P.settings_schema()}
+
+    def may_open(self, address: str) -> bool:
+        """Whether a page from `address` may open a scene of its own (ServerConfig.scene_uploads)."""
+        mode = self.config.scene_uploads
+        if self.config.max_upload_mib <= 0 or mode == "none":
+            return False
+        return mode == "all" or is_loopback_address(address)
+
+    def open_refusal(self) -> str:
+        if self.config.max_upload_mib <= 0 or self.config.scene_uploads == "none":
+            return "this server opens no scenes from pages"
+        return ("this server opens scenes only from pages on its own machine (the instructor's "
+                "can allow every page: pathlab serve --scene-uploads all)")
 
     def status(self) -> dict:
         """The instructor's view: every connected viewer and every render held."""
@@ -101,7 +117,9 @@ def create_app(scene_dirs=None, max_renders: int = ServerConfig.max_renders,
                max_messages_per_second: float = ServerConfig.max_messages_per_second,
                max_connections_per_client: int = ServerConfig.max_connections_per_client,
                render_factory=None, preload: bool = False, lecture=None,
-               max_scene_memory_mib: int = ServerConfig.max_scene_memory_mib) -> FastAPI:
+               max_scene_memory_mib: int = ServerConfig.max_scene_memory_mib,
+               max_upload_mib: int = ServerConfig.max_upload_mib,
+               scene_uploads: str = ServerConfig.scene_uploads) -> FastAPI:
     """The viewer app. scene_dirs: folders of *.xml scenes (None: the built-in scenes); the
     caps bound the renders held (count and MiB), pixels per side, target spp, messages a
     second per connection and connections per client address. render_threads (default 1)
@@ -109,15 +127,21 @@ def create_app(scene_dirs=None, max_renders: int = ServerConfig.max_renders,
     threads. render_factory replaces renderer.Render (for tests). lecture: the path of a
     lecture file (None: the built-in one; server.lecture), checked now: a LectureError if bad.
     max_scene_memory_mib bounds the compiled scenes kept for the next render (server.scenes:
-    a scene is parsed once while its files are unchanged)."""
+    a scene is parsed once while its files are unchanged). max_upload_mib and scene_uploads:
+    the scenes pages may open from their own files (server.uploads: the size, and who may,
+    'loopback', 'all' or 'none')."""
+    if scene_uploads not in UPLOAD_MODES:
+        raise ValueError(f"scene_uploads must be one of {', '.join(UPLOAD_MODES)}, not {scene_uploads!r}")
     threads = render_threads or 1
     config = ServerConfig(max_renders=max_renders, max_memory_mib=max_memory_mib,
                           max_resolution=max_resolution, max_spp=max_spp,
                           max_messages_per_second=max_messages_per_second,
                           max_connections_per_client=max_connections_per_client,
                           max_scene_memory_mib=max_scene_memory_mib, render_threads=threads,
-                          default_scene=default_scene)
+                          default_scene=default_scene, max_upload_mib=max_upload_mib,
+                          scene_uploads=scene_uploads)
     catalog = SceneCatalog(scene_dirs, max_scene_memory_mib << 20)
+    catalog.opened = uploads = Uploads(catalog, max_upload_mib << 20)
     hub = Hub(max_renders, render_factory, workers=max(1, cpu_cores() // threads),
               max_memory=max_memory_mib << 20)
     ctx = ServerContext(config, catalog, hub)
@@ -133,6 +157,7 @@ def create_app(scene_dirs=None, max_renders: int = ServerConfig.max_renders,
                                  name="pathlab-preload").start()
         yield
         await asyncio.to_thread(ctx.hub.shutdown)
+        uploads.close()
 
     app = FastAPI(title="PathLab viewer", lifespan=lifespan, docs_url=None, redoc_url=None,
                   openapi_url=None)
@@ -154,6 +179,40 @@ def create_app(scene_dirs=None, max_renders: int = ServerConfig.max_renders,
     @app.get("/api/scenes")
     async def scenes():
         return {"scenes": catalog.listing(), "default_scene": ctx.welcome()["default_scene"]}
+
+    @app.post("/api/scenes/open")
+    async def open_scene(request: Request, filename: str = ""):
+        """A scene file (or a zip of one with its files) that a page opens: the listing entry
+        of the scene, named for that page only (server.uploads)."""
+        address = request.client.host if request.client else "?"
+        if not same_origin(request.headers.get("origin"), request.headers.get("host")):
+            return JSONResponse({"detail": "only pages of this server may open scenes"}, status_code=403)
+        if not ctx.may_open(address):
+            return JSONResponse({"detail": ctx.open_refusal()}, status_code=403)
+        limit = max_upload_mib << 20
+        declared = request.headers.get("content-length", "")
+        if declared.isdigit() and int(declared) > limit:
+            return JSONResponse({"detail": f"the file is {int(declared) / 2**20:.1f} MiB; this server "
+                                           f"opens scenes of at most {max_upload_mib} MiB"}, status_code=413)
+        data = bytearray()
+        async for chunk in request.stream():
+            data += chunk
+            if len(data) > limit:
+                return JSONResponse({"detail": f"the file is larger than {max_upload_mib} MiB, the most "
+                                               f"this server opens"}, status_code=413)
+        try:
+            entry = await asyncio.to_thread(uploads.open, filename[:200], bytes(data))
+        except UploadError as e:
+            return JSONResponse({"detail": e.message}, status_code=e.status)
+        return describe(entry)
+
+    @app.get("/api/scenes/opened/{name}")
+    async def opened_scene(name: str):
+        """A scene a page opened, for the class that follows it (who knows its name)."""
+        entry = catalog.get_opened(name)
+        if entry is None:
+            return JSONResponse({"detail": "no such scene: it was not opened here, or was closed"}, status_code=404)
+        return describe(entry)
 
     @app.get("/api/status")
     async def status():
@@ -231,6 +290,16 @@ def alive_render_threads() -> int:
     """The scheduler's worker threads still alive (at most its `workers`; they end a moment
     after the last render stops)."""
     return sum(1 for t in threading.enumerate() if t.name.startswith(THREAD_PREFIX))
+
+
+def is_loopback_address(address: str) -> bool:
+    """127.0.0.0/8, ::1 and localhost."""
+    if address == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(address).is_loopback
+    except ValueError:
+        return False
 
 
 def same_origin(origin: str | None, host: str | None) -> bool:

@@ -12,6 +12,8 @@ from dataclasses import dataclass, field, fields
 HOST = "127.0.0.1"          # the loopback: another machine reaches the server only when asked
 PORT = 8000
 SCENE = "cbox"              # the scene a page opens with
+#: who may open a scene of their own from the page (server/uploads.py)
+UPLOAD_MODES = ("loopback", "all", "none")
 
 
 def limit(default, minimum, help_text):
@@ -27,6 +29,9 @@ class ServerConfig:
     max_messages_per_second: float = limit(20.0, 0.1, "messages a page may send a second (pings aside)")
     max_connections_per_client: int = limit(16, 1, "connections from one address")
     max_scene_memory_mib: int = limit(2048, 1, "MiB of compiled scenes kept for the next render")
+    max_upload_mib: int = limit(32, 0, "MiB of a scene a page may open from its own files (0: none)")
+    #: who may open a scene of their own: pages on the server's machine (loopback), all, none
+    scene_uploads: str = "loopback"
     render_threads: int = 1
     default_scene: str | None = None
 

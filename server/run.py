@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from .app import create_app
-from .config import HOST, LIMITS, PORT, SCENE
+from .config import HOST, LIMITS, PORT, SCENE, UPLOAD_MODES
 from .lecture import LectureError
 
 
@@ -88,6 +88,9 @@ def main(argv=None) -> None:
     ap.add_argument("--scene-dir", action="append", dest="scene_dirs",
                     help="a folder of scenes to offer (repeatable; default: the built-in scenes)")
     ap.add_argument("--lecture", help="a lecture file (JSON) instead of the built-in lecture")
+    ap.add_argument("--scene-uploads", choices=UPLOAD_MODES, default="loopback",
+                    help="who may open a scene of their own from the page (default: pages on this machine)")
     add_limit_options(ap)
     a = ap.parse_args(argv)
-    serve(a.host, a.port, a.scene, a.scene_dirs, lecture=a.lecture, **limit_options(a))
+    serve(a.host, a.port, a.scene, a.scene_dirs, lecture=a.lecture, scene_uploads=a.scene_uploads,
+          **limit_options(a))

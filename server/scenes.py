@@ -41,13 +41,14 @@ BVH_BYTES_PER_TRIANGLE = 128
 _NAMED = re.compile(rb'(?:value|filename)\s*=\s*"([^"]+)"')
 
 
-def scene_key(path, defaults=None) -> str:
-    """What a compiled scene depends on: the bytes of its file, the defaults, and the size
-    and modification time of every file that an attribute of it names (its meshes, images,
-    included files), relative to its folder or absolute."""
+def scene_key(path, defaults=None, confine=None) -> str:
+    """What a compiled scene depends on: the bytes of its file, the defaults, the folder it
+    is confined to, and the size and modification time of every file that an attribute of
+    it names (its meshes, images, included files), relative to its folder or absolute."""
     path = Path(path)
     data = path.read_bytes()
     h = hashlib.sha256(data)
+    h.update(repr(str(confine)).encode())
     h.update(repr(sorted((str(k), str(v)) for k, v in (defaults or {}).items())).encode())
     for name in sorted(set(_NAMED.findall(data))):
         try:
@@ -105,8 +106,8 @@ class SceneCache:
         self._lock = threading.Lock()
         self._loading: dict = {}                         # key -> lock of the load under way
 
-    def get(self, path, defaults=None):
-        key = scene_key(path, defaults)
+    def get(self, path, defaults=None, confine=None):
+        key = scene_key(path, defaults, confine)
         with self._lock:
             scene = self._hit(key)
             if scene is not None:
@@ -117,7 +118,7 @@ class SceneCache:
                 scene = self._hit(key)
             if scene is None:
                 try:
-                    scene = load_scene(str(path), dict(defaults) if defaults else None)
+                    scene = load_scene(str(path), dict(defaults) if defaults else None, confine)
                     prepare(scene)
                 finally:
                     with self._lock:
@@ -161,6 +162,10 @@ class SceneEntry:
     _downsampled: dict = field(default_factory=dict)
     _reference_lock: threading.Lock = field(default_factory=threading.Lock)
     _parameters: tuple | None = None        # (the file's mtime, its Parameters)
+    #: a scene opened from a page (server/uploads.py): the folder it may read files from
+    confine: Path | None = None
+    #: what to call it without a title of its own (an opened file's name)
+    shown_name: str | None = None
 
     @property
     def title(self) -> str:
@@ -171,7 +176,7 @@ class SceneEntry:
         except OSError:
             head = ""
         m = TITLE.search(head[:head.find("<scene") if "<scene" in head else len(head)])
-        return m.group(1) if m else self.name.replace("_", " ").capitalize()
+        return m.group(1) if m else (self.shown_name or self.name.replace("_", " ").capitalize())
 
     @property
     def has_reference(self) -> bool:
@@ -181,7 +186,7 @@ class SceneEntry:
         """The compiled scene with `parameters` (checked values of its <default>s) instead of
         the file's (from the catalog's cache: loaded once while its files are unchanged;
         raises SceneError)."""
-        return self.cache.get(self.path, parameters or None)
+        return self.cache.get(self.path, parameters or None, self.confine)
 
     def parameters(self) -> list:
         """The file's <default> parameters (renderer.scene_parameters), read again when the
@@ -266,6 +271,7 @@ class SceneCatalog:
         dirs = [BUILTIN_SCENES] if builtin else [Path(d) for d in scene_dirs]
         self.dirs = [d.resolve() for d in dirs]
         self.entries: dict[str, SceneEntry] = {}
+        self.opened = None          # server.uploads.Uploads: the scenes pages opened, unlisted
         for d in self.dirs:
             if not d.is_dir():
                 continue
@@ -282,8 +288,17 @@ class SceneCatalog:
     def get(self, name: str) -> SceneEntry | None:
         if not isinstance(name, str) or not SCENE_NAME.match(name):
             return None
-        return self.entries.get(name)
+        return self.entries.get(name) or self.get_opened(name)
+
+    def get_opened(self, name: str) -> SceneEntry | None:
+        """A scene opened from a page (by the name only that page and its class know)."""
+        return self.opened.get(name) if self.opened is not None and SCENE_NAME.match(name or "") else None
 
     def listing(self) -> list[dict]:
-        return [{"name": e.name, "title": e.title, "has_reference": e.has_reference,
-                 "parameters": [p.to_json() for p in e.parameters()]} for e in self.entries.values()]
+        return [describe(e) for e in self.entries.values()]
+
+
+def describe(entry: SceneEntry) -> dict:
+    """A scene as the page lists it: name, title, whether it has a reference, its parameters."""
+    return {"name": entry.name, "title": entry.title, "has_reference": entry.has_reference,
+            "parameters": [p.to_json() for p in entry.parameters()]}

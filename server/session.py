@@ -144,7 +144,7 @@ class Session:
 
     async def run(self):
         self.ctx.sessions.add(self)
-        self.send(self.ctx.welcome())
+        self.send({**self.ctx.welcome(), "can_open": self.ctx.may_open(self.address)})
         sender = asyncio.create_task(self._sender())
         reader = asyncio.create_task(self._reader())
         try:

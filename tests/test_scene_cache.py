@@ -22,9 +22,9 @@ def loads(monkeypatch):
     calls = []
     real = scenes_module.load_scene
 
-    def counted(path, defaults=None):
+    def counted(path, defaults=None, confine=None):
         calls.append((os.path.basename(path), defaults))
-        return real(path, defaults)
+        return real(path, defaults, confine)
     monkeypatch.setattr(scenes_module, "load_scene", counted)
     return calls
 

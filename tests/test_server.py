@@ -1092,7 +1092,7 @@ def test_pathlab_serve_takes_the_servers_options_and_warns_beyond_the_loopback(m
     monkeypatch.setattr(uvicorn, "run", lambda app, **kw: started.append((app, kw)))
     d = ServerConfig()
     names = ("max_renders", "max_memory_mib", "max_resolution", "max_spp", "max_messages_per_second",
-             "max_connections_per_client", "max_scene_memory_mib")
+             "max_connections_per_client", "max_scene_memory_mib", "max_upload_mib")
     assert tuple(limit.name for limit in LIMITS) == names
     params = inspect.signature(create_app).parameters
     assert all(params[n].default == getattr(d, n) for n in names)
@@ -1108,7 +1108,8 @@ def test_pathlab_serve_takes_the_servers_options_and_warns_beyond_the_loopback(m
     assert "warning" not in capsys.readouterr().err
     args = ["--host", "0.0.0.0", "--port", "1", "--max-renders", "9", "--max-memory", "77",
             "--max-resolution", "128", "--max-spp", "99", "--max-messages-per-second", "3",
-            "--max-connections-per-client", "5", "--max-scene-memory", "300", "--scene-dir", str(run.Path(__file__).parents[1] / "scenes")]
+            "--max-connections-per-client", "5", "--max-scene-memory", "300", "--max-upload", "4",
+            "--scene-uploads", "all", "--scene-dir", str(run.Path(__file__).parents[1] / "scenes")]
     run.main(args)
     err = capsys.readouterr().err
     assert "warning: 0.0.0.0 is reachable from other machines" in err and "9 renders" in err
@@ -1119,7 +1120,9 @@ def test_pathlab_serve_takes_the_servers_options_and_warns_beyond_the_loopback(m
     assert configs[1] == configs[2]
     c = configs[2]
     assert (c.max_renders, c.max_memory_mib, c.max_resolution, c.max_spp, c.max_messages_per_second,
-            c.max_connections_per_client, c.max_scene_memory_mib) == (9, 77, 128, 99, 3.0, 5, 300)
+            c.max_connections_per_client, c.max_scene_memory_mib, c.max_upload_mib, c.scene_uploads) == (
+        9, 77, 128, 99, 3.0, 5, 300, 4, "all")
+    assert configs[0].scene_uploads == "loopback"
     assert all(kw["host"] == "0.0.0.0" for _, kw in started[1:])
     assert run.is_loopback("127.0.0.1") and run.is_loopback("::1") and run.is_loopback("localhost")
     assert not run.is_loopback("0.0.0.0") and not run.is_loopback("192.168.1.10")

@@ -11,7 +11,7 @@
 //   compare.js     the panes compared: A − B, A / B   save.js   PNG, EXR, CSV of a pane
 //   instructor.js  the instructor's panel
 //   parameters.js  the scene's parameters, the preview while something moves
-//   camera.js      orbit, pan and dolly the camera
+//   camera.js      orbit, pan and dolly the camera    opened.js   a scene opened from a file
 
 import { query } from "./state.js";
 import { connect } from "./connection.js";
@@ -25,6 +25,7 @@ import { startInstructorPanel } from "./instructor.js";
 import { wireSave } from "./save.js";
 import { wireParameters } from "./parameters.js";
 import { wireCamera } from "./camera.js";
+import { wireOpen } from "./opened.js";
 
 if (query.get("instructor") === "1") startInstructorPanel();
 wireForm();
@@ -34,6 +35,7 @@ wireKeys();
 wireSave();
 wireParameters();
 wireCamera();
+wireOpen();
 wireScreens();
 buildPanes();
 connect();

@@ -11,6 +11,7 @@ import { PRESETS, applyPreset } from "./presets.js";
 import { clearInspect } from "./pointer.js";
 import { scheduleStats } from "./stats.js";
 import { buildParameters } from "./parameters.js";
+import { showOpen } from "./opened.js";
 
 // the words the form shows for some choices (any other choice shows as its name)
 const CHOICE_LABELS = { light_selection: { power: "by power", uniform: "uniform", tree: "light tree" },
@@ -83,10 +84,12 @@ function fillSettings(sc) {
 
 /** The choices the server offers (its welcome message): scenes, settings, mistakes, presets, limits. */
 export function fillForm(msg) {
+  for (const s of state.opened) if (!msg.scenes.some((t) => t.name === s.name)) msg.scenes.push(s);
+  showOpen(msg);
   const names = msg.scenes.map((s) => s.name);
   if (!names.includes(state.scene)) state.scene = query.get("scene") && names.includes(query.get("scene")) ? query.get("scene") : msg.default_scene;
   const sel = $("scene");
-  sel.replaceChildren(...msg.scenes.map((s) => new Option(`${s.title || s.name}${s.has_reference ? "  ◆" : ""}`, s.name)));
+  sel.replaceChildren(...msg.scenes.map((s) => new Option(`${s.title || s.name}${s.has_reference ? "  ◆" : ""}${state.opened.includes(s) ? " (opened)" : ""}`, s.name)));
   sel.value = state.scene;
   sel.title = "◆ = a converged reference image exists";
   $("target-spp").max = msg.limits.max_spp;

@@ -10,6 +10,7 @@ import { setupFolding } from "./layout.js";
 import { clearInspect } from "./pointer.js";
 import { scheduleStats } from "./stats.js";
 import { buildParameters } from "./parameters.js";
+import { fetchOpened } from "./opened.js";
 
 // what a follower keeps its own: how it looks at the instructor's renders
 const OWN_CONTROLS = new Set(["exposure", "component", "bounce", "heatmap", "heat-max", "colormap", "inspect-on-click"]);
@@ -28,6 +29,11 @@ export function setPresenting(on) {
  * same count keep their canvases; a new scene or resolution is fitted afresh. */
 function showSetup(setup) {
   const names = state.welcome?.scenes.map((s) => s.name) || [];
+  if (!names.includes(setup.scene) && setup.scene.startsWith("upload-") && classroom.following) {
+    // a scene the instructor opened from a file: its name is the class's to ask for
+    fetchOpened(setup.scene).then(() => showSetup(setup), (e) => notice(`the instructor's scene: ${e.message || e}`));
+    return;
+  }
   if (!names.includes(setup.scene)) { notice(`this server has no scene ${setup.scene}`); return; }
   const scale = setup.scale ?? state.scale;
   const newImage = setup.scene !== state.scene || scale !== state.scale;

@@ -29,6 +29,7 @@ export const state = {
     colormap: "viridis", showReference: false, compare: "none", compareWith: 0, compareRange: -1 },
   view: { zoom: 1, cx: 0, cy: 0, fitted: true },
   plotX: "spp",
+  opened: [],              // scenes this page opened from its own files (opened.js)
   parameters: {},          // the scene's parameters changed: name -> value (parameters.js)
   lookAt: null,            // the camera moved: origin, target, up (9 numbers), or the scene's (camera.js)
   cameraMode: false,       // a drag in the image moves the camera

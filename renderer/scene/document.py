@@ -25,8 +25,10 @@ class SceneDocument:
     """The file as a whole: its ids and what is built of them, the references being built
     (cycles), aliases, search folders, includes, defaults and the warnings."""
 
-    def __init__(self, path: str):
+    def __init__(self, path: str, confine: str | None = None):
         self.file = path
+        #: a folder that every file the scene names must lie in (a scene a page sent), or None
+        self.confine = os.path.realpath(confine) if confine is not None else None
         self.objects: dict[str, tuple[str, Node, Any]] = {}   # id -> (category, node, obj)
         self.declared: dict[str, Node] = {}                   # every id in the file
         self.owner: dict[str, Node] = {}          # an id -> the top-level element holding it
@@ -62,10 +64,20 @@ class SceneDocument:
         """A file named in the scene: the first of search_folders that holds it (absolute
         names stay absolute); if none does, the name beside the naming file."""
         if os.path.isabs(name):
-            return name
+            return self.confined(node, name)
         candidates = [os.path.join(folder, name) for folder in self.search_folders(node.file)]
-        return next((c for c in candidates if os.path.exists(c)),
-                    os.path.join(os.path.dirname(os.path.abspath(node.file)), name))
+        return self.confined(node, next((c for c in candidates if os.path.exists(c)),
+                                        os.path.join(os.path.dirname(os.path.abspath(node.file)), name)))
+
+    def confined(self, node: Node, path: str) -> str:
+        """`path`, if the scene may read it: anywhere, or inside the folder it is confined to
+        (links followed)."""
+        if self.confine is not None:
+            real = os.path.realpath(path)
+            if os.path.commonpath([real, self.confine]) != self.confine:
+                fail(node, "names a file outside the scene's own folder; a scene opened from "
+                           "a page may only read the files sent with it")
+        return path
 
     def read_path(self, node: Node, top: bool):
         """<path value="folder"/>: one more search folder for the files named in this file

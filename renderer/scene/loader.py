@@ -126,9 +126,10 @@ BUILDERS: dict[str, Callable[[_Loader, Node, str], Any]] = {
 
 
 def load_description(path: str | os.PathLike,
-                     defaults: dict[str, str] | None = None) -> SceneDescription:
+                     defaults: dict[str, str] | None = None, confine=None) -> SceneDescription:
     """Load a Mitsuba 3 XML scene. `defaults` override its <default name= value=> values
-    (like mitsuba -D name=value). Raises SceneError for every problem with the scene."""
+    (like mitsuba -D name=value); `confine`: a folder outside which the scene may read no
+    file. Raises SceneError for every problem with the scene."""
     path = os.fspath(path)
     overrides = {}
     for name, value in (defaults or {}).items():
@@ -137,4 +138,4 @@ def load_description(path: str | os.PathLike,
         overrides[name] = value if isinstance(value, str) else str(value)
     root = parse_xml(path)
     with np.errstate(all="ignore"):         # absurd values are caught as non-finite results
-        return _Loader(path).load(root, overrides)
+        return _Loader(path, None if confine is None else os.fspath(confine)).load(root, overrides)

@@ -20,7 +20,7 @@ from .samplers import SAMPLERS, make_sampler
 from .samplers.discrepancy import star_discrepancy
 
 __all__ = ["Routine", "LabResult", "build_routines", "routine", "run_routine", "run_light_selection",
-           "ROUTINE_NAMES", "LIGHT_SELECTION", "DEFAULT_N", "LAB_ALPHA",
+           "ROUTINE_NAMES", "LIGHT_SELECTION", "DEFAULT_N", "LAB_ALPHA", "PARAMETERS", "Parameter",
            "SAMPLERS", "SAMPLER_DIMS", "PointSet", "sampler_point_sets"]
 
 
@@ -66,19 +66,96 @@ CONE_OMC = 0.3
 GGX_ALPHA, GGX_THETA = 0.3, 60.0
 
 
-def ggx_routine() -> Routine:
+@dataclass(frozen=True)
+class Parameter:
+    """A slider of the lab: a routine's parameter, its range and its default."""
+    name: str
+    label: str
+    minimum: float
+    maximum: float
+    default: float
+
+    def check(self, value: float) -> float:
+        value = float(value)
+        if not (np.isfinite(value) and self.minimum <= value <= self.maximum):
+            raise ValueError(f"{self.name} must be between {self.minimum:g} and {self.maximum:g}, "
+                             f"not {value:g}")
+        return value
+
+
+ALPHA = Parameter("alpha", "roughness α", 0.02, 1.0, GGX_ALPHA)
+THETA_O = Parameter("theta_o", "view angle θo (°)", 0.0, 89.0, GGX_THETA)
+#: the routines' parameters (the page's sliders): a BSDF's α a little above the GGX lobe's
+#: least, where its bins still resolve the lobe
+PARAMETERS = {
+    "uniform_cone": (Parameter("cone", "cone angle θmax (°)", 1.0, 179.0,
+                               float(np.degrees(np.arccos(1 - CONE_OMC)))),),
+    "ggx_visible": (ALPHA, THETA_O),
+    "roughplastic": (Parameter("alpha", "roughness α", 0.05, 1.0, GGX_ALPHA),
+                     Parameter("theta_o", "view angle θo (°)", 0.0, 85.0, 45.0)),
+    "roughdielectric": (Parameter("alpha", "roughness α", 0.05, 1.0, GGX_ALPHA),
+                        Parameter("theta_o", "view angle θo (°)", 0.0, 85.0, 45.0)),
+}
+
+
+def view_direction(theta_deg: float) -> np.ndarray:
+    """ωo at θo from the normal, in the x–z plane: (3, 1) float64."""
+    t = np.radians(theta_deg)
+    return np.array([[np.sin(t)], [0.0], [np.cos(t)]])
+
+
+def ggx_routine(alpha: float = GGX_ALPHA, theta_o: float = GGX_THETA) -> Routine:
     from .bsdfs.microfacet import GGX
-    g = GGX(GGX_ALPHA)
-    t = np.radians(GGX_THETA)
-    v = np.array([[np.sin(t)], [0.0], [np.cos(t)]])
+    g = GGX(alpha)
+    v = view_direction(theta_o)
 
     def sample(u1, u2):
         return g.sample_visible(np.repeat(v.astype(np.float32), len(u1), axis=1), u1, u2)
     return Routine(
-        "ggx_visible", f"GGX visible normals (α = {GGX_ALPHA}, θo = {GGX_THETA:g}°)", 2, sample,
+        "ggx_visible", f"GGX visible normals (α = {alpha:g}, θo = {theta_o:g}°)", 2, sample,
         lambda m: g.pdf_visible(v, m), lambda m: g.D(m) * np.maximum(m[2], 0),
         "all normals D(m) cosθm instead of the visible ones G1 (v·m) D / cosθv",
-        ggx_domain(GGX_ALPHA), (16, 24), direction_view)
+        ggx_domain(alpha), (16, 24), direction_view)
+
+
+def bsdf_sampler(bsdf, v):
+    """sample(u1, u2, u3) of a BSDF at ωo = v: the directions ωi and which are valid."""
+    def sample(u1, u2, u3):
+        s = bsdf.sample(np.repeat(v.astype(np.float32), len(u1), axis=1), u1, u2, u3)
+        return s.wi, s.pdf > 0
+    return sample
+
+
+def bsdf_pdf(bsdf, v):
+    return lambda wi: bsdf.pdf(np.repeat(v.astype(np.float32), wi.shape[1], axis=1),
+                               np.asarray(wi, np.float32)).astype(np.float64)
+
+
+def roughplastic_routine(alpha: float = GGX_ALPHA, theta_o: float = 45.0) -> Routine:
+    """Mitsuba's roughplastic (GGX, IOR 1.49): a specular lobe chosen with the probability
+    of its share of the light, else the cosine-weighted diffuse base; its pdf is the mix."""
+    from .bsdfs.roughplastic import RoughPlastic
+    b = RoughPlastic(alpha, np.full(3, 0.5, np.float32), np.ones(3, np.float32), 1.49, 1.000277,
+                     False, "ggx")
+    v = view_direction(theta_o)
+    return Routine(
+        "roughplastic", f"Rough plastic BSDF (GGX α = {alpha:g}, θo = {theta_o:g}°)", 3,
+        bsdf_sampler(b, v), bsdf_pdf(b, v), lambda wi: np.maximum(np.asarray(wi[2], np.float64), 0) / np.pi,
+        "cosθi/π, the diffuse base's pdf alone (the specular lobe forgotten)",
+        hemisphere_domain(), (20, 40), direction_view)
+
+
+def roughdielectric_routine(alpha: float = GGX_ALPHA, theta_o: float = 45.0) -> Routine:
+    """Mitsuba's roughdielectric (glass, IOR 1.5, GGX): a visible normal, then reflection or
+    refraction through it chosen by Fresnel; ωi over the whole sphere."""
+    from .bsdfs.roughdielectric import RoughDielectric
+    b = RoughDielectric(alpha, 1.5, 1.0, np.ones(3, np.float32), np.ones(3, np.float32), "ggx")
+    v = view_direction(theta_o)
+    return Routine(
+        "roughdielectric", f"Rough glass BSDF (GGX α = {alpha:g}, θo = {theta_o:g}°, IOR 1.5)", 3,
+        bsdf_sampler(b, v), bsdf_pdf(b, v), constant(1 / (4 * np.pi)),
+        "the uniform sphere's 1/(4π) (the lobes ignored)",
+        sphere_domain(), (20, 40), direction_view)
 
 
 def latlong_domain(env) -> Domain:
@@ -143,10 +220,14 @@ def filter_routine() -> Routine:
         film_domain(r), (31, 31), lambda p: (np.asarray(p[0]) / r, np.asarray(p[1]) / r))
 
 
-def build_routines() -> dict:
+def build_routines(**values) -> dict:
+    """The lab's routines, with the parameters `values` (name=value, of PARAMETERS; a
+    routine's own defaults for those not given)."""
     from . import sampling as S
-    omc = CONE_OMC
+    cone = values.get("cone")
+    omc = CONE_OMC if cone is None else float(1 - np.cos(np.radians(cone)))
     cos_max = 1 - omc
+    rough = {k: values[k] for k in ("alpha", "theta_o") if values.get(k) is not None}
     routines = [
         Routine("uniform_hemisphere", "Uniform hemisphere", 2, S.square_to_uniform_hemisphere,
                 S.pdf_uniform_hemisphere, S.pdf_cosine_hemisphere, "the cosine pdf cosθ/π",
@@ -159,7 +240,7 @@ def build_routines() -> dict:
                 S.pdf_uniform_sphere, S.pdf_uniform_hemisphere,
                 "the hemisphere's pdf 1/(2π) (the lower half forgotten)", sphere_domain(),
                 (20, 20), direction_view),
-        Routine("uniform_cone", f"Uniform cone (cosθmax = {cos_max:g})", 2,
+        Routine("uniform_cone", f"Uniform cone (θmax = {np.degrees(np.arccos(cos_max)):.4g}°, cosθmax = {cos_max:.4g})", 2,
                 lambda u1, u2: S.square_to_uniform_cone(u1, u2, omc),
                 constant(S.pdf_uniform_cone(omc)),
                 constant(1 / (np.pi * (1 - cos_max ** 2))),
@@ -169,9 +250,11 @@ def build_routines() -> dict:
                 S.square_to_uniform_triangle, constant(2.0), constant(1.0),
                 "1, the unit square's pdf (the fold forgotten)", triangle_domain(), (20, 20),
                 triangle_view),
-        ggx_routine(),
+        ggx_routine(**rough),
         envmap_routine(),
         filter_routine(),
+        roughplastic_routine(**rough),
+        roughdielectric_routine(**rough),
     ]
     return {r.name: r for r in routines}
 
@@ -180,17 +263,24 @@ def build_routines() -> dict:
 LIGHT_SELECTION = "light_selection"
 ROUTINE_NAMES = ("uniform_hemisphere", "cosine_hemisphere", "uniform_sphere", "uniform_cone",
                  "uniform_triangle", "ggx_visible", "envmap", "gaussian_filter",
-                 LIGHT_SELECTION)
+                 "roughplastic", "roughdielectric", LIGHT_SELECTION)
 #: samples a lab run draws unless told otherwise
 DEFAULT_N = 100_000
 #: the lab's level: the right pdf should pass it, the mistake fail it
 LAB_ALPHA = 1e-3
 
 
-def routine(name: str) -> Routine:
-    """The lab's routine called `name` (a KeyError for an unknown one; the light selection
-    needs a scene: run_light_selection)."""
-    return build_routines()[name]
+def routine(name: str, **values) -> Routine:
+    """The lab's routine called `name` with its parameters `values` (a KeyError for an
+    unknown one, a ValueError for a value outside its range; the light selection needs a
+    scene: run_light_selection)."""
+    own = {p.name: p for p in PARAMETERS.get(name, ())}
+    for key, value in values.items():
+        if key not in own:
+            raise ValueError(f"the routine {name} has no parameter {key!r}"
+                             + (f"; it has {', '.join(own)}" if own else ""))
+        own[key].check(value)
+    return build_routines(**values)[name]
 
 
 @dataclass
@@ -206,21 +296,34 @@ class LabResult:
     result: Chi2Result
     points: np.ndarray = field(repr=False)              # (2, ≤ n) in [−1, 1]²
     notes: list = field(default_factory=list)
+    #: the same samples as unit directions (3, ≤ n), for routines of directions (else None)
+    directions: np.ndarray | None = field(default=None, repr=False)
+    parameters: dict = field(default_factory=dict)
 
 
 def run_routine(name: str, n: int = DEFAULT_N, seed: int = 1, mistake: bool = False,
-                points: int | None = None) -> LabResult:
-    """Draw n samples of a routine (fixed seed), bin them on its chart and test them against
-    its pdf, or against its wrong pdf if `mistake`; the first `points` samples (None: all)
-    are kept in the scatter plot's coordinates."""
-    r = routine(name)
+                points: int | None = None, **values) -> LabResult:
+    """Draw n samples of a routine (fixed seed; `values`: its parameters), bin them on its
+    chart and test them against its pdf, or against its wrong pdf if `mistake`; the first
+    `points` samples (None: all) are kept in the scatter plot's coordinates (and as
+    directions on the sphere, for a routine of directions)."""
+    r = routine(name, **values)
     samples, valid = draw(r.sample, n, r.dims, seed)
     pdf = r.wrong_pdf if mistake else r.pdf
     res = chi2_of_samples(samples, valid, lambda s: np.asarray(pdf(s), np.float64), r.domain,
                           bins=r.bins, alpha=LAB_ALPHA, name=r.title)
     x, y = r.view(samples)
+    directions = None
+    if r.view is direction_view:
+        w = np.asarray(samples, np.float64)[:, np.asarray(valid, bool)][:, :points]    # the valid ones
+        directions = w / np.maximum(np.linalg.norm(w, axis=0), 1e-30)
+    chosen = {p.name: float(values.get(p.name, p.default)) for p in PARAMETERS.get(name, ())}
+    notes = []
+    if mistake and res.passed:
+        notes.append("at these parameters the wrong pdf is too close to the right one for "
+                     f"{n} samples to tell them apart")
     return LabResult(name, r.title, n, seed, mistake, r.mistake if mistake else "the routine's pdf",
-                     res, np.stack((x[:points], y[:points])))
+                     res, np.stack((x[:points], y[:points])), notes, directions, chosen)
 
 
 def run_light_selection(lights, n: int = DEFAULT_N, seed: int = 1, mistake: bool = False,

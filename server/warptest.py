@@ -3,10 +3,12 @@ page's limits and the JSON it reads.
 
 ``GET /api/warptest/routines``  the routines, their wrong pdfs, the scenes and the limits
     (and the samplers and the dimension pairs of the point sets)
-``GET /api/warptest?routine=R&n=N&seed=S&mistake=0|1[&scene=NAME&policy=power|uniform]``
-    draws N samples of routine R (seed S), bins them, and tests them against the routine's
-    pdf (or its wrong pdf if mistake=1) with the χ² test of the suite; the light selection
-    takes a scene of the listing and a selection policy.
+``GET /api/warptest?routine=R&n=N&seed=S&mistake=0|1[&alpha=A&theta_o=T&cone=C][&scene=NAME&policy=power|uniform]``
+    draws N samples of routine R (seed S; its parameters, renderer.warptest.PARAMETERS, each
+    in its range), bins them, and tests them against the routine's pdf (or its wrong pdf if
+    mistake=1) with the χ² test of the suite; the JSON has the points seen from above and,
+    for directions, on the sphere; the light selection takes a scene of the listing and a
+    selection policy.
 ``GET /api/warptest/samplers?n=N&seed=S&pixel=P&dim=D``
     the first N passes of pixel P in dimension pair D under each sampler: the points, their
     star discrepancy and the empty cells of the grid of about N cells.
@@ -65,7 +67,8 @@ def router(catalog) -> APIRouter:
 
     @api.get("/api/warptest/routines")
     async def routines():
-        listing = [{"name": r.name, "title": r.title, "mistake": r.mistake}
+        listing = [{"name": r.name, "title": r.title, "mistake": r.mistake,
+                    "parameters": [vars(p) for p in W.PARAMETERS.get(r.name, ())]}
                    for r in W.build_routines().values()]
         listing.append({"name": W.LIGHT_SELECTION, "title": "Light selection of a scene",
                         "mistake": "the other policy's pmf (power judged as uniform, or the reverse)"})
@@ -120,7 +123,9 @@ def lab_json(lab: W.LabResult) -> dict:
             "pooled_cells": r.pooled_cells, "remainder": list(r.remainder),
             "labels": list(r.labels), "bounds": [list(b) for b in r.bounds] if r.bounds else None,
             "observed": r.observed.tolist(), "expected": r.expected.tolist(),
-            "points": np.round(lab.points, 4).tolist(), "notes": lab.notes}
+            "points": np.round(lab.points, 4).tolist(), "notes": lab.notes,
+            "directions": None if lab.directions is None else np.round(lab.directions, 4).tolist(),
+            "parameters": lab.parameters}
 
 
 def parse(params, catalog):
@@ -135,7 +140,16 @@ def parse(params, catalog):
     seed = integer(params, "seed", 1, 0, 2**31 - 1)
     mistake = flag(params, "mistake")
     if name != W.LIGHT_SELECTION:
-        return lambda: W.run_routine(name, n, seed, mistake, points=MAX_POINTS)
+        values = {}
+        for p in W.PARAMETERS.get(name, ()):
+            raw = params.get(p.name)
+            if raw is None or raw == "":
+                continue
+            try:
+                values[p.name] = p.check(float(raw))
+            except ValueError as e:
+                raise BadQuery(str(e) if "between" in str(e) else f"{p.name} must be a number, not {raw[:20]!r}") from None
+        return lambda: W.run_routine(name, n, seed, mistake, points=MAX_POINTS, **values)
     scene = params.get("scene") or ""
     entry = catalog.get(scene)
     if entry is None:

@@ -150,3 +150,55 @@ def _run_catching(main, failure):
         asyncio.run(main())
     except BaseException as e:  # noqa: BLE001 - re-raised in the test's thread
         failure.append(e)
+
+
+@pytest.mark.parametrize("name,values", [
+    ("ggx_visible", {"alpha": 0.05, "theta_o": 85.0}), ("ggx_visible", {"alpha": 1.0, "theta_o": 40.0}),
+    ("uniform_cone", {"cone": 40.0}), ("uniform_cone", {"cone": 150.0}),
+    ("roughplastic", {"alpha": 0.05, "theta_o": 80.0}), ("roughdielectric", {"alpha": 0.08, "theta_o": 70.0}),
+])
+def test_a_routine_s_parameters_change_its_samples_and_it_still_passes(name, values):
+    """The lab's sliders: at the ends of their ranges the routine passes with its pdf and its
+    mistake is rejected; the samples are unit directions, and others than the defaults'."""
+    right = W.run_routine(name, 50_000, seed=4, points=500, **values)
+    assert right.result.p_value > W.LAB_ALPHA, right.result.summary()
+    assert W.run_routine(name, 50_000, seed=4, mistake=True, **values).result.p_value < W.LAB_ALPHA
+    assert right.parameters == {**{p.name: p.default for p in W.PARAMETERS[name]}, **values}
+    assert right.directions.shape == (3, 500)
+    np.testing.assert_allclose(np.linalg.norm(right.directions, axis=0), 1, atol=1e-6)
+    default = W.run_routine(name, 50_000, seed=4, points=500)
+    assert np.abs(default.directions - right.directions).max() > 0.05
+    with pytest.raises(ValueError, match="between"):
+        W.routine(name, **{next(iter(values)): 1e3})
+    with pytest.raises(ValueError, match="no parameter"):
+        W.routine("uniform_sphere", alpha=0.3)
+
+
+def test_the_glass_samples_both_sides_and_the_plastic_one():
+    glass = W.run_routine("roughdielectric", 20_000, points=2000)
+    z = np.asarray(glass.directions[2])
+    assert (z > 0).mean() > 0.02 and (z < 0).mean() > 0.5          # reflection and refraction
+    plastic = W.run_routine("roughplastic", 20_000, points=2000)
+    assert (np.asarray(plastic.directions[2]) >= 0).all()
+
+
+def test_endpoint_takes_the_parameters_and_refuses_bad_ones(client):
+    body = client.get("/api/warptest", params={"routine": "roughdielectric", "n": 20000, "alpha": 0.5,
+                                               "theta_o": 30}).json()
+    assert body["passed"] and body["parameters"] == {"alpha": 0.5, "theta_o": 30.0}
+    assert len(body["directions"]) == 3 and len(body["directions"][0]) == MAX_POINTS
+    listing = {r["name"]: r for r in client.get("/api/warptest/routines").json()["routines"]}
+    assert [p["name"] for p in listing["ggx_visible"]["parameters"]] == ["alpha", "theta_o"]
+    assert listing["uniform_cone"]["parameters"][0]["label"].startswith("cone angle")
+    for params, message in (({"alpha": 5}, "alpha must be between"), ({"alpha": "rough"}, "alpha must be a number"),
+                            ({"theta_o": "nan"}, "theta_o must be between")):
+        r = client.get("/api/warptest", params={"routine": "ggx_visible", **params})
+        assert r.status_code == 400 and message in r.json()["detail"], r.text
+    assert client.get("/api/warptest", params={"routine": "uniform_triangle"}).json()["directions"] is None
+
+
+def test_at_normal_incidence_the_visible_normals_are_all_normals():
+    """θo = 0: G1 (v·m) D / cosθv is D(m) cosθm, so the lab's mistake is no mistake there,
+    and it says so."""
+    wrong = W.run_routine("ggx_visible", 50_000, mistake=True, alpha=0.5, theta_o=0.0)
+    assert wrong.result.passed and "too close" in wrong.notes[0]

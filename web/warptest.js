@@ -3,10 +3,15 @@
 // χ² test's p-value. The same routines and the same test as tests/test_warptest.py. Below,
 // the samplers' point sets (GET /api/warptest/samplers): one pixel's passes in one pair.
 import { COLORMAPS } from "./colormaps.js";
+import { sphereView } from "./sphere.js";
 
 const $ = (id) => document.getElementById(id);
 const LUT = COLORMAPS.viridis;
 let routines = [];
+let sphere = null;            // the 3-D view of directions (sphere.js), on the points canvas
+let rerun = null;             // a slider moved: the test again, once it rests
+const RERUN_MS = 300;
+let latest = 0;               // the newest test asked for: an older answer is not shown
 
 function fmtP(p) {
   if (p === 0) return "< 1e-300";
@@ -144,15 +149,23 @@ function show(body) {
   const flat = [body.observed, body.expected].flat(2);
   const top = Math.max(...flat, 1e-12);
   $("points-figure").hidden = discrete;
+  $("sphere-buttons").hidden = !body.directions;
   if (discrete) {
     drawBars($("observed"), body.observed, top, "#56b4e9");
     drawBars($("expected"), body.expected, top, "#e69f00");
     $("expected-caption").textContent = "expected: N · pmf";
     $("axes").textContent = "one bar per light, in the order of the selection table; one scale for both";
   } else {
-    drawPoints($("points"), body.points, body.routine === "uniform_triangle");
-    $("points-caption").textContent = body.routine === "uniform_triangle"
-      ? `first ${body.points[0].length} samples (barycentrics)` : `first ${body.points[0].length} samples, seen from above (x, y)`;
+    if (body.directions) {
+      // directions on the sphere, turned by a drag; ωo where the routine has a view angle
+      const t = body.parameters.theta_o;
+      sphere.show(body.directions, t === undefined ? null : [Math.sin(t * Math.PI / 180), 0, Math.cos(t * Math.PI / 180)]);
+      $("points-caption").textContent = `first ${body.directions[0].length} directions on the sphere (drag to turn)`;
+    } else {
+      drawPoints($("points"), body.points, body.routine === "uniform_triangle");
+      $("points-caption").textContent = body.routine === "uniform_triangle"
+        ? `first ${body.points[0].length} samples (barycentrics)` : `first ${body.points[0].length} samples`;
+    }
     $("expected-caption").textContent = "expected: N · ∫ pdf over each bin";
     drawGrid($("observed"), body.observed, top);
     drawGrid($("expected"), body.expected, top);
@@ -168,12 +181,37 @@ function updateForm() {
   $("scene-row").hidden = !light;
   $("policy-row").hidden = !light;
   $("mistake-text").textContent = r ? `wrong pdf: ${r.mistake}` : "";
+  buildSliders(r?.parameters ?? []);
+}
+
+// a routine's parameters (α, θo, the cone's angle) as sliders; moving one runs the test again
+const shown = (v) => Number(v.toPrecision(3)).toString();
+
+function buildSliders(params) {
+  $("lab-params").replaceChildren(...params.map((p) => {
+    const row = document.createElement("div");
+    row.className = "row";
+    const id = `param-${p.name}`;
+    const label = Object.assign(document.createElement("label"), { htmlFor: id, textContent: p.label });
+    const input = Object.assign(document.createElement("input"), { type: "range", id, min: p.minimum, max: p.maximum,
+      step: "any", value: p.default });
+    input.dataset.name = p.name;
+    const out = Object.assign(document.createElement("output"), { htmlFor: id, textContent: shown(p.default) });
+    input.addEventListener("input", () => {
+      out.textContent = shown(Number(input.value));
+      clearTimeout(rerun);
+      rerun = setTimeout(() => run(), RERUN_MS);
+    });
+    row.append(label, input, out);
+    return row;
+  }));
 }
 
 async function run(event) {
   if (event) event.preventDefault();
   const q = new URLSearchParams({ routine: $("routine").value, n: $("count").value,
     seed: $("seed").value, mistake: $("mistake").checked ? "1" : "0" });
+  for (const input of $("lab-params").querySelectorAll("input")) q.set(input.dataset.name, shown(Number(input.value)));
   if ($("routine").value === "light_selection") {
     q.set("scene", $("scene").value);
     q.set("policy", $("policy").value);
@@ -182,13 +220,16 @@ async function run(event) {
   $("verdict").textContent = "testing…";
   $("verdict").className = "verdict";
   delete $("verdict").dataset.passed;
+  const mine = ++latest;
   try {
     const res = await fetch(`/api/warptest?${q}`);
     const body = await res.json();
+    if (mine !== latest) return;
     if (!res.ok) throw new Error(body.detail || res.statusText);
     $("error").hidden = true;
     show(body);
   } catch (e) {
+    if (mine !== latest) return;
     $("error").textContent = String(e.message || e);
     $("error").hidden = false;
     $("verdict").textContent = "no result";
@@ -219,6 +260,10 @@ async function init() {
   const wanted = new URLSearchParams(location.search).get("routine");
   if (routines.some((r) => r.name === wanted)) $("routine").value = wanted;
   $("routine").addEventListener("change", updateForm);
+  sphere = sphereView($("points"));
+  $("from-above").addEventListener("click", () => sphere.fromAbove());
+  $("tilted").addEventListener("click", () => sphere.tilted());
+  window.pathlab_lab = { sphere: () => sphere.view };
   $("lab-form").addEventListener("submit", run);
   options($("sampler-dim"), Object.keys(info.sampler_dims), (k) => info.sampler_dims[k]);
   $("sampler-n").max = info.sampler_max_n;

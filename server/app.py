@@ -37,7 +37,8 @@ from pathlab import resources
 from . import protocol as P
 from .follow import Classroom, FollowError
 from .downloads import Downloads
-from .hub import THREAD_PREFIX, Hub, cpu_cores
+from .hub import Hub
+from .scheduler import THREAD_PREFIX, cpu_cores
 from .config import UPLOAD_MODES, ServerConfig
 from .lecture import load_lecture
 from .scenes import SceneCatalog, describe

@@ -29,7 +29,8 @@ from renderer import SceneError, Settings, SettingsError, inspect_pixel
 
 from . import protocol as P
 from .downloads import exr_bytes
-from .hub import Recent, RenderLimit, Subscriber, next_milestone
+from .hub import Recent, RenderLimit, next_milestone
+from .job import Subscriber
 
 log = logging.getLogger("pathlab.server")
 

@@ -13,7 +13,8 @@ from starlette.testclient import TestClient
 
 from renderer import Render
 from server.app import create_app
-from server.hub import THREAD_PREFIX, cpu_cores, next_milestone
+from server.hub import next_milestone
+from server.scheduler import THREAD_PREFIX, cpu_cores
 from server import protocol as P
 from server.protocol import HEADER, MAGIC, MAX_MESSAGE_BYTES, decode_frame
 
@@ -451,7 +452,9 @@ def test_a_setting_returned_to_continues_where_it_was(client, app):
         g = page.wait_json("pane")["gen"]
         first = page.wait_stats(gen=g)
         assert first["spp"] == at and first["history_reset"] and first["history"][-1][0] == at
-        page.wait_stats(gen=g, spp=at + 4)               # and on from there
+        # and on from there (a slice may pass at + 4 without a frame at exactly that spp)
+        page.wait(lambda m: m[0] == "json" and m[1]["type"] == "stats" and m[1]["gen"] == g
+                  and m[1]["spp"] >= at + 4, 30, f"stats of {at + 4} spp or more")
         assert hub.active() == 2 and kept[0] in hub.jobs and kept[0].viewers() == 1
         assert client.get("/api/status").json()["jobs"][1]["state"] == "kept"
     finally:
@@ -527,7 +530,7 @@ def test_renders_trace_in_worker_processes():
 def test_a_render_alone_leases_a_worker_a_core_and_shares_them_otherwise():
     """Scheduler.lease_for: every core for a slice of the only render running or waiting,
     its own threads as soon as another runs or waits."""
-    from server.hub import Scheduler
+    from server.scheduler import Scheduler
     from renderer import Settings
 
     class Job:

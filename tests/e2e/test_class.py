@@ -9,7 +9,8 @@ import time
 import pytest
 
 from renderer import Render
-from server.hub import cpu_cores, worker_render
+from server.hub import worker_render
+from server.scheduler import cpu_cores
 
 from .conftest import LiveServer, free_port
 from .test_page import SMALL, open_viewer, wait_pane

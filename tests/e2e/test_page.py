@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from server.hub import THREAD_PREFIX
+from server.scheduler import THREAD_PREFIX
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = "?scale=4"          # the scenes at a quarter of their size: 64 x 64 for the Cornell box

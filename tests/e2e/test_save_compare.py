@@ -13,7 +13,7 @@ import numpy as np
 from PIL import Image
 
 from renderer import imageio
-from server.hub import THREAD_PREFIX  # noqa: F401  (the hub's threads end with each test)
+from server.scheduler import THREAD_PREFIX  # noqa: F401  (the hub's threads end with each test)
 
 from .test_mistakes import SHOTS, screenshot
 from .test_page import canvas_pixels, keys_to_page, open_viewer, wait_pane

@@ -6,7 +6,7 @@ DomainChecks is the loader's part that makes them (loader.py's _Loader is one).
 """
 from __future__ import annotations
 
-from .compile import mesh_attributes
+from .triangles import mesh_attributes
 from .description import BSDFDesc, EmitterDesc, SceneDescription, ShapeDesc, Source
 from .document import place
 from .xml import Node, fail

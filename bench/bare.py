@@ -10,6 +10,14 @@ reflect nothing), numpy's own random generator instead of the counter-based stre
 (a plain per-pixel sum), shadow rays that stop 2⁻¹² short of the light. Its image is unbiased
 all the same (the benchmark reports its error against the reference; tests/test_bare.py).
 
+Its GGX (ggx_D, ggx_G1, ggx_sample_visible) is its own on purpose, not a second copy to fold
+into renderer/bsdfs/microfacet.py's GGX: the renderer's distribution is a class that takes α
+per path (textured roughness), clamps it, has an anisotropic twin and gathers its colours by
+material, and the yardstick must leave exactly that generality out to measure what it costs.
+These three are the isotropic formulas alone, in float32, at one α per material; that they
+are the same GGX shows in the image (tests/test_bare.py: the reference's mean and PathLab's
+error at equal spp).
+
 What it measures, beside PathLab's own one-thread render in the same run:
   - its time per sample: what numpy and Embree cost at the least for this estimator;
     PathLab's time over it is what the renderer's generality and robustness cost;

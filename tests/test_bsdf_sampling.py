@@ -108,20 +108,26 @@ def rough_sampler(bsdf, wo, n):
     return sample
 
 
+def roughconductor_chi2(alpha, theta, n, bins, seed, label):
+    """The rough conductor's sample() against its pdf() in wi, n samples at θo = theta,
+    binned through the half vector (stretched GGX coordinates) so that every α is resolved.
+    Samples that leave the hemisphere (weight 0) go to the remainder cell, which expects
+    N·(1 − ∫pdf)."""
+    bsdf = rough(alpha, fresnel_none=True)   # F does not change the pdf
+    wo = local_dir(theta, -50.0)
+    return stats.chi2_test_2d(rough_sampler(bsdf, wo, n),
+                              lambda wi: bsdf.pdf(np.repeat(wo.reshape(3, 1), wi.shape[1], axis=1), wi),
+                              stats.halfvector_domain(wo, alpha), n=n, bins=bins, dims=3,
+                              seed=seed + int(theta) + int(1000 * alpha),
+                              name=f"roughconductor α={alpha} θo={theta} ({label})", **LEVEL)
+
+
 @pytest.mark.parametrize("alpha", ALPHAS)
 @pytest.mark.parametrize("theta", THETAS)
 def test_roughconductor_sampling_half_vector_bins(alpha, theta):
-    """sample() against pdf() in wi, binned through the half vector (stretched GGX
-    coordinates) so that every α is resolved. Samples that leave the hemisphere (weight 0)
-    go to the remainder cell, which expects N·(1 − ∫pdf)."""
+    """sample() against pdf() in half-vector bins (roughconductor_chi2)."""
     n = 300_000
-    bsdf = rough(alpha, fresnel_none=True)   # F does not change the pdf
-    wo = local_dir(theta, -50.0)
-    r = stats.chi2_test_2d(rough_sampler(bsdf, wo, n),
-                           lambda wi: bsdf.pdf(np.repeat(wo.reshape(3, 1), wi.shape[1], axis=1), wi),
-                           stats.halfvector_domain(wo, alpha), n=n, bins=(16, 24), dims=3,
-                           seed=200 + int(theta) + int(1000 * alpha),
-                           name=f"roughconductor α={alpha} θo={theta} (half-vector bins)", **LEVEL)
+    r = roughconductor_chi2(alpha, theta, n, (16, 24), 200, "half-vector bins")
     stats.check(r)
     # the pdf's mass over the hemisphere (the share of valid samples, which the remainder
     # cell has just compared with the sampler's)
@@ -334,12 +340,4 @@ def test_slow_ggx_visible_normal_sampling(alpha, theta):
 @pytest.mark.parametrize("alpha", ALPHAS)
 @pytest.mark.parametrize("theta", THETAS + [88.0])
 def test_slow_roughconductor_sampling(alpha, theta):
-    n = 3_000_000
-    bsdf = rough(alpha, fresnel_none=True)
-    wo = local_dir(theta, -50.0)
-    r = stats.chi2_test_2d(rough_sampler(bsdf, wo, n),
-                           lambda wi: bsdf.pdf(np.repeat(wo.reshape(3, 1), wi.shape[1], axis=1), wi),
-                           stats.halfvector_domain(wo, alpha), n=n, bins=(32, 48), dims=3,
-                           seed=4000 + int(theta) + int(1000 * alpha),
-                           name=f"roughconductor α={alpha} θo={theta} (3M)", **LEVEL)
-    stats.check(r)
+    stats.check(roughconductor_chi2(alpha, theta, 3_000_000, (32, 48), 4000, "3M"))

@@ -138,7 +138,7 @@ class PathTracer:
             return
         sky = self.lights.escaped(vec.cols(P.o, miss), P.d[:, miss])
         w = self.emission_weight(P.delta_prev[miss], P.pdf_prev[miss],
-                                 lambda: self.lights.pdf(sky, P.ctx.cols(miss), len(miss)))
+                                 lambda: self.lights.pdf(sky, P.ctx, len(miss), rays=miss))
         value = P.beta[:, miss] * self.lights.Le(sky, len(miss)) * w.astype(np.float32, copy=False)
         sids = P.sid[miss]
         acc.deposit(sids, value, depth + 1, "bsdf" if depth else None)
@@ -157,7 +157,7 @@ class PathTracer:
                                   vec.cols(P.o, lit), vec.cols(P.d, lit), surf.t[lit],
                                   cos_on[cos_on > 0])
         w = self.emission_weight(P.delta_prev[lit], P.pdf_prev[lit],
-                                 lambda: self.lights.pdf(found, P.ctx.cols(lit), len(lit)))
+                                 lambda: self.lights.pdf(found, P.ctx, len(lit), rays=lit))
         value = vec.cols(P.beta, lit) * self.lights.Le(found, len(lit)) * w.astype(np.float32, copy=False)
         sids = P.sid[lit]
         acc.deposit(sids, value, depth + 1, "bsdf" if depth else None, w if depth == 1 else None)

@@ -133,7 +133,10 @@ class LightSampler:
             if i is None:
                 continue
             rays = np.flatnonzero(i >= 0)
-            if len(rays):
+            if len(rays) == len(i):           # every ray found this kind: nothing to gather
+                out.append(Found(kind, slice(None), self.start.get(id(kind)),
+                                 LightHit(i, origin, d, dist, cos_l)))
+            elif len(rays):
                 out.append(Found(kind, rays, self.start.get(id(kind)),
                                  LightHit(i[rays], vec.cols(origin, rays), vec.cols(d, rays),
                                           dist[rays], cos_l[rays])))
@@ -155,15 +158,19 @@ class LightSampler:
             vec.put_cols(Le, f.rays, f.kind.Le(f.hit))
         return Le
 
-    def pdf(self, found: list[Found], ctx: LightContext, n):
+    def pdf(self, found: list[Found], ctx: LightContext, n, rays=None):
         """p = P(light | x) · p(y) of what the n rays found, x the vertex each ray left
-        (ctx: their context, at the rays' origins): the light sample's pdf had light
-        sampling drawn the same point."""
+        (ctx: their context, at the rays' origins; with `rays`, the context of the paths
+        whose rays these are): the light sample's pdf had light sampling drawn the same
+        point. A policy that weighs no context (the tables) is given it ungathered."""
+        weighs = self.selection is not None and self.selection.weighs_context
+        if rays is not None and weighs:
+            ctx = ctx.cols(rays)
         if len(found) == 1 and isinstance(found[0].rays, slice):
             return self.pdf_of(found[0], ctx)
         p = np.zeros(n)
         for f in found:
-            p[f.rays] = self.pdf_of(f, ctx.cols(f.rays))
+            p[f.rays] = self.pdf_of(f, ctx.cols(f.rays) if weighs else ctx)
         return p
 
     def pdf_of(self, f: Found, ctx):

@@ -102,6 +102,8 @@ def selection_weights(power, emitter_id, area_share, policy: str):
 class LightSelection(ABC):
     """A policy of light selection over the lights of `kinds` (a list of Light), entry by
     entry: the lights of the first kind, then those of the next, ..."""
+    #: whether P(light | ctx) depends on the context (False: the same at every point)
+    weighs_context = False
 
     def __init__(self, kinds):
         self.counts = [k.count for k in kinds]
@@ -171,6 +173,7 @@ class TreeSelection(LightSelection):
     its cut: a deep vertex's light is a small part of the image, and the full walk would
     cost there what it costs at the first; the pmf of a BSDF hit uses the walk of the vertex
     the ray left."""
+    weighs_context = True
 
     def __init__(self, kinds, materials=()):
         super().__init__(kinds)

@@ -89,7 +89,8 @@ def _estimators(ctx, param, value):
 FLAGS = {"russian_roulette": ("--rr/--no-rr",), "hide_emitters": ("--hide-emitters/--show-emitters",),
          "mistake": ("--mistake", "--bug")}
 #: the settings every command takes (the film size is --resolution, the buffers are render's)
-COMMON_SETTINGS = ("heuristic", "light_selection", "hemisphere", "sampler", "max_depth", "rr_depth",
+COMMON_SETTINGS = ("heuristic", "light_selection", "light_samples", "bsdf_samples", "hemisphere",
+                   "sampler", "max_depth", "rr_depth",
                    "russian_roulette", "hide_emitters", "seed", "mistake", "threads")
 
 

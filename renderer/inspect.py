@@ -85,6 +85,34 @@ class PathRecorder(Recorder):
         for i, sid in enumerate(sids):
             self._last(sid)["rr"] = {"q": float(q[i]), "survived": bool(survive[i])}
 
+    def further(self):
+        return FurtherSamples(self)
+
+
+class FurtherSamples(Recorder):
+    """A vertex's light samples 2 .. n_l and BSDF samples 2 .. n_b: what they add counts in
+    the vertex's total ('added', 'further_samples'); the inspector shows the first of each
+    strategy in full."""
+
+    def __init__(self, paths: PathRecorder):
+        self.paths = paths
+
+    def _add(self, sid, value):
+        vtx = self.paths._last(sid)
+        vtx["further_samples"] = [a + float(b) for a, b in zip(vtx.get("further_samples", [0.0] * 3), value)]
+        self.paths._add(sid, value)
+
+    def shadow(self, sids, live, blocked, contrib):
+        for i, j in enumerate(live):
+            if not blocked[i]:
+                self._add(sids[j], contrib[:, j])
+
+    def emitted(self, sids, value, w):
+        for i, sid in enumerate(sids):
+            self._add(sid, value[:, i])
+
+    sky = emitted
+
 
 def inspect_pixel(scene, settings, x: int, y: int, n_paths: int = 4, seed: int | None = None):
     """The first n_paths samples of pixel (x, y) (column, row from the top), step by step."""

@@ -20,9 +20,10 @@ the ratio, so n_i and c_i give the same weights). A strategy that takes no sampl
 gets weight 0; where no strategy that takes samples could draw x (Σ_j c_j p_j = 0), every
 weight is 0.
 
-The path tracer takes one light sample and one BSDF sample per vertex: counts (1, 1), so
-c_light = c_bsdf = ½ and w_light = p_light / (p_light + p_bsdf). pdfs are given in the order
-of STRATEGIES: (p_light, p_bsdf).
+The path tracer takes n_l light samples and n_b BSDF samples at a vertex (settings
+light_samples, bsdf_samples; by default one each: counts (1, 1), c_light = c_bsdf = ½ and
+w_light = p_light / (p_light + p_bsdf)). pdfs are given in the order of STRATEGIES:
+(p_light, p_bsdf).
 """
 from __future__ import annotations
 

@@ -15,6 +15,9 @@ Which dimension serves what is one table: each entry is a uniform2 pair.
     LIGHT_POINT = 1            the point on that light
     BSDF_DIR = 2               the BSDF sample's direction
     BSDF_LOBE_RR = 3           [0] the lobe (reflect or refract), [1] Russian roulette
+  the j-th further sample of a strategy at a vertex (j ≥ 1: the light samples and the first
+  vertex's BSDF samples beyond one, settings.light_samples / bsdf_samples) takes the same
+  pairs SPLIT·j further on, so that a split of (1, 1) draws exactly what it always drew.
 """
 from __future__ import annotations
 
@@ -69,9 +72,15 @@ LIGHT_SELECT, LIGHT_POINT, BSDF_DIR, BSDF_LOBE_RR = range(4)
 DIMS_PER_BOUNCE = 4
 
 
-def bounce_dim(depth: int, offset: int) -> int:
-    """The dimension of pair `offset` (LIGHT_SELECT, ...) at bounce `depth`."""
-    return 1 + DIMS_PER_BOUNCE * depth + offset
+#: the distance between the pairs of the j-th and the (j+1)-th sample of a strategy at a
+#: vertex: beyond the pairs of any path's bounces
+SPLIT = 1 << 20
+
+
+def bounce_dim(depth: int, offset: int, j: int = 0) -> int:
+    """The dimension of pair `offset` (LIGHT_SELECT, ...) at bounce `depth`, for the j-th
+    sample of its strategy there."""
+    return 1 + DIMS_PER_BOUNCE * depth + offset + SPLIT * j
 
 
 _MASK24 = np.uint32((1 << 24) - 1)

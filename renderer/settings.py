@@ -55,6 +55,9 @@ MISTAKE_NEEDS = {"double-count": {"estimator": ("nee", "mis")},
                  "wrong-pdf": {"hemisphere": ("cosine",)},
                  "rr-no-compensation": {"russian_roulette": (True,)}}
 
+#: the most samples of one strategy at a vertex (light_samples, bsdf_samples)
+MAX_STRATEGY_SAMPLES = 64
+
 KINDS = ("choice", "int", "bool", "names")
 
 
@@ -140,6 +143,16 @@ class Settings:
         "(jittered strata per pixel) or sobol (Owen-scrambled Sobol points per pixel)", choices=SAMPLERS,
         none="the scene's <sampler> (independent; stratified, multijitter, orthogonal: "
         "stratified; ldsampler: sobol)")
+    light_samples: int | None = _setting(
+        None, "int", "light samples n_l at each vertex, each its own light pick and shadow ray; "
+        "MIS weighs them with c_light = n_l / (n_l + n_b); 0 turns light sampling off",
+        minimum=0, maximum=MAX_STRATEGY_SAMPLES,
+        none="the scene's: the direct integrator's emitter_samples, else 1")
+    bsdf_samples: int | None = _setting(
+        None, "int", "BSDF samples n_b at the first vertex: the path continues from one, the "
+        "others only collect the emission they find; 0 turns BSDF sampling of direct light off",
+        minimum=0, maximum=MAX_STRATEGY_SAMPLES,
+        none="the scene's: the direct integrator's bsdf_samples, else 1")
     max_depth: int | None = _setting(None, "int", "longest path in segments", minimum=1,
                                      special={-1: "unlimited"}, none="the scene's")
     rr_depth: int | None = _setting(None, "int", "depth where Russian roulette starts", minimum=1,
@@ -175,12 +188,34 @@ class Settings:
             option.check(getattr(self, name))
         if self.look_at is not None:
             object.__setattr__(self, "look_at", check_look_at(self.look_at))
+        self.check_split()
         needs = MISTAKE_NEEDS.get(self.mistake, {})
         for name, values in needs.items():
             if getattr(self, name) not in values:
                 raise SettingsError(f"the mistake {self.mistake!r} means nothing with {name} "
                                     f"{getattr(self, name)!r}; it needs {name} "
                                     f"{' or '.join(map(str, values))}")
+
+    def check_split(self):
+        """A split that leaves the estimator no strategy for direct light is refused."""
+        n_l, n_b = self.light_samples, self.bsdf_samples
+        if n_l == 0 and n_b == 0:
+            raise SettingsError("light_samples and bsdf_samples are both 0: give at least one "
+                                "strategy a sample")
+        if self.estimator == "nee" and n_l == 0:
+            raise SettingsError("estimator 'nee' samples the lights, and light_samples 0 turns "
+                                "that off: choose estimator bsdf, or light_samples >= 1")
+        if self.estimator == "bsdf" and n_b == 0:
+            raise SettingsError("estimator 'bsdf' finds light by BSDF samples, and bsdf_samples 0 "
+                                "turns that off: choose estimator nee, or bsdf_samples >= 1")
+
+    def split(self) -> tuple[int, int]:
+        """(n_l, n_b): the samples of each strategy at the first vertex that this estimator
+        takes (resolved settings): 'nee' takes no BSDF samples for direct light, 'bsdf' no
+        light samples (but of the lights no ray can find, see integrator.py)."""
+        n_l = 0 if self.estimator == "bsdf" else self.light_samples
+        n_b = 0 if self.estimator == "nee" else self.bsdf_samples
+        return n_l, n_b
 
     @classmethod
     def options(cls) -> dict[str, Option]:
@@ -189,9 +224,13 @@ class Settings:
 
     def resolved(self, scene) -> "Settings":
         """The settings a render of `scene` really uses: where these say None, the scene's
-        integrator values (max_depth, rr_depth, hide_emitters), its sampler and its film size."""
+        integrator values (max_depth, rr_depth, hide_emitters, the direct integrator's sample
+        counts), its sampler and its film size."""
         integ, sensor = scene.integrator, scene.sensor
+        scene_counts = [1 if n is None else n for n in (integ.emitter_samples, integ.bsdf_samples)]
         return self.replace(
+            light_samples=scene_counts[0] if self.light_samples is None else self.light_samples,
+            bsdf_samples=scene_counts[1] if self.bsdf_samples is None else self.bsdf_samples,
             sampler=self.sampler or MITSUBA_SAMPLERS[sensor.sampler.type],
             max_depth=integ.max_depth if self.max_depth is None else self.max_depth,
             rr_depth=integ.rr_depth if self.rr_depth is None else self.rr_depth,

@@ -118,17 +118,25 @@ class Paths:
                      pdf_prev=self.pdf_prev[idx], delta_prev=self.delta_prev[idx],
                      eta2=self.eta2[idx])
 
+    def branch(self, d, beta, bs, ctx) -> "Paths":
+        """Rays of the same samples along other directions d (BSDF samples bs), for the
+        further BSDF samples of a vertex (the path itself goes on from its first)."""
+        return Paths(sid=self.sid, rand=self.rand, ctx=ctx, d=d, beta=beta, pdf_prev=bs.pdf,
+                     delta_prev=bs.delta, eta2=self.eta2)
+
     def keep(self, alive):
         """The paths where alive (N,) bool is True (compacted only if some died)."""
         idx = np.flatnonzero(alive)
         return self if len(idx) == self.n else self.take(idx)
 
 
-def extend(scene, P, counters, camera_tfar=None):
+def extend(scene, P, counters, camera_tfar=None, bounce=True):
     """Where the rays of the paths P first hit the scene: (prim, u, v, t), prim −1 for a
     miss; one Embree call, counted (camera rays if camera_tfar, their far clip, is given;
-    extension rays else) and timed."""
-    counters.paths_alive.append(P.n)
+    extension rays else) and timed; the paths alive at a bounce are counted if `bounce`
+    (not for the further BSDF samples of a vertex)."""
+    if bounce:
+        counters.paths_alive.append(P.n)
     if camera_tfar is not None:
         counters.camera_rays += P.n
     else:
@@ -282,6 +290,11 @@ class Recorder:
 
     def roulette(self, sids, q, survive):
         pass
+
+    def further(self) -> "Recorder":
+        """The recorder of a vertex's further samples of a split (light samples 2 .. n_l,
+        BSDF samples 2 .. n_b): the inspector adds what they bring to the vertex."""
+        return self
 
 
 NO_RECORDER = Recorder()

@@ -80,9 +80,11 @@ PaneId = Annotated[int, Field(ge=0, lt=MAX_PANES)]
 
 #: the renderer's settings a page may choose, and the server's tighter bounds on some of them
 #: (a path of 64 segments is long enough to see; a seed stays a safe integer in JavaScript)
-PAGE_SETTINGS = ("estimator", "heuristic", "light_selection", "hemisphere", "sampler", "max_depth",
+PAGE_SETTINGS = ("estimator", "heuristic", "light_selection", "light_samples", "bsdf_samples",
+                 "hemisphere", "sampler", "max_depth",
                  "rr_depth", "russian_roulette", "seed", "width", "height", "mistake")
-PAGE_BOUNDS = {"max_depth": {"maximum": 64}, "rr_depth": {"maximum": 64}, "seed": {"maximum": 2**31 - 1}}
+PAGE_BOUNDS = {"max_depth": {"maximum": 64}, "rr_depth": {"maximum": 64}, "seed": {"maximum": 2**31 - 1},
+               "light_samples": {"maximum": 16}, "bsdf_samples": {"maximum": 16}}
 
 
 def page_options() -> dict:

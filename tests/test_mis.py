@@ -3,7 +3,9 @@ every heuristic sum to one over the strategies that take samples wherever one of
 draw the point, whatever the counts; zero pdfs and zero counts give zero weights; the
 path tracer's case (one light and one BSDF sample) is the textbook formula bit for bit; and
 the multi-sample estimator with unequal counts is unbiased (a t-test against a closed form),
-while weights that do not sum to one are rejected."""
+while weights that do not sum to one are rejected; and the path tracer's own light and BSDF
+weights of a point sum to one at every vertex under every split (settings.light_samples,
+bsdf_samples)."""
 from __future__ import annotations
 
 import numpy as np
@@ -133,3 +135,35 @@ def test_negative_control_weights_of_one():
     est = multi_sample(lambda i, pdfs, counts: np.ones_like(pdfs[0]), (3, 1), 200_000, seed=11)
     stats.check_rejects(stats.t_test_mean(est, EXACT, name="NEGATIVE CONTROL weights of one",
                                           **LEVEL))
+
+
+# -- the path tracer's split: a light sample's and a BSDF sample's weights of one point -----
+@pytest.mark.parametrize("name", sorted(HEURISTICS))
+@pytest.mark.parametrize("split", [(1, 3), (3, 1), (4, 4), (2, 5), (1, 0), (0, 1)])
+def test_the_path_tracers_weights_of_a_point_sum_to_one(name, split):
+    """At every vertex the weight the integrator gives a light sample at x (light_weight)
+    and the one it gives a BSDF sample that finds the same x (emission_weight, for the ray
+    leaving that vertex) sum to one with the split's counts: (n_l, n_b) at the first vertex,
+    (n_l, 1) after it (n_b = 0: (n_l, 0)); the balance weights are c_i p_i / p̄."""
+    from renderer import Settings
+    from renderer.integrator import PathTracer
+    from common import builtin_scene
+    n_l, n_b = split
+    tracer = PathTracer(builtin_scene("veach_mis"),
+                        Settings(heuristic=name, light_samples=n_l, bsdf_samples=n_b))
+    p_light, p_bsdf = random_pdfs(2, 20_000, seed=n_l * 10 + n_b)
+    off = np.zeros(len(p_light), bool)
+    for depth in (0, 1, 3):
+        counts = (n_l, n_b if depth == 0 else min(n_b, 1))
+        assert tracer.split_at(depth) == counts
+        w_light = tracer.light_weight(off, p_light, p_bsdf, depth) if n_l else np.zeros(len(off))
+        w_bsdf = tracer.emission_weight(off, p_bsdf, lambda: p_light, depth + 1)
+        drawable = (p_light > 0) & (n_l > 0) | (p_bsdf > 0) & (counts[1] > 0)
+        np.testing.assert_allclose((w_light + w_bsdf)[drawable], 1, rtol=1e-12)
+        if name == "balance" and n_l and counts[1]:
+            c_l, c_b = n_l / sum(counts), counts[1] / sum(counts)
+            p_bar = c_l * p_light + c_b * p_bsdf
+            some = p_bar > 0
+            np.testing.assert_allclose(w_light[some], c_l * p_light[some] / p_bar[some], rtol=1e-12)
+    # a delta light: light sampling alone
+    assert tracer.light_weight(np.array([True]), np.array([2.0]), np.array([0.0]), 0)[0] == 1

@@ -157,7 +157,7 @@ def direct(tmp_path, params, body='<shape type="sphere"/>'):
         f'<integrator type="direct">{params}</integrator>{body}')))
 
 
-def test_direct_renders_as_mis_at_depth_two(tmp_path):
+def test_direct_keeps_its_sample_counts(tmp_path):
     d = direct(tmp_path, '<boolean name="hide_emitters" value="true"/>')
     i = d.integrator
     assert (i.type, i.max_depth, i.emitter_samples, i.bsdf_samples, i.hide_emitters) == \
@@ -165,9 +165,28 @@ def test_direct_renders_as_mis_at_depth_two(tmp_path):
     assert d.warnings == []
     d = direct(tmp_path, '<integer name="shading_samples" value="4"/>')
     assert (d.integrator.emitter_samples, d.integrator.bsdf_samples) == (4, 4)
-    assert "the same expected image, with more noise per pass" in d.warnings[0]
-    # no BSDF samples is fine where only smooth BSDFs and area lights are
+    assert d.warnings == []
+    # the render takes them: the settings resolved for the scene have them as the split
+    loaded = load_scene(write(tmp_path / "c.xml", scene(
+        '<integrator type="direct"><integer name="emitter_samples" value="3"/>'
+        '<integer name="bsdf_samples" value="0"/></integrator><shape type="sphere"/>')))
+    eff = Settings().resolved(loaded)
+    assert (eff.light_samples, eff.bsdf_samples, eff.split()) == (3, 0, (3, 0))
+    assert Settings(light_samples=2).resolved(loaded).split() == (2, 0)
+    assert Settings(estimator="bsdf", bsdf_samples=2).resolved(loaded).split() == (0, 2)
     assert direct(tmp_path, '<integer name="bsdf_samples" value="0"/>').integrator.bsdf_samples == 0
+
+
+@pytest.mark.parametrize("params, body, message", [
+    ('<integer name="bsdf_samples" value="0"/>',
+     '<shape type="sphere"><bsdf type="dielectric"/></shape>', "bsdf_samples=0 leaves the "
+     "dielectric BSDF at line 2 without its mirror or glass lobe, as in Mitsuba"),
+    ('<integer name="emitter_samples" value="0"/>', '<emitter type="point"/>',
+     "emitter_samples=0 leaves the point light at line 2 black, as in Mitsuba"),
+])
+def test_direct_says_what_a_strategy_without_samples_leaves_black(tmp_path, params, body, message):
+    d = direct(tmp_path, params, body)
+    assert any(message in w for w in d.warnings), d.warnings
 
 
 @pytest.mark.parametrize("params, body, message", [
@@ -175,12 +194,7 @@ def test_direct_renders_as_mis_at_depth_two(tmp_path):
      "at least one emitter or BSDF sample"),
     ('<integer name="shading_samples" value="2"/><integer name="bsdf_samples" value="1"/>', "",
      "either shading_samples or emitter_samples"),
-    ('<integer name="bsdf_samples" value="0"/>',
-     '<shape type="sphere"><bsdf type="dielectric"/></shape>', "bsdf_samples=0 leaves the "
-     "dielectric BSDF at line 2 without its mirror or glass lobe"),
-    ('<integer name="emitter_samples" value="0"/>', '<emitter type="point"/>',
-     "emitter_samples=0 leaves the point light at line 2 black"),
 ])
-def test_direct_refused_where_its_image_would_differ(tmp_path, params, body, message):
+def test_direct_refused_where_mitsuba_refuses(tmp_path, params, body, message):
     with pytest.raises(SceneError, match=message):
         direct(tmp_path, params, body)

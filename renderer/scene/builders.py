@@ -56,7 +56,8 @@ class Builders:
         counts = [default if v[k] is None else v[k] for k in ("emitter_samples", "bsdf_samples")]
         if counts == [0, 0]:
             fail(node, "the direct integrator needs at least one emitter or BSDF sample")
-        # one light and one BSDF sample, combined by MIS, at the first vertex only
+        # emitter_samples light and bsdf_samples BSDF samples, combined by MIS, at the first
+        # vertex only
         return IntegratorDesc(max_depth=2, rr_depth=5, hide_emitters=v["hide_emitters"],
                               type="direct", emitter_samples=counts[0], bsdf_samples=counts[1])
 

@@ -16,30 +16,22 @@ class DomainChecks:
     """The checks that need more than one element."""
 
     def check_direct(self, d: SceneDescription, node: Node):
-        """The direct integrator renders as MIS at max_depth 2 (description.IntegratorDesc):
-        the same expected image as Mitsuba's whatever the sample counts, except where a
-        strategy with no samples is the only one that finds some light (Mitsuba then shows
-        none): refused there, and more noise per pass said where the counts exceed 1."""
+        """The direct integrator takes its sample counts as Mitsuba does (integrator.py);
+        where a strategy with no samples is the only one that finds some light, that light
+        is black in Mitsuba's image and in PathLab's: said, as a warning."""
         n_light, n_bsdf = d.integrator.emitter_samples, d.integrator.bsdf_samples
         delta_lights = [e for e in d.emitters
                         if e.type in ("point", "spot", "projector", "directional")]
         delta_bsdfs = [s.bsdf for s in d.shapes if has_delta_lobe(s.bsdf)]
-        until = ("PathLab renders the direct integrator as one light and one BSDF sample for "
-                 "now (a multi-sample estimator is to come)")
         if n_light == 0 and delta_lights:
-            fail(node, f"direct with emitter_samples=0 leaves the {delta_lights[0].type} light "
-                       f"at {place(source_node(delta_lights[0].source), node)} black in "
-                       f"Mitsuba, which only light sampling can reach; {until}: give "
-                       f"emitter_samples >= 1")
+            self.warn(node, f"direct with emitter_samples=0 leaves the {delta_lights[0].type} "
+                            f"light at {place(source_node(delta_lights[0].source), node)} black, "
+                            f"as in Mitsuba: only light sampling reaches it")
         if n_bsdf == 0 and delta_bsdfs:
-            fail(node, f"direct with bsdf_samples=0 leaves the {delta_bsdfs[0].type} BSDF at "
-                       f"{place(source_node(delta_bsdfs[0].source), node)} without its "
-                       f"mirror or glass lobe in Mitsuba, which only BSDF sampling can reach; "
-                       f"{until}: give bsdf_samples >= 1")
-        if (n_light, n_bsdf) != (1, 1):
-            self.warn(node, f"direct with emitter_samples={n_light}, bsdf_samples={n_bsdf}: "
-                            f"{until}, which has the same expected image, with more noise per "
-                            f"pass than Mitsuba's")
+            self.warn(node, f"direct with bsdf_samples=0 leaves the {delta_bsdfs[0].type} BSDF "
+                            f"at {place(source_node(delta_bsdfs[0].source), node)} without its "
+                            f"mirror or glass lobe, as in Mitsuba: only BSDF sampling reaches "
+                            f"what it reflects")
 
     @staticmethod
     def check_single_constant(node: Node, emitters: list[EmitterDesc]):

@@ -163,10 +163,10 @@ class IntegratorDesc:
     """'path': max_depth (segments, -1 unlimited), rr_depth, hide_emitters.
 
     'direct' (Mitsuba's direct illumination integrator) keeps its emitter_samples and
-    bsdf_samples (light and BSDF samples per shading point; shading_samples sets both);
-    until an estimator takes those counts, it renders as the path integrator with
-    max_depth 2 (emission seen directly plus one bounce of direct light), which has the
-    same expected image where the loader allows it (see builders.Builders.build_integrator)."""
+    bsdf_samples (light and BSDF samples at the first vertex; shading_samples sets both),
+    which become the render's light_samples and bsdf_samples (settings.Settings.resolved):
+    the emitters the camera sees plus direct light at the first vertex, max_depth 2, each
+    strategy weighted with c_i = n_i / Σ n_j, one with no samples off (integrator.py)."""
     max_depth: int = -1
     rr_depth: int = 5
     hide_emitters: bool = False

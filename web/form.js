@@ -26,6 +26,22 @@ const SAMPLER_HINTS = { independent: "every number its own: relMSE ∝ 1/N",
   sobol: "Owen-scrambled Sobol points per pixel: low discrepancy" };
 // set by other controls than the settings form (the resolution select)
 const NOT_IN_FORM = new Set(["width", "height"]);
+// the splits of MIS's samples the select offers, n_l : n_b (light_samples, bsdf_samples)
+const SPLITS = ["1:0", "0:1", "1:1", "1:3", "3:1", "4:4"];
+const splitOf = (s) => (s.light_samples == null && s.bsdf_samples == null ? ""
+  : `${s.light_samples ?? 1}:${s.bsdf_samples ?? 1}`);
+
+/** What a split does: c_i = n_i / Σ n_j, and what a 0 turns off. */
+function splitHint(s) {
+  if (s.estimator !== "mis") return "needs MIS: a split of the samples between light and BSDF sampling";
+  const v = splitOf(s);
+  if (!v) return option("light_samples").none.replace("the scene's: ", "the scene's counts: ");
+  const [nl, nb] = v.split(":").map(Number);
+  if (nl === 0) return "light sampling off: direct light from BSDF samples alone (plain path tracing)";
+  if (nb === 0) return "BSDF sampling of direct light off: light samples alone (next-event estimation)";
+  return `${nl} light sample${nl > 1 ? "s" : ""} a vertex, ${nb} BSDF sample${nb > 1 ? "s" : ""} at the first: `
+    + `c_light = ${nl}/${nl + nb}, w_i = c_i p_i / Σ c_j p_j`;
+}
 
 const schema = () => state.welcome?.settings;
 const option = (name) => schema()?.options[name];
@@ -68,6 +84,10 @@ function fillSettings(sc) {
     $(id).replaceChildren(...choices);
     $(id).title = o.help;
   }
+  const split = [new Option("the scene's", ""), ...SPLITS.map((v) => new Option(v, v))];
+  split[0].title = sc.options.light_samples.none;
+  $("split").replaceChildren(...split);
+  $("split").title = `${sc.options.light_samples.help}; ${sc.options.bsdf_samples.help}`;
   numberField("max-depth", sc.options.max_depth);
   numberField("seed", sc.options.seed);
   $("rr").title = sc.options.russian_roulette.help;
@@ -112,6 +132,11 @@ export function loadForm(pane) {
   $("heuristic").disabled = s.estimator !== "mis";
   $("light-selection").value = s.light_selection;
   $("light-selection").disabled = s.estimator === "bsdf";
+  const split = splitOf(s);
+  if (split && ![...$("split").options].some((o) => o.value === split)) $("split").append(new Option(split, split));
+  $("split").value = split;
+  $("split").disabled = s.estimator !== "mis";
+  $("split-hint").textContent = splitHint(s);
   $("hemisphere").value = s.hemisphere;
   $("sampler").value = s.sampler ?? "";
   $("sampler-hint").textContent = s.sampler ? SAMPLER_HINTS[s.sampler] ?? "" : option("sampler").none;
@@ -175,6 +200,9 @@ function formChanged() {
   s.estimator = readEstimator();
   s.heuristic = $("heuristic").value;
   s.light_selection = $("light-selection").value;
+  // the split is MIS's: without MIS the estimator takes one strategy, at the scene's counts
+  const split = s.estimator === "mis" ? $("split").value : "";
+  [s.light_samples, s.bsdf_samples] = split ? split.split(":").map(Number) : [null, null];
   s.hemisphere = $("hemisphere").value;
   s.sampler = $("sampler").value || null;
   const md = $("max-depth").value.trim();
@@ -198,7 +226,7 @@ export function syncChanged() {
 }
 
 export function wireForm() {
-  for (const id of ["direct", "mis", "heuristic", "light-selection", "hemisphere", "sampler", "max-depth", "rr", "target-spp", "seed", "mistake"])
+  for (const id of ["direct", "mis", "heuristic", "light-selection", "split", "hemisphere", "sampler", "max-depth", "rr", "target-spp", "seed", "mistake"])
     $(id).addEventListener("change", formChanged);
   $("scene").addEventListener("change", () => {
     state.scene = $("scene").value;

@@ -13,10 +13,14 @@ import { attachPointer, clearInspect } from "./pointer.js";
 const ESTIMATOR_WORDS = { bsdf: "DI off: BSDF sampling", nee: "DI on: light sampling" };
 const SELECTION_WORDS = { uniform: "uniform lights", power: "lights by power", tree: "light tree" };
 const SAMPLER_WORDS = { independent: "independent numbers", stratified: "stratified", sobol: "Sobol" };
+// MIS's split of the samples, n_l : n_b (null: the scene's counts)
+const split = (s) => (s.light_samples == null && s.bsdf_samples == null ? null
+  : `${s.light_samples ?? 1}:${s.bsdf_samples ?? 1}`);
 
 // the settings a title may name, each with its words and whether it means anything for s
 const PHRASES = [
   ["light_selection", (s) => SELECTION_WORDS[s.light_selection], (s) => s.estimator !== "bsdf"],
+  [split, (s) => `${split(s) ?? "the scene's"} light : BSDF samples`, (s) => s.estimator === "mis"],
   ["hemisphere", (s) => `${s.hemisphere} hemisphere`, () => true],
   ["sampler", (s) => SAMPLER_WORDS[s.sampler] ?? "the scene's sampler", () => true],
   ["max_depth", (s, depth) => `depth ${s.max_depth ?? depth ?? "of the scene"}`, () => true],
@@ -30,13 +34,14 @@ const PHRASES = [
  * is not the default or in which the panes differ; a mistake that is hidden is left out. */
 export function paneTitles() {
   const panes = state.panes, all = panes.map((p) => p.settings);
-  const differ = (key) => new Set(all.map((s) => s[key] ?? null)).size > 1;
+  const value = (key, s) => (typeof key === "function" ? key(s) : s[key] ?? null);
+  const differ = (key) => new Set(all.map((s) => value(key, s))).size > 1;
   return panes.map((pane) => {
     const s = pane.settings, depth = rt.get(pane.id)?.info?.scene_max_depth;
     if (!s.estimator) return "";           // the server has not said the defaults yet
     const parts = [ESTIMATOR_WORDS[s.estimator] ?? `MIS (${s.heuristic})`];
     for (const [key, words, applies, only] of PHRASES)
-      if (applies(s) && (differ(key) || (!only && s[key] !== defaults[key]))) parts.push(words(s, depth));
+      if (applies(s) && (differ(key) || (!only && value(key, s) !== value(key, defaults)))) parts.push(words(s, depth));
     if (s.mistake && !state.mistakeHidden) parts.unshift(`WRONG (mistake ${s.mistake})`);
     return parts.join(" · ");
   });

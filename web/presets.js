@@ -12,6 +12,10 @@ export const PRESETS = [
       .map(([estimator, spp]) => ({ settings: { estimator }, target_spp: spp })) },
   { id: "fig16.3", label: "Light / BSDF / MIS on the Veach plates (fig. 16.3)", scene: "veach_mis", sync: "spp",
     panes: ["nee", "bsdf", "mis"].map((estimator) => ({ settings: { estimator }, target_spp: 64 })) },
+  // the chapter's n_i = c_i·N: more light samples or more BSDF samples, each plate its own answer
+  { id: "split", label: "MIS split 1:3 / 1:1 / 3:1 light : BSDF samples (Veach plates)", scene: "veach_mis", sync: "spp",
+    panes: [[1, 3], [1, 1], [3, 1]].map(([light_samples, bsdf_samples]) => ({
+      settings: { estimator: "mis", light_samples, bsdf_samples }, target_spp: 256 })) },
   { id: "heuristics", label: "Balance vs power heuristic (Veach plates)", scene: "veach_mis", sync: "spp",
     panes: ["balance", "power"].map((heuristic) => ({ settings: { estimator: "mis", heuristic }, target_spp: 64 })) },
   { id: "lights", label: "Uniform vs power light selection (many lights)", scene: "many_lights", sync: "spp",

@@ -18,7 +18,11 @@ const HEAT_TITLES = { stderr: "standard error", relstderr: "relative standard er
   flip: "HDR-FLIP against the reference: 0 alike … 1 (perceived difference)" };
 const HEAT_DECADES = 3;
 const WEIGHT_TITLE = (s) => `MIS weight w_${s.toLowerCase()}: the ${s} samples' share of the light here `
-  + `(${s} part ÷ both parts); w_light + w_bsdf = 1`;
+  + `(${s} part ÷ both parts); w_light + w_bsdf = 1, with each pane's split n_l : n_b in the weights `
+  + `(w_i = c_i p_i / Σ c_j p_j, c_i = n_i / Σ n_j)`;
+// a pane's split of MIS's samples, as the readout names it
+const splitWords = (s) => (s.light_samples == null && s.bsdf_samples == null ? ""
+  : `  (split ${s.light_samples ?? 1}:${s.bsdf_samples ?? 1})`);
 const mean3 = (v) => (v[0] + v[1] + v[2]) / 3;
 
 /** What a pane's image means where the view is right but looks empty (shown in the pane). */
@@ -28,6 +32,14 @@ export function viewExplanation(pane) {
     return "With MIS off, direct light comes from light samples alone: a BSDF-sampled ray that hits a "
       + "light adds nothing (light sampling counted it), so this part is black, but for lights seen "
       + "through mirrors and glass.";
+  }
+  if (state.display.component === "strategy_bsdf" && s.estimator === "mis" && s.bsdf_samples === 0) {
+    return "The split 1:0 takes no BSDF samples for direct light: this part is black, but for lights "
+      + "seen through mirrors and glass.";
+  }
+  if (state.display.component === "strategy_light" && s.estimator === "mis" && s.light_samples === 0) {
+    return "The split 0:1 takes no light samples: this part is black, but for point, spot and "
+      + "directional lights, which no BSDF sample can find.";
   }
   return "";
 }
@@ -119,7 +131,7 @@ export function readout(pane, x, y) {
     const l = mean3(r.display.value("strategy_light", x, y)), b = mean3(r.display.value("strategy_bsdf", x, y));
     if (l + b <= 0) return `${name} (${x}, ${y})  no light from light or BSDF samples`;
     const wl = l / (l + b);
-    return `${name} (${x}, ${y})  w_light ${wl.toFixed(3)} + w_bsdf ${(1 - wl).toFixed(3)} = 1`;
+    return `${name} (${x}, ${y})  w_light ${wl.toFixed(3)} + w_bsdf ${(1 - wl).toFixed(3)} = 1${splitWords(pane.settings)}`;
   }
   return `${name} (${x}, ${y})  ${v.map((c) => c.toFixed(4)).join("  ")}`;
 }

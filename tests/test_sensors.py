@@ -183,6 +183,8 @@ def test_direct_keeps_its_sample_counts(tmp_path):
      "dielectric BSDF at line 2 without its mirror or glass lobe, as in Mitsuba"),
     ('<integer name="emitter_samples" value="0"/>', '<emitter type="point"/>',
      "emitter_samples=0 leaves the point light at line 2 black, as in Mitsuba"),
+    ('<integer name="emitter_samples" value="3"/>', '<emitter type="spot"/>',
+     "Mitsuba 3 adds each of its 3 samples of that light in full"),
 ])
 def test_direct_says_what_a_strategy_without_samples_leaves_black(tmp_path, params, body, message):
     d = direct(tmp_path, params, body)

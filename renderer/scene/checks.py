@@ -18,7 +18,10 @@ class DomainChecks:
     def check_direct(self, d: SceneDescription, node: Node):
         """The direct integrator takes its sample counts as Mitsuba does (integrator.py);
         where a strategy with no samples is the only one that finds some light, that light
-        is black in Mitsuba's image and in PathLab's: said, as a warning."""
+        is black in Mitsuba's image and in PathLab's: said, as a warning. So is where
+        Mitsuba 3's image is not the scene's: its direct integrator adds every sample of a
+        delta light in full (weight 1, not 1/emitter_samples), so with emitter_samples = n
+        its point, spot and directional lights are n times too bright."""
         n_light, n_bsdf = d.integrator.emitter_samples, d.integrator.bsdf_samples
         delta_lights = [e for e in d.emitters
                         if e.type in ("point", "spot", "projector", "directional")]
@@ -27,6 +30,13 @@ class DomainChecks:
             self.warn(node, f"direct with emitter_samples=0 leaves the {delta_lights[0].type} "
                             f"light at {place(source_node(delta_lights[0].source), node)} black, "
                             f"as in Mitsuba: only light sampling reaches it")
+        if n_light > 1 and delta_lights:
+            self.warn(node, f"direct with emitter_samples={n_light} beside the "
+                            f"{delta_lights[0].type} light at "
+                            f"{place(source_node(delta_lights[0].source), node)}: Mitsuba 3 adds "
+                            f"each of its {n_light} samples of that light in full, which makes it "
+                            f"{n_light} times too bright in Mitsuba's image; PathLab weighs each "
+                            f"by 1/{n_light}")
         if n_bsdf == 0 and delta_bsdfs:
             self.warn(node, f"direct with bsdf_samples=0 leaves the {delta_bsdfs[0].type} BSDF "
                             f"at {place(source_node(delta_bsdfs[0].source), node)} without its "

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from renderer import Render, Settings, load_scene, metrics
-from renderer.lights import LightContext, LightSampler
+from renderer.lights import WALK_DEPTH, LightContext, LightSampler
 from renderer.scene import transform
 from renderer.scene.compile import Scene
 from renderer.warptest import latlong_domain
@@ -32,7 +32,7 @@ TEST_SCENES = Path(__file__).resolve().parent.parent / "scenes" / "tests"
 SPP = 64
 SEED = 7
 ALPHA = 0.01
-N_TESTS = 10                   # Bonferroni over the statistical tests of this module
+N_TESTS = 15                   # Bonferroni over the statistical tests of this module
 LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
 SRC = Source("test_emitters.py", 0, "test")
 
@@ -77,6 +77,22 @@ def test_delta_lights_are_unbiased_under_every_selection(name, selection):
     print(metrics.check(image, ref, mitsuba_relmse=mitsuba).report())
     assert_unbiased(image, stderr, ref)
     assert metrics.relmse(image, ref) < 3 * mitsuba
+
+
+# the held-out case of light selection: a closed room lit by a spot and the sun through a
+# window, where power selection (the sun's power is that of its disc over the whole scene)
+# starves the spot: every selection stays unbiased (z-test of the image mean: at 64 spp the
+# room's mean misses its rare bright paths by about 1 %, more than the mean check's 0.5 %
+# allows, and within 0.15 % at 512 spp), and uniform's and the tree's relMSE are within the
+# bar, 1.5x Mitsuba 3's (power's is about 8x)
+@pytest.mark.parametrize("selection", ["uniform", "power", "tree"])
+def test_the_spot_and_sun_room_is_unbiased_under_every_selection(selection):
+    image, stderr = render("spot_sun_room", "mis", light_selection=selection)
+    ref, mitsuba = reference("spot_sun_room")
+    print(metrics.check(image, ref, mitsuba_relmse=mitsuba).report())
+    assert_unbiased(image, stderr, ref)
+    if selection != "power":
+        assert metrics.relmse(image, ref) <= 1.5 * mitsuba
 
 
 # ==================================================================== the spot light ==
@@ -154,10 +170,14 @@ def test_directional_sample_and_power():
     assert not np.any(s.finite) and np.all(s.delta)      # a shadow ray to infinity
 
 
-def test_lights_outside_the_tree_keep_their_power_share():
-    """Under the light tree the sky and the directional lights are picked first, each with
-    its share of the power; the tree gets the rest. The pick frequencies follow the
-    P(select) that each sample reports."""
+@pytest.mark.parametrize("sides", ["none", "one side", "both sides"])
+def test_lights_outside_the_tree_are_weighed_by_their_irradiance(sides):
+    """Under the light tree the sky and the directional lights share the walk's first choice
+    with the tree's nodes, each weighed by the irradiance it can bring to the point: a
+    directional light E · cos θ toward it (0 below a surface that only reflects, |cos θ| at
+    one that transmits), the sky L · π (2π both sides or with no receiver). The pick
+    frequencies follow the P(select) that each sample reports, which sums to one and is
+    the pmf of the entry picked."""
     d = np.array([0.0, 0.0, -1.0])
     emitters = [EmitterDesc("directional", SRC, irradiance=np.full(3, 0.3), direction=d),
                 EmitterDesc("directional", SRC, irradiance=np.full(3, 0.1), direction=-d),
@@ -166,18 +186,40 @@ def test_lights_outside_the_tree_keep_their_power_share():
                      (5.0, 5.0, 5.0)),
                 EmitterDesc("point", SRC, intensity=np.full(3, 2.0), position=np.array([-1.0, 0, 2]))]
     scene = scene_of(emitters)
-    tree, power = LightSampler(scene.lights, "tree"), LightSampler(scene.lights, "power")
+    tree = LightSampler(scene.lights, "tree")
     n = 200_000
     p = np.zeros((3, n), np.float32)
+    code = {"none": 0, "one side": 1, "both sides": 2}[sides]
+    recv = None if code == 0 else np.tile(np.array([[0.0], [0.0], [1.0], [code]], np.float32), n)
+    ctx = LightContext(p, None, None, 0, recv)
     us = stats.uniforms(n, 2, seed=5)
-    pick, select = tree.selection.select(LightContext(p, None, None, 0), *us)
+    pick, select = tree.selection.select(ctx, *us)
     counts = np.bincount(pick, minlength=tree.count)
-    pmf = np.zeros(tree.count)
-    pmf[pick] = select                                   # each entry's P(select | p)
+    every = np.arange(tree.count)
+    pmf = tree.selection.pmf(every, ctx.cols(np.zeros(tree.count, np.int64)))
     assert math.isclose(pmf.sum(), 1.0, rel_tol=1e-6)
-    far = tree.selection.outside_entry
-    np.testing.assert_allclose(pmf[far], power.selection.table.pmf[far], rtol=1e-12)
-    stats.check(stats.chi2_counts(counts, n * pmf, name="outside the tree and in it", **LEVEL))
+    assert np.array_equal(select, pmf[pick])                  # what select reports is the pmf
+    sky, down, up = tree.selection.outside_entry              # the kinds' order: lights/__init__
+    solid = {0: 2 * np.pi, 1: np.pi, 2: 2 * np.pi}[code]
+    assert math.isclose(pmf[down] / pmf[sky], 0.3 / (0.05 * solid), rel_tol=1e-6)
+    if code == 1:
+        assert pmf[up] == 0                                   # from below a reflecting surface
+    else:
+        assert math.isclose(pmf[up] / pmf[sky], 0.1 / (0.05 * solid), rel_tol=1e-6)
+    # the point light, I / d² · cos θ (cos θ = 2 / √5 at p, d² = 5), and the spot, aimed down
+    # at (1, 0, 0), whose beam (20°) misses p, 26.6° off its axis, but its cutoff (30°) does
+    # not: I · cos θ' / d² · cos θ, θ' = 26.6° − 20°; each a leaf of the tree's cut
+    point, spot_entry = tree.start[id(scene.lights.points)], tree.start[id(scene.lights.spots)]
+    cos = 1.0 if code == 0 else 2 / np.sqrt(5)
+    assert math.isclose(pmf[point] / pmf[down], (2.0 / 5 * cos) / 0.3, rel_tol=1e-5)
+    falloff = np.cos(np.arctan(0.5) - np.radians(20))
+    assert math.isclose(pmf[spot_entry] / pmf[down], (5.0 / 5 * falloff * cos) / 0.3, rel_tol=1e-5)
+    stats.check(stats.chi2_counts(counts, n * pmf, name=f"outside the tree and in it, {sides}",
+                                  **LEVEL))
+    # a scene of few lights picks uniformly at the deep vertices (selection.FEW_LIGHTS)
+    deep = LightContext(p[:, :tree.count], None, None, WALK_DEPTH,
+                        None if recv is None else recv[:, :tree.count])
+    np.testing.assert_allclose(tree.selection.pmf(every, deep), 1 / tree.count, rtol=1e-12)
 
 
 # ================================================================ the environment map ==

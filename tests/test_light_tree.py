@@ -32,7 +32,7 @@ except ImportError:            # tests/ is not a package: pytest puts it on sys.
     import stats
 
 ALPHA = 0.01
-N_TESTS = 20                   # Bonferroni over the statistical tests of this module
+N_TESTS = 25                   # Bonferroni over the statistical tests of this module
 LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
 SRC = Source("test_light_tree.py", 0, "test")
 
@@ -77,6 +77,69 @@ def test_tree_picks_lights_with_the_pmf_it_reports(n_lights, seed):
         lost = (n_draws - picked.sum(), n_draws * max(1 - pmf_all.sum(), 0))
         stats.check(stats.chi2_counts(counts, n_draws * pmf_all, remainder=lost,
                                       name=f"tree of {n_lights} lights at {np.round(p, 2)}", **LEVEL))
+
+
+def random_receivers(n, g, sides=(0, 1, 2)):
+    """Receivers (4, n): random normals, and the sides each takes light from among sides."""
+    r = g.normal(size=(3, n))
+    return np.concatenate([r / np.linalg.norm(r, axis=0), g.choice(sides, (1, n))]).astype(np.float32)
+
+
+@pytest.mark.parametrize("n_lights,seed,sides", [(7, 21, 1), (9, 22, 2), (60, 23, 1), (500, 24, 2)])
+def test_tree_with_a_receiver_picks_lights_with_the_pmf_it_reports(n_lights, seed, sides):
+    """With the receiver's cosine bound (one side: nodes wholly below get nothing) and a
+    light outside the tree in the first choice (extra), the pmf over the lights and the
+    light outside sums to one and the picks follow it."""
+    tree = LightTree(random_bounds(n_lights, seed))
+    g = np.random.default_rng(400 + seed)
+    p = g.uniform(-6, 6, 3)
+    n_draws = 200_000
+    pb = np.repeat(p.reshape(3, 1), n_draws, axis=1).astype(np.float32)
+    recv = np.repeat(random_receivers(1, g, (sides,)), n_draws, axis=1)
+    extra = np.full((1, n_draws), 0.3 * tree.unit * float(tree.choose_in_cut(pb[:, :1])[1][-1, 0]),
+                    np.float32)                                 # a light outside, 0.3 of the cut
+    s = tree.sample(pb, stats.uniforms(n_draws, 1, seed=5000 + seed)[0], recv=recv, extra=extra)
+    every = np.arange(n_lights + 1)
+    m = len(every)
+    pmf_all = tree.pmf(every, pb[:, :m], recv=recv[:, :m], extra=extra[:, :m])
+    assert 0.5 < pmf_all.sum() <= 1 + 1e-6, pmf_all.sum()
+    if sides == 2:              # both sides: the bound is positive wherever the light's own is
+        own = tree.pmf(np.arange(n_lights), pb[:, :n_lights])
+        assert np.all(pmf_all[:-1][own > 0] > 0)
+    picked = s.pmf > 0
+    assert np.array_equal(s.pmf[picked], tree.pmf(s.light[picked], pb[:, picked], recv=recv[:, picked],
+                                                  extra=extra[:, picked]))
+    counts = np.bincount(s.light[picked], minlength=m)
+    lost = (n_draws - picked.sum(), n_draws * max(1 - pmf_all.sum(), 0))
+    stats.check(stats.chi2_counts(counts, n_draws * pmf_all, remainder=lost,
+                                  name=f"tree of {n_lights} lights, receiver of {sides} sides", **LEVEL))
+
+
+def test_the_receiver_bound_holds_for_every_point_of_the_box():
+    """cos θ'n bounds the receiver's cosine toward every point of a node's box: one side
+    max(0, cos θ), both sides |cos θ|; random boxes, normals and shading points."""
+    from renderer.lights.tree import receiver_term
+    g = np.random.default_rng(31)
+    for sides in (1, 2):
+        lo = g.uniform(-2, 2, (3, 200))
+        size = g.uniform(0.01, 1.5, (3, 200))
+        tree = LightTree(LightBounds.omnidirectional(lo, lo + size, np.ones(200)))
+        p = g.uniform(-3, 3, (3, 200)).astype(np.float32)
+        recv = random_receivers(200, g, (sides,))
+        c = (tree.lo + tree.hi)[:, tree.leaf_of] / 2
+        r2 = vec.dot(tree.hi - tree.lo, tree.hi - tree.lo)[tree.leaf_of] / 4
+        to_p = tuple((p - c).astype(np.float32))
+        d2 = vec.dot(p - c, p - c)
+        inv_d = (1 / np.sqrt(d2)).astype(np.float32)
+        sin2 = np.minimum(r2 / d2, 1)
+        bound = receiver_term(recv, to_p, inv_d, np.sqrt(sin2).astype(np.float32),
+                              np.sqrt(1 - sin2).astype(np.float32), r2 / d2 >= 1)
+        q = lo[:, :, None] + size[:, :, None] * g.random((3, 200, 500))      # points in each box
+        to_q = q - p[:, :, None].astype(np.float64)
+        cos = (recv[:3, :, None] * to_q).sum(0) / np.linalg.norm(to_q, axis=0)
+        most = np.abs(cos).max(1) if sides == 2 else np.maximum(cos, 0).max(1)
+        assert np.all(bound >= most - 1e-5), (bound - most).min()
+        assert np.mean(bound < 0.999) > 0.2                 # and it is no trivial bound
 
 
 @pytest.mark.parametrize("n_lights,seed", [(60, 12), (500, 13)])
@@ -181,7 +244,8 @@ def lights_scene(emitters=()):
 @pytest.mark.parametrize("p,glossy,depth", [([0.0, 0.0, 0.0], False, 0), ([2.5, -1.0, 1.0], False, 0),
                                             ([-1.0, 2.0, 1.5], False, WALK_DEPTH),
                                             ([0.5, 0.5, 0.5], True, 0),
-                                            ([0.3, -0.5, 0.5], True, WALK_DEPTH)])
+                                            ([0.3, -0.5, 0.5], True, WALK_DEPTH),
+                                            ([0.2, 0.1, 0.3], "receiver", 0)])
 def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy, depth):
     """What MIS weighs a BSDF sample by: p = P(light) · p(y) of the point it hit on a light,
     at the origin of the ray (with the lobe of the point it left), equals the pdf with which
@@ -193,7 +257,14 @@ def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy, depth):
     pb = np.repeat(np.asarray(p, np.float64).reshape(3, 1), n, axis=1)
     # glossy: half the points with lobes of several roughnesses, half without
     lobe = random_lobes(n, np.random.default_rng(8), (0.001, 0.05, NO_LOBE)) if glossy else None
-    s = ls.sample(LightContext(pb.astype(np.float32), None, lobe, depth), (us[0], us[1]), (us[2], us[3]))
+    # receiver: normals toward the lamps (+z), of every kind of side, with the sky around
+    recv = None
+    if glossy == "receiver":
+        recv = random_receivers(n, np.random.default_rng(9))
+        recv[:3] = np.abs(recv[:3]) * np.array([[0.3], [0.3], [1.0]], np.float32)
+        recv[:3] /= np.linalg.norm(recv[:3], axis=0)
+    s = ls.sample(LightContext(pb.astype(np.float32), None, lobe, depth, recv), (us[0], us[1]),
+                  (us[2], us[3]))
     ok = np.flatnonzero(s.valid)
     assert len(ok) > n // 4
     # where the light sample's ray arrives: trace it and ask the sampler's pdf of what it hits
@@ -211,24 +282,37 @@ def test_p_light_of_a_hit_is_the_pdf_of_the_light_sample(p, glossy, depth):
     found = ls.found(prim, sphere, origin[:, same], wi[:, same], dist, cos_l)
     assert sum(len(f.rays) for f in found) == len(on)          # every ray found its light
     pdf = ls.pdf(found, LightContext(origin[:, same], None, None if lobe is None else lobe[:, on],
-                                     depth), len(on))
+                                     depth, None if recv is None else recv[:, on]), len(on))
     np.testing.assert_allclose(pdf, s.pdf_light[on], rtol=2e-3)
     # and the kind's own p(y) of what was found is the sample's, P(light) left out of both
     for f in found:
         np.testing.assert_allclose(f.kind.pdf(f.hit), s.pdf[on[f.rays]], rtol=2e-3)
 
 
-@pytest.mark.parametrize("glossy,depth", [(False, 0), (True, 0), (True, WALK_DEPTH)])
-def test_select_and_pmf_agree_exactly(glossy, depth):
-    scene = lights_scene()
+FAR = [EmitterDesc("constant", SRC, radiance=np.array([0.1, 0.1, 0.1])),
+       EmitterDesc("directional", SRC, irradiance=np.full(3, 2.0), direction=np.array([0.3, -1.0, 0.2]))]
+
+
+@pytest.mark.parametrize("glossy,depth,far", [(False, 0, False), (True, 0, False),
+                                              (True, WALK_DEPTH, False), (False, 0, True),
+                                              (True, 0, True), (True, WALK_DEPTH, True)])
+def test_select_and_pmf_agree_exactly(glossy, depth, far):
+    """far: with the sky and a directional light, and receivers of every kind."""
+    scene = lights_scene(FAR if far else ())
     ls = LightSampler(scene.lights, "tree")
     g = np.random.default_rng(5)
     p = g.uniform(-3, 3, (3, 50_000)).astype(np.float32)
     us = stats.uniforms(50_000, 2, seed=6)
     lobe = random_lobes(50_000, g, (0.0001, 0.1, NO_LOBE)) if glossy else None
-    ctx = LightContext(p, None, lobe, depth)
+    ctx = LightContext(p, None, lobe, depth, random_receivers(50_000, g) if far else None)
     pick, select = ls.selection.select(ctx, *us)
     assert np.array_equal(ls.selection.pmf(pick, ctx)[select > 0], select[select > 0])
+    if far:                             # and the pmf over every entry sums to one at a point
+        every = np.arange(ls.count)
+        for k in range(5):
+            one = ctx.cols(np.full(ls.count, k))
+            total = ls.selection.pmf(every, one).sum()
+            assert total <= 1 + 1e-6 and (total > 0.99 or total == 0), total
 
 
 def test_the_walk_is_logarithmic_for_10000_lights():
@@ -243,21 +327,27 @@ def test_the_walk_is_logarithmic_for_10000_lights():
     assert (s.pmf > 0).mean() > 0.9                        # little mass lost at dead nodes
 
 
-def test_the_sky_stays_outside_the_tree_with_its_power_share():
+def test_the_sky_is_weighed_by_the_irradiance_it_can_bring():
+    """The sky shares the walk's first choice with the tree's cut: L · π at a surface that
+    only reflects, against the cut's importance in the same units (W/m²); the pdf of a ray
+    that escapes is P(sky | x) / 4π; the sky's share of the samples is P(sky | x)."""
     env = EmitterDesc("constant", SRC, radiance=np.array([0.2, 0.2, 0.2]))
     scene = lights_scene([env])
     ls = LightSampler(scene.lights, "tree")
-    power = LightSampler(scene.lights, "power")
-    at = LightContext(np.zeros((3, 1), np.float32), None, None, 0)
+    recv = np.array([[0.0], [0.0], [1.0], [1.0]], np.float32)        # facing the lamps, one side
+    at = LightContext(np.zeros((3, 1), np.float32), None, None, 0, recv)
     sky_entry = ls.start[id(scene.lights.environment)]
     p_sky = float(ls.selection.pmf(np.array([sky_entry]), at)[0])
-    assert math.isclose(p_sky, ls.selection.p_out, rel_tol=0)        # the sky alone is outside
-    assert math.isclose(p_sky, float(power.selection.pmf(np.array([sky_entry]), at)[0]), rel_tol=1e-9)
+    tree = ls.selection.tree
+    cut, _ = tree.choose_in_cut(at.p, None, recv)
+    assert math.isclose(p_sky, 0.2 * np.pi / (0.2 * np.pi + tree.unit * float(cut.sum())), rel_tol=1e-6)
+    assert 0.05 < p_sky < 0.95
     escaped = ls.escaped(at.p, np.array([[0.0], [0.0], [1.0]], np.float32))
     assert math.isclose(float(ls.pdf(escaped, at, 1)[0]), p_sky / (4 * np.pi), rel_tol=1e-12)
     n = 100_000
     us = stats.uniforms(n, 4, seed=12)
-    s = ls.sample(LightContext(np.zeros((3, n), np.float32), None, None, 0), (us[0], us[1]), (us[2], us[3]))
+    s = ls.sample(LightContext(np.zeros((3, n), np.float32), None, None, 0, np.tile(recv, n)),
+                  (us[0], us[1]), (us[2], us[3]))
     sky = ~np.asarray(np.broadcast_to(s.finite, (n,)))
     stats.check(stats.chi2_counts([sky.sum(), n - sky.sum()], [n * p_sky, n * (1 - p_sky)],
                                   name="sky share", **LEVEL))

@@ -94,8 +94,10 @@ class LightSampler:
     def context(self, p, ns, d, material, depth) -> LightContext:
         """What light selection knows of shading points p (3, N) with shading normals ns,
         where rays d arrive on materials `material`, at vertex depth `depth`."""
-        lobe = None if self.selection is None else self.selection.lobe(d, ns, material)
-        return LightContext(p, ns, lobe, depth)
+        if self.selection is None:
+            return LightContext(p, ns, None, depth)
+        return LightContext(p, ns, self.selection.lobe(d, ns, material), depth,
+                            self.selection.receiver(d, ns, material))
 
     def sample(self, ctx: LightContext, us, ul) -> LightSample:
         """One light sample for each shading point of ctx; us, ul: uniform pairs for the

@@ -110,10 +110,11 @@ class AreaLights(Light):
         return self.area / np.maximum(em_area[self.emitter], 1e-300)
 
     def bounds(self) -> LightBounds:
-        """Each triangle's box; it emits into the hemisphere of its normal (θo = 0, θe = π/2)."""
+        """Each triangle's box, its intensity along its normal I = Le · area (= Φ / π), and
+        it emits into the hemisphere of its normal (θo = 0, θe = π/2)."""
         corners = np.stack([self.v0, self.v0 + self.e1, self.v0 + self.e2])
         n = self.count
-        return LightBounds(corners.min(axis=0), corners.max(axis=0), self.power, self.n,
+        return LightBounds(corners.min(axis=0), corners.max(axis=0), self.power / np.pi, self.n,
                            np.ones(n), np.zeros(n))
 
     def sample(self, p, i, u1, u2) -> LightSample:

@@ -20,8 +20,10 @@ Every kind provides (Light's abstract members and class flags):
                            leaves them out and picks them by power
   sample(p, i, u1, u2)     a point on light i for each shading point p (3, N): a LightSample
                            whose pdf is p(y) (a delta light's: 1, its direction is certain)
-  bounds()                 a box, the power and the cone of emission directions of each light:
-                           what the light tree weighs (the finite kinds)
+  bounds()                 a box, the intensity and the cone of emission directions of each
+                           light: what the light tree weighs (the finite kinds)
+  far_bounds()             the irradiance and direction (or mean radiance) of each light: what
+                           the light tree's first choice weighs of them (the infinite kinds)
 
 and the kinds a ray can find (delta False) also
 
@@ -44,7 +46,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 
 if TYPE_CHECKING:
-    from .tree import LightBounds
+    from .tree import FarBounds, LightBounds
 
 
 class LightSample(NamedTuple):
@@ -92,11 +94,12 @@ class Light(ABC):
         abstract = [m for m in dir(cls) if getattr(getattr(cls, m, None), "__isabstractmethod__", False)]
         if not abstract:                              # a kind, not a partial base
             missing = [m for m in (() if cls.delta else ("found", "pdf", "Le"))
-                       + (() if cls.infinite else ("bounds",))
+                       + (("far_bounds",) if cls.infinite else ("bounds",))
                        if getattr(cls, m) is getattr(Light, m)]
             if missing:
                 raise TypeError(f"{cls.__name__} breaks the light contract: a "
-                                f"{'finite ' if 'bounds' in missing else ''}kind that "
+                                f"{'finite ' if 'bounds' in missing else ''}"
+                                f"{'infinite ' if 'far_bounds' in missing else ''}kind that "
                                 f"{'rays can find ' if not cls.delta else ''}needs "
                                 f"{', '.join(missing)} (lights/base.py)")
 
@@ -124,6 +127,10 @@ class Light(ABC):
     def bounds(self) -> "LightBounds":
         """What the light tree weighs of each light: box, power, emission cone."""
         raise NotImplementedError(f"{type(self).__name__} has no place in the light tree")
+
+    def far_bounds(self) -> "FarBounds":
+        """What the light tree's first choice weighs of each light infinitely far."""
+        raise NotImplementedError(f"{type(self).__name__} is not infinitely far")
 
     def found(self, prim, sphere) -> np.ndarray | None:
         """The light of the kind that rays hitting triangles prim (sphere: their sphere, −1

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .base import LightSample, LightsWithoutShape, mean_rgb
+from .tree import FarBounds
 
 
 @dataclass
@@ -34,6 +35,10 @@ class DirectionalLights(LightsWithoutShape):
         """Φ = E · πR² through the scene's bounding disc."""
         r = max(self.bound_radius, 1e-6)
         return mean_rgb(self.irradiance) * np.pi * r * r
+
+    def far_bounds(self) -> FarBounds:
+        """For the light tree's first choice: E of each light and the direction to it, −d."""
+        return FarBounds(mean_rgb(self.irradiance), -self.direction.copy())
 
     def sample(self, p, i, u1, u2) -> LightSample:
         wi = -np.take(self.direction, i, 1)

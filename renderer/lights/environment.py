@@ -8,6 +8,7 @@ import numpy as np
 
 from .. import sampling
 from .base import Light, LightHit, LightSample, mean_rgb
+from .tree import FarBounds
 
 
 @dataclass
@@ -24,6 +25,10 @@ class EnvironmentLight(Light):
         return np.array([mean_rgb(self.radiance.reshape(3, 1))[0] * np.pi * np.pi * r * r])
 
     emitter = np.array([-1])
+
+    def far_bounds(self) -> FarBounds:
+        """For the light tree's first choice: Le, the same from every direction."""
+        return FarBounds(mean_rgb(self.radiance.reshape(3, 1)), None)
 
     def sample(self, p, i, u1, u2) -> LightSample:
         wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)

@@ -29,6 +29,7 @@ import numpy as np
 from .. import vec
 from ..sampling2d import PiecewiseConstant2D
 from .base import Light, LightHit, LightSample, mean_rgb
+from .tree import FarBounds
 
 #: Mitsuba's luminance weights of linear sRGB (the distribution's, as Mitsuba weighs it)
 LUMINANCE = np.array([0.212671, 0.715160, 0.072169])
@@ -66,14 +67,22 @@ class EnvMapLight(Light):
     def power(self):
         """Φ = π · πR² · the mean of Le over the sphere: the sky's light through the scene's
         bounding disk (as for the constant environment)."""
+        r = max(self.bound_radius, 1e-6)
+        return np.array([self.mean_radiance() * np.pi * np.pi * r * r])
+
+    def far_bounds(self) -> FarBounds:
+        """For the light tree's first choice: the mean of Le over the sphere."""
+        return FarBounds(np.array([self.mean_radiance()]), None)
+
+    def mean_radiance(self) -> float:
+        """The mean of Le over the sphere of directions (of the channels' mean)."""
         t = self.texels.astype(np.float64)
         h = t.shape[0]
         cells = (t[:-1, :-1] + t[:-1, 1:] + t[1:, :-1] + t[1:, 1:]) / 4
         theta = np.pi * np.arange(h) / (h - 1)
         solid = (np.cos(theta[:-1]) - np.cos(theta[1:]))[:, None] * (2 * np.pi / self.width)
         mean = (cells * solid[..., None]).sum(axis=(0, 1)) / (4 * np.pi)
-        r = max(self.bound_radius, 1e-6)
-        return np.array([mean_rgb(mean.reshape(3, 1))[0] * np.pi * np.pi * r * r])
+        return float(mean_rgb(mean.reshape(3, 1))[0])
 
     # -- the lat-long map --------------------------------------------------------------------
     def to_uv(self, d):

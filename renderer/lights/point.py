@@ -28,8 +28,9 @@ class PointLights(LightsWithoutShape):
         return mean_rgb(self.intensity) * 4 * np.pi
 
     def bounds(self) -> LightBounds:
-        """A point; it emits into every direction (θo = π)."""
-        return LightBounds.omnidirectional(self.position.copy(), self.position.copy(), self.power)
+        """A point; it emits I (= Φ / 4π) into every direction (θo = π)."""
+        return LightBounds.omnidirectional(self.position.copy(), self.position.copy(),
+                                           mean_rgb(self.intensity))
 
     def falloff(self, i, wi):
         """The factor of I toward the shading points, which see lights i along wi (3, N):

@@ -68,11 +68,14 @@ class ProjectorLights(PointLights):
         return mean_rgb(self.intensity) * mean_rgb(self.mean_irradiance()) * area
 
     def bounds(self) -> LightBounds:
-        """A point emitting into the cone around its axis that holds the image's corners
-        (θo, half the diagonal's angle), nothing past it (θe: a milliradian)."""
+        """A point emitting I = π · scale · mean(E) (its intensity along the axis, for the
+        image's mean) into the cone around its axis that holds the image's corners (θo, half
+        the diagonal's angle), nothing past it (θe: a milliradian)."""
         p = self.position
         half_diagonal = np.arctan(self.tan_half * np.sqrt(1 + 1 / self.aspect ** 2))
-        return LightBounds(p.copy(), p.copy(), self.power, self.axis, np.cos(half_diagonal),
+        return LightBounds(p.copy(), p.copy(),
+                           mean_rgb(self.intensity) * mean_rgb(self.mean_irradiance()),
+                           self.axis, np.cos(half_diagonal),
                            np.full(self.count, np.cos(1e-3)))
 
     def falloff(self, i, wi):

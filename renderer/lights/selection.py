@@ -9,7 +9,7 @@ and gives, as pbrt-v4's light samplers do,
   UniformSelection   every emitter alike, a mesh's triangles by their share of its area
   PowerSelection     in proportion to power Φ (every light black: uniform)
   TreeSelection      by importance at the shading point: the light tree (tree.py), the
-                     lights infinitely far picked first by their share of the power
+                     lights infinitely far by the irradiance they can bring there
 
 The first two draw from an alias table (Walker 1977, Vose's construction), which draws from
 any discrete distribution in O(1): one uniform picks a column, a second one decides between
@@ -24,29 +24,39 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import vec
-from .tree import NO_LOBE, LightBounds, LightTree, lobe_alpha2
+from .tree import (ANY_SIDE, BOTH_SIDES, NO_LOBE, LightBounds, LightTree, lobe_alpha2, lobe_term,
+                   receiver_sides, receiver_term)
 
 #: the vertices of a path (0: where the camera ray lands) whose light the tree's full walk
 #: picks; at deeper ones, whose light is a smaller part of the image, the walk stops at the
 #: cut and picks among its node's lights by power (tree.sample coarse): one level, not ⌈log₂ n⌉
 WALK_DEPTH = 2
+#: a tree of at most this many lights (and the lights outside it) has no coarse walk to
+#: save: its cut is the lights themselves, and the full walk costs what the coarse one
+#: would. At the deep vertices (WALK_DEPTH on) it picks uniformly, which costs nothing: a
+#: deep vertex's light is a small part of the image, and the few lights' importance there
+#: would cost more time than it saves noise (bench/light_selection.md)
+FEW_LIGHTS = 8
 
 
 class LightContext(NamedTuple):
     """What light selection knows of the shading points: p (3, N), the shading normal n
     (3, N), the lobe (4, N) float32 of a glossy surface for the light tree (TreeSelection.lobe;
-    None: no lobe term) and the depth of the vertex (WALK_DEPTH)."""
+    None: no lobe term), the depth of the vertex (WALK_DEPTH) and the receiver (4, N)
+    float32 of the tree's cosine term (TreeSelection.receiver; None: no such term)."""
     p: np.ndarray
     n: np.ndarray | None
     lobe: np.ndarray | None
     depth: int
+    receiver: np.ndarray | None = None
 
     def cols(self, sel) -> "LightContext":
         """The context of the points sel (an index array, or a slice)."""
         if isinstance(sel, slice) and sel == slice(None):
             return self
         return LightContext(vec.cols(self.p, sel), None if self.n is None else vec.cols(self.n, sel),
-                            None if self.lobe is None else vec.cols(self.lobe, sel), self.depth)
+                            None if self.lobe is None else vec.cols(self.lobe, sel), self.depth,
+                            None if self.receiver is None else vec.cols(self.receiver, sel))
 
 
 class AliasTable:
@@ -121,6 +131,10 @@ class LightSelection(ABC):
         """What the context carries of the surface for this policy: None (see TreeSelection)."""
         return None
 
+    def receiver(self, d, ns, material):
+        """What the context carries of the surface's cosine for this policy: None."""
+        return None
+
 
 class TableSelection(LightSelection):
     """A fixed distribution over the lights, the same at every shading point: an alias table
@@ -157,58 +171,66 @@ class PowerSelection(TableSelection):
 
 
 class TreeSelection(LightSelection):
-    """P(light | x) by the light tree's importance at x (tree.py), for every light but those
-    infinitely far (Light.infinite: the sky, directional lights), which have no place in its
-    boxes. They are picked first, each with its share of the power (as PowerSelection would
-    pick it), and the tree gets the rest: P(sky) = Φ_sky / Σ Φ wherever x is, P(light in the
-    tree) = (1 − P(outside)) · P_tree(light | x).
+    """P(light | x) by importance at x: the light tree's (tree.py) for the lights in it, and
+    for those infinitely far (Light.infinite: the sky, directional lights), which have no
+    place in its boxes, the irradiance they can bring to x (far_importance), in the same
+    units (W/m²). The first choice of the walk is among the tree's cut and these lights:
+
+        P(far light k | x) = imp_k(x) / (Σ_cut imp(x) + Σ_far imp(x)),
+
+    and the tree's lights share the rest by its walk. At glossy surfaces (rough conductors)
+    the importance also weighs how much of the surface's microfacet lobe each node can fill
+    (tree.lobe_term), and at every surface whose BSDF only reflects or transmits, the most
+    of its cosine that the node's directions can have (tree.receiver_term): the lobe and the
+    receiver of a shading point (lobe(), receiver()) go with its context, and are kept with
+    the path for the pmf of the light its BSDF-sampled ray hits.
 
     The tree's pmf of a BSDF-sampled hit is taken at the ray's origin, which lies within the
     spawn offset (2⁻¹⁹ of the scene's scale) of the shading point that light sampling used,
-    as the sphere lights' cone pdf already is. At glossy surfaces (rough conductors) the
-    importance also weighs how much of the surface's microfacet lobe each node can fill
-    (tree.lobe_term): the lobe of a shading point (its mirror direction and α², lobe())
-    goes with its context, and is kept with the path for the pmf of the light its
-    BSDF-sampled ray hits. From the third vertex of a path on (WALK_DEPTH) the walk stops at
-    its cut: a deep vertex's light is a small part of the image, and the full walk would
-    cost there what it costs at the first; the pmf of a BSDF hit uses the walk of the vertex
-    the ray left."""
+    as the sphere lights' cone pdf already is. From the third vertex of a path on
+    (WALK_DEPTH) the walk stops at its cut: a deep vertex's light is a small part of the
+    image, and the full walk would cost there what it costs at the first; in a scene of few
+    lights (FEW_LIGHTS), which has no walk below its cut to save, the deep vertices pick
+    uniformly. The pmf of a BSDF hit uses the policy of the vertex the ray left."""
     weighs_context = True
 
     def __init__(self, kinds, materials=()):
         super().__init__(kinds)
         start = np.cumsum([0] + self.counts)
-        power = [k.power for k in kinds]
-        total = sum(float(v.sum()) for v in power)
         entries = [start[j] + np.arange(k.count) for j, k in enumerate(kinds)]
         far = [j for j, k in enumerate(kinds) if k.infinite]
         near = [j for j, k in enumerate(kinds) if not k.infinite]
-        # the lights outside the tree: the entry and P(select) of each, and P(outside)
+        # the lights outside the tree: their entries and what far_importance weighs of them
         self.outside_entry = (np.concatenate([entries[j] for j in far]).astype(np.int64)
                               if far else np.zeros(0, np.int64))
-        self.outside_pmf = (np.concatenate([power[j] / total if total > 0 else
-                                            np.full(kinds[j].count, 1 / self.count) for j in far])
-                            if far else np.zeros(0))
-        self.p_out = float(self.outside_pmf.sum())
-        if len(self.outside_entry) > 1:
-            self.outside_table = AliasTable(self.outside_pmf if self.p_out > 0
-                                            else np.ones(len(self.outside_pmf)))
-        #: P(select) of each entry outside the tree (0 for the others)
-        self.far_pmf = np.zeros(self.count)
-        self.far_pmf[self.outside_entry] = self.outside_pmf
-        parts = [kinds[j].bounds() for j in near]
-        bounds = LightBounds(*(np.concatenate(f, axis=-1) for f in zip(*parts)))
-        if bounds.phi.sum() <= 0:        # every light is black: keep the sampler harmless
-            bounds = bounds._replace(phi=np.ones_like(bounds.phi))
-        self.tree = LightTree(bounds)
-        #: the entry of each light of the tree, and the tree's light of each entry (−1: none)
-        self.tree_entry = np.concatenate([entries[j] for j in near])
-        self.tree_light = np.full(self.count, -1, np.int64)
-        self.tree_light[self.tree_entry] = np.arange(len(self.tree_entry))
+        fb = [kinds[j].far_bounds() for j in far]
+        self.far_E = np.concatenate([b.E for b in fb]) if fb else np.zeros(0)
+        self.far_wi = np.concatenate([b.wi if b.wi is not None else np.full((3, len(b.E)), np.nan)
+                                      for b in fb], axis=1) if fb else np.zeros((3, 0))
+        self.tree = None
+        n_tree = 0
+        if near:
+            parts = [kinds[j].bounds() for j in near]
+            bounds = LightBounds(*(np.concatenate(f, axis=-1) for f in zip(*parts)))
+            if bounds.intensity.sum() <= 0:     # every light black: keep the sampler harmless
+                bounds = bounds._replace(intensity=np.ones_like(bounds.intensity))
+            self.tree = LightTree(bounds)
+            n_tree = len(bounds.intensity)
+        #: the entry of each light of the walk (the tree's, then those outside), and the
+        #: walk's light of each entry
+        self.walk_entry = np.concatenate([entries[j] for j in near] + [self.outside_entry]
+                                         ).astype(np.int64)
+        self.walk_light = np.empty(self.count, np.int64)
+        self.walk_light[self.walk_entry] = np.arange(len(self.walk_entry))
+        self.n_tree = n_tree
         #: α² of the lobe of each material (materials: the scene's BSDF descriptions), if
-        #: some material has a lobe (else None: no lobe term anywhere)
+        #: some material has a lobe (else None: no lobe term anywhere); the sides each
+        #: material takes light from (tree.receiver_sides)
         a2 = np.array([lobe_alpha2(m) for m in materials], np.float32)
         self.lobe_a2 = a2 if (a2 < NO_LOBE).any() else None
+        self.sides = np.array([receiver_sides(m) for m in materials] or [ANY_SIDE], np.float32)
+        #: the policy of the deep vertices of a scene of few lights (FEW_LIGHTS), or None
+        self.deep = UniformSelection(kinds) if self.count <= FEW_LIGHTS else None
 
     def lobe(self, d, ns, material):
         """The lobes (4, N) float32 of the shading points where rays d arrive, for the
@@ -225,57 +247,115 @@ class TreeSelection(LightSelection):
         lobe[3] = a2
         return lobe
 
-    @staticmethod
-    def lobe_groups(lobe, n):
+    def receiver(self, d, ns, material):
+        """The receivers (4, N) float32 of the shading points where rays d arrive, for the
+        tree's cosine term (tree.receiver_term): the normal ns turned to the side the ray
+        came from, and the sides the material takes light from."""
+        if ns is None or len(self.sides) == 0 or (self.sides == ANY_SIDE).all():
+            return None
+        recv = np.empty((4, ns.shape[1]), np.float32)
+        recv[:3] = ns * np.where(vec.dot(d, ns) > 0, -1, 1)
+        recv[3] = np.take(self.sides, material)
+        return recv
+
+    def far_importance(self, n, lobe, recv):
+        """imp (F, n) float32 of the lights outside the tree at n points: a
+        directional light's E · cos θ'n · g toward it (θb = 0: the bounds are exact), the
+        environment's L̄ · ∫ |cos θ| dω over the sides the receiver takes light from, the
+        irradiance of a uniform sky (π for one side whatever the normal, 2π for both and
+        where nothing is known). At a glossy lobe, whose g is relative to its peak D(0) =
+        1 / πα², the sky's is scaled to the lobe's share of it, min(1, 4α²): what the lobe
+        takes from a uniform sky, ∫ f cos dω ≤ 1, against f at the peak, D(0) / 4 (at normal
+        view). None: no such lights."""
+        if len(self.far_E) == 0:
+            return None
+        imp = np.empty((len(self.far_E), n), np.float32)
+        one, zero, no = np.float32(1), np.float32(0), np.zeros(n, bool)
+        for k, (E, wi) in enumerate(zip(self.far_E, self.far_wi.T)):
+            if np.isnan(wi[0]):                          # the environment
+                if recv is None:
+                    imp[k] = E * 2 * np.pi
+                else:
+                    reflects = (recv[3] != ANY_SIDE) & (recv[3] != BOTH_SIDES)
+                    imp[k] = E * np.pi * np.where(reflects, 1, 2)
+                if lobe is not None:          # a glossy lobe takes a sky's light from πα²·4
+                    imp[k] *= np.minimum(4 * lobe[3], 1)
+                continue
+            to_p = tuple(np.float32(-c) for c in wi)      # p − "centre": against wi
+            term = np.full(n, E, np.float32)
+            if recv is not None:
+                term *= receiver_term(recv, to_p, one, zero, one, no)
+            if lobe is not None:
+                term *= lobe_term(lobe, to_p, one, zero, one, no)
+            imp[k] = term
+        return imp
+
+    def groups(self, ctx, n):
         """The points (index arrays, or a slice for all n) with a lobe and those without,
-        each with its lobes (None: no lobe term, whose cost the tree then saves)."""
-        if lobe is None:
-            return [(slice(None), None)]
-        glossy = lobe[3] < NO_LOBE
-        idx = np.flatnonzero(glossy)
-        if len(idx) == n:
-            return [(slice(None), lobe)]
-        rest = np.flatnonzero(~glossy)
-        return (([(idx, np.take(lobe, idx, 1))] if len(idx) else [])
-                + ([(rest, None)] if len(rest) else []))
+        each with its lobes, receivers and the far lights' importance (None: no such term,
+        whose cost the tree then saves)."""
+        lobe, recv = ctx.lobe, ctx.receiver
+        parts = [(slice(None), lobe)]
+        if lobe is not None:
+            glossy = lobe[3] < NO_LOBE
+            idx = np.flatnonzero(glossy)
+            if len(idx) < n:
+                rest = np.flatnonzero(~glossy)
+                parts = (([(idx, np.take(lobe, idx, 1))] if len(idx) else [])
+                         + ([(rest, None)] if len(rest) else []))
+        out = []
+        for sel, lb in parts:
+            rc = None if recv is None else vec.cols(recv, sel)
+            m = n if isinstance(sel, slice) else len(sel)
+            out.append((sel, lb, rc, self.far_importance(m, lb, rc)))
+        return out
 
     def select(self, ctx, u1, u2):
-        """u1 < P(outside): a light outside the tree, by power; else the tree's walk with u2."""
-        p, lobe = ctx.p, ctx.lobe
-        out = u1 < self.p_out
-        first = len(self.outside_entry) > 0
-        pick = np.full(p.shape[1], self.outside_entry[0] if first else 0, np.int64)
-        select = np.full(p.shape[1], self.outside_pmf[0] if first else 0.0)
-        if len(self.outside_entry) > 1:      # several lights outside the tree: by power
-            far = np.flatnonzero(out)
-            k = self.outside_table.sample(u1[far] / self.p_out, u2[far])
-            pick[far] = np.take(self.outside_entry, k)
-            select[far] = np.take(self.outside_pmf, k)
-        ground = np.flatnonzero(~out)
-        if len(ground) == 0:
-            return pick, select
-        if len(ground) < p.shape[1]:
-            p, u2, lobe = p[:, ground], u2[ground], None if lobe is None else lobe[:, ground]
-        t_pick, t_pmf = np.zeros(len(ground), np.int64), np.zeros(len(ground))
-        for sel, lb in self.lobe_groups(lobe, len(ground)):
-            t = self.tree.sample(vec.cols(p, sel), u2[sel], lb, ctx.depth >= WALK_DEPTH)
-            t_pick[sel], t_pmf[sel] = t.light, t.pmf
-        pick[ground] = np.take(self.tree_entry, t_pick)
-        select[ground] = (1 - self.p_out) * t_pmf
+        """The walk of the tree (with the lights outside in its first choice) with u1."""
+        if self.deep is not None and ctx.depth >= WALK_DEPTH:
+            return self.deep.select(ctx, u1, u2)
+        n = ctx.p.shape[1]
+        pick, select = np.zeros(n, np.int64), np.zeros(n)
+        for sel, lb, rc, far in self.groups(ctx, n):
+            p, u = vec.cols(ctx.p, sel), u1[sel]
+            if self.tree is None:
+                light, pmf = choose(far, u)
+            else:
+                t = self.tree.sample(p, u, lb, ctx.depth >= WALK_DEPTH, rc, far)
+                light, pmf = t.light, t.pmf
+            pick[sel], select[sel] = np.take(self.walk_entry, light), pmf
         return pick, select
 
     def pmf(self, entry, ctx):
-        """P(entry | ctx), computed as select() computed it: the share of the power of a
-        light outside the tree, (1 − P(outside)) · the tree's pmf at ctx of one in it."""
-        light = np.take(self.tree_light, entry)
-        far = light < 0
-        if far.all():
-            return np.take(self.far_pmf, entry)
+        """P(entry | ctx), computed as select() computed it."""
+        if self.deep is not None and ctx.depth >= WALK_DEPTH:
+            return self.deep.pmf(entry, ctx)
+        light = np.take(self.walk_light, entry)
         pmf = np.zeros(len(light))
-        for sel, lb in self.lobe_groups(ctx.lobe, len(light)):
-            pmf[sel] = self.tree.pmf(light[sel], vec.cols(ctx.p, sel), lb, ctx.depth >= WALK_DEPTH)
-        pmf = (1 - self.p_out) * pmf
-        return np.where(far, np.take(self.far_pmf, entry), pmf) if far.any() else pmf
+        for sel, lb, rc, far in self.groups(ctx, len(light)):
+            if self.tree is None:
+                pmf[sel] = share(far, light[sel])
+            else:
+                pmf[sel] = self.tree.pmf(light[sel], vec.cols(ctx.p, sel), lb,
+                                         ctx.depth >= WALK_DEPTH, rc, far)
+        return pmf
+
+
+def choose(imp, u):
+    """Row j of imp (F, N) with probability imp_j / Σ imp for each point, from u, and that
+    probability (0 where every row is 0)."""
+    cdf = np.cumsum(imp, axis=0, dtype=np.float64)
+    total = cdf[-1]
+    j = (cdf[:-1] <= u * total).sum(axis=0)
+    return j, share(imp, j)
+
+
+def share(imp, j):
+    """imp_j / Σ imp of rows j (N,) of imp (F, N) (0 where every row is 0)."""
+    total = imp.sum(axis=0, dtype=np.float64)
+    ij = np.take_along_axis(imp, j[None], 0)[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(total > 0, ij / total, 0)
 
 
 #: the policies by name (Settings.light_selection)
@@ -283,12 +363,9 @@ POLICIES = {"uniform": UniformSelection, "power": PowerSelection, "tree": TreeSe
 
 
 def make_selection(policy: str, kinds, materials=()) -> LightSelection:
-    """The policy over the lights of kinds; 'tree' where some light has a place in the tree
-    (else by power, as the tree would pick the lights outside it)."""
+    """The policy over the lights of kinds."""
     if policy not in POLICIES:
         raise ValueError(f"unknown light selection {policy!r}")
     if policy == "tree":
-        if any(not k.infinite for k in kinds):
-            return TreeSelection(kinds, materials)
-        policy = "power"
+        return TreeSelection(kinds, materials)
     return POLICIES[policy](kinds)

@@ -55,9 +55,9 @@ class SphereLights(Light):
         return mean_rgb(self.radiance) * 4 * np.pi * self.radius ** 2 * np.pi
 
     def bounds(self) -> LightBounds:
-        """Each sphere's box; it emits into every direction (θo = π)."""
+        """Each sphere's box; it emits I = Le · πr² (= Φ / 4π) into every direction (θo = π)."""
         r = self.radius[None, :]
-        return LightBounds.omnidirectional(self.center - r, self.center + r, self.power)
+        return LightBounds.omnidirectional(self.center - r, self.center + r, self.power / (4 * np.pi))
 
     def sample(self, p, i, u1, u2) -> LightSample:
         c = np.take(self.center, i, 1)

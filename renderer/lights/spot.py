@@ -55,14 +55,19 @@ class SpotLights(PointLights):
         c, b = self.cutoff, self.beam
         width = np.maximum(c - b, 1e-12)
         solid = np.where(c - b > 1e-6, 1 - (np.sin(c) - np.sin(b)) / width, 1 - np.cos(c))
-        # a texture: its mean colour over the image, what light selection weighs
-        tint = np.array([1.0 if t is None else mean_rgb(t.mean.reshape(3, 1))[0]
+        return mean_rgb(self.intensity) * 2 * np.pi * solid * self.tint
+
+    @property
+    def tint(self):
+        """(n,) a texture's mean colour over the image (1 without one): what light selection
+        weighs of it."""
+        return np.array([1.0 if t is None else mean_rgb(t.mean.reshape(3, 1))[0]
                          for t in (self.textures or [None] * self.count)])
-        return mean_rgb(self.intensity) * 2 * np.pi * solid * tint
 
     def bounds(self) -> LightBounds:
-        """A point emitting into the cone of the beam (θo = β) and past it up to the cutoff
-        (θe = c − β, at least a milliradian so that the beam itself is never cut). A to_world
+        """A point emitting I, its intensity in the beam (times a texture's mean), into the cone of the beam (θo = β)
+        and past it up to the cutoff (θe = c − β, at least a milliradian so that the beam
+        itself is never cut): its falloff, bounded by cos θ' (tree.py). A to_world
         that is not a rotation with a uniform scale bends the cone: such a spot is bounded
         as emitting every way (θo = π)."""
         p = self.position
@@ -73,7 +78,8 @@ class SpotLights(PointLights):
                          axis=(1, 2))
         cos_o = np.where(similar, np.cos(self.beam), -1.0)
         cos_e = np.where(similar, np.cos(np.maximum(self.cutoff - self.beam, 1e-3)), 0.0)
-        return LightBounds(p.copy(), p.copy(), self.power, self.axis, cos_o, cos_e)
+        return LightBounds(p.copy(), p.copy(), mean_rgb(self.intensity) * self.tint, self.axis,
+                           cos_o, cos_e)
 
     def falloff(self, i, wi):
         """falloff(θ) toward the shading points that see lights i along wi (3, N), times the

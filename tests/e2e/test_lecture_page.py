@@ -101,6 +101,21 @@ def test_spot_the_mistake_is_hidden_until_the_instructor_reveals_it(screen, live
     assert not teacher.errors and not student.errors
 
 
+#: a pane is never blank without a sign: until its first frame its badge says its render is coming
+WATCH_LOADING = """() => {
+    const w = window.__watch = { loading: false, blank: [] };
+    const look = () => {
+        if (document.querySelector('.pane-badge.loading')) w.loading = true;
+        for (const r of window.pathlab.rt.values())
+            if (r.dom && !r.shown && !(r.dom.badge.classList.contains('loading') && r.dom.badge.offsetParent !== null)
+                && w.blank.length < 5) w.blank.push([r.error, r.info && r.info.note]);
+    };
+    w.timer = setInterval(look, 20);
+    w.observer = new MutationObserver(() => { if (document.querySelector('.pane-badge.loading')) w.loading = true; });
+    w.observer.observe(document.body, { subtree: true, childList: true, attributes: true, attributeFilter: ['class'] });
+}"""
+
+
 def test_the_projector_shows_loading_budgets_titles_and_an_empty_plot_whole(screen, live_server):
     page = screen(1920, 1080)
     open_viewer(page, live_server, SMALL)
@@ -109,19 +124,17 @@ def test_the_projector_shows_loading_budgets_titles_and_an_empty_plot_whole(scre
     steps = lecture_steps(page)
     # a pane is never blank without a sign: until its first frame it says its render is coming
     veach = next(i for i, s in enumerate(steps) if s["scene"] == "veach_mis" and len(s["panes"]) == 3)
+    # the page watches itself from before the step (every 20 ms and on every change of its
+    # elements), so that neither a loaded machine nor a quick first frame hides what it shows
+    page.evaluate(WATCH_LOADING)
     page.evaluate(STEP, veach)
     page.wait_for_function(f"() => window.pathlab.screens.step() === {veach}")
-    blank_without_sign = """() => [...window.pathlab.rt.values()].filter((r) => r.dom && !r.shown
-        && !(r.dom.badge.classList.contains('loading') && r.dom.badge.offsetParent !== null)).length"""
-    seen_loading = False
-    for _ in range(40):
-        assert page.evaluate(blank_without_sign) == 0, page.evaluate(
-            "() => [...window.pathlab.rt.values()].map((r) => [r.error, r.info && r.info.note, Boolean(r.shown)])")
-        seen_loading |= page.evaluate("() => document.querySelectorAll('.pane-badge.loading').length > 0")
-        if page.evaluate("() => [...window.pathlab.rt.values()].every((r) => r.shown)"):
-            break
-        page.wait_for_timeout(50)
-    assert seen_loading
+    page.wait_for_function("() => window.pathlab.rt.size === 3 && [...window.pathlab.rt.values()].every((r) => r.shown)",
+                           timeout=90_000)
+    seen = page.evaluate("() => { clearInterval(window.__watch.timer); window.__watch.observer.disconnect(); "
+                         "return window.__watch; }")
+    assert seen["blank"] == [], seen["blank"]
+    assert seen["loading"]
     # the titles name every setting in which panes differ, defaults too, whole
     lights = next(i for i, s in enumerate(steps) if s["scene"] == "many_lights" and len(s["panes"]) == 2)
     page.evaluate(STEP, lights)

@@ -66,12 +66,20 @@ class LiveServer:
         return self.app.state.hub
 
 
+def serve(**options):
+    """A test server of create_app(max_resolution=512, **options) on a free port, for a
+    fixture to `yield from`: stopped when the fixture ends."""
+    from server.app import create_app
+    srv = LiveServer(create_app(max_resolution=512, **options), free_port()).start()
+    try:
+        yield srv
+    finally:
+        srv.stop()
+
+
 @pytest.fixture(scope="module")
 def live_server():
-    from server.app import create_app
-    srv = LiveServer(create_app(max_resolution=512, max_renders=4), free_port()).start()
-    yield srv
-    srv.stop()
+    yield from serve(max_renders=4)
 
 
 def watched_page(context):

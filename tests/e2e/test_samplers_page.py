@@ -12,7 +12,7 @@ import pytest
 from renderer import Settings
 from renderer.samplers import SAMPLERS
 
-from .conftest import LiveServer, free_port
+from .conftest import serve
 from .test_mistakes import SHOTS, SETTINGS, screenshot
 from .test_page import open_viewer, pane, wait_pane
 from .test_screens import shot_path
@@ -25,10 +25,7 @@ SHOT_SPP = 256 if os.environ.get("PATHLAB_SCREENSHOT") else 32
 @pytest.fixture(scope="module")
 def live_server():
     """The suite's test server, but holding the preset's six renders at once."""
-    from server.app import create_app
-    srv = LiveServer(create_app(max_resolution=512, max_renders=8), free_port()).start()
-    yield srv
-    srv.stop()
+    yield from serve(max_renders=8)
 
 
 def test_the_sampler_select_renders_the_sampler_chosen(page, live_server):

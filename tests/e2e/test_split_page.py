@@ -11,7 +11,7 @@ import os
 
 import pytest
 
-from .conftest import LiveServer, free_port
+from .conftest import serve
 from .test_mistakes import SHOTS, SETTINGS, history, screenshot
 from .test_page import open_viewer, pane, wait_pane
 from .test_screens import shot_path
@@ -23,10 +23,7 @@ SHOT_SPP = 256 if os.environ.get("PATHLAB_SCREENSHOT") else 32
 @pytest.fixture(scope="module")
 def live_server():
     """The suite's test server, holding a preset's three renders and the one before."""
-    from server.app import create_app
-    srv = LiveServer(create_app(max_resolution=512, max_renders=6), free_port()).start()
-    yield srv
-    srv.stop()
+    yield from serve(max_renders=6)
 
 
 def counts(page, i=0):

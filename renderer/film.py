@@ -21,8 +21,18 @@ Passes are accumulated in pass order, pixel by pixel (a whole pass is splatted a
 so the result is bit-identical however the work was chunked. Optional named buffers
 (emitted / direct / indirect, per bounce, per MIS strategy) keep sums only; a splatting
 film splats them with the same weights and divides them by the same ΣD.
+
+A buffer need not exist from the first pass: Film(..., held=()) holds none at first, and
+start(names) allocates them when a view first needs them (a `Late` group). From then on
+they take every new pass, and the passes before (0 … since − 1) are added to them afterwards
+(add_late, splat_late: the same passes traced again give the same samples, as the random
+numbers are a function of the seed, the pass and the pixel). Until it has them all, a late
+buffer's mean is over the passes it holds: Σ/n of its own count, or for a splatting film
+ΣN over its own ΣD of the same passes (kept for it until it is complete).
 """
 from __future__ import annotations
+
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -32,11 +42,28 @@ SPLAT_BAND_BYTES = 1 << 19
 WEIGHT_PLANES = ("film.weight", "film.weight_sq", "film.cross")
 
 
+@dataclass(eq=False)
+class Late:
+    """Buffers that began at pass `since` (Film.start): they hold passes since … and the
+    first `filled` passes, 0 … filled − 1, added since (the rest of 0 … since − 1 to come)."""
+    names: tuple
+    since: int
+    filled: int = 0
+    weight: np.ndarray | None = field(default=None, repr=False)   # ΣD of the passes held
+
+    @property
+    def missing(self) -> int:
+        return self.since - self.filled
+
+
 class Film:
-    def __init__(self, width: int, height: int, buffers: tuple[str, ...] = (), rfilter=None):
+    def __init__(self, width: int, height: int, buffers: tuple[str, ...] = (), rfilter=None,
+                 held=None):
         """rfilter: the splatting filter (filters.py, .splats), or None for one sample per
         pixel. A film made from the buffer names of a splatting film's sums() (which name
-        WEIGHT_PLANES) is a splatting film too, ready for add_sums."""
+        WEIGHT_PLANES) is a splatting film too, ready for add_sums. buffers: the names it may
+        record; held: those it holds from the first pass (None: all), the others begin when
+        start() names them."""
         self.width, self.height = width, height
         n = width * height
         self.sum = np.zeros((3, n))
@@ -44,7 +71,10 @@ class Film:
         self.spp = 0
         self.rfilter = rfilter
         self.splats = rfilter is not None or WEIGHT_PLANES[0] in buffers
-        self.buffers = {name: np.zeros((3, n)) for name in buffers if name not in WEIGHT_PLANES}
+        self.names = tuple(name for name in buffers if name not in WEIGHT_PLANES)
+        held = self.names if held is None else [name for name in self.names if name in held]
+        self.buffers = {name: np.zeros((3, n)) for name in held}
+        self.late: list[Late] = []             # buffers begun after the first pass, incomplete
         self._pending = None                   # a pass's buffers not splatted yet (flush)
         if self.splats:
             self.weight = np.zeros(n)          # ΣD
@@ -58,7 +88,8 @@ class Film:
         self.sumsq[:, pixels] += x * x
         if extra:
             for name, value in extra.items():
-                self.buffers[name][:, pixels] += value
+                if name in self.buffers:
+                    self.buffers[name][:, pixels] += value
 
     def splat(self, radiance, jx, jy, extra: dict | None = None):
         """Add one whole pass of a splatting film: radiance (3, W·H) of the samples of all
@@ -81,8 +112,10 @@ class Film:
         self.weight += D
         self.weight_sq += D * D
         self.cross += N * D
+        for late in self.late:
+            late.weight += D
         if extra:
-            self._pending = (dict(extra), wx, wy)
+            self._pending = ({k: v for k, v in extra.items() if k in self.buffers}, wx, wy)
 
     def flush(self):
         """Splat the buffers of the last pass splatted (Film.splat), if any are waiting."""
@@ -93,6 +126,63 @@ class Film:
             acc = self._splat_planes([extra[k] for k in names], wx, wy)
             for i, name in enumerate(names):
                 self.buffers[name] += acc[3 * i:3 * i + 3]
+
+    # -- buffers begun late ------------------------------------------------------------------
+    def start(self, names) -> Late | None:
+        """Hold the buffers among `names` that it records and does not hold yet, from the next
+        pass on; the passes before are theirs to fill (add_late / splat_late). Returns their
+        Late group (None: nothing new, or no pass yet, so that they are complete already)."""
+        self.flush()
+        new = tuple(name for name in self.names if name in names and name not in self.buffers)
+        n = self.width * self.height
+        for name in new:
+            self.buffers[name] = np.zeros((3, n))
+        if not new or self.spp == 0:
+            return None
+        late = Late(new, self.spp, weight=np.zeros(n) if self.splats else None)
+        self.late.append(late)
+        return late
+
+    def add_late(self, late: Late, pixels: slice, extra: dict):
+        """Add one earlier pass's buffers (3, k) for a contiguous pixel range to a late group
+        (the caller counts the pass, done_late, when every range of it is in)."""
+        for name in late.names:
+            self.buffers[name][:, pixels] += extra[name]
+
+    def splat_late(self, late: Late, extra: dict, jx, jy):
+        """Splat one whole earlier pass's buffers into a late group, with its weights."""
+        self.flush()
+        H, W = self.height, self.width
+        wx = self.rfilter.splat_weights(jx).reshape(-1, H, W)
+        wy = self.rfilter.splat_weights(jy).reshape(-1, H, W)
+        acc = self._splat_planes([extra[k] for k in late.names] + [np.ones((1, H * W))], wx, wy)
+        for i, name in enumerate(late.names):
+            self.buffers[name] += acc[3 * i:3 * i + 3]
+        late.weight += acc[-1]
+
+    def done_late(self, late: Late, n: int):
+        """n more earlier passes are in the late group; complete, it is like any buffer."""
+        late.filled += n
+        if late.missing <= 0 and late in self.late:
+            self.late.remove(late)
+            late.weight = None
+
+    def _late_of(self, name) -> Late | None:
+        return next((late for late in self.late if name in late.names), None)
+
+    def buffer_spp(self, name) -> int:
+        """The passes a buffer holds (spp, or fewer while a late one fills)."""
+        late = self._late_of(name)
+        return self.spp if late is None else late.filled + self.spp - late.since
+
+    @property
+    def nbytes(self) -> int:
+        """The bytes of its sums: what it holds now."""
+        planes = [self.sum, self.sumsq, *self.buffers.values()]
+        if self.splats:
+            planes += [self.weight, self.weight_sq, self.cross]
+        planes += [late.weight for late in self.late if late.weight is not None]
+        return sum(p.nbytes for p in planes)
 
     def _splat_planes(self, planes, wx, wy):
         """The splat of each plane (rows of planes, each (k, W·H)): (Σk, W·H)."""
@@ -113,9 +203,10 @@ class Film:
 
     def sums(self):
         """(sum, sum of squares, {buffer: sum}, spp), for add_sums of another film; a
-        splatting film's weight sums travel among the buffers, as WEIGHT_PLANES."""
+        splatting film's weight sums travel among the buffers, as WEIGHT_PLANES (a late
+        buffer that does not hold every pass yet stays out)."""
         self.flush()
-        buffers = {k: v.copy() for k, v in self.buffers.items()}
+        buffers = {k: v.copy() for k, v in self.buffers.items() if self._late_of(k) is None}
         if self.splats:
             w = self.weight[None, :]
             buffers.update(zip(WEIGHT_PLANES, (np.repeat(w, 3, 0), np.repeat(self.weight_sq[None, :], 3, 0),
@@ -181,11 +272,15 @@ class Film:
         return np.sqrt(self.variance() / max(self.spp, 1)).astype(np.float32, copy=False)
 
     def buffer(self, name):
-        """The mean of a named buffer, (H, W, 3) float32."""
+        """The mean of a named buffer, (H, W, 3) float32 (of the passes it holds: buffer_spp)."""
         self.flush()
+        late = self._late_of(name)
         if self.splats:
-            return self._image(self._ratio(self.buffers[name])).astype(np.float32, copy=False)
-        return self._image(self.buffers[name] / max(self.spp, 1)).astype(np.float32, copy=False)
+            weight = self.weight if late is None else late.weight
+            b = self.buffers[name]
+            mean = np.divide(b, weight, out=np.zeros_like(b), where=weight != 0)
+            return self._image(mean).astype(np.float32, copy=False)
+        return self._image(self.buffers[name] / max(self.buffer_spp(name), 1)).astype(np.float32, copy=False)
 
 
 def distinct_planes(v):

@@ -53,10 +53,13 @@ def default_threads() -> int:
 
 class Render:
     def __init__(self, scene, settings: Settings | None = None, parallel: str = "auto",
-                 first_pass: int = 0):
+                 first_pass: int = 0, held=None):
         """first_pass: the index of the render's first pass (its random numbers): a render of
         passes first_pass, first_pass + 1, ... continues another's sequence, as a sweep's
-        chunks do (a stratified or Sobol sampler's strata then span the chunks)."""
+        chunks do (a stratified or Sobol sampler's strata then span the chunks). held: the
+        buffers (buffer_names of Settings.buffers) its film holds from the first pass (None:
+        all); the others begin when start() names them and fill their earlier passes by
+        fill_late()."""
         if parallel not in PARALLEL:
             raise ValueError(f"parallel must be one of {', '.join(PARALLEL)}, not {parallel!r}")
         if not isinstance(first_pass, int) or first_pass < 0:
@@ -68,7 +71,8 @@ class Render:
         cam = self.tracer.camera
         self.width, self.height = cam.width, cam.height
         self.film = Film(self.width, self.height, tuple(buffer_names(self.settings.buffers)),
-                         cam.filter if cam.filter.splats and not cam.sample_border else None)
+                         cam.filter if cam.filter.splats and not cam.sample_border else None,
+                         held=held)
         self.counters = Counters()
         self.threads = self.settings.threads or default_threads()
         if parallel == "auto":
@@ -118,6 +122,47 @@ class Render:
     def buffer(self, name):
         with self._film_lock:
             return self.film.buffer(name)
+
+    def buffer_spp(self, name) -> int:
+        """The passes in a buffer: spp, or fewer while one begun late fills its earlier ones."""
+        with self._film_lock:
+            return self.film.buffer_spp(name)
+
+    def holds(self, name) -> bool:
+        """Does the film hold this buffer (held from the first pass, or begun by start)?"""
+        return name in self.film.buffers
+
+    @property
+    def memory(self) -> int:
+        """The bytes its film holds (Film.nbytes)."""
+        return self.film.nbytes
+
+    def start(self, names) -> int:
+        """Let the film hold the buffers among `names` (buffer_names) that it does not hold
+        yet: they take every pass from now on, and fill_late() adds the earlier ones. Returns
+        the bytes the film grew by."""
+        with self._film_lock:
+            before = self.film.nbytes
+            self.film.start(set(names))
+            return self.film.nbytes - before
+
+    @property
+    def late_passes(self) -> int:
+        """The earlier passes still to add to the buffers begun late."""
+        return sum(late.missing for late in self.film.late)
+
+    def fill_late(self, spp: int = 1) -> int:
+        """Trace `spp` of the earlier passes again for the buffers begun late (the oldest
+        group first): the same random numbers give the same samples, and only those buffers
+        take them; the image, its spp, statistics and counters do not change. Returns the
+        passes done."""
+        spp = int(spp)
+        if spp < 1:
+            raise ValueError("spp must be ≥ 1")
+        try:
+            return self._step(spp, late=True)
+        finally:
+            self._cancel.clear()
 
     def sums(self):
         """The film's raw float64 sums: (sum, sum of squares, {buffer: sum}), each (3, W·H)
@@ -195,14 +240,21 @@ class Render:
         if np.all(np.diff(bounds) > 0):
             self._bounds = bounds
 
-    def _step(self, spp):
+    def _step(self, spp, late=False):
+        """Trace and add `spp` passes: the next ones, or (late) earlier ones for the oldest
+        group of buffers begun late (Film.late), at most the passes it misses."""
+        group = self.film.late[0] if late and self.film.late else None
+        if late:
+            if group is None:
+                return 0
+            spp = min(spp, group.missing)
         tile, per_round = self._tiling()
         passes_per_chunk = min(spp, per_round)
         done = 0
         while done < spp and not self._cancel.is_set():
             tiles = self._tiles(tile)
             rounds = self._plan(len(tiles), passes_per_chunk, spp - done)
-            first = self.first_pass + self.film.spp
+            first = self.first_pass + (group.filled if group is not None else self.film.spp)
             jobs = []
             for n in rounds:
                 jobs += [(a, b, first, n) for a, b in tiles]
@@ -212,12 +264,12 @@ class Render:
                 for r, n in enumerate(rounds):
                     mine = [next(results) for _ in tiles]
                     for counters, _ in mine:
-                        if counters is not None:
+                        if counters is not None and group is None:
                             self.counters.merge(counters)
                     if any(acc is None for _, acc in mine):
                         return done           # cancelled inside these passes: drop them whole
                     self._balance(tiles, mine)
-                    self._commit(jobs[r * len(tiles):(r + 1) * len(tiles)], mine, n)
+                    self._commit(jobs[r * len(tiles):(r + 1) * len(tiles)], mine, n, group)
                     done += n
             finally:
                 results.close()
@@ -245,19 +297,20 @@ class Render:
     def _round_bytes(self, n):
         """The memory that a round's results take: n passes of every pixel, float64 RGB for
         the image and each buffer."""
-        return n * self.width * self.height * 24 * (1 + len(self.film.buffers))
+        return n * self.width * self.height * 24 * (1 + len(self.film.names))
 
-    def _commit(self, jobs, results, n):
-        """Add a round of passes to the film; an interrupt (Ctrl-C) arriving meanwhile is
-        held until the round is complete, so the film never holds part of a pass."""
+    def _commit(self, jobs, results, n, late=None):
+        """Add a round of passes to the film (or to a Late group's buffers); an interrupt
+        (Ctrl-C) arriving meanwhile is held until the round is complete, so the film never
+        holds part of a pass."""
         with self._film_lock:
-            self._commit_locked(jobs, results, n)
+            self._commit_locked(jobs, results, n, late)
 
-    def _commit_locked(self, jobs, results, n):
+    def _commit_locked(self, jobs, results, n, late):
         if self.film.splats:       # a gaussian film: whole passes, in pass order
-            units = [(self._splat, (jobs, results, k)) for k in range(n)]
+            units = [(self._splat, (jobs, results, k, late)) for k in range(n)]
         else:
-            units = [(self._add, (a, b, n, acc)) for (a, b, _, _), (_, acc) in zip(jobs, results)]
+            units = [(self._add, (a, b, n, acc, late)) for (a, b, _, _), (_, acc) in zip(jobs, results)]
         i = 0
         interrupted = None
         while i < len(units):
@@ -268,7 +321,10 @@ class Render:
             except KeyboardInterrupt as e:      # pragma: no cover - timing dependent
                 interrupted = e
                 i += 1
-        self.film.spp += n
+        if late is None:
+            self.film.spp += n
+        else:
+            self.film.done_late(late, n)
         if interrupted is not None:
             raise interrupted
 
@@ -295,23 +351,30 @@ class Render:
         return trace_chunk(self.tracer, self.settings.seed, self.width * self.height,
                            a, b, first_pass, n_passes)
 
-    def _add(self, a, b, n_passes, acc):
+    def _add(self, a, b, n_passes, acc, late=None):
         """Add a chunk to the film pass by pass (the order that makes images bit-identical)."""
         k = b - a
         for i in range(n_passes):
             part = slice(i * k, (i + 1) * k)
             extra = {name: buf[:, part] for name, buf in acc.buffers.items()}
-            self.film.add(slice(a, b), acc.L[:, part], extra)
+            if late is None:
+                self.film.add(slice(a, b), acc.L[:, part], extra)
+            else:
+                self.film.add_late(late, slice(a, b), extra)
 
-    def _splat(self, jobs, results, k):
+    def _splat(self, jobs, results, k, late=None):
         """Splat pass k of a round into a gaussian film: the pass's samples of all the
         chunks (which tile the image in pixel order) at the jitter the integrator gave the
         camera (rng.PIXEL), so that the image does not depend on the chunking."""
         P = self.width * self.height
         parts = [(acc, slice(k * (b - a), (k + 1) * (b - a))) for (a, b, _, _), (_, acc) in zip(jobs, results)]
-        radiance = np.concatenate([acc.L[:, part] for acc, part in parts], axis=1)
+        names = self.film.buffers if late is None else late.names
         extra = {name: np.concatenate([acc.buffers[name][:, part] for acc, part in parts], axis=1)
-                 for name in self.film.buffers}
+                 for name in names}
         rand = self.tracer.sampler.samples(self.settings.seed, np.full(P, jobs[0][2] + k), np.arange(P), P)
         jx, jy = rand.uniform2(None, rng.PIXEL)
+        if late is not None:
+            self.film.splat_late(late, extra, jx, jy)
+            return
+        radiance = np.concatenate([acc.L[:, part] for acc, part in parts], axis=1)
         self.film.splat(radiance, jx, jy, extra)

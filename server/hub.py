@@ -9,8 +9,10 @@ kept, idle, with its film and its last frame (Recent: a page's last KEEP_RECENT 
 that a setting it returns to continues where it was (DI off, then on again, finds its 593
 spp). A kept render is the first to go at the bounds, and goes with its page.
 
-Memory: a render holds its film and one snapshot (job.render_bytes) and the snapshots it
-keeps. The Hub holds at most `max_renders` jobs and `max_memory` bytes of them; at either
+Memory: a render holds its film and one snapshot and the snapshots it keeps
+(RenderJob.memory: what it holds; a render waiting to begin is charged job.first_bytes, its
+first pass's), and a view's buffers come when a pane first shows it, after Hub.grow has made
+room for them. The Hub holds at most `max_renders` jobs and `max_memory` bytes of them; at either
 bound the job idle the longest (every viewer has its spp, or is paused) is freed and its
 viewers are told (`evicted`), the kept ones that nobody watches first; if every job is
 rendering for someone, a new one waits in line (Hub.line: its viewers are told their place)
@@ -28,7 +30,7 @@ import time
 
 import renderer
 
-from .job import RenderJob, Subscriber, render_bytes
+from .job import RenderJob, Subscriber, first_bytes
 from .scheduler import Scheduler, cpu_cores
 
 KEEP_RECENT = 8           # renders a page has left and may come back to
@@ -41,7 +43,7 @@ class RenderLimit(Exception):
 def worker_render(scene, settings):
     """A job's Render: its passes are traced in a worker process (renderer.workers), so that
     the renders that the worker threads run side by side do not queue for one GIL."""
-    return renderer.Render(scene, settings, parallel="processes")
+    return renderer.Render(scene, settings, parallel="processes", held=())
 
 
 class Recent:
@@ -88,7 +90,7 @@ class Hub:
             pool = self.jobs if candidates is None else [j for j in self.jobs if j in candidates]
             job = next((j for j in pool if j.joinable(key, buffers, new.target_spp)), None)
             if job is None:
-                need = render_bytes(settings.width, settings.height, settings.buffers)
+                need = first_bytes(settings.width, settings.height, new.layers)
                 if need > self.max_memory:
                     raise RenderLimit(f"this render needs {need / 2**20:.0f} MiB, more than the "
                                       f"{self.max_memory / 2**20:.0f} MiB the server keeps for renders: "
@@ -103,22 +105,39 @@ class Hub:
             self._admit_locked()
             return job
 
-    def _room_locked(self, need: int) -> list[RenderJob] | None:
-        """The idle jobs to free so that one more job of `need` bytes fits (the kept ones that
-        nobody watches first, then the longest idle), or None if it does not fit now."""
+    def _room_locked(self, need: int, growing: RenderJob | None = None) -> list[RenderJob] | None:
+        """The idle jobs to free so that one more job of `need` bytes fits (or, `growing`, a
+        job held grows by `need`: the count stays), the kept ones that nobody watches first,
+        then the longest idle; None if it does not fit now."""
         held = [j for j in self.jobs if j.admitted]
         count, memory = len(held), sum(j.memory for j in held)
         # idle whether or not a worker still holds it: after its last frame a job stays in
         # the scheduler's hands a moment, and stopping it there is safe (run_slice checks)
-        idle = sorted((j for j in held if j.idle()), key=lambda j: (j.viewers() > 0, j.last_active))
+        idle = sorted((j for j in held if j.idle() and j is not growing),
+                      key=lambda j: (j.viewers() > 0, j.last_active))
         victims = []
-        while count >= self.max_renders or memory + need > self.max_memory:
+        while (growing is None and count >= self.max_renders) or memory + need > self.max_memory:
             if not idle:
                 return None
             victim = idle.pop(0)
             victims.append(victim)
             count, memory = count - 1, memory - victim.memory
         return victims
+
+    def grow(self, job: RenderJob, need: int) -> bool:
+        """Make room for a held job to hold `need` bytes more (a view's buffers), freeing idle
+        renders as for a new one; False (nothing freed) when it does not fit now."""
+        with self.lock:
+            if job not in self.jobs:
+                return False
+            victims = self._room_locked(need, growing=job)
+            if victims is None:
+                return False
+            for victim in victims:
+                self.jobs.remove(victim)
+                self.evictions += 1
+                victim.stop(evicted=True)
+            return True
 
     def admit(self):
         """Let in the renders waiting in line that fit now (a render went idle)."""

@@ -16,8 +16,15 @@ Which job gets the next slice, on which worker thread, is the Scheduler's (sched
 Images do not depend on it: a render's passes are bit-identical however they are grouped
 into slices and whichever processes trace them.
 
-Memory: a render holds its film (3 float64 sums per pixel for the mean, the squares and each
-extra buffer) and one snapshot (float16 layers): render_bytes(); and the snapshots it keeps.
+Memory: a render holds its film and its latest snapshot (float16 layers), and the snapshots
+it keeps; the hub's bound is charged with what it holds (RenderJob.memory). The film holds
+from the first pass only what the image and its statistics need (the float64 sums of L and
+L², and a gaussian film's weight sums: exact from the first sample); a view's buffers (its
+group's: Le, Ld and Li; the bounces; the strategies' parts) begin when a pane first shows
+it (Render.start, after the hub has made room: Hub.grow), and the render then traces the
+passes before again for them (Render.fill_late, the same samples) before it goes on, so that
+the view holds every pass of the image; until then the pane is told how many it holds. A
+render waiting to begin is charged first_bytes().
 
 FLIP: a pane that shows the FLIP heatmap gets a "flip" layer, the HDR-FLIP error map of the
 mean against the reference (renderer.metrics.flip_map, replicated into 3 channels). It costs
@@ -43,7 +50,7 @@ import numpy as np
 from renderer import buffer_names, metrics
 from renderer.metrics import flip_map
 
-from .protocol import COMPONENT_GROUPS, buffers_for, encode_layer
+from .protocol import COMPONENT_GROUPS, GROUP_BUFFERS, buffers_for, encode_layer
 
 if TYPE_CHECKING:
     from .hub import Hub
@@ -103,11 +110,30 @@ def mean_metrics(mean, stderr, reference):
     return metrics.rel_stderr(mean, stderr), metrics.relmse_estimate(mean, stderr), relmse
 
 
-def render_bytes(width: int, height: int, buffers) -> int:
-    """What a render holds: its film, 3 float64 sums per pixel for the mean, the squares and
-    each extra buffer (24 bytes each), and a snapshot of float16 layers (6 bytes each)."""
-    sums = 2 + len(buffer_names(buffers))
-    return width * height * sums * (24 + 6)
+#: a film's sums held from the first pass, bytes a pixel: L and L² (3 float64 each), and at
+#: most a gaussian film's ΣD, ΣD² (float64) and ΣN·D (3 float64)
+FIRST_PIXEL_BYTES = 2 * 24 + 40
+#: a view's buffer, bytes a pixel: 3 float64 sums
+BUFFER_PIXEL_BYTES = 24
+#: a snapshot's layer, bytes a pixel: 3 float16
+LAYER_PIXEL_BYTES = 6
+
+
+def first_bytes(width: int, height: int, layers=("mean",)) -> int:
+    """What a render holds at its first pass, at most: the film's sums of the image and its
+    statistics, and a snapshot of its layers (the buffers of views begin when one is shown)."""
+    return width * height * (FIRST_PIXEL_BYTES + LAYER_PIXEL_BYTES * max(1, len(layers)))
+
+
+def view_buffers(layer: str) -> tuple[str, ...]:
+    """The film's buffers a layer needs, begun together with the rest of its group (one
+    tracing of the earlier passes fills them all): Le, Ld, Li; the bounces; the strategies'
+    parts (the MIS weight views are their ratio)."""
+    group = COMPONENT_GROUPS.get(layer)
+    if group is None:
+        return ()
+    return tuple(n for n in buffer_names(GROUP_BUFFERS[group])
+                 if n in COMPONENT_GROUPS and not n.startswith("weight_"))
 
 
 class RenderJob:
@@ -120,7 +146,11 @@ class RenderJob:
         self.settings = settings
         self.buffers = frozenset(settings.buffers)
         self.reference = reference
-        self.film_memory = render_bytes(settings.width, settings.height, settings.buffers)
+        #: the bytes its film and latest snapshot hold (the most at its first pass until it
+        #: has a Render; then what it holds, set by the worker thread after each change)
+        self.film_memory = first_bytes(settings.width, settings.height)
+        self.late_passes = 0          # earlier passes the views begun late still miss
+        self.no_room: set[str] = set()   # views that could not begin: the bound had no room
         self.cond = threading.Condition()
         self.subs: list[Subscriber] = []
         self.cancelled = False
@@ -146,7 +176,7 @@ class RenderJob:
 
     @property
     def memory(self) -> int:
-        """Bytes held: the film and its snapshot (render_bytes), and the kept snapshots."""
+        """Bytes held: the film and its latest snapshot (film_memory), and the kept snapshots."""
         return self.film_memory + self.kept_bytes
 
     # -- called from the event loop ---------------------------------------------------------
@@ -230,7 +260,7 @@ class RenderJob:
         """Has a frame and no viewer wants more passes now (all done, or paused)."""
         with self.cond:
             return (not self.cancelled and self.latest is not None and not self.refresh
-                    and self._plan() == 0)
+                    and self._plan() == 0 and self.late_passes == 0)
 
     def describe(self) -> dict:
         with self.cond:
@@ -305,14 +335,22 @@ class RenderJob:
                     return self._close()
             r = self.render
             with self.cond:
-                n = self._plan()
-                if not (n or self.refresh or self.cancelled):
+                layers = set().union(*(s.layers for s in self.subs)) if self.subs else {"mean"}
+            self._start_views(r, layers)
+            fill = r.late_passes
+            with self.cond:
+                n = 0 if fill else self._plan()
+                if not (n or fill or self.refresh or self.cancelled):
                     return True
                 self.refresh = False
                 self.rendering_to = self.spp + n
-                layers = set().union(*(s.layers for s in self.subs)) if self.subs else {"mean"}
             if self.cancelled:
                 return self._close()
+            if fill:
+                # the views begun late first trace the passes they miss, a slice at a time
+                per = self.pass_seconds or SLICE_SECONDS
+                r.workers = self.hub.scheduler.lease_for(self)
+                r.fill_late(min(fill, max(1, int(SLICE_SECONDS / max(per, 1e-6)))))
             if n:
                 r.workers = self.hub.scheduler.lease_for(self)
                 t0 = time.perf_counter()
@@ -325,6 +363,8 @@ class RenderJob:
                 return self._close()
             snap = self._snapshot(r, layers)
             with self.cond:
+                self.late_passes = r.late_passes
+                self.film_memory = r.memory + sum(len(b) for b in snap.layers.values())
                 self.latest = snap
                 self.spp = snap.spp
                 self.rendering_to = snap.spp
@@ -351,7 +391,29 @@ class RenderJob:
 
     def wants_slice(self) -> bool:
         with self.cond:
-            return self.cancelled or self.refresh or self._plan() > 0
+            return self.cancelled or self.refresh or self.late_passes > 0 or self._plan() > 0
+
+    def _start_views(self, r, layers):
+        """Let the film hold the buffers of the views shown that it does not hold yet, when
+        the hub has room for them (Hub.grow frees idle renders for it); a view without room
+        is left out of the frames and its panes are told (no_room), and tried again at the
+        next slice."""
+        names = {n for layer in layers for n in view_buffers(layer)}
+        new = sorted(n for n in names if n in buffer_names(self.settings.buffers)
+                     and not r.holds(n))
+        room = set()
+        if new:
+            w, h = self.settings.width, self.settings.height
+            need = w * h * (BUFFER_PIXEL_BYTES * len(new) + 8)     # (+ a gaussian film's ΣD of them)
+            if self.hub.grow(self, need):
+                r.start(new)
+                with self.cond:
+                    snapshot = sum(len(b) for b in self.latest.layers.values()) if self.latest else 0
+                    self.film_memory = r.memory + snapshot
+            else:
+                room = set(new)
+        with self.cond:
+            self.no_room = room
 
     def _close(self) -> bool:
         """Close the Render and leave the hub (called holding no lock: it takes Hub.lock)."""
@@ -375,8 +437,11 @@ class RenderJob:
         for name in layers:
             if name in images:
                 encoded[name] = encode_layer(images[name])
-            elif name != "total" and name in COMPONENT_GROUPS and set(buffers_for(name)) <= self.buffers:
+            elif (name != "total" and name in COMPONENT_GROUPS and set(buffers_for(name)) <= self.buffers
+                  and r.holds(name)):
                 encoded[name] = encode_layer(r.buffer(name))
+                if r.buffer_spp(name) < spp:
+                    stats.setdefault("layer_spp", {})[name] = r.buffer_spp(name)
         if "flip" in layers and self.reference is not None:
             encoded["flip"] = self._flip(mean, spp)
         rel_stderr = relmse_est = relmse = None

@@ -541,6 +541,9 @@ class Session:
             "samples_per_second": st.get("samples_per_second"), "rays": st.get("rays"),
             "rel_stderr": st.get("rel_stderr"), "relmse_est": st.get("relmse_est"),
             "relmse": st.get("relmse"), "state": state, "viewers": job.viewers(),
+            # a view begun late holds fewer passes while it traces the earlier ones again;
+            # a view the memory bound has no room for yet is left out of the frames
+            "layer_spp": st.get("layer_spp"), "no_room": sorted(job.no_room) or None,
             "history": points, "history_reset": reset})
 
 

@@ -28,6 +28,8 @@ const mean3 = (v) => (v[0] + v[1] + v[2]) / 3;
 /** What a pane's image means where the view is right but looks empty (shown in the pane). */
 export function viewExplanation(pane) {
   const s = pane.settings;
+  const late = lateView(pane);
+  if (late) return late;
   if (state.display.component === "strategy_bsdf" && s.estimator === "nee") {
     return "With MIS off, direct light comes from light samples alone: a BSDF-sampled ray that hits a "
       + "light adds nothing (light sampling counted it), so this part is black, but for lights seen "
@@ -47,6 +49,22 @@ export function viewExplanation(pane) {
 // -- drawing ------------------------------------------------------------------------------
 const dirty = new Set();
 let drawQueued = false;
+/** A view whose buffers began after the render's first pass (the server holds a view's
+ * buffers once it is shown, and traces the passes before again for it), or that waits for
+ * room on the server: say how many passes it holds of the image's. */
+function lateView(pane) {
+  const st = rt.get(pane.id)?.stats;
+  const c = state.display.component;
+  if (!st || c === "total") return "";
+  const layers = c.startsWith("weight_") ? ["strategy_light", "strategy_bsdf"] : [c];
+  if (st.no_room && layers.some((l) => st.no_room.includes(l))) {
+    return "The server has no room for this view's buffers now: it begins when another render ends or goes idle.";
+  }
+  const held = layers.map((l) => st.layer_spp?.[l]).filter((n) => n !== undefined);
+  if (!held.length) return "";
+  return `This view began at a later pass: it is catching up on the passes before, ${Math.min(...held)} of ${st.spp} so far.`;
+}
+
 export function scheduleDraw(id) {
   dirty.add(id);
   // the panes compared with a pane change with it

@@ -40,7 +40,7 @@ from .downloads import Downloads
 from .hub import Hub
 from .scheduler import THREAD_PREFIX, cpu_cores
 from .config import UPLOAD_MODES, ServerConfig
-from .lecture import load_lecture
+from .lecture import load_lecture, with_cameras
 from .scenes import SceneCatalog, describe
 from .uploads import UploadError, Uploads
 from .session import Session
@@ -146,7 +146,9 @@ def create_app(scene_dirs=None, max_renders: int = ServerConfig.max_renders,
     hub = Hub(max_renders, render_factory, workers=max(1, cpu_cores() // threads),
               max_memory=max_memory_mib << 20)
     ctx = ServerContext(config, catalog, hub)
-    lecture_steps = load_lecture(lecture, catalog.names(), max_spp=max_spp)
+    lecture_steps = load_lecture(lecture, catalog.names(), max_spp=max_spp,
+                                 check_parameters=lambda name, values: catalog.get(name).check_parameters(values))
+    lecture_shown = []           # the lecture with its steps' cameras as look_at, made once
     classroom = Classroom()
 
     @asynccontextmanager
@@ -219,9 +221,15 @@ def create_app(scene_dirs=None, max_renders: int = ServerConfig.max_renders,
     async def status():
         return ctx.status()
 
+    def scene_view(name, parameters):
+        entry = catalog.get(name)
+        return entry.scene(entry.check_parameters(parameters)).view()
+
     @app.get("/api/lecture")
     async def lecture_listing():
-        return lecture_steps
+        if not lecture_shown:       # a step's camera is moved from its scene's: loaded once
+            lecture_shown.append(await asyncio.to_thread(with_cameras, lecture_steps, scene_view))
+        return lecture_shown[0]
 
     @app.get("/api/download/{token}")
     async def download(token: str):

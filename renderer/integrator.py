@@ -166,10 +166,10 @@ class PathTracer:
         rec.escaped(P.sid, miss)
         if self.lights.environment is None or len(miss) == 0 or (depth == 0 and self.hide_emitters):
             return
-        sky = self.lights.escaped(vec.cols(P.o, miss), P.d[:, miss])
+        sky = self.lights.escaped(vec.cols(P.o, miss), vec.cols(P.d, miss))
         w = self.emission_weight(P.delta_prev[miss], P.pdf_prev[miss],
                                  lambda: self.lights.pdf(sky, P.ctx, len(miss), rays=miss), depth)
-        value = P.beta[:, miss] * self.lights.Le(sky, len(miss)) * self.share(w, depth)
+        value = vec.cols(P.beta, miss) * self.lights.Le(sky, len(miss)) * self.share(w, depth)
         sids = P.sid[miss]
         acc.deposit(sids, value, depth + 1, "bsdf" if depth else None)
         rec.sky(sids, value, w)

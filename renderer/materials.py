@@ -170,11 +170,12 @@ class Materials:
         pdf = np.empty(at.n, np.float32) if with_pdf else None
         for g, part in zip(at.groups, at.parts):
             if with_pdf:
-                f[:, part], pdf[part] = g.bsdf.eval_pdf(cols(wo, g.paths), wi[:, part])
+                f_g, pdf[part] = g.bsdf.eval_pdf(cols(wo, g.paths), cols(wi, part))
             else:
-                f[:, part] = g.bsdf.eval(cols(wo, g.paths), wi[:, part])
+                f_g = g.bsdf.eval(cols(wo, g.paths), cols(wi, part))
             if self.tinted[g.kernel]:
-                f[:, part] *= cols(tint, g.paths)
+                f_g = f_g * cols(tint, g.paths)
+            put_cols(f, part, f_g)
         return f, pdf
 
     def sample(self, groups, wo, u1, u2, u3, tint) -> BSDFSample:

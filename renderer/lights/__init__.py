@@ -146,10 +146,8 @@ class LightSampler:
 
     def escaped(self, origin, d) -> list[Found]:
         """The sky that rays from `origin` along d find when they leave the scene."""
-        n = d.shape[1]
         env = self.environment
-        return [Found(env, slice(None), self.start.get(id(env)),
-                      LightHit(np.zeros(n, np.int32), origin, d, None, None))]
+        return [Found(env, slice(None), self.start.get(id(env)), env.escaping(origin, d))]
 
     def Le(self, found: list[Found], n):
         """The radiance (3, n) float32 that the lights found send back along the n rays."""

@@ -71,12 +71,14 @@ KIND_FIELDS = LightSample._fields[:7]
 class LightHit(NamedTuple):
     """Rays that found lights of one kind: light i of the kind, from the ray's origin along
     d, at distance dist where cosθy at the light is cos_l (dist and cos_l None for lights
-    infinitely far, which the direction alone names)."""
+    infinitely far, which the direction alone names; `at`: what the kind works out once
+    of each ray for both its pdf and its Le, or None: the environment map's coordinates)."""
     i: np.ndarray                  # (n,) int
     origin: np.ndarray             # (3, n)
     d: np.ndarray                  # (3, n) unit directions
     dist: np.ndarray | None        # (n,)
     cos_l: np.ndarray | None       # (n,)
+    at: object = None
 
 
 def mean_rgb(rgb):
@@ -136,6 +138,11 @@ class Light(ABC):
         """The light of the kind that rays hitting triangles prim (sphere: their sphere, −1
         or None) found, −1 where none; None: no ray finds these lights on a surface."""
         raise NotImplementedError(f"no ray can find a {type(self).__name__}")
+
+    def escaping(self, origin, d) -> LightHit:
+        """What rays from `origin` along d that leave the scene find of the kind (the kinds
+        infinitely far that a ray can find: the environment)."""
+        return LightHit(np.zeros(d.shape[1], np.int32), origin, d, None, None)
 
     def pdf(self, hit: LightHit) -> np.ndarray:
         """p(y) with which sample() draws what the rays of `hit` found."""

@@ -23,6 +23,7 @@ the same p_ω is p(y) of the MIS weight for BSDF-sampled rays that escape."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -112,19 +113,22 @@ class EnvMapLight(Light):
         i = np.minimum(x.astype(np.int64), w1 - 2)
         j = np.minimum(y.astype(np.int64), h - 2)
         fx, fy = (x - i).astype(np.float32), (y - j).astype(np.float32)
-        t = self.texels
-        top = t[j, i] * (1 - fx)[:, None] + t[j, i + 1] * fx[:, None]
-        bottom = t[j + 1, i] * (1 - fx)[:, None] + t[j + 1, i + 1] * fx[:, None]
-        return (top * (1 - fy)[:, None] + bottom * fy[:, None]).T
+        # (1 − fy)·((1 − fx)·t[j, i] + fx·t[j, i + 1]) + fy·((1 − fx)·t[j + 1, i] + fx·t[j + 1, i + 1])
+        return bilinear(self.planes, w1, j * w1 + i, fx, fy)
+
+    @cached_property
+    def planes(self):
+        """The texels as three flat planes (3, H·(W + 1)), one a channel, for bilinear."""
+        return np.ascontiguousarray(self.texels.reshape(-1, 3).T)
 
     def radiance_from(self, d):
         """The radiance arriving from world directions d (3, N) (unit vectors)."""
         u, v, _ = self.to_uv(d)
         return self.lookup(u, v)
 
-    def pdf_direction(self, d):
-        """p_ω of sample() for world directions d (3, N)."""
-        u, v, sin_t = self.to_uv(d)
+    def pdf_direction(self, d, uv=None):
+        """p_ω of sample() for world directions d (3, N) (uv: their to_uv, if known)."""
+        u, v, sin_t = uv if uv is not None else self.to_uv(d)
         x, y = self.cell_uv(u, v)
         p = self.distribution.pdf(x, y)
         return np.where(sin_t > 0, p / (2 * np.pi * np.pi * np.maximum(sin_t, 1e-300)), 0.0)
@@ -149,9 +153,31 @@ class EnvMapLight(Light):
     def found(self, prim, sphere):
         return None                       # no surface: every ray that escapes finds the sky
 
+    def escaping(self, origin, d) -> LightHit:
+        """The escaping rays, with their map coordinates (u, v, sinθ), which pdf and Le
+        both need."""
+        return LightHit(np.zeros(d.shape[1], np.int32), origin, d, None, None, self.to_uv(d))
+
     def pdf(self, hit: LightHit):
         """p_ω of the directions of the rays that leave the scene."""
-        return self.pdf_direction(hit.d)
+        return self.pdf_direction(hit.d, hit.at)
 
     def Le(self, hit: LightHit):
-        return self.radiance_from(hit.d)
+        u, v, _ = hit.at if hit.at is not None else self.to_uv(hit.d)
+        return self.lookup(u, v)
+
+
+def bilinear(planes, row, k, fx, fy):
+    """The bilinear interpolation of each plane (3, n_texels) at the cells whose top-left
+    texel is k (rows of `row` texels), at fractions fx, fy (float32) across the cell: one
+    1-D gather a corner and a channel, far cheaper than gathering (N, 3) rows of a 3-D
+    array, and the same float32 products and sums as the formula in EnvMapLight.lookup."""
+    out = np.empty((len(planes), len(k)), np.float32)
+    gx, gy = 1 - fx, 1 - fy
+    k_right, k_below = k + 1, k + row
+    k_diag = k_below + 1
+    for c, t in enumerate(planes):
+        top = t[k] * gx + t[k_right] * fx
+        bottom = t[k_below] * gx + t[k_diag] * fx
+        out[c] = top * gy + bottom * fy
+    return out

@@ -1,7 +1,9 @@
 """The page on every screen of a lecture, in a real Chromium: the projector (presentation mode
 at 1920 x 1080, type readable from the back of the room, the lecture stepped with the arrow
-keys), a laptop (1280 x 720), a phone (390 x 844 with touch: the image first at full width, no
-sideways scrolling, pinch, drag and tap), and a class that follows the instructor's page.
+keys), a laptop (1280 x 800: the Veach plates, with the scene's parameters, the camera and
+Compare on the first screen), a phone (390 x 844 with touch: the image first at full width, no
+sideways scrolling, pinch, drag and tap, the sections folded below), and a class that follows
+the instructor's page.
 
 PATHLAB_SCREENSHOT=1 refreshes docs/screens-*.png."""
 from __future__ import annotations
@@ -119,9 +121,15 @@ def test_presentation_mode_is_readable_and_steps_through_the_lecture(screen, liv
     assert not page.errors
 
 
+def in_view(page, selector, height):
+    """Is the element shown, wholly within the first `height` px of the page?"""
+    box = page.locator(selector).bounding_box()
+    return box is not None and page.locator(selector).is_visible() and box["y"] >= -1 and box["y"] + box["height"] <= height + 1
+
+
 def test_laptop_layout_and_the_r_and_n_keys(screen, live_server, tmp_path):
-    page = screen(1280, 720)
-    open_viewer(page, live_server, "?scale=2")
+    page = screen(1280, 800)
+    open_viewer(page, live_server, "?scale=2&scene=veach_mis")
     assert no_sideways_scrolling(page)
     for sel in (".controls", ".sidebar", "#present", "#class-link"):
         assert page.locator(sel).is_visible(), sel
@@ -134,6 +142,20 @@ def test_laptop_layout_and_the_r_and_n_keys(screen, live_server, tmp_path):
     page.keyboard.press("r")         # reset: fitted, exposure 0
     assert page.locator("#exposure-value").inner_text() == "0.0"
     assert page.evaluate("window.pathlab.state.view.fitted")
+    # the sections where they live: opening a scene under Scene and the plates' roughness
+    # under Scene parameters on the first screen; below them the camera, and Compare under
+    # Display, on the column's next screen (the picture shows that one)
+    for sel in ("#open-scene", "#param-alpha0"):
+        assert in_view(page, sel, 800), sel
+    page.locator("#compare").evaluate("(e) => e.scrollIntoView({ block: 'end' })")
+    for sel in ("#param-radius3", "#camera-mode", "#camera-reset", "#compare"):
+        assert in_view(page, sel, 800), (sel, page.locator(sel).bounding_box(), page.locator(sel).is_visible())
+    page.evaluate("""() => { const el = document.getElementById('param-alpha3'); el.value = 700;
+        el.dispatchEvent(new Event('input', { bubbles: true })); el.dispatchEvent(new Event('change', { bubbles: true })); }""")
+    page.evaluate("() => window.pathlab.camera.orbit(-60, 20, false)")
+    wait_pane(page, 0, """(() => { const i = window.pathlab.rt.get(0).info;
+        return i && i.look_at && i.parameters.alpha3 && i.width === 192; })() && r.spp >= 16""", timeout=90_000)
+    assert not page.locator("#camera-reset").is_disabled()
     page.screenshot(path=str(shot_path(tmp_path, "laptop")))
     assert not page.errors
 
@@ -190,12 +212,23 @@ def test_phone_image_first_full_width_and_touch(screen, live_server, tmp_path):
     page.wait_for_function("() => window.pathlab.state.inspect && window.pathlab.state.inspect.result")
     assert no_sideways_scrolling(page)
     page.evaluate("window.scrollTo(0, 0)")
-    page.screenshot(path=str(shot_path(tmp_path, "phone")))
+    top = page.screenshot()
+    # below the image: the sections, folded, each a tap away (the scene's parameters, the
+    # camera and saving among them)
+    for sel in ("#parameters-settings > legend", "#camera-settings > legend", "#save-settings > legend"):
+        assert page.locator(sel).is_visible(), sel
+    page.locator("#camera-settings > legend").tap()
+    assert page.locator("#camera-mode").is_visible()
+    page.locator("#pane-settings > legend").tap()          # folded again, as at first
+    assert page.locator("#direct").is_hidden()
+    page.locator("#parameters-settings").scroll_into_view_if_needed()
+    page.evaluate("window.scrollBy(0, -120)")
+    side_by_side(shot_path(tmp_path, "phone"), top, page.screenshot(), height=1688)
     assert not page.errors
 
 
 def test_a_class_follows_the_instructor(screen, live_server, tmp_path):
-    teacher = screen(1280, 720)
+    teacher = screen(1280, 800)
     open_viewer(teacher, live_server)
     teacher.locator("#class-link").click()
     teacher.wait_for_function("() => document.querySelector('#class-url').value.includes('?follow=')")

@@ -25,20 +25,43 @@ function line(label, ...parts) {
   return el("div", { class: "vline" }, el("span", { class: "vlabel" }, label), ...parts);
 }
 
-function lightLine(ls) {
+// A point's MIS weights, its own strategy's and the other's there (eq. 16.4): they sum to one
+// (unless a mistake breaks MIS). own/other: [label, weight].
+function weights(own, other) {
+  const [a, wa] = own, [b, wb] = other;
+  if (wb === null || wb === undefined) return `${a} ${num(wa)}`;
+  const sum = wa + wb;
+  return el("span", { class: "weights" }, `${a} ${num(wa)} + ${b} ${num(wb)} = `,
+    el("span", { class: Math.abs(sum - 1) < 1e-6 ? "" : "occluded" }, num(sum, 4)));
+}
+
+const ordinal = (k, n) => (n > 1 ? ` ${k + 1}/${n}` : "");
+
+function lightLine(ls, k = 0, n = 1) {
   if (!ls) return null;
-  const pdfs = `p_light ${num(ls.pdf_light)} · p_bsdf ${num(ls.pdf_bsdf)} · w ${num(ls.weight)}`;
+  const pdfs = `p_light ${num(ls.pdf_light)} · p_bsdf ${num(ls.pdf_bsdf)} · `;
   let outcome;
   if (ls.occluded === true) outcome = el("span", { class: "occluded" }, " · occluded");
   else if (ls.occluded === false) outcome = el("span", { class: "added" }, ` · visible → ${vec(ls.added)}`);
   else outcome = el("span", { class: "muted" }, ls.valid === false ? " · no valid sample" : " · no shadow ray");
-  return line("light", pdfs, outcome);
+  return line(`light${ordinal(k, n)}`, pdfs, weights(["w_light", ls.weight], ["w_bsdf", ls.weight_bsdf]), outcome);
 }
 
-function bsdfLine(bs) {
+function foundPart(f) {
+  if (!f) return null;
+  return el("span", { class: "added" }, ` → Le ${vec(f.emitted)} · `,
+    weights(["w_bsdf", f.weight], ["w_light", f.weight_light]));
+}
+
+function bsdfLine(bs, k = 0, n = 1) {
   if (!bs) return null;
   const dir = bs.wi ?? bs.direction;
-  return line("BSDF", `ω ${vec(dir, 2)} · ${bs.delta ? "delta (specular)" : `p_bsdf ${num(bs.pdf_bsdf)}`} · f·cos/p ${vec(bs.weight)}`);
+  const head = `ω ${vec(dir, 2)} · ${bs.delta ? "delta (specular)" : `p_bsdf ${num(bs.pdf_bsdf)}`} · f·cos/p ${vec(bs.weight)}`;
+  let outcome = null;
+  if (bs.continues) outcome = n > 1 ? el("span", { class: "muted" }, " · the path goes on with it") : null;
+  else if (bs.found) outcome = foundPart(bs.found);
+  else outcome = el("span", { class: "muted" }, bs.escaped ? " · escaped, no light" : " · finds no light");
+  return line(`BSDF${ordinal(k, n)}`, head, outcome);
 }
 
 function rrLine(rr) {
@@ -48,8 +71,12 @@ function rrLine(rr) {
 
 function emittedLine(v) {
   if (!v.emitted || isZero(v.emitted)) return null;
-  return line("Le", `${vec(v.emitted)} × MIS weight ${num(v.emission_weight)}`);
+  return line("Le", `${vec(v.emitted)} × `, weights(["w_bsdf", v.emission_weight], ["w_light", v.emission_weight_light]));
 }
+
+// every light sample and BSDF sample of the vertex (older results carry only the first)
+const lightsOf = (v) => v.light_samples ?? (v.light_sample ? [v.light_sample] : []);
+const bsdfsOf = (v) => v.bsdf_samples ?? (v.bsdf_sample ? [v.bsdf_sample] : []);
 
 /** Fill `container` with the inspector's listing for a result message. */
 export function renderInspector(container, result, paneName) {
@@ -70,9 +97,12 @@ export function renderInspector(container, result, paneName) {
       list.append(el("li", { class: "vertex" },
         el("div", { class: "vhead" }, el("b", {}, `#${v.depth} ${v.material ?? ""}`), ` at ${vec(v.position, 3)}`,
           el("span", { class: isZero(v.added) ? "muted" : "added" }, ` adds ${vec(v.added)}`)),
-        emittedLine(v), lightLine(v.light_sample), bsdfLine(v.bsdf_sample), rrLine(v.rr)));
+        emittedLine(v),
+        ...lightsOf(v).map((ls, k, all) => lightLine(ls, k, all.length)),
+        ...bsdfsOf(v).map((bs, k, all) => bsdfLine(bs, k, all.length)), rrLine(v.rr)));
     }
-    if (path.sky) list.append(el("li", { class: "vertex" }, line("sky", `${vec(path.sky.added)} × w ${num(path.sky.weight)}`)));
+    if (path.sky) list.append(el("li", { class: "vertex" }, line("sky", `${vec(path.sky.added)} × `,
+      weights(["w_bsdf", path.sky.weight], ["w_light", path.sky.weight_light]))));
     details.append(list);
     container.append(details);
   });
@@ -99,8 +129,8 @@ export function drawPaths(svg, result, toScreen) {
     for (const v of path.vertices || []) {
       if (!finitePt(v.screen)) continue;
       const [x, y] = toScreen(v.screen);
-      const ls = v.light_sample;
-      if (ls && finitePt(ls.screen)) {
+      for (const ls of lightsOf(v)) {
+        if (!finitePt(ls.screen)) continue;
         const [lx, ly] = toScreen(ls.screen);
         mk("line", { x1: x, y1: y, x2: lx, y2: ly, stroke: ls.occluded ? "#f07167" : "#f0e442", "stroke-width": 1.2, "stroke-dasharray": ls.occluded ? "2 3" : "5 3", class: "light-line" });
       }

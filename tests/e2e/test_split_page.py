@@ -2,7 +2,8 @@
 counts and the splits 1:0, 0:1, 1:1, 1:3, 3:1, 4:4, renders the split chosen and names it in
 the pane's title, says what it does, and is MIS's alone (off without MIS, whose estimator then
 takes one strategy at the scene's counts); the MIS weight readout names the split; the preset
-puts 1:3, 1:1 and 3:1 side by side on the Veach plates with their error curves.
+puts 1:3, 1:1 and 3:1 side by side on the Veach plates with their error curves; the path
+inspector lists every light and BSDF sample of a split with the weights of its point.
 
 PATHLAB_SCREENSHOT=1 refreshes the lecture's screenshot, docs/screens-lecture-split.png."""
 from __future__ import annotations
@@ -65,6 +66,30 @@ def test_the_split_select_renders_the_split_chosen(page, live_server):
     assert page.is_disabled("#split")
     assert counts(page) == (None, None)
     assert "needs MIS" in page.locator("#split-hint").inner_text()
+    assert not page.errors, page.errors
+
+
+def test_the_inspector_lists_every_sample_of_the_split(page, live_server):
+    open_viewer(page, live_server, "?scale=4&scene=veach_mis")
+    before = pane(page, 0)
+    page.select_option("#split", "4:4")
+    wait_pane(page, 0, f"r.gen > {before['gen']} && r.spp >= 1")
+    box = page.locator(".pane .canvas-wrap").first.bounding_box()
+    # a plate where it reflects the lights
+    page.mouse.click(box["x"] + box["width"] * 0.47, box["y"] + box["height"] * 0.40)
+    page.wait_for_selector("#inspector-body details.path")
+    first = page.locator("#inspector-body details.path").first.locator("li.vertex").first
+    text = first.inner_text()
+    for k in range(1, 5):
+        assert f"light {k}/4" in text and f"BSDF {k}/4" in text, text
+    assert "the path goes on with it" in text
+    weights = page.locator("#inspector-body .weights")
+    assert weights.count() >= 8
+    sums = page.evaluate("() => [...document.querySelectorAll('#inspector-body .weights')]"
+                         ".map((e) => e.textContent.split('= ').pop())")
+    assert all(abs(float(s) - 1) < 1e-3 for s in sums), sums
+    assert "w_light" in text and "w_bsdf" in text
+    assert page.locator(".pane svg line.light-line").count() >= 2
     assert not page.errors, page.errors
 
 

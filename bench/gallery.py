@@ -123,29 +123,59 @@ def film_sensor(mi, scene, path: Path, width: int, height: int, spp: int):
     return mi.load_dict(sensor), d.spp
 
 
-def mitsuba_renders(mi, path: Path, width: int, height: int, spp: int, ref_spp: int,
-                    passes: int, cache: Path, variant: str):
-    """(reference, Mitsuba's render at spp, seconds of the reference), the reference cached."""
-    key = hashlib.sha256(f"{path.resolve()}|{path.read_bytes().hex()}|{width}x{height}|{spp}|"
-                         f"{ref_spp}|{passes}|{variant}|{mi.__version__}".encode()).hexdigest()[:20]
-    ref_file, own_file = cache / f"{path.stem}-{key}.npy", cache / f"{path.stem}-{key}-{spp}spp.npy"
-    if ref_file.exists() and own_file.exists():
-        return np.load(ref_file), np.load(own_file), 0.0
+def load_mitsuba(mi, path: Path, spp: int):
+    """Mitsuba's scene of the file with its `spp` parameter (if the scene has one)."""
     try:
-        scene = mi.load_file(str(path), spp=str(spp))
+        return mi.load_file(str(path), spp=str(spp))
     except RuntimeError as e:              # Mitsuba refuses a parameter the scene never uses
         if "unused parameters" not in str(e):
             raise
-        scene = mi.load_file(str(path))
-    sensor, n = film_sensor(mi, scene, path, width, height, spp)
+        return mi.load_file(str(path))
+
+
+def cache_key(mi, path: Path, width: int, height: int, spp: int, ref_spp: int, passes: int,
+              variant: str) -> str:
+    return hashlib.sha256(f"{path.resolve()}|{path.read_bytes().hex()}|{width}x{height}|{spp}|"
+                          f"{ref_spp}|{passes}|{variant}|{mi.__version__}".encode()).hexdigest()[:20]
+
+
+def mitsuba_reference(mi, path: Path, width: int, height: int, spp: int, ref_spp: int,
+                      passes: int, cache: Path, variant: str, scene=None):
+    """(reference, its standard error, seconds spent making it): the mean of `passes`
+    independent Mitsuba renders (seeds 1000…) of ref_spp / passes spp each at the film, and
+    the standard error of that mean from their spread; cached in `cache` (0 seconds when the
+    cache had it)."""
+    key = cache_key(mi, path, width, height, spp, ref_spp, passes, variant)
+    ref_file, se_file = cache / f"{path.stem}-{key}.npy", cache / f"{path.stem}-{key}-stderr.npy"
+    if ref_file.exists() and se_file.exists():
+        return np.load(ref_file), np.load(se_file), 0.0
+    scene = scene if scene is not None else load_mitsuba(mi, path, spp)
+    sensor, _ = film_sensor(mi, scene, path, width, height, spp)
     t0 = time.perf_counter()
     per_pass = max(1, ref_spp // passes)
-    ref = np.mean([np.array(mi.render(scene, sensor=sensor, spp=per_pass, seed=1000 + k),
-                            np.float64)[..., :3] for k in range(passes)], axis=0)
+    images = np.array([np.array(mi.render(scene, sensor=sensor, spp=per_pass, seed=1000 + k),
+                                np.float64)[..., :3] for k in range(passes)])
     seconds = time.perf_counter() - t0
-    own = np.array(mi.render(scene, sensor=sensor, spp=n, seed=7), np.float64)[..., :3]
+    ref = images.mean(0)
+    se = images.std(0, ddof=1) / np.sqrt(passes) if passes > 1 else np.zeros_like(ref)
     cache.mkdir(parents=True, exist_ok=True)
     np.save(ref_file, ref)
+    np.save(se_file, se)
+    return ref, se, seconds
+
+
+def mitsuba_renders(mi, path: Path, width: int, height: int, spp: int, ref_spp: int,
+                    passes: int, cache: Path, variant: str):
+    """(reference, Mitsuba's render at spp, seconds of the reference), both cached."""
+    key = cache_key(mi, path, width, height, spp, ref_spp, passes, variant)
+    ref_file, own_file = cache / f"{path.stem}-{key}.npy", cache / f"{path.stem}-{key}-{spp}spp.npy"
+    if ref_file.exists() and own_file.exists():
+        return np.load(ref_file), np.load(own_file), 0.0
+    scene = load_mitsuba(mi, path, spp)
+    ref, _, seconds = mitsuba_reference(mi, path, width, height, spp, ref_spp, passes, cache,
+                                        variant, scene)
+    sensor, n = film_sensor(mi, scene, path, width, height, spp)
+    own = np.array(mi.render(scene, sensor=sensor, spp=n, seed=7), np.float64)[..., :3]
     np.save(own_file, own)
     return ref, own, seconds
 

@@ -6,6 +6,8 @@ Kinds of job:
   interactive  the median time of Render.step(1) after a warm-up
   memory       peak RSS of a large render
   bare         the fewest-steps MIS tracer of bench/bare.py, one thread, against the reference
+  gallery      a scene file rendered as `pathlab render FILE --resolution WxH -D spp=N` does (its
+               defaults), the load, the workers' start and the render timed apart
 """
 from __future__ import annotations
 
@@ -213,7 +215,32 @@ def bare(job):
     return out
 
 
-KINDS = {"converge": converge, "cost": cost, "interactive": interactive, "memory": memory, "bare": bare}
+def gallery(job):
+    """A scene of a folder as the command line renders it (pathlab.common.prepare: the file
+    with `-D spp=N`, the film WxH, Settings' defaults but the seed), timed in three parts: the
+    load, the render's start (its worker processes given the scene, ready to trace) and the
+    render of N passes, with the CPU seconds of the process and its workers in each."""
+    from pathlab.common import prepare
+    from renderer import Render
+    c0, t0 = cpu_seconds(), time.perf_counter()
+    _, scene, st = prepare(job["scene"], None, {"spp": str(job["spp"])}, job["resolution"],
+                           {"seed": job.get("seed", 1)})
+    c1, t1 = cpu_seconds(), time.perf_counter()
+    with warm(Render(scene, st)) as r:
+        c2, t2 = cpu_seconds(), time.perf_counter()
+        r.step(job["spp"])
+        c3, t3 = cpu_seconds(), time.perf_counter()
+        out = summary(r, c3 - c2, None)
+        image = r.mean()
+    np.save(job["save_image"], image)
+    out.update(seconds=t3 - t2, load_seconds=t1 - t0, load_cpu_seconds=c1 - c0,
+               startup_seconds=t2 - t1, startup_cpu_seconds=c2 - c1, width=r.width,
+               height=r.height, estimator=st.estimator, finite=bool(np.isfinite(image).all()))
+    return out
+
+
+KINDS = {"converge": converge, "cost": cost, "interactive": interactive, "memory": memory, "bare": bare,
+         "gallery": gallery}
 
 if __name__ == "__main__":
     worker_main(lambda job: KINDS[job["kind"]](job))

@@ -6,7 +6,7 @@ import math
 import os
 from pathlib import Path
 
-from bench import heavy
+from bench import gallery_efficiency, heavy
 from bench.common import PEER_VARIANTS, ROOT, THREADS, find_reference
 from pathlab.bench import efficiency
 
@@ -146,6 +146,7 @@ def evaluate(data):
                           f"{run_share(one[0])})", one[0]["embree_share"] >= 0.5))
     T.extend(bare_targets(data, lambda scene, label: eff_of(scene, label)[0]))
     T.extend(heavy.targets(data))
+    T.extend(gallery_efficiency.targets(data))
     for est in ("mis", "nee"):
         ep, _ = eff_of("many_lights", f"PathLab {est}, power selection")
         eu, _ = eff_of("many_lights", f"PathLab {est}, uniform selection")
@@ -458,6 +459,7 @@ def report(data, plots):
                  f"subprocess: peak RSS (VmHWM) {mm['peak_rss_mb']:.0f} MiB; {mm['rss_before_render_mb']:.0f} MiB "
                  f"after loading the scene, before the render; render {mm['render_seconds']:.1f} s.\n")
     L.extend(heavy.report_lines(data))
+    L.extend(gallery_efficiency.report_lines(data))
     profiles = data.get("profile") or {}
     if "samples" in profiles or "error" in profiles:        # one profile (the Cornell box)
         profiles = {"cbox": profiles}

@@ -3,8 +3,10 @@
     python bench/run.py --out bench/RESULTS.md          # the full run (about 15–20 minutes)
     python bench/run.py --quick --out /tmp/quick.md     # a smoke run (about 2 minutes)
 
-Options: --only scenes,scaling,threads,bare,interactive,memory,profile (default: all);
---no-peers (skip Mitsuba 3); --json PATH (raw results; default beside --out).
+Options: --only scenes,scaling,threads,bare,interactive,memory,heavy,profile,gallery (default:
+all; gallery only with --gallery FOLDER, a copy of Mitsuba's documentation gallery:
+bench/gallery_efficiency.py, its QUICK_SCENES with --quick); --no-peers (skip Mitsuba 3);
+--json PATH (raw results; default beside --out).
 Every measurement runs in a subprocess of its own (bench/pathlab_job.py, which measures with
 pathlab.bench.series, and pathlab.mitsuba's worker for Mitsuba 3); bench/report.py writes
 the report and the plots beside --out. See bench/README.md for what is measured and how.
@@ -33,7 +35,7 @@ from pathlab.common import BatchError                                   # noqa: 
 
 #: the bare section's (scene, light selection) pairs: those of the efficiency targets
 BARE_RUNS = (("cbox", "power"), ("veach_mis", "power"), ("veach_mis", "uniform"))
-SECTIONS = ("scenes", "scaling", "threads", "bare", "interactive", "memory", "heavy", "profile")
+SECTIONS = ("scenes", "scaling", "threads", "bare", "interactive", "memory", "heavy", "profile", "gallery")
 
 
 CONFIG = {
@@ -83,7 +85,8 @@ CONFIG = {
 # -- running -----------------------------------------------------------------------------------
 class Bench:
     def __init__(self, mode, use_peers, log=print, wait_quiet=0.0, repeat=1, scenes=None,
-                 checkpoint=lambda: None):
+                 checkpoint=lambda: None, gallery=None):
+        self.gallery_folder = gallery      # Mitsuba's documentation gallery (the gallery section)
         self.checkpoint = checkpoint       # called after each scene of the scenes section
         self.wait_quiet = wait_quiet
         self.repeat = max(1, int(repeat))
@@ -301,6 +304,15 @@ class Bench:
         from bench import heavy
         self.data["heavy"] = heavy.section(self, self.cfg, SCENE_FILES)
 
+    def gallery(self):
+        """bench/gallery_efficiency.py: PathLab against Mitsuba 3 scalar_rgb at equal error on
+        the scenes of Mitsuba's documentation gallery (--gallery FOLDER)."""
+        from bench import gallery_efficiency
+        if not self.use_peers:
+            self.data["gallery"] = {"error": "skipped (--no-peers)"}
+            return
+        self.data["gallery"] = gallery_efficiency.section(self, self.gallery_folder, self.mode == "quick")
+
     def profile(self):
         self.log("profile")
         if not _profile.available():
@@ -328,6 +340,9 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=1, metavar="N",
                     help="measure every run of the scenes section N times, interleaved, and keep the fastest")
     ap.add_argument("--scenes", default=None, help="comma-separated subset of " + ",".join(SCENE_FILES))
+    ap.add_argument("--gallery", default=None, metavar="FOLDER",
+                    help="Mitsuba's documentation gallery (docs/scenes/*.xml, IN.txt) for the gallery "
+                         "section; without it the section is left out")
     ap.add_argument("--wait-quiet", type=float, default=0.0, metavar="S",
                     help="before each measurement wait up to S seconds for other processes to "
                          "use less than a quarter of a core")
@@ -339,7 +354,9 @@ def main(argv=None):
     out = Path(a.out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
     jpath = Path(a.json) if a.json else out.parent / "results.json"
-    todo = [s for s in SECTIONS if s in only]
+    todo = [s for s in SECTIONS if s in only and (s != "gallery" or a.gallery)]
+    if "gallery" in only and not a.gallery and a.only != ",".join(SECTIONS):
+        ap.error("the gallery section needs --gallery FOLDER")
 
     def write(remaining):
         """The report so far (after every section and every scene): an interrupted run keeps
@@ -354,7 +371,7 @@ def main(argv=None):
 
     b = Bench("quick" if a.quick else "full", not a.no_peers, wait_quiet=a.wait_quiet, repeat=a.repeat,
               scenes=[x.strip() for x in a.scenes.split(",")] if a.scenes else None,
-              checkpoint=lambda: write(todo[todo.index("scenes"):]))
+              checkpoint=lambda: write(todo[todo.index("scenes"):]), gallery=a.gallery)
     d = b.data
     d["command"] = "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:])
     d["date"] = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")

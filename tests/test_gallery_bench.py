@@ -55,3 +55,32 @@ def test_gallery_table(tmp_path):
         "refused"][0]["why"]}] and "outside PathLab's domain" in rows["refused"][0]["why"]
     assert "| ball | yes |" in table and "1 scenes to refuse: 1 refused clearly" in table
     assert list((tmp_path / "cache").glob("ball-*.npy"))              # the reference is kept
+
+
+def test_gallery_efficiency_table(tmp_path):
+    """bench/gallery_efficiency.py on the ball: both renderers' relMSE at equal spp, net of
+    the reference's floor, their seconds, and the efficiency ratio of the two; the table
+    row and the median say what was measured."""
+    import sys
+    sys.path.insert(0, str(ROOT))
+    from bench import gallery_efficiency
+    scenes = tmp_path / "docs" / "scenes"
+    scenes.mkdir(parents=True)
+    (scenes / "ball.xml").write_text(BALL)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        gallery_efficiency.main([str(tmp_path), "ball", "--resolution", "32x24", "--spp", "16",
+                                 "--ref-spp", "256", "--passes", "4", "--rounds", "2",
+                                 "--cache", str(tmp_path / "cache"), "--json", str(tmp_path / "g.json")])
+    g = json.loads((tmp_path / "g.json").read_text())
+    (row,) = g["rows"]
+    P, M = row["PathLab"], row["Mitsuba"]
+    assert len(row["runs"]["PathLab"]) == len(row["runs"]["Mitsuba"]) == 2
+    assert 0 < row["floor"] < P["relmse"] and P["relmse_net"] == P["relmse"] - row["floor"]
+    # the same estimator (camera rays onto an emitter and a sky): the same error, within noise
+    assert 0.5 < row["relmse_ratio"] < 2, row
+    assert P["seconds"] > 0 and M["seconds"] > 0 and P["cpu_seconds"] > 0
+    expected = (M["relmse_net"] * M["seconds"]) / (P["relmse_net"] * P["seconds"])
+    assert row["ratio"] == pytest.approx(expected) and g["median"] == pytest.approx(row["ratio"])
+    assert "| ball |" in out.getvalue() and "Median efficiency ratio over 1 scenes" in out.getvalue()
+    assert list((tmp_path / "cache").glob("ball-*-stderr.npy"))       # the reference's error is kept

@@ -44,6 +44,7 @@ function lightLine(ls, k = 0, n = 1) {
   if (ls.occluded === true) outcome = el("span", { class: "occluded" }, " · occluded");
   else if (ls.occluded === false) outcome = el("span", { class: "added" }, ` · visible → ${vec(ls.added)}`);
   else outcome = el("span", { class: "muted" }, ls.valid === false ? " · no valid sample" : " · no shadow ray");
+  if (ls.valid === false) return line(`light${ordinal(k, n)}`, outcome);    // no point, no weights
   return line(`light${ordinal(k, n)}`, pdfs, weights(["w_light", ls.weight], ["w_bsdf", ls.weight_bsdf]), outcome);
 }
 

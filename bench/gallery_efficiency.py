@@ -145,26 +145,57 @@ def measure(folder: Path, name: str, a, mi, tmp: Path, log=print) -> dict:
     return row
 
 
+def spread(names) -> list[str]:
+    """The names in an order whose every prefix is spread evenly over the list (the
+    positions of the van der Corput sequence, 1/2, 1/4, 3/4, ...): a run stopped early has
+    measured scenes of every family of the gallery in proportion, not the first ones alone."""
+    n, order, seen = len(names), [], set()
+    bits = max(1, (n - 1).bit_length())
+    for m in range(1 << bits):
+        i = int(int(f"{m:0{bits}b}"[::-1], 2) / (1 << bits) * n)
+        if i not in seen:
+            seen.add(i)
+            order.append(names[i])
+    return order + [x for i, x in enumerate(names) if i not in seen]
+
+
 def run(folder: Path, names, a, log=print) -> dict:
+    """Every scene's row (in `spread` order), written to a.json after each scene; with
+    a.resume, the rows a.json holds already are kept and their scenes not measured again."""
     mi = mitsuba(a.variant)
+    previous = {}
+    if getattr(a, "resume", False) and a.json and a.json.is_file():
+        old = json.loads(a.json.read_text())
+        previous = {r["scene"]: r for r in old.get("rows", []) if "error" not in r}
     out = {"resolution": list(a.resolution), "spp": a.spp, "ref_spp": a.ref_spp, "passes": a.passes,
            "rounds": a.rounds, "variant": a.variant, "mitsuba": mi.__version__, "rows": [],
-           "load_start": loadavg()}
+           "load_start": loadavg(), "resumed": sorted(previous)}
     t0 = time.perf_counter()
+    measured = dict(previous)
+
+    def write():
+        out["rows"] = [measured[n] for n in names if n in measured]
+        out["not_measured"] = [n for n in names if n not in measured]
+        out["duration_s"] = time.perf_counter() - t0 + sum(
+            r.get("wall_seconds", 0) for r in previous.values())
+        out["load_end"] = loadavg()
+        out["median"] = median_ratio(out["rows"])
+        out["median_cpu"] = median_ratio(out["rows"], "ratio_cpu")
+        if a.json:
+            a.json.write_text(json.dumps(out, indent=1) + "\n")
+
     with tempfile.TemporaryDirectory() as tmp:
-        for name in names:
+        for name in spread([n for n in names if n not in previous]):
             row = measure(folder, name, a, mi, Path(tmp))
-            out["rows"].append(row)
+            measured[name] = row
             if "error" in row:
                 log(f"{name}: {row['error']}")
             else:
                 log(f"{name}: ratio {fmt(row.get('ratio'))} (relMSE {fmt(row['relmse_ratio'])}x, "
                     f"time {fmt(row['time_ratio'])}x Mitsuba's), load {row['load_after']:.1f}, "
                     f"{row['wall_seconds']:.0f} s")
-    out["duration_s"] = time.perf_counter() - t0
-    out["load_end"] = loadavg()
-    out["median"] = median_ratio(out["rows"])
-    out["median_cpu"] = median_ratio(out["rows"], "ratio_cpu")
+            write()
+    write()
     return out
 
 
@@ -278,7 +309,9 @@ def arguments(argv=None):
     ap.add_argument("--variant", default="scalar_rgb")
     ap.add_argument("--cache", type=Path, default=DEFAULT_CACHE)
     ap.add_argument("--timeout", type=float, default=900)
-    ap.add_argument("--json", type=Path, help="also write the measurements here")
+    ap.add_argument("--json", type=Path, help="also write the measurements here (after every scene)")
+    ap.add_argument("--resume", action="store_true",
+                    help="keep the rows that --json holds already and measure only the other scenes")
     a = ap.parse_args(argv)
     if a.rounds is None:
         a.rounds = 1 if a.quick else 2
@@ -290,8 +323,6 @@ def main(argv=None):
     folder = a.folder.resolve()
     g = run(folder, scene_names(folder, a), a, log=lambda s: print(s, file=sys.stderr, flush=True))
     print("\n".join(report_lines({"gallery": g})))
-    if a.json:
-        a.json.write_text(json.dumps(g, indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -185,7 +185,8 @@ def _at(run, spp, key="seconds"):
 
 def summary(h) -> dict:
     """Medians over the rounds: load, render at each spp, peak memory, first frame, and each
-    scene's start-up ratio (one thread's time over the pool's, from Render's creation)."""
+    scene's start-up ratio (one thread's time over the pool's, from Render's creation to the
+    last spp, the median of the rounds' ratios)."""
     from bench.common import THREADS
     sched = h["schedule"]
     render = {int(k): _ok(v) for k, v in h["render"].items()}
@@ -202,15 +203,18 @@ def summary(h) -> dict:
          "mitsuba_memory": max((r.get("peak_rss_mb") or 0 for r in mit), default=None) or None,
          "first_frame": _median(r["first_frame_seconds"] for r in _ok(h["first_frame"])),
          "startup": {}}
-    one, pool = render.get(1, []), render.get(THREADS, [])
     last = sched[-1]
-    if one and pool:
-        s["startup"]["cairn"] = _median(_at(r, last) for r in one) / _median(_at(r, last) for r in pool)
+    # the median of the rounds' ratios: each round's one-thread run over its pool run, the
+    # two measured back to back (a machine whose load drifts moves both)
+    runs = {"cairn": (h["render"].get(1, h["render"].get("1", [])),
+                      h["render"].get(THREADS, h["render"].get(str(THREADS), [])))}
     for name, by in h["startup"].items():
-        a, b = _ok(by.get(1, by.get("1", []))), _ok(by.get(THREADS, by.get(str(THREADS), [])))
-        if a and b:
-            s["startup"][name] = _median(r["points"][-1]["seconds"] for r in a) / \
-                _median(r["points"][-1]["seconds"] for r in b)
+        runs[name] = (by.get(1, by.get("1", [])), by.get(THREADS, by.get(str(THREADS), [])))
+    for name, (one, pool) in runs.items():
+        ratios = [a["points"][-1]["seconds"] / b["points"][-1]["seconds"] for a, b in zip(one, pool)
+                  if "error" not in a and "error" not in b]
+        if ratios:
+            s["startup"][name] = _median(ratios)
     return s
 
 
@@ -297,7 +301,8 @@ def report_lines(data) -> list[str]:
                      f"{r['first_frame_seconds']:.2f}" for r in ff) + " s.\n")
     rows = [[name, g(x)] for name, x in s["startup"].items()]
     L.append(f"Start-up included, the pool's speed-up over one thread (the time from Render's creation to "
-             f"{h['schedule'][-1]} spp on the cairn, to the small scenes' own spp, one thread over two workers):\n")
+             f"{h['schedule'][-1]} spp on the cairn, to the small scenes' own spp, one thread over two workers; the median "
+             f"of the rounds' ratios, each round's two runs back to back):\n")
     L.append(table(["scene", "one thread / pool"], rows))
     L.append("")
     return L

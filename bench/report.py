@@ -135,7 +135,10 @@ def evaluate(data):
                 best[r["threads"]] = min(best.get(r["threads"], 1e9), r["result"]["seconds"])
         if 1 in best and 2 in best:
             x = best[1] / best[2]
-            T.append(("≥ 1.8× from one thread to two (two worker processes)", f"{x:.2f}×", x >= 1.8))
+            # (warm: each timed render follows a warm-up render of its own; the target, start-up
+            # included, is the heavy section's: heavy.targets)
+            T.append(("(information) two worker processes against one thread, warm (after a warm-up render)",
+                      f"{x:.2f}×", None))
             if "2 threads" in best:
                 T.append(("(information) two worker processes against two threads of one process",
                           f"{best['2 threads'] / best[2]:.2f}× faster", None))

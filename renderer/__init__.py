@@ -18,7 +18,7 @@ from . import imageio, metrics, warptest
 from .errors import PathLabError, SceneError, SettingsError
 from .film import Film
 from .inspect import inspect_pixel
-from .render import Render, buffer_names
+from .render import Render, buffer_names, start_workers
 from .settings import (BUFFERS, ESTIMATORS, HEMISPHERES, HEURISTICS, LIGHT_SELECTIONS,
                        MAX_BOUNCE_BUFFERS, MISTAKE_NEEDS, MISTAKES, Option, Settings)
 
@@ -41,7 +41,8 @@ def load_scene(path, defaults: dict | None = None, confine=None):
 
 __all__ = [
     # scenes, renders and what they are made of
-    "load_scene", "scene_parameters", "Render", "Settings", "Option", "Film", "buffer_names", "inspect_pixel",
+    "load_scene", "scene_parameters", "Render", "start_workers", "Settings", "Option", "Film", "buffer_names",
+    "inspect_pixel",
     # the settings' vocabularies
     "ESTIMATORS", "HEURISTICS", "LIGHT_SELECTIONS", "HEMISPHERES", "BUFFERS",
     "MAX_BOUNCE_BUFFERS", "MISTAKES", "MISTAKE_NEEDS",

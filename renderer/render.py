@@ -51,6 +51,16 @@ def default_threads() -> int:
                       else os.cpu_count() or 1, 8))
 
 
+def start_workers(scene, n: int | None = None):
+    """Start the worker processes that renders of `scene` trace in, now rather than at the
+    first render: n of them (default: one a core) are made to hold the scene (forks of this
+    process, which inherit it and every table made of it so far; without fork, fresh
+    interpreters importing the renderer). A server calls it when it has loaded a scene, so
+    that a page's first frame waits for no worker. Nothing inside a worker."""
+    if not workers.IN_WORKER:
+        workers.shared_pool().start(n or default_threads(), scene=scene)
+
+
 class Render:
     def __init__(self, scene, settings: Settings | None = None, parallel: str = "auto",
                  first_pass: int = 0, held=None):
@@ -87,7 +97,9 @@ class Render:
         #: trace its passes on the idle cores too (the image does not depend on it)
         self.workers = self.threads
         if self.parallel == "processes":
-            workers.shared_pool().start(self.threads, scene=scene)
+            pool = workers.shared_pool()
+            pool.adopt(scene, self.settings, self.tracer)     # (the forks inherit the tracer)
+            pool.start(self.threads, scene=scene)
         self._cancel = threading.Event()
         #: held while passes are added to the film, so that a reader never sees half a round
         self._film_lock = threading.Lock()

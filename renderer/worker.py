@@ -117,12 +117,13 @@ def main(fd: int):
     serve(conn, {})
 
 
-def serve(conn, scenes: dict):
+def serve(conn, scenes: dict, tracers: dict | None = None):
     """A worker's loop: answers messages ('scene', token, blob), ('forget', token), ('chunk',
     token, settings, P, job) → ('ok', counters, acc) or ('error', exception, text), ('stop',).
-    `scenes`: token → Scene, those it holds already (a forked worker's, inherited)."""
+    `scenes`: token → Scene, those it holds already (a forked worker's, inherited); `tracers`:
+    (token, settings without the seed) → PathTracer, those it inherited."""
     from .integrator import PathTracer
-    tracers: OrderedDict = OrderedDict()
+    tracers = OrderedDict(tracers or {})
     while True:
         try:
             msg = conn.recv()
@@ -151,11 +152,13 @@ def serve(conn, scenes: dict):
             conn.send(reply)
 
 
-def fork_worker(sock: socket.socket, scenes: dict) -> "_Forked":
+def fork_worker(sock: socket.socket, scenes: dict, tracers: dict | None = None) -> "_Forked":
     """Start a worker as a fork of this process: it inherits `scenes` (token → Scene) with
     their Embree BVHs, copy-on-write, so that no scene is pickled, sent or built again (the
-    arrays and the BVH are read, never written, by tracing: their pages stay shared). The
-    child keeps only `sock` of this process's files and serves on it.
+    arrays and the BVH are read, never written, by tracing: their pages stay shared), and the
+    renders' `tracers` ((token, settings) → PathTracer: their BSDF and light tables), so that
+    it builds nothing before its first chunk. The child keeps only `sock` of this process's
+    files and serves on it.
 
     Safe in a process with threads: the child runs only serve() — numpy and Embree's ray
     queries, no lock that another thread of the parent may have held at the fork (glibc's
@@ -185,7 +188,7 @@ def fork_worker(sock: socket.socket, scenes: dict) -> "_Forked":
         os.dup2(null, 1)      # (stdout closed, as a spawned worker's: see _Worker)
         os.closerange(3, fd)  # the parent's sockets and files (its ends of other workers' too)
         os.closerange(fd + 1, MAX_FD)
-        serve(Channel(sock), scenes)
+        serve(Channel(sock), scenes, tracers)
     except BaseException:                   # pragma: no cover - a crash of the child
         traceback.print_exc()
         code = 1

@@ -56,12 +56,12 @@ class _Worker:
     interpreter that imports this same renderer package (its folder first on sys.path), to
     which scenes are sent pickled."""
 
-    def __init__(self, scenes: dict | None = None):
+    def __init__(self, scenes: dict | None = None, tracers: dict | None = None):
         ours, theirs = socket.socketpair()
         #: forked: it holds the scenes of self.scenes since its start and is sent none
         self.forked = scenes is not None
         if self.forked:
-            self.process = fork_worker(theirs, scenes)
+            self.process = fork_worker(theirs, scenes, tracers or {})
             self.scenes = set(scenes)
         else:
             root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -114,6 +114,9 @@ class WorkerPool:
         self._free: list[_Worker] = []
         self._cond = threading.Condition()
         self._tokens = weakref.WeakKeyDictionary()   # scene → token
+        #: the renders' PathTracers, (token, settings without the seed) → tracer, while their
+        #: Render holds them: a fork inherits them and builds none of its own
+        self._tracers = weakref.WeakValueDictionary()
         self._count = itertools.count()
         #: chunks traced again in this process because their worker died
         self.recovered = 0
@@ -250,6 +253,12 @@ class WorkerPool:
         except (OSError, ValueError):
             return False
 
+    def adopt(self, scene, settings, tracer):
+        """The PathTracer a render made of (scene, settings): the workers forked from now on
+        inherit it (its materials' and lights' tables) instead of building their own."""
+        with self._cond:
+            self._tracers[self._token(scene), settings.replace(seed=0)] = tracer
+
     def _token(self, scene):
         """The scene's number in this pool (under self._cond)."""
         token = self._tokens.get(scene)
@@ -290,10 +299,11 @@ class WorkerPool:
             return self._swap(w, into_free=False)
 
     def _new_worker(self) -> _Worker:
-        """A worker (under self._cond): a fork holds every scene that has a token now."""
+        """A worker (under self._cond): a fork holds every scene that has a token now, and
+        the tracers of the renders alive (adopt)."""
         if not self.fork:
             return _Worker()
-        return _Worker({token: scene for scene, token in self._tokens.items()})
+        return _Worker({token: scene for scene, token in self._tokens.items()}, dict(self._tracers))
 
     def _swap(self, w, into_free=True):
         new = self._new_worker()

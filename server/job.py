@@ -26,6 +26,13 @@ passes before again for them (Render.fill_late, the same samples) before it goes
 the view holds every pass of the image; until then the pane is told how many it holds. A
 render waiting to begin is charged first_bytes().
 
+The first frame: the viewer's renders keep every buffer the page can show, and a first pass
+with them costs several times one without (the cairn of bench/cairn.py at 512²: about 2 s
+against 0.3 s). A large render whose panes show only the image (PREVIEW_PIXELS,
+PREVIEW_LAYERS) therefore first traces its pass 0 without the buffers (_preview) and shows
+it: the same seed and pass give the same samples, so that frame is the render's own 1-spp
+image bit for bit, shown while the render with the buffers traces the same pass again.
+
 FLIP: a pane that shows the FLIP heatmap gets a "flip" layer, the HDR-FLIP error map of the
 mean against the reference (renderer.metrics.flip_map, replicated into 3 channels). It costs
 about as much as a few passes (0.75 s for 256x256 on one core), so a job computes it at most
@@ -59,6 +66,11 @@ log = logging.getLogger("pathlab.server")
 
 SLICE_SECONDS = 0.15      # aim for a slice (and a snapshot) about this long once a pass is fast
 FLIP_INTERVAL = 1.0       # seconds between two FLIP maps of one render
+#: a render of at least this many pixels shows its first pass at once from a render without
+#: the buffers (a first pass with the viewer's 25 buffers takes several times as long)
+PREVIEW_PIXELS = 512 * 512
+#: the layers that such a first frame carries (the buffers' views wait for the render's own)
+PREVIEW_LAYERS = frozenset({"mean", "stderr"})
 
 
 @dataclass
@@ -327,6 +339,8 @@ class RenderJob:
         try:
             if self.cancelled:
                 return self._close()
+            if self.render is None and self.latest is None and self._preview():
+                return True
             if self.render is None:
                 r = self.hub.render_factory(self.scene, self.settings)
                 with self.cond:
@@ -389,6 +403,33 @@ class RenderJob:
                 f()
             return self._close()
 
+    def _preview(self) -> bool:
+        """Show pass 0 traced without the buffers, when the render is large and its panes
+        show only PREVIEW_LAYERS (see the module docstring). Whether it was shown."""
+        with self.cond:
+            layers = set().union(*(s.layers for s in self.subs)) if self.subs else {"mean"}
+            if not (self.buffers and layers <= PREVIEW_LAYERS and self._plan() > 0
+                    and self.settings.width * self.settings.height >= PREVIEW_PIXELS):
+                return False
+        r = self.hub.render_factory(self.scene, self.settings.replace(buffers=()))
+        try:
+            r.workers = self.hub.scheduler.lease_for(self)
+            if self.cancelled or r.step(1) < 1:
+                return False
+            snap = self._snapshot(r, layers, record=False)
+        finally:
+            r.close()
+        with self.cond:
+            # job.spp stays 0: the render's own pass 0 (with the buffers) is still to come
+            self.latest = snap
+            self.last_active = time.monotonic()
+            for s in self.subs:
+                self._offer(s, snap)
+            notify = [s.notify for s in self.subs]
+        for f in notify:
+            f()
+        return True
+
     def wants_slice(self) -> bool:
         with self.cond:
             return self.cancelled or self.refresh or self.late_passes > 0 or self._plan() > 0
@@ -427,7 +468,7 @@ class RenderJob:
         self.finished.set()
         return False
 
-    def _snapshot(self, r, layers) -> Snapshot:
+    def _snapshot(self, r, layers, record: bool = True) -> Snapshot:
         stats = dict(r.stats)
         spp = int(r.spp)
         mean = r.mean()
@@ -451,7 +492,7 @@ class RenderJob:
             rel_stderr = relmse_est = None
         stats.update(rel_stderr=rel_stderr, relmse_est=relmse_est, relmse=relmse)
         seconds = float(stats.get("seconds", 0.0))
-        if spp > (self.history[-1][0] if self.history else 0):
+        if record and spp > (self.history[-1][0] if self.history else 0):
             self.history.append([spp, seconds, rel_stderr, relmse_est, relmse])
         self.seq += 1
         h, w = mean.shape[:2]

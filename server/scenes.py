@@ -23,7 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from pathlab import resources
-from renderer import Render, SceneError, Settings, SettingsError, load_scene, scene_parameters
+from renderer import (Render, SceneError, Settings, SettingsError, load_scene, scene_parameters,
+                      start_workers)
 
 from .protocol import SCENE_NAME
 
@@ -87,9 +88,12 @@ def scene_bytes(scene) -> int:
 def prepare(scene):
     """Make the renderer's tables of the scene's materials now, while the scene loads, not in
     the first slice of its first render (a rough plastic's coating tables take about 0.3 s;
-    they are made once per process, and the render workers, forks of it, inherit them)."""
+    they are made once per process), then start the render workers that hold the scene
+    (renderer.start_workers: forks of this process, which inherit it and those tables), so
+    that a page's first frame waits for neither."""
     with Render(scene, Settings(width=1, height=1, threads=1), parallel="threads"):
         pass
+    start_workers(scene)
 
 
 class SceneCache:

@@ -1190,3 +1190,54 @@ def test_flip_heatmap_layer_is_the_flip_map_of_the_mean(page):
     assert frames["mean"][1]["spp"] == 4
     assert abs(flip_px[..., 0].mean() - flip_map(mean, ref).mean()) < 0.01
     assert flip_px.mean() > 0
+
+
+def test_a_large_render_shows_its_first_pass_at_once_from_a_render_without_the_buffers(monkeypatch):
+    """The first frame of a large render whose pane shows the image comes from pass 0 traced
+    without the viewer's buffers: the same samples, so the frame is the render's own 1-spp
+    image bit for bit; a pane that shows a buffer waits for the render with them."""
+    from server import job as job_module
+    monkeypatch.setattr(job_module, "PREVIEW_PIXELS", 64 * 64)
+    made = []
+
+    def factory(scene, settings):
+        made.append(Render(scene, settings, parallel="threads"))
+        return made[-1]
+    app = create_app(max_resolution=256, render_factory=factory)
+    with TestClient(app) as client, client.websocket_connect("/ws") as ws:
+        page = Page(ws)
+        page.set_pane(target_spp=1)
+        _, _, first = page.wait_frame(pane=0, spp=1)
+        page.wait_done()
+        page.set_pane(pane=1, target_spp=1, estimator="nee", view={"component": "direct"})
+        page.wait_done(pane=1)
+    assert [r.settings.buffers for r in made] == [(), P.ALL_BUFFERS, P.ALL_BUFFERS]
+    assert [r.spp for r in made] == [1, 1, 1]
+    assert np.array_equal(made[0].mean(), made[1].mean())
+    shown = np.frombuffer(P.encode_layer(made[1].mean()), np.float16).reshape(64, 64, 3)
+    assert np.array_equal(first, shown.astype(np.float32))
+    assert made[2].settings.estimator == "nee"
+
+
+def test_a_scene_is_parsed_once_for_every_pane_and_page(monkeypatch):
+    """The catalog loads a scene once, and starts the render workers that hold it: a second
+    render of it, another page's or another pane's, other settings, parses nothing again."""
+    from renderer import workers
+    from server import scenes as scenes_module
+    loads, started = [], []
+    real, start = scenes_module.load_scene, scenes_module.start_workers
+    monkeypatch.setattr(scenes_module, "load_scene", lambda *a: (loads.append(a[0]), real(*a))[1])
+    monkeypatch.setattr(scenes_module, "start_workers", lambda scene: (started.append(scene), start(scene))[1])
+    app = create_app(max_resolution=256)
+    with TestClient(app) as client:
+        with client.websocket_connect("/ws") as a, client.websocket_connect("/ws") as b:
+            first, second = Page(a), Page(b)
+            first.set_pane(scene="veach_mis", target_spp=2)
+            first.wait_done()
+            first.set_pane(pane=1, scene="veach_mis", target_spp=2, estimator="nee")
+            second.set_pane(scene="veach_mis", target_spp=3, light_selection="uniform")
+            first.wait_done(pane=1)
+            second.wait_done()
+        scene = app.state.ctx.catalog.get("veach_mis").scene()
+    assert [os.path.basename(p) for p in loads] == ["veach_mis.xml"] and app.state.ctx.catalog.cache.loads == 1
+    assert started == [scene] and (not workers.FORK or workers.running_pids())

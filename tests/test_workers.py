@@ -357,3 +357,24 @@ def test_spawned_workers_are_sent_the_scene_and_trace_the_same(monkeypatch):
         pool.close()
     assert sent.count("scene") == 2 and sent.count("chunk") == len(jobs) and pool.recovered == 0
     assert all(np.array_equal(a[1].L, b[1].L) for a, b in zip(expected, got))
+
+
+@forked_only
+def test_a_fork_inherits_the_render_s_tracer_and_builds_none(monkeypatch):
+    """Workers forked for a render inherit its PathTracer (the BSDF and light tables of its
+    scene and settings): a worker that built one of its own would fail here. The image is
+    one thread's."""
+    from renderer.integrator import PathTracer
+    scene = load_scene(str(SCENE_DIR / "veach_mis.xml"))      # (new: the pool forks for it)
+    s = Settings(estimator="mis", light_selection="tree", seed=6, width=64, height=64, threads=2)
+    want = image(scene, s.replace(threads=1), "threads", steps=(2,))
+    build = PathTracer.__init__
+
+    def in_this_process_only(self, *args, **kw):
+        if workers.IN_WORKER:
+            raise RuntimeError("a worker built a PathTracer of its own")
+        build(self, *args, **kw)
+    monkeypatch.setattr(PathTracer, "__init__", in_this_process_only)
+    got = image(scene, s, "processes", steps=(2,))
+    assert np.array_equal(want[0], got[0]) and np.array_equal(want[1], got[1])
+    assert got[3]["samples"] == 2 * 64 * 64

@@ -57,8 +57,10 @@ class EnvMapLight(Light):
         theta = np.pi * np.arange(h) / (h - 1)
         # the mean of sinθ over each row of cells: (cosθ0 − cosθ1) / (θ1 − θ0)
         sin_mean = (np.cos(theta[:-1]) - np.cos(theta[1:])) / (np.pi / (h - 1))
-        return cls(texels.astype(np.float32), np.asarray(to_world, np.float64)[:3, :3].copy(),
-                   PiecewiseConstant2D(corners * sin_mean[:, None]), bound_radius)
+        light = cls(texels.astype(np.float32), np.asarray(to_world, np.float64)[:3, :3].copy(),
+                    PiecewiseConstant2D(corners * sin_mean[:, None]), bound_radius)
+        light.mean_radiance()           # (made with the scene, not by each render's selection)
+        return light
 
     @property
     def width(self):
@@ -76,7 +78,14 @@ class EnvMapLight(Light):
         return FarBounds(np.array([self.mean_radiance()]), None)
 
     def mean_radiance(self) -> float:
-        """The mean of Le over the sphere of directions (of the channels' mean)."""
+        """The mean of Le over the sphere of directions (of the channels' mean); computed
+        once, when the map is made (every render's light selection asks for it, and it takes
+        0.07 s for a 1024×512 sky)."""
+        if "_mean_radiance" not in self.__dict__:
+            self.__dict__["_mean_radiance"] = self._mean_radiance()
+        return self.__dict__["_mean_radiance"]
+
+    def _mean_radiance(self) -> float:
         t = self.texels.astype(np.float64)
         h = t.shape[0]
         cells = (t[:-1, :-1] + t[:-1, 1:] + t[1:, :-1] + t[1:, 1:]) / 4

@@ -99,9 +99,22 @@ class Scene(TriangleTables):
         self.tri_nmag = np.vstack((self._ng, self._mag[None, :])).astype(np.float32)
         del self._ng, self._mag                       # (float64, needed by the lights only)
         self._build_bvh()
+        self._make_material_tables()
         self.build_seconds = time.perf_counter() - t0
 
     # -- materials ---------------------------------------------------------------------
+    def _make_material_tables(self):
+        """Build each material's BSDF once, now, as Mitsuba 3 does when it loads a scene: the
+        tables a BSDF makes of its parameters (a rough plastic's coating, about 0.3 s each)
+        are kept for the process, so that every render, and every render worker forked from
+        this process, finds them made. A material that cannot be built says so when a
+        render builds it (as before)."""
+        from ..bsdfs import make_bsdf
+        for d in self._materials:
+            try:
+                make_bsdf(d)
+            except Exception:
+                pass
     def _material(self, bsdf_desc, emitter=None) -> int:
         if bsdf_desc is None and emitter is not None:
             # Mitsuba: an emitter without a BSDF reflects nothing (a black diffuse BSDF)

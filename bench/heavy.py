@@ -7,7 +7,8 @@ film, 512²), generated into the cache folder on first use. Jobs, each in a proc
   load         load_scene, timed: parsing, compiling (of which the Embree BVH), peak memory
   render       load, then one Render from its creation (start-up included: the workers, the
                tracers) to each spp of `schedule`; the times, CPU times and peak memory of
-               the process tree
+               the process tree (no memory sampled with "memory": false, as in the start-up
+               runs, whose times make the start-up ratios)
   first_frame  the viewer's server (uvicorn, in this process) with the scene already loaded
                by its catalog; a page (a WebSocket client) asks for a pane and waits for its
                first frame
@@ -17,6 +18,7 @@ peak RSS beside it.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import socket
 import threading
@@ -24,6 +26,11 @@ import time
 from pathlib import Path
 
 from bench.common import TreeMemory, cpu_seconds, worker_main
+
+
+class NoMemory(contextlib.nullcontext):
+    def report(self) -> dict:
+        return {}
 
 
 def timed_bvh():
@@ -54,8 +61,11 @@ def load_job(job):
 
 
 def render_job(job):
+    """job["memory"] False: no memory sampling (the start-up runs: reading the workers'
+    smaps_rollup every 50 ms takes about 6 ms of CPU a process for the cairn, from the cores
+    that the pool traces on, and nothing from one thread's render beside an idle core)."""
     from renderer import Render, Settings, load_scene
-    with TreeMemory() as mem:
+    with TreeMemory() if job.get("memory", True) else NoMemory() as mem:
         t0 = time.perf_counter()
         scene = load_scene(job["scene"])
         load_s = time.perf_counter() - t0
@@ -74,14 +84,15 @@ def render_job(job):
 
 
 def first_frame_job(job):
-    """Seconds from a page's set_pane to its first frame, the scene loaded beforehand."""
+    """Seconds from a page's set_pane to its first frame, the scene loaded beforehand (no
+    memory sampled unless job["memory"]: see render_job)."""
     import uvicorn
     from websockets.sync.client import connect
     from server import create_app
     from server.protocol import decode_frame
     path = Path(job["scene"])
     app = create_app(scene_dirs=[str(path.parent)], max_resolution=2048)
-    with TreeMemory() as mem:
+    with TreeMemory() if job.get("memory", False) else NoMemory() as mem:
         t0 = time.perf_counter()
         scene = app.state.ctx.catalog.get(path.stem).scene()
         load_s = time.perf_counter() - t0
@@ -121,7 +132,8 @@ KINDS = {"load": load_job, "render": render_job, "first_frame": first_frame_job}
 def section(bench, cfg, scene_files) -> dict:
     """The heavy section: `repeats` rounds, each measuring, one after the other, PathLab's
     load, Mitsuba 3 scalar_rgb (load and renders), PathLab's render on one thread and on all
-    (two) cores, the viewer's first frame, and the start-up runs of the small scenes."""
+    (two) cores, the viewer's first frame, and the start-up runs of every bench scene and the
+    cairn (one thread, then the pool, without memory sampling)."""
     from bench import cairn
     from bench.common import THREADS, run_worker
     from pathlab import mitsuba
@@ -153,11 +165,11 @@ def section(bench, cfg, scene_files) -> dict:
                 "kind": "render", "scene": xml, "threads": threads, "schedule": schedule}))
         out["first_frame"].append(heavy("cairn: the viewer's first frame" + tag, {
             "kind": "first_frame", "scene": xml, "target_spp": 2}))
-        for name, path in scene_files.items():
+        for name, path in {**scene_files, "cairn": xml}.items():
             for threads in (1, THREADS):
                 out["startup"].setdefault(name, {1: [], THREADS: []})[threads].append(heavy(
                     f"{name}: start-up and {cfg['startup_spp']} spp, {threads} thread(s)" + tag,
-                    {"kind": "render", "scene": str(path), "threads": threads,
+                    {"kind": "render", "scene": str(path), "threads": threads, "memory": False,
                      "schedule": [cfg["startup_spp"]]}))
     return out
 
@@ -206,6 +218,7 @@ def summary(h) -> dict:
     last = sched[-1]
     # the median of the rounds' ratios: each round's one-thread run over its pool run, the
     # two measured back to back (a machine whose load drifts moves both)
+    # (the cairn's own start-up runs, without memory sampling; before them, its render runs)
     runs = {"cairn": (h["render"].get(1, h["render"].get("1", [])),
                       h["render"].get(THREADS, h["render"].get(str(THREADS), [])))}
     for name, by in h["startup"].items():
@@ -273,7 +286,9 @@ def report_lines(data) -> list[str]:
          "included: workers, tracers) to each spp; Mitsuba 3's renders are independent renders after its load "
          "and an untimed 1-spp render. Peak memory: the sum of the proportional set sizes of the process and "
          "its workers (forked workers share the scene's pages), sampled every 50 ms; in brackets the sum of "
-         "their peak RSS, which counts shared pages once per process.\n"]
+         "their peak RSS, which counts shared pages once per process. The start-up ratios come from runs "
+         "of their own, which sample no memory (reading the workers' smaps_rollup costs the pool's cores CPU "
+         "time).\n"]
     rows = [["load", g(s["load"]), g(s["load"]), g(s["mitsuba_load"])]]
     for spp in h["schedule"]:
         rows.append([f"render, {spp} spp", g(s["render"].get(THREADS, {}).get(spp)),

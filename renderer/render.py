@@ -299,6 +299,11 @@ class Render:
                 (len(rounds) + 1) * self._round_bytes(passes_per_chunk) <= ROUNDS_MEMORY)):
             rounds.append(min(passes_per_chunk, spp - planned))
             planned += rounds[-1]
+        if self.parallel == "processes" and len(rounds) > 1 and rounds[-1] > 1:
+            # the tail: the last round in two halves, so that a worker that finishes first
+            # waits for half a chunk at most, and the film adds the first half meanwhile
+            last = rounds.pop()
+            rounds += [last - last // 2, last // 2]
         return rounds
 
     def _window(self, n_tiles, passes_per_chunk):

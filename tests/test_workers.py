@@ -378,3 +378,15 @@ def test_a_fork_inherits_the_render_s_tracer_and_builds_none(monkeypatch):
     got = image(scene, s, "processes", steps=(2,))
     assert np.array_equal(want[0], got[0]) and np.array_equal(want[1], got[1])
     assert got[3]["samples"] == 2 * 64 * 64
+
+
+def test_a_step_s_last_round_in_two_halves_gives_the_same_image():
+    """The workers trace a step's last round as two rounds of half its passes (a shorter
+    tail); the image is one thread's bit for bit, a gaussian film's too."""
+    scene = load_scene(str(TEST_SCENE_DIR / "filter_edges.xml"))
+    s = Settings(seed=3, width=64, height=64, threads=2, wave_size=8192)
+    with Render(scene, s, parallel="processes") as r:
+        assert r.passes_per_round == 4 and r._plan(2, 4, 10) == [4, 4, 1, 1]
+    a = image(scene, s.replace(threads=1), "threads", steps=(10,))
+    b = image(scene, s, "processes", steps=(3, 7))
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])

@@ -217,12 +217,18 @@ class Render:
         chunk a full wave (a step of one pass at 256² on two threads traces half-waves)."""
         return self._tiling()[1]
 
+    def _at_once(self) -> int:
+        """How many chunks are traced at once: the threads, or the workers a step may lease
+        when there are more (a server's render alone on the cores: one chunk a worker even
+        in a step of one pass)."""
+        return max(self.threads, self.workers) if self.parallel == "processes" else self.threads
+
     def _tiling(self):
-        """Tiles of pixels, at least one per thread; a small tile is traced for several
-        passes at once so that every chunk holds about a wave of paths."""
+        """Tiles of pixels, at least one per thread (or leased worker); a small tile is
+        traced for several passes at once so that every chunk holds about a wave of paths."""
         P = self.width * self.height
         wave = self.settings.wave_size
-        tile = max(1, min(wave, -(-P // self.threads)))
+        tile = max(1, min(wave, -(-P // self._at_once())))
         return tile, max(1, wave // tile)
 
     def _tiles(self, tile):
@@ -230,7 +236,8 @@ class Render:
         wait for the slowest at the end of every round, so the boundaries follow the work of
         the last round (see _balance); with more chunks than threads the pool evens it out."""
         P = self.width * self.height
-        if self._bounds is not None and -(-P // tile) == self.threads:
+        n = self._at_once()
+        if self._bounds is not None and -(-P // tile) == n == len(self._bounds) - 1:
             return list(zip(self._bounds[:-1].tolist(), self._bounds[1:].tolist()))
         return [(a, min(a + tile, P)) for a in range(0, P, tile)]
 
@@ -238,7 +245,7 @@ class Render:
         """Boundaries that give every thread the same share of the rays of the last round
         (each chunk's spread evenly over its pixels): where a part of the image has longer
         paths, its tile shrinks. The image does not depend on the tiling."""
-        if len(tiles) != self.threads or len(tiles) < 2:
+        if len(tiles) != self._at_once() or len(tiles) < 2:
             return
         cost = np.array([c.camera_rays + c.extension_rays + c.shadow_rays for c, _ in results],
                         np.float64)

@@ -390,3 +390,19 @@ def test_a_step_s_last_round_in_two_halves_gives_the_same_image():
     a = image(scene, s.replace(threads=1), "threads", steps=(10,))
     b = image(scene, s, "processes", steps=(3, 7))
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_a_render_of_one_thread_on_two_leased_workers_traces_a_chunk_on_each():
+    """A server's render (one thread, its passes in worker processes) that may lease two
+    workers cuts even a one-pass step into two chunks; the image is one thread's."""
+    scene = load_scene(str(SCENE_DIR / "cbox.xml"))
+    s = Settings(seed=8, width=128, height=128, threads=1)       # (a whole wave a pass)
+    want = image(scene, s, "threads", steps=(1, 2))
+    with Render(scene, s, parallel="processes") as r:
+        assert len(r._tiles(r._tiling()[0])) == 1
+        r.workers = 2
+        assert len(r._tiles(r._tiling()[0])) == 2
+        r.step(1)
+        r.workers = 1                      # (another render came: its share is one worker)
+        r.step(2)
+        assert np.array_equal(r.mean(), want[0]) and np.array_equal(r.variance(), want[1])

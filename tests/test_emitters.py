@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from renderer import Render, Settings, load_scene, metrics
+from renderer.imageio import save_image
 from renderer.lights import WALK_DEPTH, LightContext, LightSampler
 from renderer.scene import transform
 from renderer.scene.compile import Scene
@@ -175,7 +176,8 @@ def test_lights_outside_the_tree_are_weighed_by_their_irradiance(sides):
     """Under the light tree the sky and the directional lights share the walk's first choice
     with the tree's nodes, each weighed by the irradiance it can bring to the point: a
     directional light E · cos θ toward it (0 below a surface that only reflects, |cos θ| at
-    one that transmits), the sky L · π (2π both sides or with no receiver). The pick
+    one that transmits), the sky L · π (2π both sides or with no receiver) times its MIS
+    share against the BSDF's samples (selection.mis_share). The pick
     frequencies follow the P(select) that each sample reports, which sums to one and is
     the pmf of the entry picked."""
     d = np.array([0.0, 0.0, -1.0])
@@ -201,11 +203,12 @@ def test_lights_outside_the_tree_are_weighed_by_their_irradiance(sides):
     assert np.array_equal(select, pmf[pick])                  # what select reports is the pmf
     sky, down, up = tree.selection.outside_entry              # the kinds' order: lights/__init__
     solid = {0: 2 * np.pi, 1: np.pi, 2: 2 * np.pi}[code]
-    assert math.isclose(pmf[down] / pmf[sky], 0.3 / (0.05 * solid), rel_tol=1e-6)
+    q = (1 / (4 * np.pi)) / (1 / (4 * np.pi) + 2 / (3 * np.pi))     # the sky's MIS share
+    assert math.isclose(pmf[down] / pmf[sky], 0.3 / (0.05 * solid * q), rel_tol=1e-6)
     if code == 1:
         assert pmf[up] == 0                                   # from below a reflecting surface
     else:
-        assert math.isclose(pmf[up] / pmf[sky], 0.1 / (0.05 * solid), rel_tol=1e-6)
+        assert math.isclose(pmf[up] / pmf[sky], 0.1 / (0.05 * solid * q), rel_tol=1e-6)
     # the point light, I / d² · cos θ (cos θ = 2 / √5 at p, d² = 5), and the spot, aimed down
     # at (1, 0, 0), whose beam (20°) misses p, 26.6° off its axis, but its cutoff (30°) does
     # not: I · cos θ' / d² · cos θ, θ' = 26.6° − 20°; each a leaf of the tree's cut
@@ -324,6 +327,26 @@ def test_envmap_power_is_its_mean_radiance_through_the_bounding_disc(tmp_path):
     lo, hi = scene.bbox
     r = np.linalg.norm(hi - lo) / 2
     assert math.isclose(float(env.power[0]), mean * np.pi ** 2 * r * r, rel_tol=0.02)
+
+
+def test_envmap_mean_density_is_that_of_its_samples(tmp_path):
+    """What the light tree weighs the map's MIS share by (FarBounds.p_mean): ∫ p_ω² dω, the
+    mean of p_ω at the map's own samples, against a Monte Carlo mean of pdf_direction at
+    sampled directions; 1 / 4π for a uniform map, far more for a map of one bright spot."""
+    env = envmap_scene(tmp_path).lights.environment
+    g = np.random.default_rng(11)
+    d = env.sample_direction(g.random(200_000), g.random(200_000))[0]
+    at_samples = float(np.mean(env.pdf_direction(d)))
+    assert math.isclose(float(env.far_bounds().p_mean[0]), at_samples, rel_tol=0.03)
+    flat = tmp_path / "flat.exr"
+    spot_map = tmp_path / "spot.exr"
+    img = np.ones((16, 32, 3), np.float32)
+    save_image(flat, img)
+    img[7:9, 10:12] = 400.0
+    save_image(spot_map, img)
+    uniform = envmap_scene(tmp_path, file=flat).lights.environment.far_bounds().p_mean[0]
+    assert math.isclose(uniform, 1 / (4 * np.pi), rel_tol=0.01)
+    assert envmap_scene(tmp_path, file=spot_map).lights.environment.far_bounds().p_mean[0] > 20 * uniform
 
 
 def test_rgbe_reader_decodes_as_mitsuba(tmp_path):

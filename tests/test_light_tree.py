@@ -329,8 +329,10 @@ def test_the_walk_is_logarithmic_for_10000_lights():
 
 def test_the_sky_is_weighed_by_the_irradiance_it_can_bring():
     """The sky shares the walk's first choice with the tree's cut: L · π at a surface that
-    only reflects, against the cut's importance in the same units (W/m²); the pdf of a ray
-    that escapes is P(sky | x) / 4π; the sky's share of the samples is P(sky | x)."""
+    only reflects, times its share q of the balance heuristic against the BSDF's samples
+    (selection.mis_share: 1/4π against cosine sampling's 2/3π), against the cut's
+    importance in the same units (W/m²); the pdf of a ray that escapes is P(sky | x) / 4π;
+    the sky's share of the samples is P(sky | x)."""
     env = EmitterDesc("constant", SRC, radiance=np.array([0.2, 0.2, 0.2]))
     scene = lights_scene([env])
     ls = LightSampler(scene.lights, "tree")
@@ -340,7 +342,9 @@ def test_the_sky_is_weighed_by_the_irradiance_it_can_bring():
     p_sky = float(ls.selection.pmf(np.array([sky_entry]), at)[0])
     tree = ls.selection.tree
     cut, _ = tree.choose_in_cut(at.p, None, recv)
-    assert math.isclose(p_sky, 0.2 * np.pi / (0.2 * np.pi + tree.unit * float(cut.sum())), rel_tol=1e-6)
+    q = (1 / (4 * np.pi)) / (1 / (4 * np.pi) + 2 / (3 * np.pi))
+    sky = 0.2 * np.pi * q
+    assert math.isclose(p_sky, sky / (sky + tree.unit * float(cut.sum())), rel_tol=1e-6)
     assert 0.05 < p_sky < 0.95
     escaped = ls.escaped(at.p, np.array([[0.0], [0.0], [1.0]], np.float32))
     assert math.isclose(float(ls.pdf(escaped, at, 1)[0]), p_sky / (4 * np.pi), rel_tol=1e-12)
@@ -370,3 +374,20 @@ def test_renders_with_the_tree_are_unbiased(scene, estimator):
         r.step(32)
         z = metrics.bias_z(r.mean(), r.stderr(), down(ref, k), down(ref_se, k, se=True))
     assert np.all(np.abs(z) < 4), z
+
+
+@pytest.mark.parametrize("a2", [0.01, 0.09, 0.5])
+def test_the_glossy_lobes_mean_density_is_that_of_its_samples(a2):
+    """What the sky's MIS share weighs a glossy receiver by (selection.bsdf_density):
+    ∫ p² dω = (α⁴ + α² + 1) / 12πα² of GGX's samples at normal view, p = D(h) / 4, against
+    the Monte Carlo mean of p at half vectors drawn with D(h) cos θh; cosine sampling's
+    2 / 3π where that is larger (and where no lobe is known)."""
+    from renderer.lights.selection import P_COSINE, bsdf_density
+    g = np.random.default_rng(int(a2 * 100))
+    u = g.random(400_000)
+    cos2 = 1 / (1 + a2 * u / (1 - u))                       # tan²θh = α² u / (1 − u)
+    D = a2 / (np.pi * (cos2 * (a2 - 1) + 1) ** 2)
+    lobe = np.array([[0.0], [0.0], [1.0], [a2]], np.float32)
+    expected = max(float(np.mean(D / 4)), 2 / (3 * np.pi))
+    assert math.isclose(float(bsdf_density(lobe)[0]), expected, rel_tol=0.02)
+    assert math.isclose(float(bsdf_density(None)), P_COSINE, rel_tol=1e-6)

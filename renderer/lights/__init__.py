@@ -94,7 +94,7 @@ class LightSampler:
     def context(self, p, ns, d, material, depth) -> LightContext:
         """What light selection knows of shading points p (3, N) with shading normals ns,
         where rays d arrive on materials `material`, at vertex depth `depth`."""
-        if self.selection is None:
+        if self.selection is None or not self.selection.weighs_at(depth):
             return LightContext(p, ns, None, depth)
         return LightContext(p, ns, self.selection.lobe(d, ns, material), depth,
                             self.selection.receiver(d, ns, material))
@@ -104,11 +104,12 @@ class LightSampler:
         choice of the light and for the point on it."""
         entry, select = self.selection.select(ctx, *us)     # the light, P(light | x)
         ls = self.sample_point(ctx.p, entry, ul)            # y on it, p(y)
-        picked = select > 0               # (the tree: 0 where no light can reach x)
-        valid = ls.valid & picked
-        if not picked.all():
-            ls = ls._replace(Le=ls.Le * valid)
-        return ls._replace(valid=valid, select=select, pdf_light=pdf_light(select, ls.pdf))
+        if self.selection.weighs_context:     # (the tree: 0 where no light can reach x)
+            picked = select > 0
+            if not picked.all():
+                valid = ls.valid & picked
+                ls = ls._replace(valid=valid, Le=ls.Le * valid)
+        return ls._replace(select=select, pdf_light=pdf_light(select, ls.pdf))
 
     def sample_point(self, p, entry, ul) -> LightSample:
         """A point on the light of each entry, drawn by its kind."""

@@ -27,8 +27,9 @@ class EnvironmentLight(Light):
     emitter = np.array([-1])
 
     def far_bounds(self) -> FarBounds:
-        """For the light tree's first choice: Le, the same from every direction."""
-        return FarBounds(mean_rgb(self.radiance.reshape(3, 1)), None)
+        """For the light tree's first choice: Le, the same from every direction, sampled
+        with p = 1 / 4π."""
+        return FarBounds(mean_rgb(self.radiance.reshape(3, 1)), None, np.array([1 / (4 * np.pi)]))
 
     def sample(self, p, i, u1, u2) -> LightSample:
         wi = sampling.square_to_uniform_sphere(u1, u2).astype(np.float64, copy=False)

@@ -74,8 +74,18 @@ class EnvMapLight(Light):
         return np.array([self.mean_radiance() * np.pi * np.pi * r * r])
 
     def far_bounds(self) -> FarBounds:
-        """For the light tree's first choice: the mean of Le over the sphere."""
-        return FarBounds(np.array([self.mean_radiance()]), None)
+        """For the light tree's first choice: the mean of Le over the sphere, and the mean
+        density of the map's sampling at its samples, Σ P_cell² / Ω_cell (1 / 4π for a
+        uniform map; large where a sun holds most of the light)."""
+        return FarBounds(np.array([self.mean_radiance()]), None, np.array([self.mean_density()]))
+
+    def mean_density(self) -> float:
+        """∫ p_ω² dω of the map's sampling: each cell's probability P and solid angle Ω."""
+        d = self.distribution
+        prob = d.density / (d.nu * d.nv)
+        theta = np.pi * np.arange(d.nv + 1) / d.nv
+        solid = (np.cos(theta[:-1]) - np.cos(theta[1:]))[:, None] * (2 * np.pi / d.nu)
+        return float((prob * prob / solid).sum())
 
     def mean_radiance(self) -> float:
         """The mean of Le over the sphere of directions (of the channels' mean); computed

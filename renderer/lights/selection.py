@@ -127,6 +127,11 @@ class LightSelection(ABC):
     def pmf(self, entry, ctx: LightContext):
         """P(entry | ctx) of the entries (N,) at the points of ctx."""
 
+    def weighs_at(self, depth) -> bool:
+        """Whether P(light | ctx) at vertices of that depth weighs the surface (lobe(),
+        receiver()): what the context need not carry where it does not."""
+        return self.weighs_context
+
     def lobe(self, d, ns, material):
         """What the context carries of the surface for this policy: None (see TreeSelection)."""
         return None
@@ -207,6 +212,8 @@ class TreeSelection(LightSelection):
         self.far_E = np.concatenate([b.E for b in fb]) if fb else np.zeros(0)
         self.far_wi = np.concatenate([b.wi if b.wi is not None else np.full((3, len(b.E)), np.nan)
                                       for b in fb], axis=1) if fb else np.zeros((3, 0))
+        self.far_p = np.concatenate([b.p_mean if b.p_mean is not None else np.full(len(b.E), np.inf)
+                                     for b in fb]) if fb else np.zeros(0)
         self.tree = None
         n_tree = 0
         if near:
@@ -231,6 +238,10 @@ class TreeSelection(LightSelection):
         self.sides = np.array([receiver_sides(m) for m in materials] or [ANY_SIDE], np.float32)
         #: the policy of the deep vertices of a scene of few lights (FEW_LIGHTS), or None
         self.deep = UniformSelection(kinds) if self.count <= FEW_LIGHTS else None
+
+    def weighs_at(self, depth) -> bool:
+        """The deep vertices of a scene of few lights pick uniformly: no lobe, no receiver."""
+        return self.deep is None or depth < WALK_DEPTH
 
     def lobe(self, d, ns, material):
         """The lobes (4, N) float32 of the shading points where rays d arrive, for the
@@ -271,7 +282,7 @@ class TreeSelection(LightSelection):
             return None
         imp = np.empty((len(self.far_E), n), np.float32)
         one, zero, no = np.float32(1), np.float32(0), np.zeros(n, bool)
-        for k, (E, wi) in enumerate(zip(self.far_E, self.far_wi.T)):
+        for k, (E, wi, p_l) in enumerate(zip(self.far_E, self.far_wi.T, self.far_p)):
             if np.isnan(wi[0]):                          # the environment
                 if recv is None:
                     imp[k] = E * 2 * np.pi
@@ -280,6 +291,7 @@ class TreeSelection(LightSelection):
                     imp[k] = E * np.pi * np.where(reflects, 1, 2)
                 if lobe is not None:          # a glossy lobe takes a sky's light from πα²·4
                     imp[k] *= np.minimum(4 * lobe[3], 1)
+                imp[k] *= mis_share(p_l, lobe)
                 continue
             to_p = tuple(np.float32(-c) for c in wi)      # p − "centre": against wi
             term = np.full(n, E, np.float32)
@@ -339,6 +351,34 @@ class TreeSelection(LightSelection):
                 pmf[sel] = self.tree.pmf(light[sel], vec.cols(ctx.p, sel), lb,
                                          ctx.depth >= WALK_DEPTH, rc, far)
         return pmf
+
+
+#: ∫ p² dω of cosine sampling, (1/π²) ∫ cos² dω = 2 / 3π: the mean density of a diffuse
+#: surface's BSDF samples at themselves
+P_COSINE = 2 / (3 * np.pi)
+
+
+def bsdf_density(lobe):
+    """p̄_b, the mean density of the BSDF's samples at themselves (1/sr): cosine sampling's
+    2 / 3π, or at a glossy lobe of GGX's α² (normal view), ∫ p² dω = (α⁴ + α² + 1) / 12πα²
+    with p = D / 4 (the larger of the two)."""
+    if lobe is None:
+        return np.float32(P_COSINE)
+    a2 = lobe[3]
+    return np.maximum((a2 * a2 + a2 + 1) / (12 * np.pi * a2), np.float32(P_COSINE))
+
+
+def mis_share(p_l, lobe):
+    """q = p̄_l / (p̄_l + p̄_b): the share of the light's own samples in the balance
+    heuristic against the BSDF's (mis.py, at their mean densities). A sky that BSDF sampling
+    finds as well as light sampling does (p̄_l = 1 / 4π against a diffuse surface's 2 / 3π:
+    q = 0.27) needs fewer light samples than its irradiance asks for, as MIS gives most of
+    its light to the BSDF's samples; a sun in an image (p̄_l large) keeps q near 1. (Any q
+    > 0 keeps the estimator unbiased: it only moves samples between lights.)"""
+    if not np.isfinite(p_l):
+        return np.float32(1)
+    p_b = bsdf_density(lobe)
+    return (np.float32(p_l) / (np.float32(p_l) + p_b)).astype(np.float32)
 
 
 def choose(imp, u):

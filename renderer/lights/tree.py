@@ -79,9 +79,13 @@ class FarBounds(NamedTuple):
     """What the tree's first choice weighs of the lights infinitely far (n of them), which
     have no place in its boxes: the irradiance E each brings to a surface facing it, from
     the direction wi (3, n) (directional lights), or, where wi is None, their mean radiance
-    L̄ over the sphere of directions (the environment), in E."""
+    L̄ over the sphere of directions (the environment), in E; and p̄, the mean density of
+    the light's own sampling at its samples, ∫ p(ω)² dω (1/sr: 1 / 4π for a uniform sky),
+    which tells how much of the light BSDF sampling finds as well (None: a delta direction,
+    which no BSDF-sampled ray finds)."""
     E: np.ndarray         # (n,)
     wi: np.ndarray | None
+    p_mean: np.ndarray | None = None
 
 
 class TreeSample(NamedTuple):

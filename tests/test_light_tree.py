@@ -32,7 +32,7 @@ except ImportError:            # tests/ is not a package: pytest puts it on sys.
     import stats
 
 ALPHA = 0.01
-N_TESTS = 25                   # Bonferroni over the statistical tests of this module
+N_TESTS = 29                   # Bonferroni over the statistical tests of this module
 LEVEL = dict(alpha=ALPHA, n_tests=N_TESTS)
 SRC = Source("test_light_tree.py", 0, "test")
 
@@ -391,3 +391,42 @@ def test_the_glossy_lobes_mean_density_is_that_of_its_samples(a2):
     expected = max(float(np.mean(D / 4)), 2 / (3 * np.pi))
     assert math.isclose(float(bsdf_density(lobe)[0]), expected, rel_tol=0.02)
     assert math.isclose(float(bsdf_density(None)), P_COSINE, rel_tol=1e-6)
+
+
+def few_lights_scene():
+    """Two lamps (two triangles each, one twice the other's size), a sphere light, the sky
+    and the sun: 7 lights, a scene of few lights (selection.FEW_LIGHTS)."""
+    shapes = [rect_light((-1.0, 0.0, 3.0), (0.4, 0.2), 3.0), rect_light((1.5, 0.5, 2.5), (0.2, 0.2), 6.0),
+              sphere_light((0.0, -1.5, 2.0), 0.3, 2.0)]
+    return Scene(SceneDescription("few", sensor(), IntegratorDesc(), shapes, list(FAR)))
+
+
+@pytest.mark.parametrize("glossy", [False, True])
+def test_few_lights_pick_by_importance_with_the_pmf_they_report(glossy):
+    """A scene of few lights weighs each emitter at once (no walk): the picks at a point
+    follow the pmf that select() reports, which sums to one over the lights, is what pmf()
+    gives of the light picked, gives a lamp's two triangles the same share of it (their
+    areas are equal) and is the tree's importance of the emitter's box."""
+    from renderer.lights.selection import FEW_LIGHTS
+    scene = few_lights_scene()
+    ls = LightSampler(scene.lights, "tree")
+    sel = ls.selection
+    assert ls.count <= FEW_LIGHTS and sel.few is not None
+    n = 200_000
+    g = np.random.default_rng(31)
+    for k, p in enumerate(([0.0, 0.0, 0.0], [1.0, 0.5, 1.5])):
+        pts = np.repeat(np.array(p, np.float32).reshape(3, 1), n, axis=1)
+        recv = np.tile(random_receivers(1, g, (1, 2)), n)
+        lobe = np.tile(random_lobes(1, g, (0.05,)), n) if glossy else None
+        ctx = LightContext(pts, None, lobe, 0, recv)
+        us = stats.uniforms(n, 2, seed=40 + k)
+        pick, select = sel.select(ctx, *us)
+        assert np.array_equal(sel.pmf(pick, ctx), select)
+        every = np.arange(ls.count)
+        pmf = sel.pmf(every, ctx.cols(np.zeros(ls.count, np.int64)))
+        assert math.isclose(pmf.sum(), 1.0, rel_tol=1e-6)
+        assert math.isclose(pmf[0], pmf[1], rel_tol=1e-6) and math.isclose(pmf[2], pmf[3], rel_tol=1e-6)
+        counts = np.bincount(pick, minlength=ls.count)
+        live = pmf > 0
+        assert counts[~live].sum() == 0
+        stats.check(stats.chi2_counts(counts[live], n * pmf[live], name=f"few lights at {p}", **LEVEL))

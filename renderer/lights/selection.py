@@ -24,18 +24,18 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import vec
-from .tree import (ANY_SIDE, BOTH_SIDES, NO_LOBE, LightBounds, LightTree, lobe_alpha2, lobe_term,
-                   receiver_sides, receiver_term)
+from .tree import (ANY_SIDE, BOTH_SIDES, NO_LOBE, LightBounds, LightTree, bounding_cone,
+                   lobe_alpha2, lobe_term, receiver_sides, receiver_term)
 
 #: the vertices of a path (0: where the camera ray lands) whose light the tree's full walk
 #: picks; at deeper ones, whose light is a smaller part of the image, the walk stops at the
 #: cut and picks among its node's lights by power (tree.sample coarse): one level, not ⌈log₂ n⌉
 WALK_DEPTH = 2
-#: a tree of at most this many lights (and the lights outside it) has no coarse walk to
-#: save: its cut is the lights themselves, and the full walk costs what the coarse one
-#: would. At the deep vertices (WALK_DEPTH on) it picks uniformly, which costs nothing: a
+#: a scene of at most this many lights (the tree's and those outside it) has no walk to
+#: save: each of its emitters is weighed at once (FewLights), and a lamp's triangles share
+#: its box. At the deep vertices (WALK_DEPTH on) it picks uniformly, which costs nothing: a
 #: deep vertex's light is a small part of the image, and the few lights' importance there
-#: would cost more time than it saves noise (bench/light_selection.md)
+#: costs about as much time as it saves noise (bench/light_selection.md)
 FEW_LIGHTS = 8
 
 
@@ -190,7 +190,8 @@ class TreeSelection(LightSelection):
     receiver of a shading point (lobe(), receiver()) go with its context, and are kept with
     the path for the pmf of the light its BSDF-sampled ray hits.
 
-    The tree's pmf of a BSDF-sampled hit is taken at the ray's origin, which lies within the
+    A scene of few lights (FEW_LIGHTS) weighs its emitters at once, without the walk
+    (FewLights). The tree's pmf of a BSDF-sampled hit is taken at the ray's origin, which lies within the
     spawn offset (2⁻¹⁹ of the scene's scale) of the shading point that light sampling used,
     as the sphere lights' cone pdf already is. From the third vertex of a path on
     (WALK_DEPTH) the walk stops at its cut: a deep vertex's light is a small part of the
@@ -238,6 +239,13 @@ class TreeSelection(LightSelection):
         self.sides = np.array([receiver_sides(m) for m in materials] or [ANY_SIDE], np.float32)
         #: the policy of the deep vertices of a scene of few lights (FEW_LIGHTS), or None
         self.deep = UniformSelection(kinds) if self.count <= FEW_LIGHTS else None
+        #: a scene of few lights weighs each emitter at once, without the walk (FewLights)
+        self.few = None
+        if self.count <= FEW_LIGHTS:
+            group = np.concatenate([k.emitter * len(kinds) + j for j, k in enumerate(kinds)
+                                    if not k.infinite] or [np.zeros(0, np.int64)])
+            self.few = FewLights(bounds if near else None, group, len(self.outside_entry),
+                                 self.walk_entry)
 
     def weighs_at(self, depth) -> bool:
         """The deep vertices of a scene of few lights pick uniformly: no lobe, no receiver."""
@@ -326,6 +334,9 @@ class TreeSelection(LightSelection):
         """The walk of the tree (with the lights outside in its first choice) with u1."""
         if self.deep is not None and ctx.depth >= WALK_DEPTH:
             return self.deep.select(ctx, u1, u2)
+        if self.few is not None:
+            far = self.far_importance(ctx.p.shape[1], ctx.lobe, ctx.receiver)
+            return self.few.select(ctx, far, u1, u2)
         n = ctx.p.shape[1]
         pick, select = np.zeros(n, np.int64), np.zeros(n)
         for sel, lb, rc, far in self.groups(ctx, n):
@@ -342,6 +353,9 @@ class TreeSelection(LightSelection):
         """P(entry | ctx), computed as select() computed it."""
         if self.deep is not None and ctx.depth >= WALK_DEPTH:
             return self.deep.pmf(entry, ctx)
+        if self.few is not None:
+            far = self.far_importance(len(entry), ctx.lobe, ctx.receiver)
+            return self.few.pmf(np.take(self.walk_light, entry), ctx, far)
         light = np.take(self.walk_light, entry)
         pmf = np.zeros(len(light))
         for sel, lb, rc, far in self.groups(ctx, len(light)):
@@ -352,6 +366,84 @@ class TreeSelection(LightSelection):
                                          ctx.depth >= WALK_DEPTH, rc, far)
         return pmf
 
+
+class FewLights:
+    """The tree's importance in a scene of few lights (FEW_LIGHTS), without its walk: each
+    emitter (the lights of one emitter, a lamp's triangles, in one box) and each light
+    outside the tree weighed at once at every point, one choice among them with u1 in
+    proportion to imp (the tree's cut, tree.choose_in_cut, of the emitters' bounds), then
+    the emitter's light by its share of the emitter's intensity with u2 (a lamp's
+    triangles by area):
+
+        P(light | x) = imp_e(x) / Σ imp(x) · I_light / I_e.
+
+    bounds: the tree's lights (None: none), group: the emitter of each, n_far: the lights
+    outside, walk_entry: the entry of each light (the tree's, then those outside)."""
+
+    def __init__(self, bounds, group, n_far, walk_entry):
+        n_tree = 0 if bounds is None else len(bounds.intensity)
+        rows = np.zeros(n_tree + n_far, np.int64)          # each light's row of the choice
+        share = np.ones(n_tree + n_far)
+        self.emitters = None
+        k = 0
+        if n_tree:
+            ids, item = np.unique(group, return_inverse=True)
+            lo = np.stack([bounds.lo[:, item == e].min(axis=1) for e in range(len(ids))], 1)
+            hi = np.stack([bounds.hi[:, item == e].max(axis=1) for e in range(len(ids))], 1)
+            I = np.bincount(item, weights=bounds.intensity, minlength=len(ids))
+            cones = [bounding_cone(bounds.w[:, item == e], bounds.cos_o[item == e],
+                                   bounds.intensity[item == e]) for e in range(len(ids))]
+            cos_e = np.array([bounds.cos_e[item == e].min() for e in range(len(ids))])
+            self.emitters = LightTree(LightBounds(lo, hi, I, np.stack([c[0] for c in cones], 1),
+                                                  np.array([c[1] for c in cones]), cos_e))
+            k = len(self.emitters.cut)
+            row_of_item = np.empty(len(ids), np.int64)
+            row_of_item[self.emitters.light[self.emitters.cut]] = np.arange(k)
+            rows[:n_tree] = row_of_item[item]
+            share[:n_tree] = bounds.intensity / np.where(I > 0, I, 1)[item]
+            share[:n_tree] = np.where(I[item] > 0, share[:n_tree], 1 / np.bincount(item)[item])
+        rows[n_tree:] = k + np.arange(n_far)
+        self.rows, self.share = rows, share
+        # the second choice: key row + (the running share within the row), one per light
+        order = np.argsort(rows, kind="stable")
+        run = np.cumsum(share[order])
+        first = np.searchsorted(rows[order], rows[order])
+        self.key = rows[order] + run - np.concatenate([[0], run])[first]
+        last = np.r_[rows[order][1:] != rows[order][:-1], True]
+        self.key[last] = rows[order][last] + 1
+        self.entry_by_key = np.asarray(walk_entry, np.int64)[order]
+        self.share_by_key = share[order]
+        self.n_rows = k + n_far
+
+    def importance(self, ctx, far):
+        """imp (rows, N) of the emitters and the lights outside at the points of ctx."""
+        if self.emitters is None:
+            return far
+        imp, _ = self.emitters.choose_in_cut(np.asarray(ctx.p, np.float32), ctx.lobe,
+                                             ctx.receiver, far)
+        return imp
+
+    def select(self, ctx, far, u1, u2):
+        imp = self.importance(ctx, far)
+        cdf = np.cumsum(imp, axis=0, dtype=np.float64)
+        total = cdf[-1]
+        j = (cdf[:-1] <= u1 * total).sum(axis=0)
+        key = np.searchsorted(self.key, j + np.minimum(u2, ONE_MINUS), side="right")
+        key = np.minimum(key, len(self.key) - 1)
+        ij = np.take_along_axis(imp, j[None], 0)[0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pmf = np.where(total > 0, ij / total, 0) * np.take(self.share_by_key, key)
+        return np.take(self.entry_by_key, key), pmf
+
+    def pmf(self, light, ctx, far):
+        imp = self.importance(ctx, far)
+        total = imp.sum(axis=0, dtype=np.float64)
+        ij = np.take_along_axis(imp, np.take(self.rows, light)[None], 0)[0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(total > 0, ij / total, 0) * np.take(self.share, light)
+
+
+ONE_MINUS = 1 - 2 ** -40       # the largest u2 the second choice takes (j + u2 < j + 1)
 
 #: ∫ p² dω of cosine sampling, (1/π²) ∫ cos² dω = 2 / 3π: the mean density of a diffuse
 #: surface's BSDF samples at themselves

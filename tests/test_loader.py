@@ -9,6 +9,7 @@ import json
 import math
 import random
 import re
+import sys
 import time
 from pathlib import Path
 
@@ -401,17 +402,27 @@ def test_obj_shape_in_scene(tmp_path):
     assert c.mesh.normals is None and c.smooth_normals and c.flip_normals
 
 
-def tokenizing_seconds(path: Path) -> float:
-    """This machine's time to split a file into lines and words in Python: a floor for any
-    reader of it, and the unit of the OBJ reader's time bounds (so they hold on a slow machine
-    too): the reader may take five times as long as splitting the text (about 1.4 times here)."""
-    start = time.perf_counter()
-    [line.split() for line in path.read_text().splitlines()]
-    return time.perf_counter() - start
+def python_lines(fn, *args):
+    """fn(*args) and the number of Python lines it executed (sys.settrace's line events, in
+    every frame it calls): a reader that loops over a file's lines or faces in Python executes
+    at least one line per face; a vectorised one executes the same few hundred for any size."""
+    count = 0
+
+    def trace(frame, event, arg):
+        nonlocal count
+        count += event == "line"
+        return trace
+
+    sys.settrace(trace)
+    try:
+        result = fn(*args)
+    finally:
+        sys.settrace(None)
+    return result, count
 
 
-def test_obj_speed(tmp_path):
-    n = 160                                     # ~50k triangles with normals
+def grid_obj(path: Path, n: int) -> Path:
+    """An n x n grid of vertices, 2 (n - 1)^2 triangles sharing one normal."""
     lines = [f"v {i % n} {i // n} {((i * 7) % 13) * 0.1}" for i in range(n * n)]
     lines.append("vn 0 0 1")
     idx = np.arange(n * n).reshape(n, n) + 1
@@ -419,12 +430,17 @@ def test_obj_speed(tmp_path):
                           idx[1:, :-1].ravel()):
         lines.append(f"f {a}//1 {b}//1 {c}//1")
         lines.append(f"f {a}//1 {c}//1 {d}//1")
-    obj = write(tmp_path / "grid.obj", "\n".join(lines) + "\n")
-    start = time.perf_counter()
-    m = read_obj(obj)
-    elapsed = time.perf_counter() - start
-    assert elapsed < 5 * tokenizing_seconds(obj), elapsed
-    assert m.faces.shape == (2 * (n - 1) ** 2, 3) and m.vertices.shape == (n * n, 3)
+    return write(path, "\n".join(lines) + "\n")
+
+
+def test_obj_reading_is_vectorised(tmp_path):
+    """Nothing per face in Python: 70 times the faces (722 -> 50,562 triangles), the same
+    Python lines executed (about 730 here), a fiftieth of the faces at most."""
+    small, small_lines = python_lines(read_obj, grid_obj(tmp_path / "small.obj", 20))
+    big, big_lines = python_lines(read_obj, grid_obj(tmp_path / "big.obj", 160))
+    assert small.faces.shape == (2 * 19 ** 2, 3) and big.faces.shape == (2 * 159 ** 2, 3)
+    assert big.vertices.shape == (160 * 160, 3)
+    assert big_lines <= small_lines + 20 and big_lines < len(big.faces) / 50, (small_lines, big_lines)
 
 
 @pytest.mark.slow
@@ -438,10 +454,8 @@ def test_obj_million_triangles(tmp_path):
         fh.write("".join(f"v {x} {y} 0\n" for x, y in zip(xs.ravel(), ys.ravel())))
         fh.write("vn 0 0 1\n")
         fh.write("".join(f"f {a}//1 {b}//1 {c}//1\n" for a, b, c in tris))
-    start = time.perf_counter()
-    m = read_obj(tmp_path / "big.obj")
-    elapsed = time.perf_counter() - start
-    assert elapsed < 5 * tokenizing_seconds(tmp_path / "big.obj"), elapsed
+    m, lines = python_lines(read_obj, tmp_path / "big.obj")
+    assert lines < 5000, lines                  # nothing per face (about 730 lines at any size)
     assert m.faces.shape == (len(tris), 3) and m.normals.shape == (n * n, 3)
 
 

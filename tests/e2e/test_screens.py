@@ -238,23 +238,25 @@ def test_a_class_follows_the_instructor(screen, live_server, tmp_path):
     student.wait_for_function("() => window.pathlab && window.pathlab.state.welcome && window.pathlab.screens.following()")
     assert student.locator("#follow-bar").is_visible()
 
-    def mirrors(expr, timeout=10_000):
+    def mirrors(expr, timeout=30_000):
         """Wait (event-driven; the timeout is a hang guard) until the student's page shows expr."""
         t0 = time.monotonic()
         student.wait_for_function(expr, timeout=timeout)
         return time.monotonic() - t0
 
-    # the instructor's change appears on the student's page within about a second
+    # the instructor's change is pushed to the student's page as it happens (about a second on
+    # a quiet machine; the bound leaves room for a loaded one and still fails a page that only
+    # picks changes up on a reload or a slow timer)
     teacher.locator("#direct").uncheck()
     took = mirrors("() => window.pathlab.state.panes[0].settings.estimator === 'bsdf'")
-    assert took < 3
+    assert took < 10
     wait_pane(student, 0, "r.estimator === 'bsdf'")
     teacher.select_option("#pane-count", "2")
     teacher.locator(".pane-head").nth(1).click()
     teacher.fill("#seed", "7")
     teacher.locator("#seed").dispatch_event("change")
     took = mirrors("() => window.pathlab.state.panes.length === 2 && window.pathlab.state.panes[1].settings.seed === 7")
-    assert took < 3
+    assert took < 10
     wait_pane(student, 1, "true")
     wait_pane(teacher, 1, "true")
     # the class shares the instructor's renders: two renders, however many follow

@@ -18,7 +18,6 @@ peak RSS beside it.
 """
 from __future__ import annotations
 
-import contextlib
 import json
 import socket
 import threading
@@ -28,7 +27,16 @@ from pathlib import Path
 from bench.common import TreeMemory, cpu_seconds, worker_main
 
 
-class NoMemory(contextlib.nullcontext):
+class NoMemory:
+    """TreeMemory's stand-in where memory is not sampled: `with NoMemory() as mem` gives an
+    object whose report() is empty."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
     def report(self) -> dict:
         return {}
 

@@ -144,12 +144,18 @@ def test_the_camera_orbits_pans_and_dollies_with_a_preview_and_a_class_follows(s
     assert not teacher.errors and not student.errors
 
 
-def test_camera_mode_on_a_phone(screen, live_server):
+def phone_in_camera_mode(screen, live_server):
+    """A 390 x 844 touch phone on the viewer, its camera mode turned on by taps."""
     phone = screen(390, 844, touch=True)
     open_viewer(phone, live_server, "?scale=4")
     phone.locator("#camera-settings > legend").tap()
     phone.locator("#camera-mode").tap()
     assert phone.evaluate("window.pathlab.state.cameraMode")
+    return phone
+
+
+def test_camera_mode_on_a_phone(screen, live_server):
+    phone = phone_in_camera_mode(screen, live_server)
     wrap = phone.locator(".canvas-wrap").first
     box = wrap.bounding_box()
     assert box["width"] >= 350                  # the image at full width

@@ -9,7 +9,8 @@ import math
 import time
 
 from .test_lecture_page import a_class, lecture_steps
-from .test_page import open_viewer, pane, wait_pane
+from .test_page import pane, wait_pane
+from .test_scene_controls import phone_in_camera_mode
 from .test_screens import screen  # noqa: F401  (a fixture)
 
 DISTANCE = """() => { const l = window.pathlab.state.lookAt; return l && Math.hypot(l[0] - l[3], l[1] - l[4], l[2] - l[5]); }"""
@@ -32,11 +33,7 @@ def pinch(page, cx, cy, start, end, steps=8):
 
 
 def test_a_pinch_dollies_the_camera_and_the_image_renders_again(screen, live_server):
-    phone = screen(390, 844, touch=True)
-    open_viewer(phone, live_server, "?scale=4")
-    phone.locator("#camera-settings > legend").tap()
-    phone.locator("#camera-mode").tap()
-    assert phone.evaluate("window.pathlab.state.cameraMode")
+    phone = phone_in_camera_mode(screen, live_server)
     before = wait_pane(phone, 0, "r.spp >= 2")
     assert phone.evaluate("window.pathlab.state.lookAt") is None
     scene = phone.evaluate("() => { const c = window.pathlab.camera.now(); return Math.hypot(...c.origin.map((x, i) => x - c.target[i])); }")

@@ -59,7 +59,7 @@ class EnvMapLight(Light):
         sin_mean = (np.cos(theta[:-1]) - np.cos(theta[1:])) / (np.pi / (h - 1))
         light = cls(texels.astype(np.float32), np.asarray(to_world, np.float64)[:3, :3].copy(),
                     PiecewiseConstant2D(corners * sin_mean[:, None]), bound_radius)
-        light.mean_radiance()           # (made with the scene, not by each render's selection)
+        light.mean_radiance(), light.mean_density()   # made with the scene, not by each render's selection
         return light
 
     @property
@@ -80,7 +80,11 @@ class EnvMapLight(Light):
         return FarBounds(np.array([self.mean_radiance()]), None, np.array([self.mean_density()]))
 
     def mean_density(self) -> float:
-        """∫ p_ω² dω of the map's sampling: each cell's probability P and solid angle Ω."""
+        """∫ p_ω² dω of the map's sampling (computed once, when the map is made)."""
+        return self._once("_mean_density", self._mean_density)
+
+    def _mean_density(self) -> float:
+        """Each cell's probability P and solid angle Ω: Σ P² / Ω."""
         d = self.distribution
         prob = d.density / (d.nu * d.nv)
         theta = np.pi * np.arange(d.nv + 1) / d.nv
@@ -91,9 +95,13 @@ class EnvMapLight(Light):
         """The mean of Le over the sphere of directions (of the channels' mean); computed
         once, when the map is made (every render's light selection asks for it, and it takes
         0.07 s for a 1024×512 sky)."""
-        if "_mean_radiance" not in self.__dict__:
-            self.__dict__["_mean_radiance"] = self._mean_radiance()
-        return self.__dict__["_mean_radiance"]
+        return self._once("_mean_radiance", self._mean_radiance)
+
+    def _once(self, name, compute):
+        """compute(), kept in the instance's own __dict__ under `name` after the first call."""
+        if name not in self.__dict__:
+            self.__dict__[name] = compute()
+        return self.__dict__[name]
 
     def _mean_radiance(self) -> float:
         t = self.texels.astype(np.float64)
